@@ -19,15 +19,16 @@ log = logging.getLogger(__name__)
 
 ENTRY_POINT_GROUP = "oisi_verif.units"
 
-#: Modules whose import registers the project's own units. Model packages add theirs here.
-BUILTIN_MODULES: tuple[str, ...] = (
-    "oisi_verif.library.basic",
-    "oisi_verif.interface.units",
-    "oisi_verif.arm.units",
-    "oisi_verif.control.units",
-    "oisi_verif.vision.unit",
-    "oisi_verif.crawling.units",
-)
+#: Type-name prefix -> modules whose import registers the project's own units. Only the
+#: modules of the prefix asked for are imported (a two-mass test needs no OpenCV).
+BUILTIN_MODULES: dict[str, tuple[str, ...]] = {
+    "oisi.lib.": ("oisi_verif.library.basic", "oisi_verif.library.bench"),
+    "oisi.interface.": ("oisi_verif.interface.units",),
+    "oisi.arm.": ("oisi_verif.arm.units",),
+    "oisi.control.": ("oisi_verif.control.units",),
+    "oisi.vision.": ("oisi_verif.vision.unit", "oisi_verif.vision.pbvs"),
+    "oisi.crawling.": ("oisi_verif.crawling.units",),
+}
 
 
 class _Registry:
@@ -35,6 +36,8 @@ class _Registry:
 
     def __init__(self) -> None:
         self._classes: dict[str, type[Unit]] = {}
+        self._imported: set[str] = set()
+        self._entry_points_loaded = False
         self._loaded = False
 
     def register(self, cls: type[Unit]) -> type[Unit]:
@@ -48,18 +51,44 @@ class _Registry:
         self._classes[name] = cls
         return cls
 
+    def _import(self, mod: str, *, strict: bool) -> None:
+        if mod in self._imported:
+            return
+        self._imported.add(mod)
+        try:
+            importlib.import_module(mod)
+        except ModuleNotFoundError as exc:
+            # a layer that is not part of this installation
+            if exc.name and (exc.name == mod or mod.startswith(exc.name + ".")):
+                return
+            if strict:
+                raise
+            log.warning("units of %s unavailable: %s", mod, exc)
+        except Exception as exc:
+            if strict:
+                raise
+            log.warning("units of %s unavailable: %s: %s", mod, type(exc).__name__, exc)
+
+    def load_prefix(self, name: str) -> None:
+        for prefix, mods in BUILTIN_MODULES.items():
+            if name.startswith(prefix):
+                for mod in mods:
+                    self._import(mod, strict=True)
+
     def load(self) -> None:
+        """Import every built-in unit module and the entry points (for listings)."""
         if self._loaded:
             return
         self._loaded = True
-        for mod in BUILTIN_MODULES:
-            try:
-                importlib.import_module(mod)
-            except ModuleNotFoundError as exc:
-                # a model package that is not there yet (or an optional extra not installed)
-                if exc.name and (exc.name == mod or mod.startswith(exc.name + ".")):
-                    continue
-                raise
+        for mods in BUILTIN_MODULES.values():
+            for mod in mods:
+                self._import(mod, strict=False)
+        self.load_entry_points()
+
+    def load_entry_points(self) -> None:
+        if self._entry_points_loaded:
+            return
+        self._entry_points_loaded = True
         for ep in entry_points(group=ENTRY_POINT_GROUP):
             try:
                 obj = ep.load()
@@ -73,7 +102,12 @@ class _Registry:
                 self.register(obj)
 
     def get(self, name: str, *, source: str | None = None, field: str | None = None) -> type[Unit]:
-        self.load()
+        if name not in self._classes:
+            self.load_prefix(name)
+        if name not in self._classes:
+            self.load_entry_points()
+        if name not in self._classes:
+            self.load()
         try:
             return self._classes[name]
         except KeyError:

@@ -56,6 +56,8 @@ class _Decl:
                  name: str | None = None, type: VarType | str = VarType.REAL,
                  variability: str = ""):
         self.type = VarType(type)
+        # An input declared without start must be connected or given a start value.
+        self.required = start is None and self.causality is Causality.INPUT
         self.start = default_start(self.type) if start is None else start
         self.unit = unit
         self.description = description
@@ -70,8 +72,9 @@ class _Decl:
             self.name = attr
 
     def variables(self) -> list[Variable]:
-        return [Variable(self.name, self.causality, self.type, self.unit,
-                         coerce(Variable(self.name, self.causality, self.type), self.start),
+        start = None if self.required else coerce(
+            Variable(self.name, self.causality, self.type), self.start)
+        return [Variable(self.name, self.causality, self.type, self.unit, start,
                          self.description, self.variability)]
 
     @property
@@ -126,6 +129,9 @@ class Vector(_Decl):
                          variability=variability)
         self.causality = Causality(causality)
         self.components = tuple(components)
+        self.required = start is None and self.causality is Causality.INPUT
+        if start is None:
+            start = default_start(self.type)
         if np.ndim(start) == 0:
             self.starts = [start] * len(self.components)
         else:
@@ -148,7 +154,8 @@ class Vector(_Decl):
         for c, s in zip(self.components, self.starts):
             n = f"{self.name}.{c}"
             out.append(Variable(n, self.causality, self.type, self.unit,
-                                coerce(Variable(n, self.causality, self.type), s),
+                                None if self.required
+                                else coerce(Variable(n, self.causality, self.type), s),
                                 f"{self.description} ({c})" if self.description else "",
                                 self.variability))
         return out
@@ -215,7 +222,8 @@ class Unit:
 
     def __init__(self, name: str):
         self.name = name
-        self.v: list[Any] = [var.start for var in self.variables]
+        self.v: list[Any] = [default_start(var.type) if var.start is None else var.start
+                             for var in self.variables]
         self._index = {var.name: var.index for var in self.variables}
 
     # ------------------------------------------------------------------ lookup
@@ -283,7 +291,7 @@ class Unit:
         """An opaque copy of the complete state (values and internal state)."""
         if self.state_attributes is None:
             raise NotImplementedError(f"{type(self).__name__} cannot save its state")
-        return (list(self.v), {a: copy.deepcopy(getattr(self, a)) for a in self.state_attributes})
+        return (list(self.v), {a: _copy(getattr(self, a)) for a in self.state_attributes})
 
     def set_state(self, state: Any) -> None:
         """Restore a state returned by ``get_state``."""
@@ -292,7 +300,7 @@ class Unit:
         values, attrs = state
         self.v[:] = values
         for a, val in attrs.items():
-            setattr(self, a, copy.deepcopy(val))
+            setattr(self, a, _copy(val))
 
     # ------------------------------------------------------------------- misc
     def set_value(self, name: str, value: Any) -> None:
@@ -304,6 +312,15 @@ class Unit:
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name!r} ({self.type_name})>"
+
+
+def _copy(value: Any) -> Any:
+    # numpy arrays are the common case; copy() is ~50x cheaper than deepcopy for them
+    if isinstance(value, np.ndarray):
+        return value.copy()
+    if isinstance(value, (int, float, bool, str, type(None))):
+        return value
+    return copy.deepcopy(value)
 
 
 def unit_variables_table(unit: Unit) -> list[dict[str, Any]]:

@@ -1,0 +1,1 @@
+"""Generic units (sources, gains, oscillators) for examples, tests and benchmarks."""

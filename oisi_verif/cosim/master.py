@@ -1,0 +1,465 @@
+"""The master: owns time, steps the units of a ``System`` and moves values between them.
+
+Time is an integer count of base steps (``tick``); the time of tick ``n`` is computed
+afresh as ``start_time + n * step``, so 10,000 steps of 1 ms end exactly at 10 s with
+no drift. A unit with ``step_multiple = k`` steps at the ticks ``n = 0 (mod k)`` over
+``[t_n, t_n + k * step]`` with its inputs held (zero-order hold).
+
+One communication step at tick ``n``:
+
+1. the events of tick ``n`` act (``events.py``);
+2. the units due at ``n`` step:
+
+   - *Gauss-Seidel* (default): in the order of ``System.stepping_order`` each unit
+     takes its inputs from the current outputs (those of units already stepped are at
+     ``t_n + h``) and steps;
+   - *Jacobi*: every due unit takes its inputs from the outputs at ``t_n``, then all step.
+
+   Outputs of a unit are visible to others as soon as it has stepped (as in libcosim's
+   fixed-step algorithm).
+3. units with direct feed-through that stepped refresh their outputs from their new
+   inputs (``update_outputs``) in dependency order, so outputs are consistent at ``t_{n+1}``;
+4. observers see tick ``n + 1``; stop conditions are checked.
+
+Step rejection: when a unit returns ``False`` from ``do_step`` (discard) and rollback is
+on, every unit that stepped is restored to its state at ``t_n`` and the step is retried
+as two halves (recursively, at most ``max_halvings`` times). Rollback is on by default
+when every unit supports ``get_state``/``set_state`` (``rollback="auto"``).
+
+The same system and inputs give bit-identical outputs: nothing depends on wall time,
+hash order or a global random generator.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time as _time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Iterable, Sequence
+
+from ..errors import ConfigError, SimulationError
+from .events import EVENT_KINDS, Event, StopCondition
+from .observers import Observer
+from .system import System
+from .variables import Causality, VarType, coerce
+
+log = logging.getLogger(__name__)
+
+ALGORITHMS = ("gauss-seidel", "jacobi")
+_MAX_PHASES = 10_000
+
+
+@dataclass
+class RunInfo:
+    """What a run did: ticks completed, end time [s], why it stopped, wall time [s]."""
+
+    ticks: int
+    t_end: float
+    stopped_by: str | None
+    wall_time_s: float
+    unit_steps: int
+    rejected_steps: int = 0
+    error: BaseException | None = None
+    stop_tick: int | None = None
+
+
+@dataclass
+class _Entry:
+    """Compiled stepping information of one unit."""
+
+    name: str
+    unit: Any
+    k: int
+    plain: list = field(default_factory=list)
+    scaled: list = field(default_factory=list)
+
+
+class Master:
+    """Fixed-step co-simulation master (multi-rate, Gauss-Seidel or Jacobi, rollback)."""
+
+    def __init__(self, system: System, *, step: float, stop_time: float, start_time: float = 0.0,
+                 algorithm: str = "gauss-seidel", events: Iterable[Event] = (),
+                 stop_conditions: Iterable[StopCondition] = (),
+                 observers: Iterable[Observer] = (), rollback: str | bool = "auto",
+                 max_halvings: int = 10, source: str | None = None,
+                 order: Sequence[str] | None = None):
+        self.source = source or system.source
+        src = self.source
+        if isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step) \
+                or step <= 0:
+            raise ConfigError(f"step must be a positive number of seconds, got {step!r}",
+                              source=src, field="system.step")
+        if isinstance(stop_time, bool) or not isinstance(stop_time, (int, float)) \
+                or not math.isfinite(stop_time) or stop_time < start_time:
+            raise ConfigError(f"stop_time must be a number >= start_time ({start_time}), got "
+                              f"{stop_time!r}", source=src, field="system.stop_time")
+        if algorithm not in ALGORITHMS:
+            raise ConfigError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got "
+                              f"{algorithm!r}", source=src, field="system.algorithm")
+        self.system = system
+        if not system.validated:
+            system.validate()
+        self.step = float(step)
+        self.start_time = float(start_time)
+        n = (stop_time - start_time) / self.step
+        self.n_ticks = int(math.floor(n + 1e-9))
+        self.stop_time = self.time_of(self.n_ticks)
+        self.algorithm = algorithm
+        self.observers = list(observers)
+        self.stop_conditions = list(stop_conditions)
+        self.max_halvings = int(max_halvings)
+        self._order = list(order) if order else (
+            system.stepping_order() if algorithm == "gauss-seidel" else list(system.entries))
+        if sorted(self._order) != sorted(system.entries):
+            raise ConfigError("order must list every unit exactly once", source=src,
+                              field="system.order")
+        all_state = all(e.unit.supports_state for e in system.entries.values())
+        if rollback == "auto":
+            self.rollback = all_state
+        else:
+            self.rollback = bool(rollback)
+            if self.rollback and not all_state:
+                no = [n for n, e in system.entries.items() if not e.unit.supports_state]
+                raise ConfigError(f"rollback needs every unit to save its state; these cannot: "
+                                  f"{', '.join(no)}", source=src, field="system.rollback")
+        self._events: dict[int, list[Event]] = {}
+        for ev in events:
+            self._check_event(ev)
+            self._events.setdefault(ev.tick, []).append(ev)
+        self._stop_sources = []
+        for sc in self.stop_conditions:
+            u, i = system.resolve(sc.signal, field=sc.field or "system.stop_when.signal")
+            if u.variables[i].type is VarType.STRING:
+                raise ConfigError(f"stop signal '{sc.signal}' is a string", source=src,
+                                  field=sc.field)
+            self._stop_sources.append((sc, u.v, i))
+        self._forced: dict[str, Any] = {}
+        self._bias: dict[str, float] = {}
+        self.tick = 0
+        self.unit_steps = 0
+        self.rejected_steps = 0
+        self._initialized = False
+        self._compile()
+
+    # ------------------------------------------------------------------ time
+    def time_of(self, tick: int) -> float:
+        """Time [s] of tick ``tick``: exact multiple of the base step, no accumulation."""
+        return self.start_time + tick * self.step
+
+    # ----------------------------------------------------------- validation
+    def _check_event(self, ev: Event) -> None:
+        src = self.source
+        if ev.kind not in EVENT_KINDS:
+            raise ConfigError(f"event kind must be one of {', '.join(EVENT_KINDS)}",
+                              source=src, field=ev.field)
+        if ev.tick < 0 or ev.tick > self.n_ticks:
+            raise ConfigError(f"event time is outside [start_time, stop_time]", source=src,
+                              field=ev.field)
+        u, i = self.system.resolve(ev.target, field=ev.field)
+        var = u.variables[i]
+        if ev.kind == "set":
+            if var.causality is Causality.PARAMETER:
+                if var.default_variability != "tunable":
+                    raise ConfigError(f"parameter '{ev.target}' is not tunable; it cannot change "
+                                      "during a run", source=src, field=ev.field)
+            elif var.causality is not Causality.INPUT:
+                raise ConfigError(f"'{ev.target}' is an {var.causality.value}; events write "
+                                  "inputs and tunable parameters only", source=src,
+                                  field=ev.field)
+            try:
+                coerce(var, ev.value)
+            except ValueError as exc:
+                raise ConfigError(str(exc), source=src, field=ev.field) from None
+        else:
+            if var.causality is not Causality.INPUT or var.type is not VarType.REAL:
+                raise ConfigError(f"'{ev.kind}' acts on real inputs; '{ev.target}' is a "
+                                  f"{var.type.value} {var.causality.value}", source=src,
+                                  field=ev.field)
+            if ev.kind == "bias" and (isinstance(ev.value, bool)
+                                      or not isinstance(ev.value, (int, float))):
+                raise ConfigError("bias needs a number", source=src, field=ev.field)
+
+    # ------------------------------------------------------------- compiling
+    def _compile(self) -> None:
+        """Build the per-phase stepping plans from connections, forcings and biases."""
+        sysm = self.system
+        entries: dict[str, _Entry] = {}
+        for name in self._order:
+            e = sysm.entries[name]
+            entries[name] = _Entry(name, e.unit, e.step_multiple)
+        connected = set()
+        for c in sysm.connections:
+            connected.add(c.dst)
+            if c.dst in self._forced:
+                continue
+            su = sysm.entries[c.src_unit].unit
+            du = sysm.entries[c.dst_unit].unit
+            si, di = su.index_of(c.src_var), du.index_of(c.dst_var)
+            off = c.offset + self._bias.get(c.dst, 0.0)
+            ent = entries[c.dst_unit]
+            if c.gain == 1.0 and off == 0.0:
+                ent.plain.append((su.v, si, du.v, di))
+            else:
+                ent.scaled.append((su.v, si, du.v, di, c.gain, off))
+        self._connected = connected
+        self._entries = [entries[n] for n in self._order]
+        multiples = sorted({e.k for e in self._entries})
+        period = 1
+        for k in multiples:
+            period = period * k // math.gcd(period, k)
+        self._period = period if period <= _MAX_PHASES else 0
+        update_order = [n for n in sysm.output_update_order()]
+        self._update_units = update_order
+
+        def plan(phase: int | None):
+            due = [e for e in self._entries if phase is None or phase % e.k == 0]
+            steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
+            due_names = {e.name for e in due}
+            updates = [(entries[n].unit.update_outputs, entries[n].plain, entries[n].scaled, n)
+                       for n in update_order if n in due_names]
+            return steps, updates, [e.unit for e in due]
+
+        if self._period:
+            self._plans = [plan(p) for p in range(self._period)]
+        else:
+            self._plans = []
+        self._plan_all = plan(None)
+
+    def _plan_for(self, tick: int):
+        if self._period:
+            return self._plans[tick % self._period]
+        return self._plan_manual(tick)
+
+    def _plan_manual(self, tick: int):
+        # multiples whose least common multiple is too large for a phase table
+        due = [e for e in self._entries if tick % e.k == 0]
+        steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
+        names = {e.name for e in due}
+        by = {e.name: e for e in self._entries}
+        updates = [(by[n].unit.update_outputs, by[n].plain, by[n].scaled, n)
+                   for n in self._update_units if n in names]
+        return steps, updates, [e.unit for e in due]
+
+    # ---------------------------------------------------------------- events
+    def _apply_events(self, events: list[Event]) -> None:
+        recompile = False
+        for ev in events:
+            u, i = self.system.resolve(ev.target)
+            var = u.variables[i]
+            if ev.kind == "set":
+                value = coerce(var, ev.value)
+                if ev.target in self._connected:
+                    self._forced[ev.target] = value
+                    recompile = True
+                u.set_value(var.name, value)
+            elif ev.kind == "bias":
+                if ev.target in self._connected:
+                    self._bias[ev.target] = self._bias.get(ev.target, 0.0) + float(ev.value)
+                    recompile = True
+                else:
+                    u.set_value(var.name, u.get_value(var.name) + float(ev.value))
+            else:  # reset
+                if ev.target in self._forced or ev.target in self._bias:
+                    self._forced.pop(ev.target, None)
+                    self._bias.pop(ev.target, None)
+                    recompile = True
+                if ev.target not in self._connected:
+                    start = var.start
+                    entry = self.system.entries[u.name]
+                    start = entry.parameters.get(var.name, start)
+                    u.set_value(var.name, start if start is not None else 0.0)
+            log.debug("t = %.9g s: %s %s %r", self.time_of(self.tick), ev.kind, ev.target,
+                      ev.value)
+        if recompile:
+            self._compile()
+
+    # --------------------------------------------------------------- running
+    def initialize(self) -> None:
+        """setup + initialize every unit, then make outputs consistent at the start time."""
+        t0 = self.start_time
+        for name, e in self.system.entries.items():
+            try:
+                e.unit.setup(e.parameters)
+            except ConfigError as exc:
+                if exc.source is None:  # a unit's own check: say where in the file
+                    fld = f"{e.field}.{exc.field}" if exc.field else e.field
+                    raise ConfigError(exc.detail, source=self.source, field=fld) from None
+                raise
+            except SimulationError:
+                raise
+            except Exception as exc:
+                raise SimulationError(f"setup failed: {type(exc).__name__}: {exc}",
+                                      unit=name, time=t0) from exc
+        for name in self._order:
+            u = self.system.entries[name].unit
+            try:
+                u.initialize(t0)
+            except (ConfigError, SimulationError):
+                raise
+            except Exception as exc:
+                raise SimulationError(f"initialize failed: {type(exc).__name__}: {exc}",
+                                      unit=name, time=t0) from exc
+        # consistent outputs at t0: transfer everything, refresh feed-through outputs
+        if 0 in self._events:
+            self._apply_events(self._events.pop(0))
+        steps, updates, _ = self._plan_all
+        for _, plain, scaled, _, _ in steps:
+            _transfer(plain, scaled)
+        self._refresh(updates, t0)
+        for _, plain, scaled, _, _ in steps:
+            _transfer(plain, scaled)
+        self._initialized = True
+        for ob in self.observers:
+            ob.start(self)
+        for ob in self.observers:
+            ob.observe(0, t0)
+
+    def _refresh(self, updates, t: float) -> None:
+        for update, plain, scaled, name in updates:
+            _transfer(plain, scaled)
+            try:
+                update(t)
+            except Exception as exc:
+                raise SimulationError(f"update_outputs failed: {type(exc).__name__}: {exc}",
+                                      unit=name, time=t) from exc
+
+    def _advance(self, steps, t: float, H: float, a: float, b: float) -> str | None:
+        """Step every entry over the fraction [a, a + b) of its macro step. Returns the
+        name of a unit that discarded, or None."""
+        name = ""
+        try:
+            if self.algorithm == "jacobi":
+                for _, plain, scaled, _, _ in steps:
+                    for sv, si, dv, di in plain:
+                        dv[di] = sv[si]
+                    for sv, si, dv, di, g, o in scaled:
+                        dv[di] = sv[si] * g + o
+                if a == 0.0 and b == 1.0:
+                    for do_step, _, _, k, name in steps:
+                        if do_step(t, k * H) is False:
+                            return name
+                else:
+                    for do_step, _, _, k, name in steps:
+                        kh = k * H
+                        if do_step(t + a * kh, b * kh) is False:
+                            return name
+            elif a == 0.0 and b == 1.0:
+                for do_step, plain, scaled, k, name in steps:
+                    for sv, si, dv, di in plain:
+                        dv[di] = sv[si]
+                    if scaled:
+                        for sv, si, dv, di, g, o in scaled:
+                            dv[di] = sv[si] * g + o
+                    if do_step(t, k * H) is False:
+                        return name
+            else:
+                for do_step, plain, scaled, k, name in steps:
+                    _transfer(plain, scaled)
+                    kh = k * H
+                    if do_step(t + a * kh, b * kh) is False:
+                        return name
+        except SimulationError:
+            raise
+        except Exception as exc:
+            raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}", unit=name,
+                                  time=t) from exc
+        return None
+
+    def _step_with_rollback(self, steps, units, t: float, H: float, a: float, b: float,
+                            depth: int) -> None:
+        states = [u.get_state() for u in units] if self.rollback else None
+        bad = self._advance(steps, t, H, a, b)
+        if bad is None:
+            self.unit_steps += len(steps)
+            return
+        self.rejected_steps += 1
+        if not self.rollback:
+            raise SimulationError(
+                f"discarded the step of {b * H:.3g} s and rollback is off "
+                "(every unit must support get_state/set_state)", unit=bad, time=t + a * H)
+        if depth >= self.max_halvings:
+            raise SimulationError(
+                f"discarded the step even after {depth} halvings (step {b * H:.3g} s)",
+                unit=bad, time=t + a * H)
+        for u, s in zip(units, states):
+            u.set_state(s)
+        half = b * 0.5
+        self._step_with_rollback(steps, units, t, H, a, half, depth + 1)
+        self._step_with_rollback(steps, units, t, H, a + half, half, depth + 1)
+
+    def run(self) -> RunInfo:
+        """Initialize (if needed), run to ``stop_time`` or a stop condition, terminate."""
+        wall0 = _time.perf_counter()
+        error: BaseException | None = None
+        stopped_by = None
+        try:
+            if not self._initialized:
+                self.initialize()
+            stopped_by = self._check_stop()
+            H = self.step
+            n_end = self.n_ticks
+            observers = self.observers
+            events = self._events
+            stop_sources = self._stop_sources
+            rollback = self.rollback
+            while stopped_by is None and self.tick < n_end:
+                n = self.tick
+                if n in events:
+                    self._apply_events(events[n])
+                steps, updates, units = self._plan_for(n)
+                t = self.start_time + n * H
+                if rollback:
+                    self._step_with_rollback(steps, units, t, H, 0.0, 1.0, 0)
+                else:
+                    bad = self._advance(steps, t, H, 0.0, 1.0)
+                    if bad is not None:
+                        self.rejected_steps += 1
+                        raise SimulationError(
+                            "discarded the step and rollback is off (every unit must "
+                            "support get_state/set_state)", unit=bad, time=t)
+                    self.unit_steps += len(steps)
+                n += 1
+                self.tick = n
+                t = self.start_time + n * H
+                if updates:
+                    self._refresh(updates, t)
+                for ob in observers:
+                    ob.observe(n, t)
+                if stop_sources:
+                    stopped_by = self._check_stop()
+        except BaseException as exc:  # keep what was computed; report the error
+            error = exc
+        finally:
+            for name, e in self.system.entries.items():
+                try:
+                    e.unit.terminate()
+                except Exception as exc:  # pragma: no cover - best effort
+                    log.warning("unit %s: terminate failed: %s", name, exc)
+            for ob in self.observers:
+                try:
+                    ob.finish(self, error)
+                except Exception as exc:  # pragma: no cover
+                    log.warning("observer %r: finish failed: %s", ob, exc)
+        info = RunInfo(self.tick, self.time_of(self.tick), stopped_by,
+                       _time.perf_counter() - wall0, self.unit_steps, self.rejected_steps,
+                       error, self.tick if stopped_by else None)
+        if error is not None:
+            if isinstance(error, KeyboardInterrupt):
+                raise error
+            error.run_info = info  # type: ignore[attr-defined]
+            raise error
+        return info
+
+    def _check_stop(self) -> str | None:
+        for sc, v, i in self._stop_sources:
+            if sc.holds(float(v[i])):
+                return sc.describe()
+        return None
+
+
+def _transfer(plain, scaled) -> None:
+    for sv, si, dv, di in plain:
+        dv[di] = sv[si]
+    for sv, si, dv, di, g, o in scaled:
+        dv[di] = sv[si] * g + o

@@ -1,0 +1,86 @@
+"""``simulate``: the one obvious entry point to run a scenario.
+
+>>> res = simulate("scenarios/two_mass.yml", overrides={"m1.m": 2.0})
+>>> res.signals["m1.x"], res.time, res.final["m1.x"]
+
+A run that fails raises ``SimulationError``; the result recorded until then is on the
+exception as ``exc.result`` (nothing computed is lost).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import SimulationError
+from .master import Master, RunInfo
+from .observers import Observer, Recorder
+from .scenario import Scenario, apply_overrides, build_master, build_system, load_scenario
+
+
+@dataclass
+class SimulationResult:
+    """Recorded signals of one run: ``time`` [s] and ``signals[name]`` (numpy arrays)."""
+
+    scenario: str
+    time: np.ndarray
+    signals: dict[str, np.ndarray]
+    info: RunInfo
+    parameters: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def final(self) -> dict[str, float]:
+        """Last recorded value of every signal."""
+        return {n: (float(s[-1]) if len(s) else float("nan")) for n, s in self.signals.items()}
+
+    @property
+    def sim_time_s(self) -> float:
+        return self.info.t_end
+
+    @property
+    def wall_time_s(self) -> float:
+        return self.info.wall_time_s
+
+    @property
+    def steps(self) -> int:
+        return self.info.ticks
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.signals[name]
+
+
+def prepare(scenario: str | Path | Mapping | Scenario, *,
+            overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
+            algorithm: str | None = None, record: list[str] | None = None,
+            record_every: int | None = None, observers: list[Observer] | None = None,
+            backend: str = "native") -> tuple[Scenario, Master, Recorder]:
+    """Load, override, build and validate; return the scenario, master and recorder."""
+    scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    scn = apply_overrides(scn, overrides)
+    system = build_system(scn, backend=backend)
+    master, rec = build_master(scn, system, stop_time=stop_time, algorithm=algorithm,
+                               record=record, record_every=record_every, observers=observers)
+    return scn, master, rec
+
+
+def simulate(scenario: str | Path | Mapping | Scenario, *,
+             overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
+             algorithm: str | None = None, record: list[str] | None = None,
+             record_every: int | None = None, observers: list[Observer] | None = None,
+             backend: str = "native") -> SimulationResult:
+    """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals."""
+    scn, master, rec = prepare(scenario, overrides=overrides, stop_time=stop_time,
+                               algorithm=algorithm, record=record, record_every=record_every,
+                               observers=observers, backend=backend)
+    params = {f"{n}.{k}": v for n, e in master.system.entries.items()
+              for k, v in e.parameters.items()}
+    try:
+        info = master.run()
+    except SimulationError as exc:
+        info = getattr(exc, "run_info", None)
+        exc.result = SimulationResult(scn.name, rec.time, rec.signals, info, params)
+        raise
+    return SimulationResult(scn.name, rec.time, rec.signals, info, params)

@@ -1,0 +1,173 @@
+"""Generic units: constant and sine sources, a gain, a first-order lag and a
+single-degree-of-freedom oscillator that can be coupled to another one.
+
+They carry no docking physics; they exist to build and check systems (the
+two-mass oscillator of the engine tests) and to show how a unit is declared.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import expm
+
+from ..cosim.registry import register_unit
+from ..cosim.unit import Input, Output, Parameter, Unit
+
+
+@register_unit
+class Constant(Unit):
+    """y = value (a tunable parameter)."""
+
+    type_name = "oisi.lib.constant"
+    value = Parameter(0.0, description="output value", variability="tunable")
+    y = Output(0.0, description="= value")
+    feedthrough = {}
+    state_attributes = ()
+
+    def initialize(self, t0):
+        self.y = self.value
+
+    def do_step(self, t, h):
+        self.y = self.value
+
+
+@register_unit
+class Sine(Unit):
+    """y = offset + amplitude sin(2 pi f t + phase), evaluated at the end of each step."""
+
+    type_name = "oisi.lib.sine"
+    amplitude = Parameter(1.0)
+    frequency = Parameter(1.0, unit="Hz")
+    phase = Parameter(0.0, unit="rad")
+    offset = Parameter(0.0)
+    y = Output(0.0)
+    feedthrough = {}
+    state_attributes = ()
+
+    def _value(self, t):
+        return self.offset + self.amplitude * math.sin(2 * math.pi * self.frequency * t
+                                                       + self.phase)
+
+    def initialize(self, t0):
+        self.y = self._value(t0)
+
+    def do_step(self, t, h):
+        self.y = self._value(t + h)
+
+
+@register_unit
+class Gain(Unit):
+    """y = k u (direct feed-through)."""
+
+    type_name = "oisi.lib.gain"
+    k = Parameter(1.0, description="gain", variability="tunable")
+    u = Input(0.0)
+    y = Output(0.0)
+    feedthrough = {"y": ("u",)}
+    state_attributes = ()
+
+    def initialize(self, t0):
+        self.y = self.k * self.u
+
+    def update_outputs(self, t):
+        v = self.v
+        v[2] = v[0] * v[1]
+
+    def do_step(self, t, h):
+        v = self.v
+        v[2] = v[0] * v[1]
+
+
+@register_unit
+class FirstOrderLag(Unit):
+    """tau y' = u - y, integrated exactly for u held over the step: y <- u + (y - u) e^(-h/tau)."""
+
+    type_name = "oisi.lib.lag"
+    tau = Parameter(0.1, unit="s", description="time constant")
+    y0 = Parameter(0.0, description="initial output")
+    u = Input(0.0)
+    y = Output(0.0)
+    feedthrough = {}
+    state_attributes = ()
+
+    def initialize(self, t0):
+        if not self.tau > 0:
+            from ..errors import ConfigError
+            raise ConfigError(f"tau must be > 0 s, got {self.tau}", field="parameters.tau")
+        self.y = self.y0
+
+    def do_step(self, t, h):
+        u = self.u
+        self.y = u + (self.y - u) * math.exp(-h / self.tau)
+
+
+@register_unit
+class Oscillator(Unit):
+    """One mass of a chain: m x'' = -k x - c x' + k_c (x_c - x) + f + f_bias.
+
+    ``x_c`` is the position [m] of the coupled neighbour (held over the step), ``f`` an
+    external force [N]. The step is integrated exactly for held inputs (matrix
+    exponential of the augmented linear system), so in a split system the only error
+    is the coupling's zero-order hold. ``f_c = k_c (x_c - x)`` is the coupling force
+    at the end of the step. ``max_step`` > 0 makes the unit discard longer steps
+    (it stands for a model with a stability limit; used to exercise rollback).
+    """
+
+    type_name = "oisi.lib.oscillator"
+    m = Parameter(1.0, unit="kg", description="mass")
+    k = Parameter(0.0, unit="N/m", description="stiffness to ground")
+    c = Parameter(0.0, unit="N.s/m", description="damping to ground")
+    k_c = Parameter(0.0, unit="N/m", description="coupling stiffness to x_c")
+    x0 = Parameter(0.0, unit="m", description="initial position")
+    v0 = Parameter(0.0, unit="m/s", description="initial velocity")
+    max_step = Parameter(0.0, unit="s", description="discard steps longer than this (0: never)")
+    f_bias = Parameter(0.0, unit="N", description="constant extra force", variability="tunable")
+    f = Input(0.0, unit="N", description="external force")
+    x_c = Input(0.0, unit="m", description="position of the coupled mass")
+    x = Output(0.0, unit="m", description="position")
+    xd = Output(0.0, unit="m/s", description="velocity")
+    f_c = Output(0.0, unit="N", description="coupling force k_c (x_c - x)")
+    feedthrough = {"f_c": ("x_c",)}
+    state_attributes = ()
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        if not self.m > 0:
+            from ..errors import ConfigError
+            raise ConfigError(f"mass must be > 0 kg, got {self.m}", field="parameters.m")
+        self._phi: dict[float, np.ndarray] = {}
+
+    def _transition(self, h: float) -> np.ndarray:
+        phi = self._phi.get(h)
+        if phi is None:
+            m, k, c, kc = self.m, self.k, self.c, self.k_c
+            # state [x, v, 1, u]: u = (kc x_c + f + f_bias)/m held constant
+            a = np.zeros((4, 4))
+            a[0, 1] = 1.0
+            a[1, 0] = -(k + kc) / m
+            a[1, 1] = -c / m
+            a[1, 3] = 1.0
+            phi = expm(a * h)
+            self._phi[h] = phi
+        return phi
+
+    def initialize(self, t0):
+        self.x = self.x0
+        self.xd = self.v0
+        self.f_c = self.k_c * (self.x_c - self.x)
+
+    def update_outputs(self, t):
+        self.f_c = self.k_c * (self.x_c - self.x)
+
+    def do_step(self, t, h):
+        if self.max_step > 0 and h > self.max_step * (1 + 1e-12):
+            return False
+        phi = self._transition(h)
+        u = (self.k_c * self.x_c + self.f + self.f_bias) / self.m
+        x, v = self.x, self.xd
+        self.x = phi[0, 0] * x + phi[0, 1] * v + phi[0, 3] * u
+        self.xd = phi[1, 0] * x + phi[1, 1] * v + phi[1, 3] * u
+        self.f_c = self.k_c * (self.x_c - self.x)
+        return True
