@@ -403,12 +403,15 @@ class Master:
             events = self._events
             stop_sources = self._stop_sources
             rollback = self.rollback
-            while stopped_by is None and self.tick < n_end:
-                n = self.tick
+            plans, period = self._plans, self._period
+            t_start = self.start_time
+            n = self.tick
+            while stopped_by is None and n < n_end:
                 if n in events:
                     self._apply_events(events[n])
-                steps, updates, units = self._plan_for(n)
-                t = self.start_time + n * H
+                    plans, period = self._plans, self._period
+                steps, updates, units = plans[n % period] if period else self._plan_manual(n)
+                t = t_start + n * H
                 if rollback:
                     self._step_with_rollback(steps, units, t, H, 0.0, 1.0, 0)
                 else:
@@ -421,7 +424,7 @@ class Master:
                     self.unit_steps += len(steps)
                 n += 1
                 self.tick = n
-                t = self.start_time + n * H
+                t = t_start + n * H
                 if updates:
                     self._refresh(updates, t)
                 for ob in observers:
