@@ -1,0 +1,221 @@
+"""Forward dynamics of the arm with internal substeps, joint stops and torque saturation.
+
+Equation of motion (Featherstone's articulated-body algorithm, ``pinocchio.aba``)::
+
+    M(q) ddq + C(q, dq) dq + g(q) = tau - b dq + J_tool(q)^T W_ext
+
+with ``b`` the viscous joint damping [N m s/rad] and ``W_ext`` the external wrench at the
+tool origin in world axes (``LOCAL_WORLD_ALIGNED``). The wrench is handed to ``aba`` as a
+force on joint 7, moved from the tool origin to the joint-7 origin and rotated into the
+joint-7 frame.
+
+Integration, per substep of the co-simulation step (``n_substeps`` equal substeps):
+classical Runge-Kutta 4 (default) or semi-implicit Euler (``dq += h ddq; q += h dq``).
+RK4 costs four ``aba`` per substep but its energy error is O(h^4): one 1-ms substep
+conserves the energy of the free arm to ~1e-6 over 2 s, where semi-implicit Euler (no
+secular drift, bounded O(h) error) needs 0.125-ms substeps for 0.05 %. Both are stable for
+the joint servo (omega h = 0.13 at 1 ms, inside RK4's |lambda h| < 2.8).
+
+Joint stops: a joint that crosses a position limit is put back on the limit and its
+velocity towards the limit is cancelled (an inelastic stop). Torque saturation: commanded
+torques are clipped to the data-sheet limits. Both are counted and reported by the unit
+(a logged warning once per run, and outputs), never silently.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .model import ArmModel
+
+__all__ = ["JointServo", "ArmDynamics", "StepReport", "cross"]
+
+
+@dataclass(frozen=True)
+class JointServo:
+    """Joint PD servo standing for KUKA's joint position control.
+
+    tau = K_p (q_d - q) - K_d dq [+ g(q) when ``gravity_ff``], per joint. ``kp`` [N m/rad],
+    ``kd`` [N m s/rad]. KUKA's controller compensates gravity with its model, which the
+    feed-forward term stands for.
+    """
+
+    kp: np.ndarray
+    kd: np.ndarray
+    gravity_ff: bool = True
+
+    @classmethod
+    def from_bandwidth(cls, arm: ArmModel, q_ref: np.ndarray, omega: float, zeta: float,
+                       gravity_ff: bool = True) -> "JointServo":
+        """Gains giving each joint, alone, natural frequency ``omega`` [rad/s] and damping
+        ratio ``zeta`` on its own inertia M_ii(q_ref): K_p = M_ii omega^2,
+        K_d = 2 zeta omega M_ii."""
+        data = arm.model.createData()
+        m_ii = np.diag(pin.crba(arm.model, data, np.asarray(q_ref, dtype=float))).copy()
+        return cls(kp=m_ii * omega * omega, kd=2.0 * zeta * omega * m_ii, gravity_ff=gravity_ff)
+
+
+@dataclass
+class StepReport:
+    """What happened during one step: counts of substeps with a clipped torque or a joint on
+    a stop, and the joints concerned (bit masks)."""
+
+    saturated: int = 0
+    at_stop: int = 0
+    saturated_mask: int = 0
+    stop_mask: int = 0
+    overspeed_mask: int = 0
+
+
+class ArmDynamics:
+    """Stateless stepper over one :class:`ArmModel` (owns a Pinocchio ``Data``).
+
+    ``gravity`` [m/s^2] is the gravity vector in world axes (``(0, 0, -9.81)`` on the
+    ground, zeros on orbit). ``damping`` [N m s/rad] is the viscous joint damping.
+    """
+
+    def __init__(self, arm: ArmModel, gravity=(0.0, 0.0, -9.81), damping=0.0):
+        self.arm = arm
+        # our own copy: the gravity vector is a property of the model in Pinocchio
+        self.model = pin.Model(arm.model)
+        self.model.gravity.linear = np.asarray(gravity, dtype=float)
+        self.data = self.model.createData()
+        self.damping = np.broadcast_to(np.asarray(damping, dtype=float), (arm.nq,)).copy()
+        self._fext = pin.StdVec_Force()
+        for _ in range(self.model.njoints):
+            self._fext.append(pin.Force.Zero())
+        self._f7 = self._fext[self.model.njoints - 1]  # a reference into the vector
+        self._j7 = self.model.njoints - 1
+        self._tool = arm.tool_id
+        # the tool frame is rigidly attached to joint 7: its placement in that joint
+        tool_in_j7 = self.model.frames[arm.tool_id].placement
+        if not np.allclose(tool_in_j7.rotation, np.eye(3)):
+            raise ValueError("the tool frame must have the axes of joint 7")
+        self._t_tool = tool_in_j7.translation.copy()
+        self.tau_max = arm.tau_max
+        self.q_min = arm.q_min
+        self.q_max = arm.q_max
+        self.dq_max = arm.dq_max
+        self._damped = bool(np.any(self.damping))
+        self._inv_tmax = 1.0 / self.tau_max
+        self._q_mid = 0.5 * (self.q_min + self.q_max)
+        self._inv_half = 2.0 / (self.q_max - self.q_min)
+        self._inv_dqmax = 1.0 / self.dq_max
+
+    def gravity_torque(self, q: np.ndarray) -> np.ndarray:
+        """g(q) [N m] for this model's gravity."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+
+    def _set_wrench(self, R_tool: np.ndarray, wrench: np.ndarray) -> None:
+        # tool and joint 7 share their axes (fixed joints without rotation), so with t the
+        # tool origin in joint 7: f_7 = R^T f, tau_7 = R^T tau + t x (R^T f)
+        f7 = R_tool.T @ wrench[:3]
+        self._f7.linear = f7
+        self._f7.angular = R_tool.T @ wrench[3:] + cross(self._t_tool, f7)
+
+    def _accel(self, q, dq, tau_cmd, servo, q_d, report):
+        """(ddq, tau applied) at (q, dq): servo law (position mode) or the held command,
+        torque saturation, viscous damping, aba with the external force."""
+        model, data = self.model, self.data
+        if servo is not None:
+            tau = servo.kp * (q_d - q) - servo.kd * dq
+            if servo.gravity_ff:
+                tau = tau + pin.computeGeneralizedGravity(model, data, q)
+        else:
+            tau = tau_cmd
+        # comparisons through max() of a list: ndarray.any() and np.clip cost 2-3 us each
+        if max((np.abs(tau) * self._inv_tmax).tolist()) > 1.0:
+            over = np.abs(tau) > self.tau_max
+            tau = np.clip(tau, -self.tau_max, self.tau_max)
+            if report is not None:
+                report.saturated += 1
+                report.saturated_mask |= _mask(over)
+        net = tau - self.damping * dq if self._damped else tau
+        return pin.aba(model, data, q, dq, net, self._fext), tau
+
+    def step(self, q: np.ndarray, dq: np.ndarray, h: float, n_substeps: int,
+             wrench: np.ndarray, R_tool: np.ndarray, tau_cmd: np.ndarray | None = None,
+             servo: JointServo | None = None, q_d: np.ndarray | None = None,
+             report: StepReport | None = None, integrator: str = "rk4"
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Advance (q, dq) by ``h`` [s]; returns (q, dq, ddq, tau applied), the last two at
+        the start of the last substep.
+
+        Torque mode: ``tau_cmd`` held over the step. Position mode: ``servo`` and ``q_d``
+        (the servo law is evaluated at every integration stage, standing for KUKA's fast
+        inner loop). ``wrench`` = (f, tau) [N, N m] at the tool origin, world axes, held
+        over the step; ``R_tool`` the tool orientation at ``q`` (from
+        :meth:`tool_kinematics`). ``integrator``: ``"rk4"`` (classical Runge-Kutta) or
+        ``"euler"`` (semi-implicit Euler), per substep.
+        """
+        hs = h / n_substeps
+        # The wrench is set once per step in the joint-7 frame: over one step (1 ms) that
+        # frame turns by omega h < 1e-3 rad, an error far below the wrench's own accuracy.
+        if wrench.any():
+            self._set_wrench(R_tool, wrench)
+        else:
+            self._f7.setZero()
+        acc = self._accel
+        rk4 = integrator == "rk4"
+        ddq = tau = None
+        for _ in range(n_substeps):
+            if rk4:
+                a1, tau = acc(q, dq, tau_cmd, servo, q_d, report)
+                ddq = a1
+                v2 = dq + 0.5 * hs * a1
+                a2, _ = acc(q + 0.5 * hs * dq, v2, tau_cmd, servo, q_d, report)
+                v3 = dq + 0.5 * hs * a2
+                a3, _ = acc(q + 0.5 * hs * v2, v3, tau_cmd, servo, q_d, report)
+                v4 = dq + hs * a3
+                a4, _ = acc(q + hs * v3, v4, tau_cmd, servo, q_d, report)
+                q = q + (hs / 6.0) * (dq + 2.0 * (v2 + v3) + v4)
+                dq = dq + (hs / 6.0) * (a1 + 2.0 * (a2 + a3) + a4)
+            else:
+                ddq, tau = acc(q, dq, tau_cmd, servo, q_d, report)
+                dq = dq + hs * ddq
+                q = q + hs * dq
+            if max((np.abs(q - self._q_mid) * self._inv_half).tolist()) > 1.0:
+                lo = q < self.q_min
+                hi = q > self.q_max
+                q = np.clip(q, self.q_min, self.q_max)
+                dq = np.where(lo & (dq < 0.0), 0.0, dq)
+                dq = np.where(hi & (dq > 0.0), 0.0, dq)
+                if report is not None:
+                    report.at_stop += 1
+                    report.stop_mask |= _mask(lo | hi)
+        if report is not None and max((np.abs(dq) * self._inv_dqmax).tolist()) > 1.0:
+            report.overspeed_mask |= _mask(np.abs(dq) > self.dq_max)
+        return q, dq, np.array(ddq), np.array(tau)
+
+    def tool_kinematics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray):
+        """Tool pose and motion, world-aligned at the tool origin.
+
+        Returns (p [m], R, twist (v [m/s], omega [rad/s]), classical acceleration
+        (a [m/s^2], alpha [rad/s^2])).
+        """
+        model, data = self.model, self.data
+        pin.forwardKinematics(model, data, q, dq, ddq)
+        oMf = pin.updateFramePlacement(model, data, self._tool)
+        ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        twist = pin.getFrameVelocity(model, data, self._tool, ref).vector
+        acc = pin.getFrameClassicalAcceleration(model, data, self._tool, ref).vector
+        return oMf.translation.copy(), oMf.rotation.copy(), twist.copy(), acc.copy()
+
+    def energy(self, q: np.ndarray, dq: np.ndarray) -> tuple[float, float]:
+        """(kinetic, potential) energy [J] for this model's gravity."""
+        ke = pin.computeKineticEnergy(self.model, self.data, q, dq)
+        pe = pin.computePotentialEnergy(self.model, self.data, q)
+        return float(ke), float(pe)
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """3-vector cross product (``np.cross`` costs ~40 us per call on small arrays)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
+def _mask(flags: np.ndarray) -> int:
+    return int(sum(1 << i for i, f in enumerate(flags) if f))

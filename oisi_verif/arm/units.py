@@ -1,0 +1,315 @@
+"""Co-simulation units of the arm layer.
+
+- ``oisi.arm.iiwa``: KUKA LBR iiwa 14 R820 dynamics (Pinocchio), torque or position mode.
+- ``oisi.arm.ft_sensor``: the 6-axis force/torque sensor and the paper's processing stage
+  (gravity compensation, zero-shift removal) giving F_r (Section IV-B, Fig. 6).
+
+Frames and signs (for both units): ``world`` is the robot base frame, z up. A wrench
+"at the tool, world-aligned" is the force [N] and torque [N m] *acting on the tool* (the
+active interface), with its reduction point at the tool origin and its components on the
+world axes. The tool twist is (v, omega) of the tool frame in the same axes.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from ..cosim.registry import register_unit
+from ..cosim.unit import Causality, Input, Local, Output, Parameter, Unit, Vector
+from ..errors import ConfigError, SimulationError
+from .dynamics import ArmDynamics, JointServo, StepReport
+from .ft_sensor import FTSensorModel, FTSensorParams
+from .iiwa14_data import ArmSpec
+from .model import load_arm, quat_wxyz, rotation_from_quat_wxyz
+
+__all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
+
+log = logging.getLogger(__name__)
+
+JOINTS = ("a1", "a2", "a3", "a4", "a5", "a6", "a7")
+WRENCH = ("fx", "fy", "fz", "tx", "ty", "tz")
+TWIST = ("vx", "vy", "vz", "wx", "wy", "wz")
+ACC = ("ax", "ay", "az", "alx", "aly", "alz")
+XYZ = ("x", "y", "z")
+QUAT = ("w", "x", "y", "z")
+
+#: Default start pose [rad]: elbow up, tool pointing straight down (world -z) at about
+#: (0.55, 0, 0.40) m with the tool x axis along world -x -- above a docking target on the floor in front of the robot, away
+#: from singularities and joint limits.
+DEFAULT_Q0 = (0.0, 0.3979, 0.0, -1.426, 0.0, 1.3176, 0.0)
+
+
+@register_unit
+class IiwaArm(Unit):
+    """KUKA LBR iiwa 14 R820 with F/T sensor and active interface (Pinocchio dynamics).
+
+    ``mode = "torque"``: the joint torques ``tau`` [N m] are applied (clipped to the
+    data-sheet limits). ``mode = "position"``: the joint set-points ``q_d`` [rad] are
+    tracked by a joint PD servo with gravity feed-forward standing for KUKA's position
+    control, gains K_p = M_ii(q0) servo_omega^2, K_d = 2 servo_zeta servo_omega M_ii(q0)
+    (see :class:`~oisi_verif.arm.dynamics.JointServo`), torques clipped to the limits.
+    The servo runs at every internal substep. In position mode connect ``q_d``: an
+    unconnected ``q_d`` holds its start value (zeros, the arm stretched upright).
+
+    The external wrench ``wrench_ext`` acts on the tool, at the tool origin, world axes.
+    Integration: RK4 (default) or semi-implicit Euler on ``pinocchio.aba``, ``n_substeps``
+    substeps per step (see :mod:`oisi_verif.arm.dynamics`).
+    Joint stops and torque saturation are counted (``at_stop``, ``saturated``: number
+    of substeps, cumulative) and logged once per run as warnings; exceeding a velocity
+    limit is logged too (the arm is not slowed down: a real KUKA would stop with a fault).
+    """
+
+    type_name = "oisi.arm.iiwa"
+    feedthrough = {}
+    state_attributes = ("_q", "_dq", "_ddq", "_R", "_saturated", "_at_stop")
+
+    mode = Parameter("position", type="string", description="'position' or 'torque'")
+    mass_set = Parameter("identified", type="string",
+                         description="link-mass set: 'identified' (Stuerz 2017) or 'tuned'")
+    gravity = Parameter(True, type="boolean", description="gravity on (ground test) or off")
+    g_world = Vector(Causality.PARAMETER, "g_world", XYZ, (0.0, 0.0, -9.81), unit="m/s2",
+                     description="gravity vector in world axes when gravity is on")
+    damping = Parameter(0.0, unit="N.m.s/rad", description="viscous joint damping (all joints)")
+    n_substeps = Parameter(1, type="integer", description="integration substeps per step")
+    integrator = Parameter("rk4", type="string", description="'rk4' or 'euler' "
+                           "(semi-implicit), per substep")
+    servo_omega = Parameter(2 * np.pi * 20.0, unit="rad/s",
+                            description="joint servo natural frequency (position mode)")
+    servo_zeta = Parameter(1.0, unit="1", description="joint servo damping ratio")
+    servo_gravity_ff = Parameter(True, type="boolean",
+                                 description="gravity feed-forward in the joint servo")
+    compute_energy = Parameter(False, type="boolean",
+                               description="update energy_kinetic/energy_potential each step")
+    q0 = Vector(Causality.PARAMETER, "q0", JOINTS, DEFAULT_Q0, unit="rad",
+                description="initial joint positions")
+    dq0 = Vector(Causality.PARAMETER, "dq0", JOINTS, 0.0, unit="rad/s",
+                 description="initial joint velocities")
+
+    tau = Vector(Causality.INPUT, "tau", JOINTS, 0.0, unit="N.m",
+                 description="joint torque command (torque mode)")
+    q_d = Vector(Causality.INPUT, "q_d", JOINTS, 0.0, unit="rad",
+                 description="joint position set-point (position mode)")
+    wrench_ext = Vector(Causality.INPUT, "wrench_ext", WRENCH, 0.0, unit="N|N.m",
+                        description="external wrench on the tool, at tool origin, world axes")
+
+    q = Vector(Causality.OUTPUT, "q", JOINTS, 0.0, unit="rad", description="joint positions")
+    dq = Vector(Causality.OUTPUT, "dq", JOINTS, 0.0, unit="rad/s",
+                description="joint velocities")
+    tau_applied = Vector(Causality.OUTPUT, "tau_applied", JOINTS, 0.0, unit="N.m",
+                         description="joint torque applied (after saturation), last substep")
+    tool_pos = Vector(Causality.OUTPUT, "tool.pos", XYZ, 0.0, unit="m",
+                      description="tool origin in world")
+    tool_quat = Vector(Causality.OUTPUT, "tool.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
+                       description="tool orientation in world, unit quaternion")
+    tool_twist = Vector(Causality.OUTPUT, "tool.twist", TWIST, 0.0, unit="m/s|rad/s",
+                        description="tool twist, world axes at tool origin")
+    tool_acc = Vector(Causality.OUTPUT, "tool.acc", ACC, 0.0, unit="m/s2|rad/s2",
+                      description="tool classical acceleration, world axes at tool origin")
+    saturated = Output(0, type="integer", description="substeps with a clipped joint torque")
+    at_stop = Output(0, type="integer", description="substeps with a joint on its stop")
+    energy_kinetic = Local(0.0, unit="J", description="kinetic energy (compute_energy)")
+    energy_potential = Local(0.0, unit="J", description="potential energy (compute_energy)")
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        mode = self.mode
+        if mode not in ("position", "torque"):
+            raise ConfigError(f"mode '{mode}': expected 'position' or 'torque'",
+                              field=f"{self.name}.mode")
+        try:
+            spec = ArmSpec(mass_set=self.mass_set)
+        except ValueError as exc:
+            raise ConfigError(str(exc), field=f"{self.name}.mass_set") from None
+        if self.integrator not in ("rk4", "euler"):
+            raise ConfigError(f"integrator '{self.integrator}': expected 'rk4' or 'euler'",
+                              field=f"{self.name}.integrator")
+        if self.n_substeps < 1:
+            raise ConfigError(f"n_substeps = {self.n_substeps}: expected >= 1",
+                              field=f"{self.name}.n_substeps")
+        self.arm = load_arm(spec)
+        g = self.g_world if self.gravity else np.zeros(3)
+        self.dyn = ArmDynamics(self.arm, gravity=g, damping=self.damping)
+        q0 = self.q0
+        if np.any(q0 < self.arm.q_min) or np.any(q0 > self.arm.q_max):
+            raise ConfigError(f"q0 = {np.round(q0, 4).tolist()} rad is outside the joint "
+                              f"limits +/-{np.round(self.arm.q_max, 4).tolist()} rad",
+                              field=f"{self.name}.q0")
+        self.servo = (JointServo.from_bandwidth(self.arm, q0, self.servo_omega,
+                                                self.servo_zeta, self.servo_gravity_ff)
+                      if mode == "position" else None)
+        self._position = mode == "position"
+        self._warned: set[str] = set()  # once per run: not part of the rolled-back state
+
+    def initialize(self, t0):
+        self._q = self.q0
+        self._dq = self.dq0
+        self._ddq = np.zeros(7)
+        self._saturated = 0
+        self._at_stop = 0
+        self._publish()
+
+    def do_step(self, t, h):
+        rep = StepReport()
+        w = self.wrench_ext
+        if self._position:
+            q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
+                                            servo=self.servo, q_d=self.q_d, report=rep,
+                                            integrator=self.integrator)
+        else:
+            q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
+                                            tau_cmd=self.tau, report=rep,
+                                            integrator=self.integrator)
+        if not math.isfinite(q @ q + dq @ dq):
+            raise SimulationError("arm state is not finite (diverged)", unit=self.name,
+                                  time=t + h)
+        self._q, self._dq, self._ddq = q, dq, ddq
+        self.tau_applied = tau
+        if rep.saturated:
+            self._saturated += rep.saturated
+            self._warn_once("sat", "joint torque saturated at the data-sheet limit on joints "
+                            f"{_joints(rep.saturated_mask)} (t = {t + h:.4f} s)")
+        if rep.at_stop:
+            self._at_stop += rep.at_stop
+            self._warn_once("stop", f"joint(s) {_joints(rep.stop_mask)} on their position "
+                            f"stop (t = {t + h:.4f} s)")
+        if rep.overspeed_mask:
+            self._warn_once("speed", f"joint(s) {_joints(rep.overspeed_mask)} above the "
+                            f"data-sheet velocity limit (t = {t + h:.4f} s)")
+        self._publish()
+        return True
+
+    def _publish(self):
+        q, dq = self._q, self._dq
+        p, R, twist, acc = self.dyn.tool_kinematics(q, dq, self._ddq)
+        self._R = R
+        v = self.v
+        i = IiwaArm.q.index
+        v[i:i + 7] = q.tolist()
+        i = IiwaArm.dq.index
+        v[i:i + 7] = dq.tolist()
+        i = IiwaArm.tool_pos.index
+        v[i:i + 3] = p.tolist()
+        i = IiwaArm.tool_quat.index
+        v[i:i + 4] = quat_wxyz(R).tolist()
+        i = IiwaArm.tool_twist.index
+        v[i:i + 6] = twist.tolist()
+        i = IiwaArm.tool_acc.index
+        v[i:i + 6] = acc.tolist()
+        self.saturated = self._saturated
+        self.at_stop = self._at_stop
+        if self.compute_energy:
+            ke, pe = self.dyn.energy(q, dq)
+            self.energy_kinetic = ke
+            self.energy_potential = pe
+
+    def _warn_once(self, key, msg):
+        if key not in self._warned:
+            self._warned.add(key)
+            log.warning("%s: %s", self.name, msg)
+
+
+def _joints(mask: int) -> str:
+    return ",".join(f"A{i + 1}" for i in range(7) if mask >> i & 1)
+
+
+@register_unit
+class FTSensor(Unit):
+    """6-axis force/torque sensor between the flange and the active interface, at 1 kHz.
+
+    Measurement (frame ``ft_sensor``, sensor axes = tool axes, origin on the measuring
+    plane, 86 mm behind the tool face)::
+
+        F_s = filter( R^T (F_c + m g - m a_com),  R^T (tau_c + r_t x F_c + r_c x m (g - a_com))
+                      + zero_shift + noise )
+
+    with F_c, tau_c the contact wrench on the tool (world axes at tool origin), R the sensor
+    orientation, r_t and r_c the tool origin and the payload centre of mass from the sensor
+    origin, m the payload (active interface) mass. The payload's inertial term uses the tool's
+    acceleration (input ``tool.acc``, zero when unconnected).
+
+    Processing (the paper's "additional processing", Fig. 6): gravity compensation with the
+    payload model (``payload_mass_est``, ``payload_com_est``) and the measured orientation,
+    then removal of the zero shift estimated at ``initialize`` (``zero_shift_est``: tare,
+    taken in free space from the first ``tare_samples`` samples, with their gravity removed;
+    or the configured value). Outputs ``F_r`` in the tool frame at the tool origin and
+    ``F_r_world`` in world axes at the tool origin. See :mod:`oisi_verif.arm.ft_sensor`.
+    """
+
+    type_name = "oisi.arm.ft_sensor"
+    feedthrough = {}
+    state_attributes = ("_model",)
+
+    rate = Parameter(1000.0, unit="Hz", description="sampling rate (the unit samples at "
+                     "every step of this length; set the step multiple accordingly)")
+    seed = Parameter(0, type="integer", description="seed of the noise generator")
+    noise_force = Parameter(0.05, unit="N", description="white noise sigma, forces")
+    noise_torque = Parameter(0.002, unit="N.m", description="white noise sigma, torques")
+    filter_order = Parameter(2, type="integer",
+                             description="Butterworth low-pass order (0 = no filter)")
+    cutoff = Parameter(200.0, unit="Hz", description="low-pass cut-off frequency")
+    zero_shift = Vector(Causality.PARAMETER, "zero_shift", WRENCH, 0.0, unit="N|N.m",
+                        description="sensor offset (zero shift), sensor frame")
+    payload_mass_est = Parameter(-1.0, unit="kg", description="payload mass used by the "
+                                 "compensation (< 0: the model's)")
+    tare_samples = Parameter(20, type="integer", description="samples averaged for the "
+                             "zero-shift estimate at start (0: use zero_shift_est)")
+    zero_shift_est = Vector(Causality.PARAMETER, "zero_shift_est", WRENCH, 0.0,
+                            unit="N|N.m", description="known zero shift if tare_samples = 0")
+    gravity = Parameter(True, type="boolean", description="gravity on (ground test)")
+    g_world = Vector(Causality.PARAMETER, "g_world", XYZ, (0.0, 0.0, -9.81), unit="m/s2",
+                     description="gravity vector in world axes when gravity is on")
+
+    wrench_c = Vector(Causality.INPUT, "wrench_c", WRENCH, 0.0, unit="N|N.m",
+                      description="contact wrench on the tool, tool origin, world axes")
+    tool_pos = Vector(Causality.INPUT, "tool.pos", XYZ, 0.0, unit="m",
+                      description="tool origin in world")
+    tool_quat = Vector(Causality.INPUT, "tool.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
+                       description="tool orientation in world")
+    tool_acc = Vector(Causality.INPUT, "tool.acc", ACC, 0.0, unit="m/s2|rad/s2",
+                      description="tool classical acceleration (payload inertia)")
+
+    F_s = Vector(Causality.OUTPUT, "F_s", WRENCH, 0.0, unit="N|N.m",
+                 description="measured wrench, sensor frame (raw: gravity, shift, noise)")
+    F_r = Vector(Causality.OUTPUT, "F_r", WRENCH, 0.0, unit="N|N.m",
+                 description="processed contact wrench F_r, tool frame at tool origin")
+    F_r_world = Vector(Causality.OUTPUT, "F_r_world", WRENCH, 0.0, unit="N|N.m",
+                       description="processed contact wrench F_r, world axes at tool origin")
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        arm = load_arm()
+        g = self.g_world if self.gravity else np.zeros(3)
+        m_est = arm.payload_mass if self.payload_mass_est < 0 else self.payload_mass_est
+        try:
+            params = FTSensorParams(
+                rate=self.rate, noise_force=self.noise_force, noise_torque=self.noise_torque,
+                filter_order=self.filter_order, cutoff=self.cutoff,
+                zero_shift=tuple(self.zero_shift), payload_mass=arm.payload_mass,
+                payload_com=tuple(arm.payload_com), payload_mass_est=m_est,
+                payload_com_est=tuple(arm.payload_com), tool_offset=tuple(
+                    arm.tool_in_sensor().translation), gravity=tuple(g),
+                tare_samples=self.tare_samples, zero_shift_est=tuple(self.zero_shift_est))
+        except ValueError as exc:
+            raise ConfigError(str(exc), field=self.name) from None
+        self._params = params
+
+    def initialize(self, t0):
+        self._model = FTSensorModel(self._params, np.random.default_rng(self.seed))
+        self.F_s = np.zeros(6)
+        self.F_r = np.zeros(6)
+        self.F_r_world = np.zeros(6)
+
+    def do_step(self, t, h):
+        if abs(h * self.rate - 1.0) > 1e-6:
+            raise SimulationError(f"step h = {h:.6g} s but the sensor samples at rate = "
+                                  f"{self.rate:.6g} Hz: give this unit a step of 1/rate "
+                                  "(step_multiple)", unit=self.name, time=t)
+        R = rotation_from_quat_wxyz(self.tool_quat)
+        F_s, F_r_tool, F_r_world = self._model.sample(self.wrench_c, R, self.tool_acc)
+        self.F_s = F_s
+        self.F_r = F_r_tool
+        self.F_r_world = F_r_world
+        return True
