@@ -182,6 +182,48 @@ def render_geometry_figures(outdir: str | Path, ring: GuideRing | None = None) -
     return paths
 
 
+def plot_landing_map(ring: GuideRing, ax=None, extent: float | None = None, yaw: float = 0.0,
+                     variant: str = "passive", n: int = 401):
+    """Predicted success (paper's rule) over the offset plane, eq (2)/(4) circle and the
+    inscribed circle of the rule."""
+    from .landing_map import inscribed_radius, success_grid
+
+    ax = ax or plt.gca()
+    d = ring.design
+    extent = extent or d.R_o
+    x = np.linspace(-extent, extent, n)
+    X, Y = np.meshgrid(x, x)
+    ok = success_grid(ring, X, Y, yaw, variant=variant)
+    ax.pcolormesh(X * 1e3, Y * 1e3, ok, cmap=ListedColormap(["#f4a6a6", "#c9e7c1"]),
+                  shading="auto", vmin=0, vmax=1)
+    c = np.linspace(0, 2 * math.pi, 400)
+    r_cf = d.r_a if variant == "passive" else d.r_b
+    ax.plot(r_cf * 1e3 * np.cos(c), r_cf * 1e3 * np.sin(c), "k--",
+            label=f"closed form {'eq 2' if variant == 'passive' else 'eq 4'}: {r_cf * 1e3:.2f} mm")
+    ins = inscribed_radius(ring, variant=variant, yaw=yaw, rays=360)
+    ax.plot(ins.radius * 1e3 * np.cos(c), ins.radius * 1e3 * np.sin(c), "b-",
+            label=f"landing map inscribed: {ins.radius * 1e3:.2f} mm")
+    ax.set_aspect("equal")
+    ax.set_xlabel("dx [mm]")
+    ax.set_ylabel("dy [mm]")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(f"landing map ({variant}, yaw {math.degrees(yaw):.0f} deg): green = rule predicts success")
+    return ax
+
+
+def render_landing_figure(outdir: str | Path, ring: GuideRing | None = None) -> Path:
+    ring = ring or GuideRing()
+    fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
+    plot_landing_map(ring, ax[0])
+    plot_landing_map(ring, ax[1], extent=ring.design.R_o * 1.4, variant="lightweight")
+    fig.tight_layout()
+    path = Path(outdir) / "interface-landing-map.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 if __name__ == "__main__":  # pragma: no cover
-    for p in render_geometry_figures(sys.argv[1] if len(sys.argv) > 1 else "docs/figures"):
+    _out = sys.argv[1] if len(sys.argv) > 1 else "docs/figures"
+    for p in render_geometry_figures(_out) + [render_landing_figure(_out)]:
         sys.stdout.write(f"{p}\n")
