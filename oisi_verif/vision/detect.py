@@ -27,20 +27,20 @@ class MarkerDetector:
 
     Settings (OpenCV's defaults in brackets) and why:
 
-    - ``relative_win_size`` 0.5 (0.3): the half-window of ``cornerSubPix`` is at most
-      half a marker cell; the nearest other edges (the inner side of the black border,
-      the outer side of the white quiet zone) are one cell away, so they never enter the
-      window, and the larger window averages more pixels. With the default the window at
-      0.3-0.5 m is 3-4 px and the refinement's inward bias on a sharp corner is larger
-      (measured on noise-free renders: 0.67 vs 0.40 mm single-camera range error at 0.3 m).
-    - ``win_size`` 10 (5) px: the cap of that half-window.
     - ``min_accuracy`` 0.01 px (0.1) and ``max_iterations`` 50 (30): OpenCV's default
       stops refining at 0.1 px, coarser than the few hundredths of a pixel a
       sub-millimetre pose at 0.15 m needs.
+    - the ``cornerSubPix`` half-window stays at OpenCV's ``min(5 px, 0.3 cell)``.
+      A larger one (``min(10 px, 0.5 cell)``) lowers the inward bias of the refinement on
+      a sharp corner at 0.3-0.5 m (noise-free single-camera range error at 0.3 m: 0.40
+      instead of 0.67 mm) but, because the cell size is an *average* over the marker,
+      it reaches the inner edge of the border on an oblique view (30 deg tilt seen by
+      the far camera at 0.1-0.2 m) and then the corner is off by several pixels; the
+      default window is the robust choice.
     """
 
-    def __init__(self, dictionary: str = "DICT_4X4_50", *, win_size: int = 10,
-                 relative_win_size: float = 0.5, max_iterations: int = 50,
+    def __init__(self, dictionary: str = "DICT_4X4_50", *, win_size: int = 5,
+                 relative_win_size: float = 0.3, max_iterations: int = 50,
                  min_accuracy: float = 0.01):
         self.dictionary_name = dictionary
         params = cv2.aruco.DetectorParameters()

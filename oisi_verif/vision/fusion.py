@@ -15,7 +15,18 @@ both cameras over one pose ``T_G^W`` also uses the parallax between the views,
 the parallax is immune to a symmetric shrinking of the corners. It also resolves the
 two-fold IPPE ambiguity of a small, far planar target (the flipped solution does not
 fit the other view), and it satisfies both equalities of eq (5) by construction. The
-cost is a small Levenberg-Marquardt problem (6 unknowns, 16 residuals for one marker).
+cost is a small Levenberg-Marquardt problem (7 unknowns, 16 residuals for one marker).
+
+Apparent marker scale (the 7th unknown, ``kappa``). With the range fixed by parallax,
+corners pulled inwards by the refinement are no longer explained by a larger range,
+and a 6-parameter fit explains the smaller image of the square by *tilting* it (a
+foreshortening): measured on the default study that makes the fused orientation error
+(mean 0.53 deg) worse than a single camera's (0.27 deg). Because two views make the
+size of the square observable, the refinement estimates the object points as
+``kappa X`` (``kappa`` = apparent size / nominal size; it also absorbs a printing-scale
+error), and the tilt goes away. ``kappa`` is estimated only when two or more cameras
+see the markers (with one camera it is not observable and stays 1);
+``estimate_scale=False`` gives the plain 6-parameter fit.
 
 Quality figures: the reprojection RMS [px] over all corners, and the covariance
 ``Sigma = s^2 (J^T J)^-1`` of the 6 parameters (rotation vector of the left
@@ -52,7 +63,8 @@ class CameraView:
 @dataclass(frozen=True)
 class PoseEstimate:
     """Estimated ``T_G^W`` with its reprojection RMS [px], covariance (6x6: rotation [rad]
-    then position [m], both in W), the number of cameras and corners used."""
+    then position [m], both in W; marginal over ``scale`` when that was estimated), the
+    number of cameras and corners used and the apparent marker scale ``kappa``."""
 
     T_G_W: np.ndarray
     rms_px: float
@@ -60,6 +72,7 @@ class PoseEstimate:
     n_cameras: int
     n_points: int
     method: str
+    scale: float = 1.0
 
     @property
     def position_sigma(self) -> np.ndarray:
@@ -101,23 +114,42 @@ def _residuals(T_G_W: np.ndarray, data) -> np.ndarray:
 
 
 def _perturbed(T0: np.ndarray, x: np.ndarray) -> np.ndarray:
-    return make_T(rotvec_to_R(x[:3]) @ T0[:3, :3], T0[:3, 3] + x[3:])
+    return make_T(rotvec_to_R(x[:3]) @ T0[:3, :3], T0[:3, 3] + x[3:6])
 
 
-def _refine(T0: np.ndarray, data, method: str) -> PoseEstimate:
-    sol = least_squares(lambda x: _residuals(_perturbed(T0, x), data), np.zeros(6),
-                        method="lm", x_scale=np.array([1e-2] * 3 + [1e-3] * 3))
+def _scaled(data, kappa: float):
+    return [(cam, T_W_C, X_G * kappa, uv) for cam, T_W_C, X_G, uv in data]
+
+
+def _refine(T0: np.ndarray, data, method: str, estimate_scale: bool = False) -> PoseEstimate:
+    """LM over the left perturbation of ``T0`` (and ``kappa`` when ``estimate_scale``).
+
+    Object points are in G; scaling them by ``kappa`` about the origin of G is the
+    scaling of the marker about its centre when ``T_M^G`` has no translation (the
+    default); with an offset marker it also scales the offset, which is what a scale
+    error of the whole drawing would do.
+    """
+    n = 7 if estimate_scale else 6
+    x0 = np.zeros(n)
+    if estimate_scale:
+        x0[6] = 1.0
+        fun = lambda x: _residuals(_perturbed(T0, x), _scaled(data, x[6]))  # noqa: E731
+    else:
+        fun = lambda x: _residuals(_perturbed(T0, x), data)  # noqa: E731
+    sol = least_squares(fun, x0, method="lm",
+                        x_scale=np.array([1e-2] * 3 + [1e-3] * 3 + [1e-3] * (n - 6)))
     T = _perturbed(T0, sol.x)
     r = sol.fun
     m = r.size
     rms = float(np.sqrt(r @ r / (m // 2)))          # RMS image distance per corner [px]
     J = sol.jac
-    s2 = float(r @ r) / (m - 6) if m > 6 else float("nan")
+    s2 = float(r @ r) / (m - n) if m > n else float("nan")
     try:
-        cov = s2 * np.linalg.inv(J.T @ J)
+        cov = (s2 * np.linalg.inv(J.T @ J))[:6, :6]
     except np.linalg.LinAlgError:
         cov = np.full((6, 6), np.nan)
-    return PoseEstimate(T, rms, cov, len(data), m // 2, method)
+    kappa = float(sol.x[6]) if estimate_scale else 1.0
+    return PoseEstimate(T, rms, cov, len(data), m // 2, method, kappa)
 
 
 def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
@@ -156,11 +188,17 @@ def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
     return PoseEstimate(T_G_W, mp.rms_px, cov, 1, 4, f"ippe-square:{view.camera.name}")
 
 
-def fuse(views, markers: dict[int, MarkerSpec], T_E_W: np.ndarray) -> PoseEstimate | None:
+def fuse(views, markers: dict[int, MarkerSpec], T_E_W: np.ndarray,
+         max_rms_px: float = 1.0, estimate_scale: bool = True) -> PoseEstimate | None:
     """Joint Levenberg-Marquardt refinement of ``T_G^W`` over every detected corner of
     the module's markers in every camera (module docstring). Starts from the IPPE
     candidates of each camera (both solutions of the planar ambiguity) chained by eq (5)
     and keeps the one with the lowest joint cost. ``None`` if no camera sees a marker.
+
+    When the cameras disagree (joint RMS above ``max_rms_px``, i.e. one camera's corners
+    are wrong; seen on very oblique views where the corner refinement slips) the estimate
+    falls back to the camera whose markers cover the largest image area (the least
+    foreshortened, closest view), refined alone (method ``fallback:<camera>``).
     """
     data = _points(views, markers)
     if not data:
@@ -177,4 +215,23 @@ def fuse(views, markers: dict[int, MarkerSpec], T_E_W: np.ndarray) -> PoseEstima
         return None
     costs = [float(np.sum(_residuals(T, data) ** 2)) for T in starts]
     T0 = starts[int(np.argmin(costs))]
-    return _refine(T0, data, "joint-lm" if len(data) > 1 else "lm:" + data[0][0].name)
+    if len(data) > 1:
+        est = _refine(T0, data, "joint-lm+scale" if estimate_scale else "joint-lm",
+                      estimate_scale)
+    else:
+        est = _refine(T0, data, "lm:" + data[0][0].name)
+    if len(data) == 1 or est.rms_px <= max_rms_px:
+        return est
+    areas = [_image_area(uv) for _cam, _T, _X, uv in data]
+    k = int(np.argmax(areas))
+    one = [data[k]]
+    costs = [float(np.sum(_residuals(T, one) ** 2)) for T in starts]
+    return _refine(starts[int(np.argmin(costs))], one, "fallback:" + data[k][0].name)
+
+
+def _image_area(uv: np.ndarray) -> float:
+    """Total image area [px^2] of the quadrilaterals (4 corners each) in ``uv``."""
+    q = uv.reshape(-1, 4, 2)
+    d1 = q[:, 2] - q[:, 0]
+    d2 = q[:, 3] - q[:, 1]
+    return float(np.sum(0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])))
