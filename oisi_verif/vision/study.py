@@ -286,7 +286,7 @@ def plot_study(summary: dict, path: str) -> None:
     ax.set_xlabel("distance d [m]")
     ax.set_ylabel("position error [mm]")
     ax.set_title("Module position error, LED on, dark")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower right")
     ax2.set_yscale("log")
     ax2.set_xlabel("distance d [m]")
     ax2.set_ylabel("orientation error [deg] (mean, max dotted)")
