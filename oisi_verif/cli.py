@@ -77,9 +77,10 @@ def cmd_simulate(args) -> int:
     else:
         scenario = str(path)
     overrides = parse_sets(args.set)
+    record = _metric_record(scenario)
     try:
         res = simulate(scenario, overrides=overrides, stop_time=args.stop_time,
-                       algorithm=args.algorithm, backend=args.backend)
+                       algorithm=args.algorithm, backend=args.backend, record=record)
     except SimulationError as exc:
         partial = getattr(exc, "result", None)
         if args.csv and partial is not None:
@@ -104,6 +105,15 @@ def cmd_simulate(args) -> int:
         for k, v in (metrics or {}).items():
             print(f"  metric {k:33s} {v}")
     return 0
+
+
+def _metric_record(scenario):
+    """The scenario's record list extended by the signals its metrics need (or None)."""
+    try:
+        mod = importlib.import_module("oisi_verif.verification.runner")
+    except ModuleNotFoundError:
+        return None
+    return mod.record_list_with_metrics(scenario)
 
 
 def _metrics_for(scenario, res):

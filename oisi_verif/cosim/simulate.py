@@ -30,6 +30,7 @@ class SimulationResult:
     signals: dict[str, np.ndarray]
     info: RunInfo
     parameters: dict[str, Any] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)  # signal -> its declared unit
 
     @property
     def final(self) -> dict[str, float]:
@@ -56,31 +57,65 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
             overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
             algorithm: str | None = None, record: list[str] | None = None,
             record_every: int | None = None, observers: list[Observer] | None = None,
-            backend: str = "native") -> tuple[Scenario, Master, Recorder]:
-    """Load, override, build and validate; return the scenario, master and recorder."""
+            backend: str = "native", strict: bool = True) -> tuple[Scenario, Master, Recorder]:
+    """Load, override, build and validate; return the scenario, master and recorder.
+
+    ``overrides`` holds ``unit.param`` values (SI) and named scenario parameters
+    (``x_error_mm``, edge units, see ``parameters.py``); ``seed`` goes to the
+    scenario's ``seed_to`` targets. With ``strict`` an unknown name is an error.
+    """
     scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
-    scn = apply_overrides(scn, overrides)
+    scn = apply_overrides(scn, resolve_overrides(scn, overrides or {}, strict=strict))
     system = build_system(scn, backend=backend)
     master, rec = build_master(scn, system, stop_time=stop_time, algorithm=algorithm,
                                record=record, record_every=record_every, observers=observers)
     return scn, master, rec
 
 
+def resolve_overrides(scn: Scenario, overrides: Mapping[str, Any], *, strict: bool = True
+                      ) -> dict[str, Any]:
+    """Nominal scenario parameters plus overrides, as ``{unit.param: SI value}``."""
+    from ..errors import ConfigError
+    from .parameters import parse_parameters, split_overrides
+    space = parse_parameters(scn.raw, scn.source)
+    values = dict(overrides)
+    seed = values.pop("seed", None)
+    if strict:
+        units = scn.system_spec["units"]
+        for k in values:
+            if "." in k and k.split(".", 1)[0] not in units:
+                raise ConfigError(f"unknown unit '{k.split('.', 1)[0]}' (units: "
+                                  f"{', '.join(units)})", source="<cli>", field=f"--set {k}")
+            if "." not in k and not space.knows(k):
+                known = sorted(set(space.parameters) | set(space.space))
+                raise ConfigError(f"unknown scenario parameter '{k}' (known: "
+                                  f"{', '.join(known) or 'none'}; unit parameters are "
+                                  "written unit.parameter)", source="<cli>", field=f"--set {k}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
+        raise ConfigError(f"seed must be an integer, got {seed!r}", source="<cli>",
+                          field="--set seed")
+    return split_overrides(scn, space, values, seed=seed)
+
+
 def simulate(scenario: str | Path | Mapping | Scenario, *,
              overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
              algorithm: str | None = None, record: list[str] | None = None,
              record_every: int | None = None, observers: list[Observer] | None = None,
-             backend: str = "native") -> SimulationResult:
+             backend: str = "native", strict: bool = True) -> SimulationResult:
     """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals."""
     scn, master, rec = prepare(scenario, overrides=overrides, stop_time=stop_time,
                                algorithm=algorithm, record=record, record_every=record_every,
-                               observers=observers, backend=backend)
+                               observers=observers, backend=backend, strict=strict)
     params = {f"{n}.{k}": v for n, e in master.system.entries.items()
               for k, v in e.parameters.items()}
+    units = {}
+    for name in rec.names:
+        u, i = master.system.resolve(name)
+        units[name] = u.variables[i].unit
     try:
         info = master.run()
     except SimulationError as exc:
         info = getattr(exc, "run_info", None)
-        exc.result = SimulationResult(scn.name, rec.time, rec.signals, info, params)
+        exc.result = SimulationResult(scn.name, rec.time, rec.signals, info, params, units)
         raise
-    return SimulationResult(scn.name, rec.time, rec.signals, info, params)
+    return SimulationResult(scn.name, rec.time, rec.signals, info, params, units)

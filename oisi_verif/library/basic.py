@@ -171,3 +171,40 @@ class Oscillator(Unit):
         self.xd = phi[1, 0] * x + phi[1, 1] * v + phi[1, 3] * u
         self.f_c = self.k_c * (self.x_c - self.x)
         return True
+
+
+@register_unit
+class NormMonitor(Unit):
+    """Watches |(u1, u2, u3)| [m] against ``limit``: ``norm`` now, ``peak`` so far, and
+    ``ok`` = 1 until the norm first exceeds the limit (a latch; a run-time assertion)."""
+
+    type_name = "oisi.lib.norm_monitor"
+    limit = Parameter(1.0, unit="m", description="allowed norm")
+    u1 = Input(0.0, unit="m")
+    u2 = Input(0.0, unit="m")
+    u3 = Input(0.0, unit="m")
+    norm = Output(0.0, unit="m", description="|u| now")
+    peak = Output(0.0, unit="m", description="largest |u| so far")
+    ok = Output(1.0, description="1 while |u| has stayed within the limit")
+    feedthrough = {"norm": ("u1", "u2", "u3"), "peak": ("u1", "u2", "u3"),
+                   "ok": ("u1", "u2", "u3")}
+    state_attributes = ()
+
+    def _update(self):
+        n = math.sqrt(self.u1 ** 2 + self.u2 ** 2 + self.u3 ** 2)
+        self.norm = n
+        if n > self.peak:
+            self.peak = n
+        if n > self.limit:
+            self.ok = 0.0
+
+    def initialize(self, t0):
+        self.peak = 0.0
+        self.ok = 1.0
+        self._update()
+
+    def update_outputs(self, t):
+        self._update()
+
+    def do_step(self, t, h):
+        self._update()

@@ -1,0 +1,112 @@
+"""The spec-regression gate: current results against the committed baseline.
+
+A requirement regresses when its verdict was PASS and is not any more, when it is
+missing from the current results, or when its margin shrank by more than the
+tolerance: ``baseline - current > max(tol * |baseline|, abs_tol)`` (margins are in
+the requirement's own unit, so the tolerance is relative). A verdict that improves
+or a margin that grows passes and is reported.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ConfigError
+
+
+@dataclass(frozen=True)
+class GateRow:
+    uid: str
+    baseline_verdict: str
+    current_verdict: str
+    baseline_margin: float | None
+    current_margin: float | None
+    unit: str
+    status: str  # ok | improved | REGRESSION | new | MISSING
+    reason: str = ""
+
+
+def load_results(path: str | Path) -> dict:
+    p = Path(path)
+    if not p.exists():
+        raise ConfigError("results file not found", source=str(p))
+    try:
+        data = json.loads(p.read_text())
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"not valid JSON: {exc.msg} at line {exc.lineno}", source=str(p)) \
+            from None
+    if not isinstance(data, dict) or not isinstance(data.get("requirements"), list):
+        raise ConfigError("expected a results.json with a 'requirements' list", source=str(p),
+                          field="requirements")
+    for k, r in enumerate(data["requirements"]):
+        if not isinstance(r, dict) or "uid" not in r or "verdict" not in r:
+            raise ConfigError("each requirement needs 'uid' and 'verdict'", source=str(p),
+                              field=f"requirements[{k}]")
+    return data
+
+
+def _num(x):
+    if x is None or isinstance(x, str):
+        try:
+            return float(x) if x is not None else None
+        except ValueError:
+            return None
+    return float(x)
+
+
+def compare(baseline: dict, current: dict, tolerance: float = 0.05,
+            abs_tolerance: float = 1e-9) -> list[GateRow]:
+    cur = {r["uid"]: r for r in current["requirements"]}
+    base = {r["uid"]: r for r in baseline["requirements"]}
+    rows = []
+    for uid, b in base.items():
+        bm = _num(b.get("margin"))
+        c = cur.get(uid)
+        if c is None:
+            rows.append(GateRow(uid, b["verdict"], "-", bm, None, b.get("unit", ""), "MISSING",
+                                "not in the current results"))
+            continue
+        cm = _num(c.get("margin"))
+        bv, cv = b["verdict"], c["verdict"]
+        status, reason = "ok", ""
+        if bv == "PASS" and cv != "PASS":
+            status, reason = "REGRESSION", f"verdict {bv} -> {cv}"
+        elif bm is not None and cm is not None and math.isfinite(bm) and math.isfinite(cm):
+            allowed = max(tolerance * abs(bm), abs_tolerance)
+            if bm - cm > allowed:
+                status, reason = "REGRESSION", (f"margin shrank by {bm - cm:.4g} {b.get('unit', '')}"
+                                                f" (allowed {allowed:.3g})")
+            elif cv == "PASS" and bv != "PASS":
+                status, reason = "improved", f"verdict {bv} -> {cv}"
+            elif cm - bm > allowed:
+                status, reason = "improved", f"margin grew by {cm - bm:.4g}"
+        elif bm is not None and cm is None and bv == cv == "PASS":
+            status, reason = "REGRESSION", "margin missing"
+        elif cv == "PASS" and bv != "PASS":
+            status, reason = "improved", f"verdict {bv} -> {cv}"
+        rows.append(GateRow(uid, bv, cv, bm, cm, c.get("unit", b.get("unit", "")), status, reason))
+    for uid, c in cur.items():
+        if uid not in base:
+            rows.append(GateRow(uid, "-", c["verdict"], None, _num(c.get("margin")),
+                                c.get("unit", ""), "new", "not in the baseline"))
+    return rows
+
+
+def format_table(rows: list[GateRow]) -> str:
+    def f(x):
+        return "-" if x is None else f"{x:.4g}"
+    head = f"{'UID':10s} {'baseline':>12s} {'current':>12s} {'margin b':>10s} {'margin c':>10s} " \
+           f"{'unit':6s} status"
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(f"{r.uid:10s} {r.baseline_verdict:>12s} {r.current_verdict:>12s} "
+                     f"{f(r.baseline_margin):>10s} {f(r.current_margin):>10s} {r.unit:6s} "
+                     f"{r.status}{'  (' + r.reason + ')' if r.reason else ''}")
+    return "\n".join(lines)
+
+
+def gate_failed(rows: list[GateRow]) -> bool:
+    return any(r.status in ("REGRESSION", "MISSING") for r in rows)

@@ -1,0 +1,282 @@
+"""Metrics: named, registered functions over recorded signals, with typed arguments.
+
+A scenario declares its metrics by name; nothing in the file is evaluated::
+
+    metrics:
+      peak_fz_N:      {fn: peak_abs, signal: contact.wrench.fz}
+      impact_fz_N:    {fn: peak_abs, signal: contact.wrench.fz, start_when: contact.in_contact,
+                       duration_s: 0.05}
+      time_to_dock_s: {fn: time_to, signal: contact.docked, above: 0.5}
+      docked:         {fn: success, signal: contact.docked}
+      r_a_mm:         {fn: final, signal: design.r_a, unit: mm}
+
+A metric's natural unit comes from the signal's declared unit (a time is in s, a flag
+is dimensionless); ``unit`` converts it (``m`` -> ``mm``). The window arguments
+(``start_s``, ``end_s``, ``start_when`` + ``start_delay_s``, ``duration_s``) restrict
+the samples a peak, mean or rms looks at.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..quantities import factor
+
+SIGNAL, SIGNALS, NUMBER, STRING = "signal", "signals", "number", "string"
+
+WINDOW_ARGS = {"start_s": NUMBER, "end_s": NUMBER, "start_when": SIGNAL,
+               "start_delay_s": NUMBER, "duration_s": NUMBER}
+
+
+@dataclass(frozen=True)
+class MetricFunction:
+    """A registered metric: ``fn(time, signals, **args) -> float`` with typed arguments."""
+
+    name: str
+    fn: Callable[..., float]
+    args: Mapping[str, str]
+    required: tuple[str, ...]
+    unit_rule: str  # "signal" (unit of `signal`), "s", "1"
+    doc: str = ""
+
+
+_FUNCTIONS: dict[str, MetricFunction] = {}
+
+
+def metric_function(name: str, args: Mapping[str, str], required=(), unit: str = "signal"):
+    """Decorator registering a metric function under ``name``."""
+    def deco(fn):
+        _FUNCTIONS[name] = MetricFunction(name, fn, dict(args), tuple(required), unit,
+                                          (fn.__doc__ or "").strip().splitlines()[0])
+        return fn
+    return deco
+
+
+def metric_functions() -> dict[str, MetricFunction]:
+    return dict(_FUNCTIONS)
+
+
+def _window(time: np.ndarray, sig: Mapping[str, np.ndarray], a: Mapping[str, Any]) -> np.ndarray:
+    """Boolean mask of the samples inside the window the arguments describe."""
+    mask = np.ones(len(time), bool)
+    t0 = a.get("start_s")
+    if a.get("start_when"):
+        s = sig[a["start_when"]]
+        idx = np.flatnonzero(s > 0.5)
+        t_ev = time[idx[0]] if len(idx) else math.inf
+        t0 = max(t0 if t0 is not None else -math.inf, t_ev + a.get("start_delay_s", 0.0))
+    if t0 is not None:
+        mask &= time >= t0 - 1e-12
+    t1 = a.get("end_s")
+    if a.get("duration_s") is not None and t0 is not None:
+        t1 = min(t1 if t1 is not None else math.inf, t0 + a["duration_s"])
+    if t1 is not None:
+        mask &= time <= t1 + 1e-12
+    return mask
+
+
+def _windowed(time, sig, a):
+    x = np.asarray(sig[a["signal"]], float)
+    m = _window(time, sig, a)
+    return x[m]
+
+
+@metric_function("peak", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
+def _peak(time, sig, **a):
+    """Largest value of a signal (in the window)."""
+    x = _windowed(time, sig, a)
+    return float(np.max(x)) if len(x) else math.nan
+
+
+@metric_function("peak_abs", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
+def _peak_abs(time, sig, **a):
+    """Largest magnitude of a signal (in the window)."""
+    x = _windowed(time, sig, a)
+    return float(np.max(np.abs(x))) if len(x) else 0.0
+
+
+@metric_function("minimum", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
+def _minimum(time, sig, **a):
+    """Smallest value of a signal (in the window)."""
+    x = _windowed(time, sig, a)
+    return float(np.min(x)) if len(x) else math.nan
+
+
+@metric_function("mean", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
+def _mean(time, sig, **a):
+    """Mean of a signal over the window."""
+    x = _windowed(time, sig, a)
+    return float(np.mean(x)) if len(x) else math.nan
+
+
+@metric_function("rms", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
+def _rms(time, sig, **a):
+    """Root mean square of a signal over the window."""
+    x = _windowed(time, sig, a)
+    return float(np.sqrt(np.mean(x * x))) if len(x) else math.nan
+
+
+@metric_function("final", {"signal": SIGNAL}, ["signal"])
+def _final(time, sig, signal):
+    """Value at the last recorded instant."""
+    x = sig[signal]
+    return float(x[-1]) if len(x) else math.nan
+
+
+@metric_function("initial", {"signal": SIGNAL}, ["signal"])
+def _initial(time, sig, signal):
+    """Value at the first recorded instant."""
+    x = sig[signal]
+    return float(x[0]) if len(x) else math.nan
+
+
+@metric_function("settled_value", {"signal": SIGNAL, "window_s": NUMBER}, ["signal", "window_s"])
+def _settled(time, sig, signal, window_s):
+    """Mean over the last ``window_s`` seconds of the run."""
+    x = sig[signal]
+    if not len(x):
+        return math.nan
+    m = time >= time[-1] - window_s - 1e-12
+    return float(np.mean(x[m]))
+
+
+@metric_function("time_to", {"signal": SIGNAL, "above": NUMBER, "below": NUMBER}, ["signal"],
+                 unit="s")
+def _time_to(time, sig, signal, above=None, below=None):
+    """First time [s] the signal is above (or below) a level; +inf if never."""
+    x = sig[signal]
+    if (above is None) == (below is None):
+        raise ValueError("time_to needs exactly one of 'above' or 'below'")
+    idx = np.flatnonzero(x > above) if above is not None else np.flatnonzero(x < below)
+    return float(time[idx[0]] - time[0]) if len(idx) else math.inf
+
+
+@metric_function("success", {"signal": SIGNAL}, ["signal"], unit="1")
+def _success(time, sig, signal):
+    """1 when the flag is set at the end of the run, else 0."""
+    x = sig[signal]
+    return 1.0 if len(x) and x[-1] > 0.5 else 0.0
+
+
+@metric_function("ever", {"signal": SIGNAL}, ["signal"], unit="1")
+def _ever(time, sig, signal):
+    """1 when the flag was set at any instant, else 0."""
+    x = sig[signal]
+    return 1.0 if len(x) and np.any(x > 0.5) else 0.0
+
+
+@metric_function("error_norm", {"signals": SIGNALS, "references": SIGNALS, "at": STRING,
+                                **WINDOW_ARGS}, ["signals", "references"])
+def _error_norm(time, sig, signals, references, at="max", **a):
+    """Euclidean norm of (signals - references): its maximum over the window, or final."""
+    if len(signals) != len(references):
+        raise ValueError("signals and references must have the same length")
+    d = np.stack([np.asarray(sig[s], float) - np.asarray(sig[r], float)
+                  for s, r in zip(signals, references)])
+    n = np.sqrt(np.sum(d * d, axis=0))
+    if at == "final":
+        return float(n[-1]) if n.size else math.nan
+    if at != "max":
+        raise ValueError("at must be 'max' or 'final'")
+    m = _window(time, sig, a)
+    return float(np.max(n[m])) if np.any(m) else math.nan
+
+
+# --------------------------------------------------------------------- specs
+@dataclass(frozen=True)
+class MetricSpec:
+    """One metric declared in a scenario: its function, arguments and output unit."""
+
+    name: str
+    fn: str
+    args: Mapping[str, Any]
+    unit: str | None = None
+    field: str = ""
+
+    def signals(self) -> list[str]:
+        f = _FUNCTIONS[self.fn]
+        out = []
+        for k, kind in f.args.items():
+            if k in self.args:
+                if kind == SIGNAL:
+                    out.append(self.args[k])
+                elif kind == SIGNALS:
+                    out.extend(self.args[k])
+        return out
+
+
+def parse_metrics(spec: Any, source: str) -> dict[str, MetricSpec]:
+    """Check a scenario's ``metrics`` section: known functions, typed arguments."""
+    if spec is None:
+        return {}
+    if not isinstance(spec, dict):
+        raise ConfigError("expected a mapping name -> {fn, ...}", source=source, field="metrics")
+    out = {}
+    for name, m in spec.items():
+        fld = f"metrics.{name}"
+        if not isinstance(m, dict) or "fn" not in m:
+            raise ConfigError("expected a mapping with 'fn' (a registered metric)", source=source,
+                              field=fld)
+        fn = m["fn"]
+        if fn not in _FUNCTIONS:
+            raise ConfigError(f"unknown metric function '{fn}' (known: "
+                              f"{', '.join(sorted(_FUNCTIONS))})", source=source,
+                              field=f"{fld}.fn")
+        f = _FUNCTIONS[fn]
+        args = {k: v for k, v in m.items() if k not in ("fn", "unit")}
+        for k, v in args.items():
+            kind = f.args.get(k)
+            if kind is None:
+                raise ConfigError(f"'{fn}' takes no argument '{k}' (arguments: "
+                                  f"{', '.join(f.args)})", source=source, field=f"{fld}.{k}")
+            ok = {SIGNAL: isinstance(v, str), STRING: isinstance(v, str),
+                  NUMBER: isinstance(v, (int, float)) and not isinstance(v, bool),
+                  SIGNALS: isinstance(v, list) and all(isinstance(x, str) for x in v)}[kind]
+            if not ok:
+                raise ConfigError(f"expected a {kind}, got {v!r}", source=source,
+                                  field=f"{fld}.{k}")
+        for r in f.required:
+            if r not in args:
+                raise ConfigError(f"'{fn}' needs argument '{r}'", source=source, field=fld)
+        unit = m.get("unit")
+        if unit is not None and not isinstance(unit, str):
+            raise ConfigError("expected a unit string", source=source, field=f"{fld}.unit")
+        out[name] = MetricSpec(name, fn, args, unit, fld)
+    return out
+
+
+def natural_unit(spec: MetricSpec, units: Mapping[str, str]) -> str:
+    rule = _FUNCTIONS[spec.fn].unit_rule
+    if rule != "signal":
+        return rule
+    sig = spec.args.get("signal") or (spec.args.get("signals") or [None])[0]
+    return units.get(sig, "") if sig else ""
+
+
+def compute(spec: MetricSpec, time: np.ndarray, signals: Mapping[str, np.ndarray],
+            units: Mapping[str, str]) -> float:
+    """Value of one metric, in ``spec.unit`` (or the natural unit)."""
+    f = _FUNCTIONS[spec.fn]
+    value = f.fn(time, signals, **spec.args)
+    if spec.unit is not None:
+        nat = natural_unit(spec, units)
+        try:
+            value = value * factor(nat, spec.unit)
+        except ValueError as exc:
+            raise ConfigError(f"{exc} for metric '{spec.name}'", field=spec.field) from None
+    return float(value)
+
+
+def evaluate_scenario_metrics(scenario, result) -> dict[str, float] | None:
+    """Metrics of a scenario file (path, mapping or Scenario) for one SimulationResult."""
+    from ..cosim.scenario import Scenario, load_scenario
+    scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    specs = parse_metrics(scn.raw.get("metrics"), scn.source)
+    if not specs:
+        return None
+    return {n: compute(s, result.time, result.signals, result.units) for n, s in specs.items()}

@@ -1,0 +1,159 @@
+"""One scenario run of a campaign: a point of the space -> metrics, or an ERROR.
+
+``run_task`` is a plain function of a picklable ``Task``, so any executor (the local
+process pool, Dask) can run it; the result depends on nothing but the task (the
+scenario file's content, the point, the seed, the step scale), which is what makes
+campaigns reproducible on any executor.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import math
+import time
+import traceback
+from dataclasses import asdict, dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..cosim.scenario import Scenario, load_scenario
+from ..errors import OisiError
+from .metrics import compute, parse_metrics
+from ..cosim.parameters import parse_parameters as parse_space
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Task:
+    """Everything a run needs, picklable."""
+
+    scenario: str                       # path of the scenario file
+    point: Mapping[str, Any]            # scenario parameters (edge units)
+    seed: int
+    step_scale: float = 1.0             # 0.5 halves the base step (convergence checks)
+    overrides: Mapping[str, Any] = field(default_factory=dict)  # campaign-wide --set values
+    metrics: tuple[str, ...] = ()       # which metrics to compute (empty: all)
+
+    def key(self) -> str:
+        """Stable identity of the run (content of the scenario file included)."""
+        payload = json.dumps({"s": file_digest(self.scenario), "p": _plain(self.point),
+                              "seed": self.seed, "k": self.step_scale,
+                              "o": _plain(self.overrides), "m": list(self.metrics)},
+                             sort_keys=True, default=str)
+        return hashlib.sha1(payload.encode()).hexdigest()[:16]
+
+
+def _plain(d: Mapping[str, Any]) -> dict:
+    return {k: (float(v) if isinstance(v, float) else v) for k, v in sorted(d.items())}
+
+
+@lru_cache(maxsize=256)
+def _digest(path: str, mtime: float) -> str:
+    return hashlib.sha1(Path(path).read_bytes()).hexdigest()
+
+
+def file_digest(path: str) -> str:
+    p = Path(path)
+    return _digest(str(p.resolve()), p.stat().st_mtime)
+
+
+@lru_cache(maxsize=64)
+def _prepared(path: str, mtime: float):
+    scn = load_scenario(path)
+    space = parse_space(scn.raw, scn.source)
+    metrics = parse_metrics(scn.raw.get("metrics"), scn.source)
+    return scn, space, metrics
+
+
+def prepared(path: str):
+    """(Scenario, ScenarioSpace, metric specs) of a file, cached per process."""
+    p = Path(path)
+    return _prepared(str(p), p.stat().st_mtime)
+
+
+from ..cosim.parameters import split_overrides  # noqa: E402  (re-exported)
+
+
+def record_list_with_metrics(scenario) -> list[str] | None:
+    """The scenario's record list plus the signals its metrics read (for ``simulate``)."""
+    scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    metrics = parse_metrics(scn.raw.get("metrics"), scn.source)
+    if not metrics:
+        return None
+    rec = scn.system_spec.get("record")
+    base = list(rec) if isinstance(rec, list) else []
+    if rec is None:
+        return None if not metrics else _outputs_plus(scn, metrics)
+    for m in metrics.values():
+        for s in m.signals():
+            if s not in base:
+                base.append(s)
+    return base
+
+
+def _outputs_plus(scn, metrics):
+    from ..cosim.scenario import build_system
+    from ..cosim.variables import Causality
+    system = build_system(scn)
+    names = [f"{n}.{v.name}" for n, e in system.entries.items()
+             for v in e.unit.variables_of(Causality.OUTPUT)]
+    for m in metrics.values():
+        for s in m.signals():
+            if s not in names:
+                names.append(s)
+    return names
+
+
+def run_task(task: Task) -> dict:
+    """Run one point; never raises for a model failure (ERROR result with diagnostics)."""
+    from ..cosim.simulate import simulate
+    t0 = time.perf_counter()
+    base = {"key": task.key(), "point": dict(task.point), "seed": task.seed,
+            "step_scale": task.step_scale}
+    try:
+        scn, space, metrics = prepared(task.scenario)
+        wanted = {n: m for n, m in metrics.items() if not task.metrics or n in task.metrics}
+        values = dict(task.overrides)
+        values.update(task.point)
+        values["seed"] = task.seed
+        raw = scn.raw
+        if task.step_scale != 1.0:
+            import copy
+            raw = copy.deepcopy(scn.raw)
+            raw["system"]["step"] = raw["system"]["step"] * task.step_scale
+            scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
+        record = sorted({s for m in wanted.values() for s in m.signals()})
+        res = simulate(scn, overrides=values, record=record, strict=False)
+        values = {n: compute(m, res.time, res.signals, res.units) for n, m in wanted.items()}
+        from .metrics import natural_unit
+        munits = {n: (m.unit if m.unit is not None else natural_unit(m, res.units))
+                  for n, m in wanted.items()}
+        bad = [n for n, v in values.items() if isinstance(v, float) and math.isnan(v)]
+        if bad:
+            raise OisiError(f"metric(s) {', '.join(bad)} undefined (NaN)")
+        return {**base, "status": "ok", "metrics": values, "metric_units": munits,
+                "sim_time_s": res.sim_time_s, "wall_time_s": time.perf_counter() - t0,
+                "stopped_by": res.info.stopped_by}
+    except Exception as exc:  # an ERROR run: keep the message, go on
+        msg = f"{type(exc).__name__}: {exc}"
+        tb = traceback.format_exc(limit=6)
+        log.debug("run %s failed: %s", base["key"], tb)
+        return {**base, "status": "error", "error": msg, "traceback": tb,
+                "wall_time_s": time.perf_counter() - t0}
+
+
+def replay_command(req_uid: str, scenario: str, point: Mapping[str, Any], seed: int,
+                   overrides: Mapping[str, Any] | None = None) -> str:
+    """The shell command that re-runs one point of a campaign."""
+    sets = {**(overrides or {}), **point}
+    parts = ["oisi-verif", "simulate", scenario, "--json"]
+    for k, v in sets.items():
+        val = repr(float(v)) if isinstance(v, float) else (
+            str(v).lower() if isinstance(v, bool) else str(v))
+        parts += ["--set", f"{k}={val}"]
+    parts += ["--set", f"seed={seed}"]
+    return " ".join(parts)
