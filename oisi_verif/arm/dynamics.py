@@ -38,9 +38,9 @@ __all__ = ["JointServo", "ArmDynamics", "StepReport", "cross"]
 class JointServo:
     """Joint PD servo standing for KUKA's joint position control.
 
-    tau = K_p (q_d - q) - K_d dq [+ g(q) when ``gravity_ff``], per joint. ``kp`` [N m/rad],
-    ``kd`` [N m s/rad]. KUKA's controller compensates gravity with its model, which the
-    feed-forward term stands for.
+    tau = K_p (q_d - q) - K_d dq [+ g(q) when ``gravity_ff``]; ``kp`` [N m/rad] and ``kd``
+    [N m s/rad] are 7 x 7 matrices. KUKA's controller compensates gravity with its model,
+    which the feed-forward term stands for.
     """
 
     kp: np.ndarray
@@ -50,12 +50,20 @@ class JointServo:
     @classmethod
     def from_bandwidth(cls, arm: ArmModel, q_ref: np.ndarray, omega: float, zeta: float,
                        gravity_ff: bool = True) -> "JointServo":
-        """Gains giving each joint, alone, natural frequency ``omega`` [rad/s] and damping
-        ratio ``zeta`` on its own inertia M_ii(q_ref): K_p = M_ii omega^2,
-        K_d = 2 zeta omega M_ii."""
+        """K_p = omega^2 M(q_ref), K_d = 2 zeta omega M(q_ref): every joint-space mode at
+        natural frequency ``omega`` [rad/s] with damping ratio ``zeta`` at ``q_ref``.
+
+        Why the full inertia matrix and not per-joint gains K_p,i = omega^2 M_ii: the iiwa's
+        A1 and A3 are strongly coupled through the inertia (M_13 / sqrt(M_11 M_33) = 0.96
+        at the docking pose); per-joint gains then give an over-damped mode near
+        9000 rad/s that no explicit integrator steps at 1 ms, and nothing like the well
+        damped response of KUKA's servo. The matrix gains keep the servo linear and time
+        invariant (constant M(q_ref)), which is also what the loop analysis assumes.
+        """
         data = arm.model.createData()
-        m_ii = np.diag(pin.crba(arm.model, data, np.asarray(q_ref, dtype=float))).copy()
-        return cls(kp=m_ii * omega * omega, kd=2.0 * zeta * omega * m_ii, gravity_ff=gravity_ff)
+        M = pin.crba(arm.model, data, np.asarray(q_ref, dtype=float))
+        M = np.triu(M) + np.triu(M, 1).T
+        return cls(kp=M * omega * omega, kd=2.0 * zeta * omega * M, gravity_ff=gravity_ff)
 
 
 @dataclass
@@ -121,7 +129,7 @@ class ArmDynamics:
         torque saturation, viscous damping, aba with the external force."""
         model, data = self.model, self.data
         if servo is not None:
-            tau = servo.kp * (q_d - q) - servo.kd * dq
+            tau = servo.kp @ (q_d - q) - servo.kd @ dq
             if servo.gravity_ff:
                 tau = tau + pin.computeGeneralizedGravity(model, data, q)
         else:

@@ -49,8 +49,9 @@ class IiwaArm(Unit):
     ``mode = "torque"``: the joint torques ``tau`` [N m] are applied (clipped to the
     data-sheet limits). ``mode = "position"``: the joint set-points ``q_d`` [rad] are
     tracked by a joint PD servo with gravity feed-forward standing for KUKA's position
-    control, gains K_p = M_ii(q0) servo_omega^2, K_d = 2 servo_zeta servo_omega M_ii(q0)
-    (see :class:`~oisi_verif.arm.dynamics.JointServo`), torques clipped to the limits.
+    control, gains K_p = servo_omega^2 M(q0), K_d = 2 servo_zeta servo_omega M(q0) (M the
+    joint inertia matrix at the start pose; see
+    :class:`~oisi_verif.arm.dynamics.JointServo`), torques clipped to the limits.
     The servo runs at every internal substep. In position mode connect ``q_d``: an
     unconnected ``q_d`` holds its start value (zeros, the arm stretched upright).
 

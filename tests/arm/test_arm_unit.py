@@ -122,7 +122,7 @@ def test_position_mode_static_deflection_is_J_Kp_inv_Jt_W():
     arm = load_arm()
     J = pin.computeFrameJacobian(arm.model, arm.model.createData(), u.q0, arm.tool_id,
                                  pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-    dx = J @ np.diag(1.0 / u.servo.kp) @ J.T @ W
+    dx = J @ np.linalg.solve(u.servo.kp, J.T @ W)
     p0 = pin.framesForwardKinematics(arm.model, d := arm.model.createData(), u.q0)
     p0 = d.oMf[arm.tool_id].translation
     # linear theory vs the nonlinear arm: deflections of ~0.7 mm agree to a few percent
@@ -130,12 +130,16 @@ def test_position_mode_static_deflection_is_J_Kp_inv_Jt_W():
     assert np.linalg.norm(dx[:3]) > 1e-4
 
 
-def test_servo_gains_scale_with_joint_inertia():
+def test_servo_puts_every_joint_mode_at_the_servo_frequency():
     u = make(servo_omega=100.0, servo_zeta=0.7)
     arm = load_arm()
-    Mii = np.diag(pin.crba(arm.model, arm.model.createData(), u.q0))
-    np.testing.assert_allclose(u.servo.kp, Mii * 1e4)
-    np.testing.assert_allclose(u.servo.kd, 2 * 0.7 * 100.0 * Mii)
+    M = pin.crba(arm.model, arm.model.createData(), u.q0)
+    M = np.triu(M) + np.triu(M, 1).T
+    A = np.block([[np.zeros((7, 7)), np.eye(7)],
+                  [-np.linalg.solve(M, u.servo.kp), -np.linalg.solve(M, u.servo.kd)]])
+    ev = np.linalg.eigvals(A)
+    np.testing.assert_allclose(np.abs(ev), 100.0, rtol=1e-6)          # natural frequency
+    np.testing.assert_allclose(-ev.real / np.abs(ev), 0.7, rtol=1e-6)  # damping ratio
 
 
 def test_gravity_off_arm_at_rest_stays_at_rest():

@@ -1,0 +1,140 @@
+"""Control laws of the docking arm, as plain functions and small classes (no units here).
+
+- :class:`CompliantDocking`: eqs 6-7 of the paper,
+  Delta x = (F_r S - F_d) K_f + F_r (I - S) K_c,  x_d = x + Delta x.
+- :class:`CartesianImpedance`: tau = J^T (K (x_d - x) + D (v_d - v)) + g(q) + tau_null,
+  D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda = (J M^-1 J^T)^-1 (REFERENCES.md).
+
+Frames: the compliant law works in the **tool frame** (z along the approach axis, into
+the target), with F_r the contact wrench on the tool at the tool origin in tool axes (the
+F/T sensor unit's ``F_r``). The impedance law works in world axes at the tool origin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..arm.model import ArmModel
+
+__all__ = ["CompliantGains", "CompliantDocking", "ImpedanceGains", "CartesianImpedance"]
+
+
+@dataclass(frozen=True)
+class CompliantGains:
+    """Gains of eq 6, per control cycle T.
+
+    ``K_f`` [m/N]: motion coefficient along the selected direction (S = diag(0,0,1,0,0,0),
+    tool z). ``K_c`` [m/N] along tool x and y, ``K_c_rot`` [rad/(N m)] about the three tool
+    axes. ``F_d`` [N]: desired pressing force along the approach axis (> 0 presses);
+    in eq 6's own signs, where F_r is the force *on the tool*, the desired wrench is
+    F_d,vec = (0, 0, -F_d, 0, 0, 0) because the target pushes the tool back along -z.
+
+    With the position loop holding x ~ x_d, eq 6-7 integrate: along z this is integral
+    force control (free-space speed K_f F_d / T, rest at F_r,z = -F_d), in the other five
+    directions a pure damper of damping T / K_c (REFERENCES.md).
+    """
+
+    K_f: float = 1e-6
+    K_c: float = 2e-6
+    K_c_rot: float = 2e-4
+    F_d: float = 10.0
+
+    def __post_init__(self):
+        if min(self.K_f, self.K_c, self.K_c_rot) < 0:
+            raise ValueError("K_f, K_c and K_c_rot must be >= 0")
+
+    @property
+    def S(self) -> np.ndarray:
+        """Selection matrix of eq 6: 1 for the tool z translation, 0 elsewhere."""
+        return np.diag([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+
+    def K_c_vec(self) -> np.ndarray:
+        return np.array([self.K_c, self.K_c, 0.0, self.K_c_rot, self.K_c_rot, self.K_c_rot])
+
+
+class CompliantDocking:
+    """Eq 6 per cycle: ``delta(F_r, scale)`` -> Delta x in the tool frame
+    (3 translations [m], 3 rotations [rad]).
+
+    ``scale`` in [0, 1] multiplies F_d (the ramp that starts the approach smoothly)."""
+
+    def __init__(self, gains: CompliantGains):
+        self.g = gains
+        self._S = np.diag(gains.S)
+        self._Kc = gains.K_c_vec()
+        self._Fd_vec = np.array([0.0, 0.0, -gains.F_d, 0.0, 0.0, 0.0])
+
+    def delta(self, F_r: np.ndarray, scale: float = 1.0) -> np.ndarray:
+        S = self._S
+        return (F_r * S - scale * self._Fd_vec) * self.g.K_f + F_r * (1.0 - S) * self._Kc
+
+
+@dataclass(frozen=True)
+class ImpedanceGains:
+    """KUKA-like Cartesian impedance: ``K_t`` [N/m] (x, y, z), ``K_r`` [N m/rad],
+    damping ratio ``zeta``; null-space stiffness ``k_null`` [N m/rad] and damping
+    ``d_null`` [N m s/rad] towards the rest posture. Defaults: 2000 N/m, 200 N m/rad,
+    0.7 (REFERENCES.md, KUKA's common default)."""
+
+    K_t: float = 2000.0
+    K_r: float = 200.0
+    zeta: float = 0.7
+    k_null: float = 10.0
+    d_null: float = 2.0
+
+    def __post_init__(self):
+        if not (0.0 <= self.K_t <= 5000.0 and 0.0 <= self.K_r <= 300.0):
+            raise ValueError(f"KUKA's impedance ranges are K_t in [0, 5000] N/m and K_r in "
+                             f"[0, 300] N m/rad (got {self.K_t}, {self.K_r})")
+        if not 0.1 <= self.zeta <= 1.0:
+            raise ValueError(f"KUKA's damping ratio range is [0.1, 1.0] (got {self.zeta})")
+
+    @property
+    def K(self) -> np.ndarray:
+        return np.array([self.K_t] * 3 + [self.K_r] * 3)
+
+
+class CartesianImpedance:
+    """The impedance law for one arm model (own Pinocchio ``Data``)."""
+
+    def __init__(self, arm: ArmModel, gains: ImpedanceGains, gravity=(0.0, 0.0, -9.81),
+                 q_rest: np.ndarray | None = None):
+        self.arm = arm
+        self.g = gains
+        self.model = pin.Model(arm.model)
+        self.model.gravity.linear = np.asarray(gravity, dtype=float)
+        self.data = self.model.createData()
+        self.K = gains.K
+        self.q_rest = None if q_rest is None else np.asarray(q_rest, dtype=float)
+        self.last_D = np.zeros(6)
+
+    def torque(self, q: np.ndarray, dq: np.ndarray, p_d: np.ndarray, R_d: np.ndarray,
+               v_d: np.ndarray, w_d: np.ndarray) -> np.ndarray:
+        """Joint torques [N m] at (q [rad], dq [rad/s]) for the desired pose (p_d [m], R_d)
+        and twist (v_d [m/s], w_d [rad/s]), world axes at the tool origin."""
+        model, data, tid = self.model, self.data, self.arm.tool_id
+        pin.computeJointJacobians(model, data, q)      # also the placements
+        pin.updateFramePlacement(model, data, tid)
+        oMf = data.oMf[tid]
+        J = pin.getFrameJacobian(model, data, tid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        pin.computeMinverse(model, data, q)
+        Minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T
+        JMinv = J @ Minv
+        Lam = np.linalg.inv(JMinv @ J.T)
+        D = 2.0 * self.g.zeta * np.sqrt(self.K * np.diag(Lam))
+        self.last_D = D
+        e = np.concatenate([p_d - oMf.translation, pin.log3(R_d @ oMf.rotation.T)])
+        twist = J @ dq
+        edot = np.concatenate([v_d, w_d]) - twist
+        F = self.K * e + D * edot
+        tau = J.T @ F + pin.computeGeneralizedGravity(model, data, q)
+        if self.q_rest is not None and (self.g.k_null or self.g.d_null):
+            # dynamically consistent null-space projector N = I - J^T Jbar^T,
+            # Jbar = M^-1 J^T Lambda
+            Jbar = Minv @ J.T @ Lam
+            N = np.eye(model.nv) - J.T @ Jbar.T
+            tau = tau + N @ (self.g.k_null * (self.q_rest - q) - self.g.d_null * dq)
+        return tau

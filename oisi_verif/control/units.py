@@ -1,0 +1,293 @@
+"""Controller units of the docking arm (1 kHz).
+
+- ``oisi.control.position``: Cartesian position control. Follows the approach plan
+  (:mod:`~oisi_verif.control.trajectory`: minimum-jerk transfer to a stand-off pose, then a
+  trapezoidal feed along -z of the target) by damped-least-squares IK; outputs joint
+  set-points for the arm's position mode. This is how the paper's tolerance tests drive
+  the KUKA.
+- ``oisi.control.compliant``: the paper's compliant docking (eqs 6-7) over the same inner
+  position loop: transfer as above, then x_d <- x_d + Delta x(F_r) every cycle, IK -> q_d.
+- ``oisi.control.impedance``: Cartesian impedance in torque mode (KUKA-like defaults
+  2000 N/m, 200 N m/rad, damping ratio 0.7), tracking the same plan; outputs joint torques.
+
+Every controller has the same target, plan and start parameters, so that scenarios that
+differ only in the controller differ in nothing else. Timing: at ``do_step(t, h)`` a
+controller reads its inputs (sampled at t) and outputs the command for the next interval
+[t + h, t + 2 h] -- one cycle of latency, like the KUKA's external control interface.
+
+Target frame T (``target.pos``, ``target.quat``): the face frame of the passive interface
+*as the robot believes it* (origin on the face, z out of the face towards the robot). Pose
+errors are put in the contact model, not here.
+
+IK failure: an unreachable plan raises :class:`~oisi_verif.errors.SimulationError` at
+``initialize`` (the stand-off pose, the docked pose and the end of the feed are solved
+first); a set-point that cannot be solved during the run raises it at that time.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pinocchio as pin
+
+from ..arm.iiwa14_data import ArmSpec
+from ..arm.model import load_arm, quat_wxyz, rotation_from_quat_wxyz
+from ..arm.units import DEFAULT_Q0, JOINTS, QUAT, WRENCH, XYZ
+from ..cosim.registry import register_unit
+from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
+from ..errors import ConfigError
+from .ik import DampedLeastSquaresIK, IKParams
+from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
+from .trajectory import ApproachPlan
+
+__all__ = ["PositionController", "CompliantController", "ImpedanceController"]
+
+log = logging.getLogger(__name__)
+
+
+class _DockingController(Unit):
+    """Parameters, plan and IK shared by the three controllers (not registered)."""
+
+    feedthrough = {}
+
+    q0 = Vector(Causality.PARAMETER, "q0", JOINTS, DEFAULT_Q0, unit="rad",
+                description="initial joint positions (the arm's q0)")
+    mass_set = Parameter("identified", type="string", description="model link-mass set")
+    target_pos = Vector(Causality.PARAMETER, "target.pos", XYZ, (0.55, 0.0, 0.30), unit="m",
+                        description="believed target face origin, world")
+    target_quat = Vector(Causality.PARAMETER, "target.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
+                         unit="1", description="believed target face orientation, world")
+    yaw = Parameter(0.0, unit="rad", description="tool turn about the approach axis")
+    d_standoff = Parameter(0.02, unit="m", description="stand-off distance above the face")
+    T1 = Parameter(1.0, unit="s", description="duration of the transfer to the stand-off")
+    v_feed = Parameter(0.01, unit="m/s", description="feed speed along -z of the target")
+    t_acc = Parameter(0.1, unit="s", description="feed speed ramp time")
+    ik_damping = Parameter(0.02, unit="m", description="DLS damping lambda")
+    ik_max_iter = Parameter(20, type="integer", description="IK iterations per cycle (max)")
+
+    q = Vector(Causality.INPUT, "q", JOINTS, 0.0, unit="rad", description="measured joints")
+
+    xd_pos = Vector(Causality.OUTPUT, "x_d.pos", XYZ, 0.0, unit="m",
+                    description="desired tool position, world")
+    xd_quat = Vector(Causality.OUTPUT, "x_d.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
+                     description="desired tool orientation, world")
+    phase = Output(0, type="integer", description="0 transfer, 1 feed/docking")
+
+    #: overtravel of the feed beyond the docked pose [m] (subclasses decide)
+    def _d_over(self) -> float:
+        return 0.0
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        try:
+            self.arm = load_arm(ArmSpec(mass_set=self.mass_set))
+        except ValueError as exc:
+            raise ConfigError(str(exc), field=f"{self.name}.mass_set") from None
+        self.ik = DampedLeastSquaresIK(self.arm, IKParams(damping=self.ik_damping,
+                                                          tol_pos=1e-7, tol_rot=1e-6))
+        d = self.arm.model.createData()
+        pin.framesForwardKinematics(self.arm.model, d, self.q0)
+        oMf = d.oMf[self.arm.tool_id]
+        try:
+            self.plan = ApproachPlan(
+                p0=oMf.translation.copy(), R0=oMf.rotation.copy(), p_T=self.target_pos,
+                R_T=rotation_from_quat_wxyz(self.target_quat), yaw=self.yaw,
+                d_standoff=self.d_standoff, T1=self.T1, v=self.v_feed, t_acc=self.t_acc,
+                d_over=self._d_over())
+        except ValueError as exc:
+            raise ConfigError(str(exc), field=self.name) from None
+
+    def _check_reachable(self, t0: float) -> None:
+        """Solve the plan's key poses from q0 (raises SimulationError if out of reach)."""
+        pl = self.plan
+        q = self.q0
+        for what, p in (("stand-off pose", pl.p_standoff), ("docked pose", pl.p_T),
+                        ("end of the feed", pl.p_T - pl.d_over * pl.z_T)):
+            q = self.ik.solve(q, p, pl.R_dock, where=f"{self.name}: {what}", time=t0)
+
+    def _publish_xd(self, p, R):
+        i = _DockingController.xd_pos.index
+        self.v[i:i + 3] = p.tolist()
+        i = _DockingController.xd_quat.index
+        self.v[i:i + 4] = quat_wxyz(R).tolist()
+
+
+class _JointSetpointController(_DockingController):
+    """Controllers that output joint set-points for the arm's position mode."""
+
+    state_attributes = ("_q_d", "_p_d", "_R_d")
+
+    q_d = Vector(Causality.OUTPUT, "q_d", JOINTS, 0.0, unit="rad",
+                 description="joint position set-points (arm position mode)")
+
+    def initialize(self, t0):
+        self._check_reachable(t0)
+        self._q_d = self.q0
+        ref = self.plan.at(0.0)
+        self._p_d, self._R_d = ref.p, ref.R
+        self._publish(t0)
+
+    def _solve(self, t):
+        q = self._q_d
+        ik = self.ik
+        # warm start from the previous set-point: the target moves by < 0.1 mm per cycle
+        for _ in range(self.ik_max_iter):
+            q_new, e = ik.iterate(q, self._p_d, self._R_d)
+            if ik.converged(e):
+                break
+            q = q_new
+        else:
+            self._q_d = ik.solve(q, self._p_d, self._R_d, where=self.name, time=t)
+            return
+        self._q_d = q
+
+    def _publish(self, t):
+        i = _JointSetpointController.q_d.index
+        self.v[i:i + 7] = self._q_d.tolist()
+        self._publish_xd(self._p_d, self._R_d)
+
+
+@register_unit
+class PositionController(_JointSetpointController):
+    """Cartesian position control along the approach plan (no force feedback).
+
+    ``d_over`` [m] makes the feed go that far beyond the believed docked pose.
+    """
+
+    type_name = "oisi.control.position"
+    d_over = Parameter(0.0, unit="m", description="feed overtravel beyond the docked pose")
+
+    def _d_over(self):
+        return self.d_over
+
+    def do_step(self, t, h):
+        ref = self.plan.at(t + h)
+        self._p_d, self._R_d = ref.p, ref.R
+        self.phase = 0 if t + h < self.plan.T1 else 1
+        self._solve(t + h)
+        self._publish(t + h)
+        return True
+
+
+@register_unit
+class CompliantController(_JointSetpointController):
+    """The paper's compliant docking, eqs 6-7, over the inner position loop.
+
+    Transfer (t < T1): the plan's minimum-jerk motion. Docking (t >= T1), every cycle::
+
+        Delta x = (F_r S - F_d) K_f + F_r (I - S) K_c       (eq 6, tool frame)
+        x_d     = x_d + Delta x                             (eq 7)
+
+    with F_r the processed contact wrench (input ``F_r``: tool axes at the tool origin,
+    from ``oisi.arm.ft_sensor``). "x" of eq 7 is taken as the previous set-point x_d: on
+    the position-controlled arm it is the current pose up to the tracking error, and
+    using the measured pose would instead make the outer gain depend on the inner loop's
+    lag and drop the command by the tracking error every cycle. Rotations are applied in
+    the tool frame, R_d <- R_d exp(Delta theta). F_d ramps from 0 to its value over
+    ``t_acc`` so that the free-space motion ramps like the plan's feed; the free-space
+    feed speed is K_f F_d / T (equal to the plan's ``v_feed`` when K_f = v_feed T / F_d).
+    """
+
+    type_name = "oisi.control.compliant"
+
+    K_f = Parameter(1e-6, unit="m/N", description="eq 6 motion coefficient along z, per cycle")
+    K_c = Parameter(2e-6, unit="m/N", description="eq 6 coefficient along x, y, per cycle")
+    K_c_rot = Parameter(2e-4, unit="rad/(N.m)", description="eq 6 coefficient, rotations")
+    F_d = Parameter(10.0, unit="N", description="desired pressing force along the approach")
+    control_period = Parameter(1e-3, unit="s", description="control cycle T")
+
+    F_r = Vector(Causality.INPUT, "F_r", WRENCH, 0.0, unit="N|N.m",
+                 description="processed contact wrench, tool axes at tool origin")
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        try:
+            self.law = CompliantDocking(CompliantGains(K_f=self.K_f, K_c=self.K_c,
+                                                       K_c_rot=self.K_c_rot, F_d=self.F_d))
+        except ValueError as exc:
+            raise ConfigError(str(exc), field=self.name) from None
+
+    def do_step(self, t, h):
+        if abs(h - self.control_period) > 1e-9:
+            from ..errors import SimulationError
+            raise SimulationError(f"step h = {h:.6g} s differs from control_period = "
+                                  f"{self.control_period:.6g} s: eq 6 gains are per cycle",
+                                  unit=self.name, time=t)
+        tn = t + h
+        pl = self.plan
+        if tn < pl.T1:
+            ref = pl.at(tn)
+            self._p_d, self._R_d = ref.p, ref.R
+            self.phase = 0
+        else:
+            self.phase = 1
+            scale = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.T1) / pl.t_acc)
+            dx = self.law.delta(self.F_r, scale)
+            R = self._R_d
+            self._p_d = self._p_d + R @ dx[:3]
+            self._R_d = R @ pin.exp3(dx[3:])
+        self._solve(tn)
+        self._publish(tn)
+        return True
+
+
+@register_unit
+class ImpedanceController(_DockingController):
+    """Cartesian impedance control in torque mode, tracking the approach plan.
+
+    tau = J^T (K (x_ref - x) + D (v_ref - v)) + g(q) + N (k_null (q_rest - q) - d_null dq)
+
+    with D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda = (J M^-1 J^T)^-1 recomputed every cycle,
+    N the dynamically consistent null-space projector and q_rest = q0. The feed goes
+    ``F_d / K_t`` beyond the believed docked pose, so that in steady state the spring
+    presses with F_d along the approach axis -- the same quasi-static force as the
+    compliant controller's F_d.
+    """
+
+    type_name = "oisi.control.impedance"
+    state_attributes = ()
+
+    K_t = Parameter(2000.0, unit="N/m", description="translational stiffness")
+    K_r = Parameter(200.0, unit="N.m/rad", description="rotational stiffness")
+    zeta = Parameter(0.7, unit="1", description="damping ratio")
+    k_null = Parameter(10.0, unit="N.m/rad", description="null-space stiffness")
+    d_null = Parameter(2.0, unit="N.m.s/rad", description="null-space damping")
+    F_d = Parameter(10.0, unit="N", description="quasi-static pressing force (sets the "
+                    "overtravel F_d / K_t)")
+    gravity = Parameter(True, type="boolean", description="compensate gravity (ground)")
+    g_world = Vector(Causality.PARAMETER, "g_world", XYZ, (0.0, 0.0, -9.81), unit="m/s2",
+                     description="gravity vector in world axes when gravity is on")
+
+    dq = Vector(Causality.INPUT, "dq", JOINTS, 0.0, unit="rad/s",
+                description="measured joint velocities")
+    tau = Vector(Causality.OUTPUT, "tau", JOINTS, 0.0, unit="N.m",
+                 description="joint torque command (arm torque mode)")
+
+    def _d_over(self):
+        return self.F_d / self.K_t if self.K_t > 0 else 0.0
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        try:
+            gains = ImpedanceGains(K_t=self.K_t, K_r=self.K_r, zeta=self.zeta,
+                                   k_null=self.k_null, d_null=self.d_null)
+        except ValueError as exc:
+            raise ConfigError(str(exc), field=self.name) from None
+        g = self.g_world if self.gravity else np.zeros(3)
+        self.law = CartesianImpedance(self.arm, gains, gravity=g, q_rest=self.q0)
+
+    def initialize(self, t0):
+        self._check_reachable(t0)
+        ref = self.plan.at(t0)
+        self._publish_xd(ref.p, ref.R)
+        self.tau = self.law.torque(self.q0, np.zeros(7), ref.p, ref.R, ref.v, ref.omega)
+
+    def do_step(self, t, h):
+        # the torque for [t + h, t + 2h] from the state measured at t and the reference
+        # at t + h (one cycle of latency, as for the position controllers)
+        ref = self.plan.at(t + h)
+        self.phase = 0 if t + h < self.plan.T1 else 1
+        self.tau = self.law.torque(self.q, self.dq, ref.p, ref.R, ref.v, ref.omega)
+        self._publish_xd(ref.p, ref.R)
+        return True
