@@ -1,0 +1,959 @@
+"""FMU units: FMI 2.0 and FMI 3.0 co-simulation FMUs as co-simulation units, through fmpy.
+
+``FmuUnit(name, "model.fmu")`` reads the model description, checks that the FMU offers
+co-simulation and a binary for this platform, extracts it and loads its library. Its
+variables are built per instance from the model description:
+
+- causality: ``parameter`` -> parameter; ``input``/``output`` -> the same; ``local``,
+  ``calculatedParameter`` and ``structuralParameter`` -> local (observable, not settable
+  here); ``independent`` (time) is not exposed;
+- type: FMI 2.0 Real/Integer/Enumeration/Boolean/String and FMI 3.0 Float64/Float32 ->
+  real, Int8...UInt64/Enumeration -> integer, Boolean -> boolean, String -> string
+  (Binary and Clock variables are not exposed);
+- FMI 3.0 arrays of fixed size become scalars ``name[i]`` (``name[i,j]``, row-major);
+- unit from the variable or its declared type, start, description, variability;
+- direct feed-through from the model structure (FMI 2.0 ``<Outputs><Unknown
+  dependencies=...>``, FMI 3.0 ``<Output dependencies=...>``): a missing
+  ``dependencies`` attribute means the output depends on every input, as the standard
+  says; dependencies on anything but inputs are not feed-through.
+
+Life cycle and FMI calls::
+
+    FmuUnit(...)     load the library                  (FmuError when it cannot)
+    setup(p)         fmi2Instantiate / fmi3InstantiateCoSimulation, set parameters
+    initialize(t0)   fmi2SetupExperiment(t0) + fmi2EnterInitializationMode
+                     (fmi3EnterInitializationMode(t0)), set inputs, exit initialization,
+                     read every exposed variable
+    do_step(t, h)    set inputs, fmi2DoStep/fmi3DoStep, get outputs and locals
+    update_outputs   set inputs, get outputs and locals (feed-through units)
+    terminate()      fmi2Terminate + fmi2FreeInstance (also after errors), unload
+
+Hot path. ``unit.v`` is allocated once. When every exposed variable is a 64-bit real
+it is a ctypes ``c_double`` array ordered parameters, inputs, outputs, locals: a step is
+ONE ``SetReal`` straight from the input block of ``v`` and ONE ``GetReal`` straight into
+the output+local block, with preallocated value-reference arrays and ctypes functions
+called directly (fmpy's ``getReal`` builds new arrays on every call). Otherwise ``v`` is
+a list and each type group is copied through a preallocated buffer with one slice
+assignment. A discard (``fmi2Discard``, ``fmi3Discard`` or an early return) makes
+``do_step`` return ``False``; an error raises ``SimulationError`` naming the unit and time.
+
+State: ``get_state``/``set_state`` through ``fmi2GetFMUstate``/``fmi3GetFMUState`` when the
+FMU says ``canGetAndSetFMUstate``. A state no longer referenced is freed at once (not
+reused: some FMUs, pythonfmu's among them, ignore a state passed in for reuse and would
+leak it); states still held are freed at ``terminate``.
+
+Tunable parameters changed during a run (scenario events) must go through
+``set_value``, which passes them to the FMU at once; inputs may be written into ``v``
+directly (the master does), they go to the FMU at the next step.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import itertools
+import logging
+import math
+import shutil
+import tempfile
+import weakref
+import zipfile
+from ctypes import (POINTER, byref, c_bool, c_char_p, c_double, c_float, c_int, c_int8,
+                    c_int16, c_int32, c_int64, c_size_t, c_uint, c_uint8, c_uint16, c_uint32,
+                    c_uint64, c_void_p)
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import fmpy
+from fmpy import fmi2 as _fmi2
+from fmpy import fmi3 as _fmi3
+from fmpy.fmi1 import FMICallException
+from fmpy.model_description import ModelDescription, ValidationError, read_model_description
+
+from ..errors import FmuError, SimulationError
+from .unit import Unit
+from .variables import Causality, Variable, VarType
+
+__all__ = ["FmuUnit", "FmuArchive", "describe_fmu", "FmuInterface"]
+
+log = logging.getLogger(__name__)
+
+_STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
+
+# FMI type name in the model description -> (suffix of the Get/Set functions, C type,
+# engine type). Enumerations travel as integers (fmi2GetInteger, fmi3GetInt64).
+_FMI2_TYPES: dict[str, tuple[str, Any, VarType]] = {
+    "Real": ("Real", c_double, VarType.REAL),
+    "Integer": ("Integer", c_int, VarType.INTEGER),
+    "Enumeration": ("Integer", c_int, VarType.INTEGER),
+    "Boolean": ("Boolean", c_int, VarType.BOOLEAN),
+    "String": ("String", c_char_p, VarType.STRING),
+}
+_FMI3_TYPES: dict[str, tuple[str, Any, VarType]] = {
+    "Float64": ("Float64", c_double, VarType.REAL),
+    "Float32": ("Float32", c_float, VarType.REAL),
+    "Int8": ("Int8", c_int8, VarType.INTEGER),
+    "UInt8": ("UInt8", c_uint8, VarType.INTEGER),
+    "Int16": ("Int16", c_int16, VarType.INTEGER),
+    "UInt16": ("UInt16", c_uint16, VarType.INTEGER),
+    "Int32": ("Int32", c_int32, VarType.INTEGER),
+    "UInt32": ("UInt32", c_uint32, VarType.INTEGER),
+    "Int64": ("Int64", c_int64, VarType.INTEGER),
+    "UInt64": ("UInt64", c_uint64, VarType.INTEGER),
+    "Enumeration": ("Int64", c_int64, VarType.INTEGER),
+    "Boolean": ("Boolean", c_bool, VarType.BOOLEAN),
+    "String": ("String", c_char_p, VarType.STRING),
+}
+_REAL64 = {"Real", "Float64"}
+
+_CAUSALITY = {
+    "parameter": Causality.PARAMETER,
+    "input": Causality.INPUT,
+    "output": Causality.OUTPUT,
+    "local": Causality.LOCAL,
+    "calculatedParameter": Causality.LOCAL,
+    "structuralParameter": Causality.LOCAL,
+}
+_BLOCK_ORDER = (Causality.PARAMETER, Causality.INPUT, Causality.OUTPUT, Causality.LOCAL)
+
+
+# ---------------------------------------------------------------------------- archive
+class FmuArchive:
+    """An FMU file, checked, read and extracted once.
+
+    Several ``FmuUnit`` instances of the same FMU may share one archive (and so one
+    loaded library). ``close()`` removes the extracted files; it also happens when the
+    archive is garbage-collected or the interpreter exits.
+    """
+
+    def __init__(self, path: str | Path, *, validate: bool = True):
+        self.path = Path(path)
+        src = str(self.path)
+        if not self.path.exists():
+            raise FmuError("FMU file not found", source=src)
+        if self.path.is_dir():
+            raise FmuError("expected an .fmu file (a zip archive), got a directory", source=src)
+        if not zipfile.is_zipfile(self.path):
+            raise FmuError("not an FMU: the file is not a zip archive (corrupt or truncated?)",
+                           source=src)
+        try:
+            with zipfile.ZipFile(self.path) as zf:
+                names = zf.namelist()
+        except (zipfile.BadZipFile, OSError) as exc:
+            raise FmuError(f"corrupt FMU archive: {exc}", source=src) from None
+        if "modelDescription.xml" not in names:
+            raise FmuError("not an FMU: the archive has no modelDescription.xml", source=src)
+        self.model_description = _read_model_description(self.path, validate)
+        md = self.model_description
+        major = md.fmiMajorVersion
+        if major not in (2, 3):
+            raise FmuError(f"FMI {md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)",
+                           source=src)
+        if md.coSimulation is None:
+            kinds = [k for k, i in (("model exchange", md.modelExchange),
+                                    ("scheduled execution", md.scheduledExecution)) if i]
+            raise FmuError("the FMU does not support co-simulation (it offers "
+                           f"{' and '.join(kinds) or 'no interface'}); oisi-verif runs "
+                           "co-simulation FMUs only", source=src)
+        self.fmi_version = major
+        self.model_identifier = md.coSimulation.modelIdentifier
+        platform = fmpy.platform if major == 2 else fmpy.platform_tuple
+        self.library_member = (f"binaries/{platform}/{self.model_identifier}"
+                               f"{fmpy.sharedLibraryExtension}")
+        if self.library_member not in names:
+            have = sorted({n.split("/")[1] for n in names
+                           if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[1]})
+            extra = " and ships sources only" if any(n.startswith("sources/") for n in names) \
+                and not have else ""
+            raise FmuError(f"no binary for this platform: expected {self.library_member}; "
+                           f"the FMU has binaries for {', '.join(have) or 'no platform'}{extra}",
+                           source=src)
+        self.unzip_dir = Path(tempfile.mkdtemp(prefix=f"oisi-fmu-{self.model_identifier}-"))
+        self._cleanup = weakref.finalize(self, shutil.rmtree, str(self.unzip_dir), True)
+        try:
+            fmpy.extract(str(self.path), str(self.unzip_dir))
+        except Exception as exc:  # zipfile.BadZipFile (bad CRC), OSError, illegal paths
+            self.close()
+            raise FmuError(f"corrupt FMU archive, cannot extract it: {exc}", source=src) from None
+
+    def close(self) -> None:
+        """Remove the extracted files (idempotent)."""
+        self._cleanup()
+
+    def __repr__(self) -> str:
+        return f"<FmuArchive {self.path} FMI {self.fmi_version}>"
+
+
+def _read_model_description(path: Path, validate: bool) -> ModelDescription:
+    src = str(path)
+    try:
+        return read_model_description(src, validate=validate)
+    except ValidationError as exc:
+        # be lenient with other tools: report, then read without the schema check
+        log.warning("%s: modelDescription.xml does not validate against the FMI schema; "
+                    "reading it anyway: %s", src, "; ".join(map(str, exc.problems[:5])))
+        try:
+            return read_model_description(src, validate=False)
+        except Exception as exc2:
+            raise FmuError(f"cannot read modelDescription.xml: {exc2}", source=src) from None
+    except Exception as exc:
+        raise FmuError(f"cannot read modelDescription.xml: {exc}", source=src) from None
+
+
+# ------------------------------------------------------------------------- interface
+@dataclass(frozen=True)
+class _Slot:
+    """Where one exposed scalar lives in the FMU."""
+
+    vr: int             # value reference
+    fmi_type: str       # suffix of the Get/Set functions (Real, Float64, Int32, ...)
+    element: int        # position inside an FMI 3.0 array (0 for a scalar)
+    size: int           # number of elements of the variable (1 for a scalar)
+    settable: bool      # may be set before initialization (parameter or initial exact/approx)
+    fmi_causality: str
+
+
+@dataclass(frozen=True)
+class FmuInterface:
+    """The exposed variables of an FMU, their FMU slots and the direct feed-through."""
+
+    variables: tuple[Variable, ...]
+    slots: tuple[_Slot, ...]
+    feedthrough: dict[str, tuple[str, ...]]
+    fmi_version: int
+
+
+def _default_initial(causality: str, variability: str) -> str | None:
+    """FMI 2.0/3.0 default of the ``initial`` attribute."""
+    if causality in ("parameter", "structuralParameter"):
+        return "exact"
+    if causality == "calculatedParameter":
+        return "calculated"
+    if causality == "input" or causality == "independent":
+        return None
+    return "exact" if variability == "constant" else "calculated"
+
+
+def _parse_start(text: Any, vtype: VarType, n: int) -> list[Any]:
+    """Start values of one variable (``n`` elements); ``None`` where there is none."""
+    if text is None:
+        return [None] * n
+    if vtype is VarType.STRING:
+        return [str(text)] * n
+    parts = str(text).split() if n > 1 else [str(text).strip()]
+    if len(parts) == 1 and n > 1:
+        parts = parts * n
+    if len(parts) != n:
+        return [None] * n
+    out = []
+    for p in parts:
+        if vtype is VarType.REAL:
+            out.append(float(p))
+        elif vtype is VarType.INTEGER:
+            try:
+                out.append(int(p))
+            except ValueError:
+                out.append(int(float(p)))
+        else:
+            out.append(p.lower() in ("true", "1"))
+    return out
+
+
+def _shape(mv) -> tuple[int, ...]:
+    shape = tuple(getattr(mv, "shape", None) or ())
+    return tuple(int(s) for s in shape)
+
+
+def describe_fmu(md: ModelDescription, *, source: str | None = None,
+                 locals: bool | Iterable[str] = True) -> FmuInterface:
+    """The exposed variables of a model description, ordered for the value buffers.
+
+    Order: parameters, inputs, outputs, locals; inside each block 64-bit reals first
+    (so that the real inputs and the real outputs+locals are contiguous), then the other
+    types in order of appearance, then model-description order. ``locals`` chooses the
+    local variables to expose: all (``True``), none (``False``) or the named ones.
+    """
+    major = md.fmiMajorVersion
+    types = _FMI2_TYPES if major == 2 else _FMI3_TYPES
+    wanted_locals = None if locals is True else set() if locals is False else set(locals)
+    entries: list[tuple[int, int, int, Variable, _Slot, Any]] = []
+    type_rank: dict[str, int] = {"Real": 0, "Float64": 0}
+    seen_names: set[str] = set()
+    settable_refs: set[tuple[str, int]] = set()
+    for order, mv in enumerate(md.modelVariables):
+        caus = mv.causality or "local"
+        if caus == "independent":
+            continue
+        if mv.type not in types:
+            log.debug("%s: variable %s of type %s is not exposed", source, mv.name, mv.type)
+            continue
+        causality = _CAUSALITY.get(caus)
+        if causality is None:
+            continue
+        if causality is Causality.LOCAL and wanted_locals is not None \
+                and mv.name not in wanted_locals:
+            continue
+        fmi_type, _, vtype = types[mv.type]
+        key = (fmi_type, int(mv.valueReference))
+        if mv.name in seen_names or (causality in (Causality.INPUT, Causality.PARAMETER)
+                                     and key in settable_refs):
+            # an alias of an input or parameter: one writer per value reference
+            log.debug("%s: alias %s is not exposed", source, mv.name)
+            continue
+        seen_names.add(mv.name)
+        if causality in (Causality.INPUT, Causality.PARAMETER):
+            settable_refs.add(key)
+        type_rank.setdefault(fmi_type, len(type_rank))
+        variability = mv.variability or ("fixed" if caus == "parameter" else
+                                         "continuous" if vtype is VarType.REAL else "discrete")
+        initial = mv.initial or _default_initial(caus, variability)
+        settable = variability != "constant" and (
+            caus == "parameter" or (caus not in ("input", "calculatedParameter",
+                                                 "structuralParameter")
+                                    and initial in ("exact", "approx")))
+        unit = mv.unit or (mv.declaredType.unit if mv.declaredType is not None else None) or ""
+        shape = _shape(mv)
+        size = math.prod(shape) if shape else 1
+        try:
+            starts = _parse_start(mv.start, vtype, size)
+        except ValueError:
+            raise FmuError(f"variable '{mv.name}': start value {mv.start!r} is not a "
+                           f"{vtype.value}", source=source) from None
+        desc = mv.description or ""
+        if shape:
+            element_names = [f"{mv.name}[{','.join(map(str, idx))}]"
+                             for idx in itertools.product(*(range(s) for s in shape))]
+        else:
+            element_names = [mv.name]
+        for e, (ename, start) in enumerate(zip(element_names, starts)):
+            var = Variable(ename, causality, vtype, unit, start, desc, variability)
+            slot = _Slot(int(mv.valueReference), fmi_type, e, size, settable, caus)
+            entries.append((_BLOCK_ORDER.index(causality), type_rank[fmi_type], order * 1_000_000 + e,
+                            var, slot, mv))
+    entries.sort(key=lambda t: (t[0], t[1], t[2]))
+    variables = tuple(var.with_index(i) for i, (_, _, _, var, _, _) in enumerate(entries))
+    slots = tuple(slot for _, _, _, _, slot, _ in entries)
+
+    # direct feed-through from the model structure
+    input_names: dict[int, list[str]] = {}
+    for var, (_, _, _, _, _, mv) in zip(variables, entries):
+        if var.causality is Causality.INPUT:
+            input_names.setdefault(id(mv), []).append(var.name)
+    all_inputs = tuple(v.name for v in variables if v.causality is Causality.INPUT)
+    structure = {id(u.variable): u.dependencies for u in md.outputs}
+    feedthrough: dict[str, tuple[str, ...]] = {}
+    for var, (_, _, _, _, _, mv) in zip(variables, entries):
+        if var.causality is not Causality.OUTPUT:
+            continue
+        base = getattr(mv, "alias", None) or mv
+        deps = structure.get(id(base), structure.get(id(mv), None))
+        if deps is None:  # not listed, or no dependencies attribute: depends on all inputs
+            feedthrough[var.name] = all_inputs
+        else:
+            names: list[str] = []
+            for d in deps:
+                names.extend(input_names.get(id(d), ()))
+            feedthrough[var.name] = tuple(dict.fromkeys(names))
+    return FmuInterface(variables, slots, feedthrough, major)
+
+
+# ------------------------------------------------------------------------- logging
+class _FmuLog:
+    """Receives the log messages of one FMU instance; keeps the last problem for errors."""
+
+    def __init__(self, unit_name: str):
+        self.unit_name = unit_name
+        self.last = ""
+
+    def message(self, status: int, category: str, text: str) -> None:
+        level = (logging.DEBUG if status == 0 else logging.WARNING if status == 1
+                 else logging.INFO if status == 2 else logging.ERROR)
+        log.log(level, "FMU %s [%s%s]: %s", self.unit_name,
+                _STATUS[status] if 0 <= status < len(_STATUS) else status,
+                f", {category}" if category else "", text)
+        if status >= 1:
+            self.last = text
+
+    def fmi3(self, env, status, category, message) -> None:  # fmi3LogMessageCallback
+        self.message(int(status), _text(category), _text(message))
+
+    def take(self) -> str:
+        text, self.last = self.last, ""
+        return text
+
+
+def _text(b: bytes | None) -> str:
+    return b.decode("utf-8", errors="replace") if b else ""
+
+
+def _on_fmi2_log(env, instance_name, status, category, message):
+    """The FMI 2.0 logger: routes a message to the ``_FmuLog`` whose address is ``env``.
+
+    fmpy's native proxy formats the variadic message first. Instances created by fmpy
+    itself pass no environment; their messages go to this module's logger.
+    """
+    try:
+        sink = ctypes.cast(env, ctypes.py_object).value if env else None
+        if isinstance(sink, _FmuLog):
+            sink.message(int(status), _text(category), _text(message))
+        else:
+            log.info("FMU %s [%s]: %s", _text(instance_name),
+                     _STATUS[status] if 0 <= status < len(_STATUS) else status, _text(message))
+    except Exception:  # never let an exception cross into the FMU  # pragma: no cover
+        pass
+
+
+_FMI2_LOGGER = _fmi2.fmi2CallbackLoggerTYPE(_on_fmi2_log)
+# libc allocators passed as plain C pointers: no Python on the FMU's allocations
+_CALLOC = _fmi2.fmi2CallbackAllocateMemoryTYPE(ctypes.cast(fmpy.calloc, c_void_p).value)
+_FREE = _fmi2.fmi2CallbackFreeMemoryTYPE(ctypes.cast(fmpy.free, c_void_p).value)
+
+
+# ------------------------------------------------------------------------- buffers
+class _Group:
+    """A contiguous block of ``v`` of one FMI type and the arguments of its Get/Set call.
+
+    The call arguments are prebuilt ctypes objects (instance handle, value references,
+    counts, value buffer), passed to ctypes functions that have no ``argtypes``: ctypes
+    then converts nothing, which halves the cost of a call. In the all-real layout the
+    value buffer is a view into ``v`` itself; otherwise a C array that ``load``/``store``
+    copy from/to ``v`` with one slice assignment.
+    """
+
+    def __init__(self, unit: "FmuUnit", fmi_type: str, indices: Sequence[int],
+                 slots: Sequence[_Slot]):
+        self.fmi_type = fmi_type
+        self.ctype = ctype = unit._ctype(fmi_type)
+        self.start = indices[0]
+        self.stop = indices[-1] + 1
+        if list(indices) != list(range(self.start, self.stop)):  # pragma: no cover
+            raise AssertionError("value block is not contiguous")  # see describe_fmu
+        vrs = [s.vr for s in slots if s.element == 0]
+        self.nvr = len(vrs)
+        self.nvalues = self.stop - self.start
+        self.vr = (c_uint * self.nvr)(*vrs)
+        if unit._all_real:
+            self.buf = (c_double * self.nvalues).from_buffer(unit.v, 8 * self.start)
+            self.copy = False
+        else:
+            self.buf = (ctype * self.nvalues)()
+            self.copy = True
+        self.setter, self.getter = unit._accessors(fmi_type)
+        if unit._fmi3:
+            self.args = (unit._comp, self.vr, c_size_t(self.nvr), self.buf,
+                         c_size_t(self.nvalues))
+        else:
+            self.args = (unit._comp, self.vr, c_size_t(self.nvr), self.buf)
+        self.bool2 = fmi_type == "Boolean" and not unit._fmi3  # FMI 2.0 boolean is an int
+
+    def load(self, v) -> None:
+        """``v`` -> C buffer (before a Set call)."""
+        vals = v[self.start:self.stop]
+        if self.ctype is c_char_p:
+            self.buf[:] = [str(s).encode("utf-8") for s in vals]
+        else:
+            self.buf[:] = vals
+
+    def store(self, v) -> None:
+        """C buffer -> ``v`` (after a Get call)."""
+        if self.ctype is c_char_p:
+            v[self.start:self.stop] = [_text(s) for s in self.buf]
+        elif self.bool2:
+            v[self.start:self.stop] = [x != 0 for x in self.buf]
+        else:
+            v[self.start:self.stop] = self.buf[:]
+
+
+class _SavedState:
+    """A state returned by ``FmuUnit.get_state``: FMU state handle + copy of ``v``.
+
+    When the master drops it, the unit frees its FMU memory.
+    """
+
+    __slots__ = ("ptr", "values", "_unit", "__weakref__")
+
+    def __init__(self, unit: "FmuUnit", ptr: int, values):
+        self.ptr = ptr
+        self.values = values
+        self._unit = weakref.ref(unit)
+
+    def __del__(self):
+        unit = self._unit()
+        if unit is not None and self.ptr:
+            unit._release_state(self.ptr)
+        self.ptr = None
+
+
+# ------------------------------------------------------------------------ the unit
+class FmuUnit(Unit):
+    """A co-simulation FMU (FMI 2.0 or 3.0) as a unit; see the module docstring.
+
+    ``fmu`` is a path or an ``FmuArchive`` (shared between instances of one FMU).
+    ``locals`` chooses the local variables exposed (and refreshed after every step):
+    all (default), none, or the named ones. ``logging_on`` asks the FMU for debug
+    messages (they go to the ``logging`` module).
+    """
+
+    type_name = "oisi.cosim.fmu"
+
+    def __init__(self, name: str, fmu: str | Path | FmuArchive, *,
+                 locals: bool | Iterable[str] = True, logging_on: bool = False,
+                 validate: bool = True):
+        if isinstance(fmu, FmuArchive):
+            archive, self._owns_archive = fmu, False
+        else:
+            archive, self._owns_archive = FmuArchive(fmu, validate=validate), True
+        self.archive = archive
+        self.path = archive.path
+        md = archive.model_description
+        self.model_description = md
+        src = str(self.path)
+        try:
+            iface = describe_fmu(md, source=src, locals=locals)
+        except FmuError:
+            self._close_archive()
+            raise
+        self.variables = iface.variables  # per instance: shadows the class attribute
+        self.feedthrough = iface.feedthrough
+        self._slots = iface.slots
+        super().__init__(name)
+        self.fmi_version = archive.fmi_version
+        self._fmi3 = self.fmi_version == 3
+        self._types = _FMI3_TYPES if self._fmi3 else _FMI2_TYPES
+        cs = md.coSimulation
+        self._can_state = bool(cs.canGetAndSetFMUstate)
+        self._logging_on = bool(logging_on)
+        self._log = _FmuLog(name)
+        self._comp = c_void_p()  # the FMU instance; set by instantiate, read by the hot path
+        self._instantiated = False
+        self._initialized = False
+        self._terminated = False
+        self._broken = 0         # worst error status returned so far (3 error, 4 fatal)
+        self._live: "weakref.WeakSet[_SavedState]" = weakref.WeakSet()
+        self._callbacks = None
+
+        slave_cls = _fmi3.FMU3Slave if self._fmi3 else _fmi2.FMU2Slave
+        try:
+            self._slave = slave_cls(guid=md.guid, modelIdentifier=archive.model_identifier,
+                                    unzipDirectory=str(archive.unzip_dir), instanceName=name)
+        except Exception as exc:
+            self._close_archive()
+            raise FmuError(f"cannot load the FMU's binary {archive.library_member}: {exc}",
+                           source=src) from None
+        self._build_buffers()
+        self._bind_hot_path()
+
+    # ----------------------------------------------------------------- buffers
+    def _raw(self, name: str):
+        """A private ctypes function object for ``name``, without ``argtypes`` (callers
+        pass ctypes objects); fmpy's own function objects stay untouched."""
+        f = self._slave.dll[name]
+        f.restype = c_int
+        return f
+
+    def _ctype(self, fmi_type: str):
+        return next(c for (suffix, c, _) in self._types.values() if suffix == fmi_type)
+
+    def _accessors(self, fmi_type: str):
+        if fmi_type not in self._setters:
+            p = "fmi3" if self._fmi3 else "fmi2"
+            self._setters[fmi_type] = self._raw(f"{p}Set{fmi_type}")
+            self._getters[fmi_type] = self._raw(f"{p}Get{fmi_type}")
+        return self._setters[fmi_type], self._getters[fmi_type]
+
+    def _groups(self, indices: Sequence[int]) -> list[_Group]:
+        """Split consecutive indices of ``v`` into runs of one FMI type."""
+        slots = self._slots
+        out: list[_Group] = []
+        run: list[int] = []
+        for i in indices:
+            if run and slots[i].fmi_type != slots[run[-1]].fmi_type:
+                out.append(_Group(self, slots[run[0]].fmi_type, run, [slots[j] for j in run]))
+                run = []
+            run.append(i)
+        if run:
+            out.append(_Group(self, slots[run[0]].fmi_type, run, [slots[j] for j in run]))
+        return out
+
+    def _build_buffers(self) -> None:
+        n = len(self.variables)
+        by = {c: [v.index for v in self.variables if v.causality is c] for c in _BLOCK_ORDER}
+        self._all_real = all(s.fmi_type in _REAL64 for s in self._slots)
+        if self._all_real:
+            v = (c_double * max(n, 1))()
+            for var in self.variables:
+                v[var.index] = var.start if var.start is not None else 0.0
+            self.v = v  # type: ignore[assignment]
+        else:
+            self.v = [var.start if var.start is not None
+                      else {VarType.REAL: 0.0, VarType.INTEGER: 0, VarType.BOOLEAN: False,
+                            VarType.STRING: ""}[var.type] for var in self.variables]
+        self._setters: dict[str, Any] = {}
+        self._getters: dict[str, Any] = {}
+        self._in_groups = self._groups(by[Causality.INPUT])
+        self._out_groups = self._groups(by[Causality.OUTPUT] + by[Causality.LOCAL])
+        self._all_groups = self._groups(list(range(n)))
+
+    def _push(self, groups: Sequence[_Group], t: float | None) -> None:
+        """Values of ``v`` -> FMU, one Set call per group."""
+        v = self.v
+        for g in groups:
+            if g.copy:
+                g.load(v)
+            st = g.setter(*g.args)
+            if st > 1:
+                self._fail(f"Set{g.fmi_type}", st, t)
+
+    def _pull(self, groups: Sequence[_Group], t: float | None) -> None:
+        """FMU -> ``v``, one Get call per group."""
+        v = self.v
+        for g in groups:
+            st = g.getter(*g.args)
+            if st > 1:
+                self._fail(f"Get{g.fmi_type}", st, t)
+            if g.copy:
+                g.store(v)
+
+    # ---------------------------------------------------------------- hot path
+    def _bind_hot_path(self) -> None:
+        """Build ``do_step`` and ``update_outputs`` as closures over prebuilt arguments.
+
+        They are instance attributes (the master binds ``unit.do_step`` once, before
+        ``setup``): everything they touch exists now; the instance handle is the
+        ``c_void_p`` object ``self._comp`` whose value ``setup`` fills in.
+        """
+        comp = self._comp
+        fail = self._fail
+        fmi3 = self._fmi3
+        ct, ch = c_double(), c_double()  # time and step of the current doStep
+        # a state saved at t may be restored after a step from t: never promise otherwise
+        no_prior = (c_bool if fmi3 else c_int)(not self._can_state)
+        step_fn = self._raw("fmi3DoStep" if fmi3 else "fmi2DoStep")
+        step_name = "fmi3DoStep" if fmi3 else "fmi2DoStep"
+        if fmi3:
+            event, terminate, early, last = c_bool(), c_bool(), c_bool(), c_double()
+            step_args = (comp, ct, ch, no_prior, byref(event), byref(terminate), byref(early),
+                         byref(last))
+        else:
+            step_args = (comp, ct, ch, no_prior)
+
+        in_groups, out_groups = self._in_groups, self._out_groups
+        if self._all_real and len(in_groups) <= 1 and len(out_groups) <= 1:
+            # the common case: one Set from the input block of v, one Get into the output
+            # block; no Python loop, no copy
+            gi = in_groups[0] if in_groups else None
+            go = out_groups[0] if out_groups else None
+            set_fn, set_args = (gi.setter, gi.args) if gi else (None, ())
+            get_fn, get_args = (go.getter, go.args) if go else (None, ())
+            set_name = "fmi3SetFloat64" if fmi3 else "fmi2SetReal"
+            get_name = "fmi3GetFloat64" if fmi3 else "fmi2GetReal"
+            if gi is None:
+                def set_fn(*_):  # noqa: F811 - no input to set
+                    return 0
+            if go is None:
+                def get_fn(*_):  # noqa: F811 - no output to get
+                    return 0
+
+            if fmi3:
+                def do_step(t, h):
+                    st = set_fn(*set_args)
+                    if st > 1:
+                        fail(set_name, st, t)
+                    ct.value = t
+                    ch.value = h
+                    st = step_fn(*step_args)
+                    if st or early.value or terminate.value:
+                        if st == 2 or (st < 2 and early.value):
+                            return False
+                        fail(step_name, st if st > 1 else -1, t)
+                    st = get_fn(*get_args)
+                    if st > 1:
+                        fail(get_name, st, t)
+                    return True
+            else:
+                def do_step(t, h):
+                    st = set_fn(*set_args)
+                    if st > 1:
+                        fail(set_name, st, t)
+                    ct.value = t
+                    ch.value = h
+                    st = step_fn(*step_args)
+                    if st > 1:
+                        if st == 2:
+                            return False
+                        fail(step_name, st, t)
+                    st = get_fn(*get_args)
+                    if st > 1:
+                        fail(get_name, st, t)
+                    return True
+
+            def update_outputs(t):
+                st = set_fn(*set_args)
+                if st > 1:
+                    fail(set_name, st, t)
+                st = get_fn(*get_args)
+                if st > 1:
+                    fail(get_name, st, t)
+        else:
+            push, pull = self._push, self._pull
+
+            if fmi3:
+                def do_step(t, h):
+                    push(in_groups, t)
+                    ct.value = t
+                    ch.value = h
+                    st = step_fn(*step_args)
+                    if st or early.value or terminate.value:
+                        if st == 2 or (st < 2 and early.value):
+                            return False
+                        fail(step_name, st if st > 1 else -1, t)
+                    pull(out_groups, t)
+                    return True
+            else:
+                def do_step(t, h):
+                    push(in_groups, t)
+                    ct.value = t
+                    ch.value = h
+                    st = step_fn(*step_args)
+                    if st > 1:
+                        if st == 2:
+                            return False
+                        fail(step_name, st, t)
+                    pull(out_groups, t)
+                    return True
+
+            def update_outputs(t):
+                push(in_groups, t)
+                pull(out_groups, t)
+
+        do_step.__doc__ = FmuUnit.do_step.__doc__
+        update_outputs.__doc__ = FmuUnit.update_outputs.__doc__
+        self.do_step = do_step  # type: ignore[method-assign]
+        self.update_outputs = update_outputs  # type: ignore[method-assign]
+
+    def _fail(self, what: str, status: int, t: float | None):
+        """Raise the ``SimulationError`` for a failed FMI call (status -1: FMU asked to stop)."""
+        if status == -1:
+            msg = f"{what}: the FMU requested the end of the simulation (terminateSimulation)"
+            self._broken = max(self._broken, 3)
+        else:
+            label = _STATUS[status] if 0 <= status < len(_STATUS) else f"status {status}"
+            msg = f"{what} returned {label}"
+            if status >= 3:
+                self._broken = max(self._broken, min(status, 4))
+        detail = self._log.take()
+        if detail:
+            msg += f": {detail}"
+        raise SimulationError(f"FMU {self.path.name}: {msg}", unit=self.name, time=t)
+
+    # -------------------------------------------------------------- life cycle
+    def setup(self, parameters: Mapping[str, Any]) -> None:
+        """Instantiate the FMU and set parameter and start values (names -> values)."""
+        self._instantiate()
+        pending: dict[int, int] = {}  # vr -> index of the first element, for array variables
+        for name, value in parameters.items():
+            i = self._index.get(name)
+            if i is None:
+                raise FmuError(f"FMU {self.path.name} has no variable '{name}'",
+                               field=f"parameters.{name}")
+            var, slot = self.variables[i], self._slots[i]
+            if var.causality is Causality.INPUT:
+                self.v[i] = value  # set in initialization mode
+                continue
+            if not slot.settable:
+                raise FmuError(f"'{name}' of FMU {self.path.name} cannot be set (causality "
+                               f"{slot.fmi_causality}, variability {var.default_variability})",
+                               field=f"parameters.{name}")
+            self.v[i] = value
+            pending.setdefault(slot.vr, i - slot.element)
+        for vr, first in pending.items():
+            try:
+                self._set_variable(first, None)
+            except SimulationError as exc:
+                name = self.variables[first].name.split("[")[0]
+                raise FmuError(f"FMU {self.path.name} refused the value of '{name}': "
+                               f"{exc}", field=f"parameters.{name}") from None
+
+    def _instantiate(self) -> None:
+        if self._instantiated:
+            return
+        md = self.model_description
+        try:
+            if self._fmi3:
+                self._slave.instantiate(visible=False, loggingOn=self._logging_on,
+                                        eventModeUsed=False, earlyReturnAllowed=False,
+                                        logMessage=self._log.fmi3)
+            else:
+                cb = _fmi2.fmi2CallbackFunctions()
+                cb.logger = _FMI2_LOGGER
+                cb.allocateMemory = _CALLOC
+                cb.freeMemory = _FREE
+                cb.stepFinished = _fmi2.fmi2StepFinishedTYPE()
+                cb.componentEnvironment = id(self._log)  # see _on_fmi2_log
+                try:  # fmpy's native proxy formats variadic messages
+                    from fmpy.logging import addLoggerProxy
+                    addLoggerProxy(byref(cb))
+                except Exception:  # pragma: no cover - no proxy on this platform
+                    pass
+                self._callbacks = cb  # the FMU may keep the pointer: keep the struct alive
+                self._slave.instantiate(visible=False, callbacks=cb, loggingOn=self._logging_on)
+        except Exception as exc:
+            detail = self._log.take()
+            raise FmuError(f"instantiating {md.modelName} failed: {exc}"
+                           + (f" ({detail})" if detail else ""), source=str(self.path)) from None
+        self._comp.value = self._slave.component
+        self._instantiated = True
+
+    def initialize(self, t0: float) -> None:
+        """Enter and exit initialization mode at ``t0`` [s] with the current inputs."""
+        self._instantiate()
+        s = self._slave
+        try:
+            if self._fmi3:
+                s.fmi3EnterInitializationMode(self._comp, False, 0.0, t0, False, 0.0)
+            else:
+                s.fmi2SetupExperiment(self._comp, 0, 0.0, t0, 0, 0.0)
+                s.fmi2EnterInitializationMode(self._comp)
+        except FMICallException as exc:
+            self._fail(exc.function, exc.status, t0)
+        self._push(self._in_groups, t0)
+        try:
+            if self._fmi3:
+                s.fmi3ExitInitializationMode(self._comp)
+            else:
+                s.fmi2ExitInitializationMode(self._comp)
+        except FMICallException as exc:
+            self._fail(exc.function, exc.status, t0)
+        self._initialized = True
+        self._pull(self._all_groups, t0)
+
+    def do_step(self, t: float, h: float) -> bool:
+        """Set the inputs, advance the FMU from ``t`` to ``t + h`` [s], get the outputs.
+
+        Returns ``False`` when the FMU discards the step. (Replaced per instance by a
+        closure over preallocated buffers, see ``_bind_hot_path``.)
+        """
+        raise NotImplementedError  # pragma: no cover - replaced in __init__
+
+    def update_outputs(self, t: float) -> None:
+        """Set the inputs and read the outputs again at the same instant ``t`` [s]."""
+        raise NotImplementedError  # pragma: no cover - replaced in __init__
+
+    def terminate(self) -> None:
+        """fmi2Terminate/fmi3Terminate and free the instance, also after errors; unload."""
+        if self._terminated:
+            return
+        self._terminated = True
+        s = self._slave
+        try:
+            if self._instantiated and self._broken < 4:
+                if self._initialized and self._broken < 3:
+                    st = (s.dll.fmi3Terminate if self._fmi3 else s.dll.fmi2Terminate)(self._comp)
+                    if st > 1:
+                        log.warning("unit %s: terminate returned %s %s", self.name,
+                                    _STATUS[st] if st < len(_STATUS) else st, self._log.take())
+                self._free_states()
+                (s.dll.fmi3FreeInstance if self._fmi3 else s.dll.fmi2FreeInstance)(self._comp)
+        finally:
+            self._comp.value = None
+            self._instantiated = False
+            if self._broken < 4:
+                try:
+                    s.freeLibrary()
+                except Exception:  # pragma: no cover - best effort
+                    pass
+            self._close_archive()
+
+    def _close_archive(self) -> None:
+        if self._owns_archive:
+            self.archive.close()
+
+    # ------------------------------------------------------------------ values
+    def set_value(self, name: str, value: Any) -> None:
+        """Write a variable from outside a step: inputs (sent at the next step) and
+        parameters (sent to the FMU at once; fixed ones only before initialization)."""
+        i = self._index[name]
+        var, slot = self.variables[i], self._slots[i]
+        if var.causality is Causality.INPUT:
+            self.v[i] = value
+            return
+        if var.causality is not Causality.PARAMETER or not slot.settable:
+            raise FmuError(f"'{name}' of FMU {self.path.name} is a {slot.fmi_causality} "
+                           "and cannot be set", field=name)
+        if self._initialized and var.default_variability != "tunable":
+            raise FmuError(f"parameter '{name}' of FMU {self.path.name} is "
+                           f"{var.default_variability}; it cannot change during a run",
+                           field=name)
+        self.v[i] = value
+        if self._instantiated:
+            self._set_variable(i - slot.element, None)
+
+    def _set_variable(self, first: int, t: float | None) -> None:
+        """Send the variable (all elements of an array) starting at index ``first``."""
+        slot = self._slots[first]
+        ctype = self._ctype(slot.fmi_type)
+        vals = [self.v[first + e] for e in range(slot.size)]
+        if ctype is c_char_p:
+            vals = [str(x).encode("utf-8") for x in vals]
+        buf = (ctype * slot.size)(*vals)
+        vr = (c_uint * 1)(slot.vr)
+        setter, _ = self._accessors(slot.fmi_type)
+        if self._fmi3:
+            st = setter(self._comp, vr, c_size_t(1), buf, c_size_t(slot.size))
+        else:
+            st = setter(self._comp, vr, c_size_t(1), buf)
+        if st > 1:
+            self._fail(f"Set{slot.fmi_type}({self.variables[first].name})", st, t)
+
+    # ------------------------------------------------------------------- state
+    @property
+    def supports_state(self) -> bool:
+        """True when the FMU can save and restore its state (canGetAndSetFMUstate)."""
+        return self._can_state
+
+    def get_state(self) -> _SavedState:
+        """Save the FMU state (fmi2GetFMUstate/fmi3GetFMUState) and a copy of ``v``."""
+        if not self._can_state:
+            raise NotImplementedError(f"FMU {self.path.name} cannot save its state "
+                                      "(canGetAndSetFMUstate is false)")
+        ptr = c_void_p()
+        fn = self._slave.dll.fmi3GetFMUState if self._fmi3 else self._slave.dll.fmi2GetFMUstate
+        st = fn(self._comp, byref(ptr))
+        if st > 1:
+            self._fail("GetFMUstate", st, None)
+        values = bytes(self.v) if self._all_real else list(self.v)
+        saved = _SavedState(self, ptr.value, values)
+        self._live.add(saved)
+        return saved
+
+    def set_state(self, state: _SavedState) -> None:
+        """Restore a state saved by ``get_state`` of this unit."""
+        if not isinstance(state, _SavedState) or state._unit() is not self or not state.ptr:
+            raise SimulationError("set_state: not a live state of this unit", unit=self.name)
+        fn = self._slave.dll.fmi3SetFMUState if self._fmi3 else self._slave.dll.fmi2SetFMUstate
+        st = fn(self._comp, c_void_p(state.ptr))
+        if st > 1:
+            self._fail("SetFMUstate", st, None)
+        if self._all_real:
+            ctypes.memmove(self.v, state.values, len(state.values))
+        else:
+            self.v[:] = state.values
+
+    def _release_state(self, ptr: int) -> None:
+        if self._instantiated and not self._terminated:
+            fn = self._slave.dll.fmi3FreeFMUState if self._fmi3 else \
+                self._slave.dll.fmi2FreeFMUstate
+            fn(self._comp, byref(c_void_p(ptr)))
+
+    def _free_states(self) -> None:
+        fn = self._slave.dll.fmi3FreeFMUState if self._fmi3 else self._slave.dll.fmi2FreeFMUstate
+        ptrs = []
+        for saved in list(self._live):
+            if saved.ptr:
+                ptrs.append(saved.ptr)
+                saved.ptr = None
+        for p in ptrs:
+            fn(self._comp, byref(c_void_p(p)))
+
+    def __repr__(self) -> str:
+        return f"<FmuUnit {self.name!r} ({self.path.name}, FMI {self.fmi_version})>"
