@@ -74,6 +74,34 @@ class Intrinsics:
         yd = yn * radial + p1 * (r2 + 2.0 * yn * yn) + 2.0 * p2 * xn * yn
         return xd, yd
 
+    def undistort_normalized(self, xd: np.ndarray, yd: np.ndarray,
+                             max_iter: int = 50, tol: float = 1e-13) -> tuple[np.ndarray, np.ndarray]:
+        """Inverse of ``distort_normalized`` by fixed-point iteration (OpenCV's scheme),
+        run until the update is below ``tol``; exact to round-off for the mild
+        distortion of the D405 (checked in the tests by a round trip)."""
+        if not self.has_distortion:
+            return xd, yd
+        k1, k2, p1, p2, k3 = self.dist
+        x, y = xd.copy(), yd.copy()
+        for _ in range(max_iter):
+            r2 = x * x + y * y
+            radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+            dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x)
+            dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y
+            xn = (xd - dx) / radial
+            yn = (yd - dy) / radial
+            step = max(float(np.max(np.abs(xn - x))), float(np.max(np.abs(yn - y))))
+            x, y = xn, yn
+            if step < tol:
+                break
+        return x, y
+
+    def undistort_pixels(self, uv: np.ndarray) -> np.ndarray:
+        """Ideal (undistorted) pixel coordinates of observed pixels ``uv`` ``(N, 2)``."""
+        x, y = self.undistort_normalized((uv[:, 0] - self.cx) / self.fx,
+                                         (uv[:, 1] - self.cy) / self.fy)
+        return np.column_stack((self.fx * x + self.cx, self.fy * y + self.cy))
+
     def project(self, X_C: np.ndarray) -> np.ndarray:
         """Pixel coordinates ``(N, 2)`` of points ``X_C`` ``(N, 3)`` [m] in the camera frame.
 

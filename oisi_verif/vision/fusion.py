@@ -164,7 +164,7 @@ def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
         mk = markers.get(det.marker_id)
         if mk is None:
             continue
-        area = 0.5 * abs(np.cross(det.corners[2] - det.corners[0], det.corners[3] - det.corners[1]))
+        area = _image_area(det.corners)
         if best is None or area > best[0]:
             best = (area, det, mk)
     if best is None:
@@ -211,6 +211,8 @@ def fuse(views, markers: dict[int, MarkerSpec], T_E_W: np.ndarray,
                 continue
             for cand in marker_pose_candidates(det.corners, mk.size, v.camera.intrinsics):
                 starts.append(chain_eq5(T_E_W, v.camera.T_C_E, cand.T_M_C @ inv_T(mk.T_M_G)))
+    # IPPE returns NaN for the second solution of a fronto-parallel square: drop those
+    starts = [T for T in starts if np.all(np.isfinite(T))]
     if not starts:
         return None
     costs = [float(np.sum(_residuals(T, data) ** 2)) for T in starts]

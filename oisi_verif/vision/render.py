@@ -5,7 +5,7 @@ Geometry. The label lies on a plane, so (without lens distortion) texture pixels
 image pixels by the homography ``H`` fixed by the four projected corners of the black
 square; ``cv2.warpPerspective`` samples the texture at ``H^-1`` of every destination
 pixel (bilinear). With distortion, each destination pixel is first undistorted
-(``cv2.undistortPointsIter``) and ``cv2.remap`` samples the texture at ``H^-1`` of it.
+(``Intrinsics.undistort_pixels``) and ``cv2.remap`` samples the texture at ``H^-1`` of it.
 
 Half-pixel convention. OpenCV places integer pixel coordinates at pixel *centres*, in
 the image as in the texture. A texture of ``n`` cells of ``c`` pixels, with a quiet zone
@@ -195,10 +195,7 @@ class Renderer:
 
     @staticmethod
     def _undistort_px(intr, uv: np.ndarray) -> np.ndarray:
-        crit = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 40, 1e-10)
-        out = cv2.undistortPointsIter(uv.reshape(-1, 1, 2).astype(np.float64), intr.K,
-                                      intr.dist_coeffs, None, intr.K, crit)
-        return out.reshape(-1, 2)
+        return intr.undistort_pixels(np.asarray(uv, dtype=np.float64))
 
     def _shading(self, intr, T_C_W, scene, it: _Item, bbox, T_E_W) -> np.ndarray:
         """Electron rate per unit reflectance [e-/s] on the region: illuminance of the
