@@ -117,6 +117,14 @@ _CAUSALITY = {
 _BLOCK_ORDER = (Causality.PARAMETER, Causality.INPUT, Causality.OUTPUT, Causality.LOCAL)
 
 
+def _fmu_error(message: str, path: str) -> FmuError:
+    """An ``FmuError`` whose message starts with the FMU file, also in ``detail`` (which
+    callers re-raise under the scenario's file and field)."""
+    err = FmuError(message, source=path)
+    err.detail = f"{path}: {message}"
+    return err
+
+
 # ---------------------------------------------------------------------------- archive
 class FmuArchive:
     """An FMU file, checked, read and extracted once.
@@ -130,31 +138,31 @@ class FmuArchive:
         self.path = Path(path)
         src = str(self.path)
         if not self.path.exists():
-            raise FmuError("FMU file not found", source=src)
+            raise _fmu_error("FMU file not found", src)
         if self.path.is_dir():
-            raise FmuError("expected an .fmu file (a zip archive), got a directory", source=src)
+            raise _fmu_error("expected an .fmu file (a zip archive), got a directory", src)
         if not zipfile.is_zipfile(self.path):
-            raise FmuError("not an FMU: the file is not a zip archive (corrupt or truncated?)",
-                           source=src)
+            raise _fmu_error("not an FMU: the file is not a zip archive (corrupt or "
+                             "truncated?)", src)
         try:
             with zipfile.ZipFile(self.path) as zf:
                 names = zf.namelist()
         except (zipfile.BadZipFile, OSError) as exc:
-            raise FmuError(f"corrupt FMU archive: {exc}", source=src) from None
+            raise _fmu_error(f"corrupt FMU archive: {exc}", src) from None
         if "modelDescription.xml" not in names:
-            raise FmuError("not an FMU: the archive has no modelDescription.xml", source=src)
+            raise _fmu_error("not an FMU: the archive has no modelDescription.xml", src)
         self.model_description = _read_model_description(self.path, validate)
         md = self.model_description
         major = md.fmiMajorVersion
         if major not in (2, 3):
-            raise FmuError(f"FMI {md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)",
-                           source=src)
+            raise _fmu_error(f"FMI {md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)",
+                             src)
         if md.coSimulation is None:
             kinds = [k for k, i in (("model exchange", md.modelExchange),
                                     ("scheduled execution", md.scheduledExecution)) if i]
-            raise FmuError("the FMU does not support co-simulation (it offers "
-                           f"{' and '.join(kinds) or 'no interface'}); oisi-verif runs "
-                           "co-simulation FMUs only", source=src)
+            raise _fmu_error("the FMU does not support co-simulation (it offers "
+                             f"{' and '.join(kinds) or 'no interface'}); oisi-verif runs "
+                             "co-simulation FMUs only", src)
         self.fmi_version = major
         self.model_identifier = md.coSimulation.modelIdentifier
         platform = fmpy.platform if major == 2 else fmpy.platform_tuple
@@ -165,16 +173,16 @@ class FmuArchive:
                            if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[1]})
             extra = " and ships sources only" if any(n.startswith("sources/") for n in names) \
                 and not have else ""
-            raise FmuError(f"no binary for this platform: expected {self.library_member}; "
-                           f"the FMU has binaries for {', '.join(have) or 'no platform'}{extra}",
-                           source=src)
+            raise _fmu_error(f"no binary for this platform: expected {self.library_member}; "
+                             f"the FMU has binaries for {', '.join(have) or 'no platform'}"
+                             f"{extra}", src)
         self.unzip_dir = Path(tempfile.mkdtemp(prefix=f"oisi-fmu-{self.model_identifier}-"))
         self._cleanup = weakref.finalize(self, shutil.rmtree, str(self.unzip_dir), True)
         try:
             fmpy.extract(str(self.path), str(self.unzip_dir))
         except Exception as exc:  # zipfile.BadZipFile (bad CRC), OSError, illegal paths
             self.close()
-            raise FmuError(f"corrupt FMU archive, cannot extract it: {exc}", source=src) from None
+            raise _fmu_error(f"corrupt FMU archive, cannot extract it: {exc}", src) from None
 
     def close(self) -> None:
         """Remove the extracted files (idempotent)."""
@@ -195,9 +203,9 @@ def _read_model_description(path: Path, validate: bool) -> ModelDescription:
         try:
             return read_model_description(src, validate=False)
         except Exception as exc2:
-            raise FmuError(f"cannot read modelDescription.xml: {exc2}", source=src) from None
+            raise _fmu_error(f"cannot read modelDescription.xml: {exc2}", src) from None
     except Exception as exc:
-        raise FmuError(f"cannot read modelDescription.xml: {exc}", source=src) from None
+        raise _fmu_error(f"cannot read modelDescription.xml: {exc}", src) from None
 
 
 # ------------------------------------------------------------------------- interface
@@ -317,8 +325,8 @@ def describe_fmu(md: ModelDescription, *, source: str | None = None,
         try:
             starts = _parse_start(mv.start, vtype, size)
         except ValueError:
-            raise FmuError(f"variable '{mv.name}': start value {mv.start!r} is not a "
-                           f"{vtype.value}", source=source) from None
+            msg = f"variable '{mv.name}': start value {mv.start!r} is not a {vtype.value}"
+            raise (_fmu_error(msg, source) if source else FmuError(msg)) from None
         desc = mv.description or ""
         if shape:
             element_names = [f"{mv.name}[{','.join(map(str, idx))}]"
@@ -328,8 +336,8 @@ def describe_fmu(md: ModelDescription, *, source: str | None = None,
         for e, (ename, start) in enumerate(zip(element_names, starts)):
             var = Variable(ename, causality, vtype, unit, start, desc, variability)
             slot = _Slot(int(mv.valueReference), fmi_type, e, size, settable, caus)
-            entries.append((_BLOCK_ORDER.index(causality), type_rank[fmi_type], order * 1_000_000 + e,
-                            var, slot, mv))
+            entries.append((_BLOCK_ORDER.index(causality), type_rank[fmi_type],
+                            order * 1_000_000 + e, var, slot, mv))
     entries.sort(key=lambda t: (t[0], t[1], t[2]))
     variables = tuple(var.with_index(i) for i, (_, _, _, var, _, _) in enumerate(entries))
     slots = tuple(slot for _, _, _, _, slot, _ in entries)
@@ -387,14 +395,14 @@ def _text(b: bytes | None) -> str:
 
 
 def _on_fmi2_log(env, instance_name, status, category, message):
-    """The FMI 2.0 logger: routes a message to the ``_FmuLog`` whose address is ``env``.
+    """The FMI 2.0 logger: routes a message to the live ``_FmuLog`` registered under ``env``.
 
     fmpy's native proxy formats the variadic message first. Instances created by fmpy
     itself pass no environment; their messages go to this module's logger.
     """
     try:
-        sink = ctypes.cast(env, ctypes.py_object).value if env else None
-        if isinstance(sink, _FmuLog):
+        sink = _LOG_SINKS.get(env) if env else None
+        if sink is not None:
             sink.message(int(status), _text(category), _text(message))
         else:
             log.info("FMU %s [%s]: %s", _text(instance_name),
@@ -403,6 +411,12 @@ def _on_fmi2_log(env, instance_name, status, category, message):
         pass
 
 
+#: The FMI 2.0 logger is one C callback for every instance, so it finds an instance's
+#: sink by the key passed as ``componentEnvironment``. A weak table (never a raw object
+#: pointer): an FMU that outlives its unit (left allocated after fmi2Fatal) can then
+#: still log safely. This is the one process-wide table of the engine; it holds nothing
+#: that affects results.
+_LOG_SINKS: "weakref.WeakValueDictionary[int, _FmuLog]" = weakref.WeakValueDictionary()
 _FMI2_LOGGER = _fmi2.fmi2CallbackLoggerTYPE(_on_fmi2_log)
 # libc allocators passed as plain C pointers: no Python on the FMU's allocations
 _CALLOC = _fmi2.fmi2CallbackAllocateMemoryTYPE(ctypes.cast(fmpy.calloc, c_void_p).value)
@@ -538,8 +552,8 @@ class FmuUnit(Unit):
                                     unzipDirectory=str(archive.unzip_dir), instanceName=name)
         except Exception as exc:
             self._close_archive()
-            raise FmuError(f"cannot load the FMU's binary {archive.library_member}: {exc}",
-                           source=src) from None
+            raise _fmu_error(f"cannot load the FMU's binary {archive.library_member}: {exc}",
+                             src) from None
         self._build_buffers()
         self._bind_hot_path()
 
@@ -789,6 +803,7 @@ class FmuUnit(Unit):
                 cb.allocateMemory = _CALLOC
                 cb.freeMemory = _FREE
                 cb.stepFinished = _fmi2.fmi2StepFinishedTYPE()
+                _LOG_SINKS[id(self._log)] = self._log
                 cb.componentEnvironment = id(self._log)  # see _on_fmi2_log
                 try:  # fmpy's native proxy formats variadic messages
                     from fmpy.logging import addLoggerProxy
@@ -799,8 +814,8 @@ class FmuUnit(Unit):
                 self._slave.instantiate(visible=False, callbacks=cb, loggingOn=self._logging_on)
         except Exception as exc:
             detail = self._log.take()
-            raise FmuError(f"instantiating {md.modelName} failed: {exc}"
-                           + (f" ({detail})" if detail else ""), source=str(self.path)) from None
+            raise _fmu_error(f"instantiating {md.modelName} failed: {exc}"
+                             + (f" ({detail})" if detail else ""), str(self.path)) from None
         self._comp.value = self._slave.component
         self._instantiated = True
 
