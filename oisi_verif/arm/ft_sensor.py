@@ -29,9 +29,11 @@ zero. With ``tare_samples = 0`` the given ``zero_shift_est`` is used instead.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.signal import butter, sosfilt_zi
 
 from .dynamics import cross
@@ -87,93 +89,200 @@ def shift_wrench(w: np.ndarray, r: np.ndarray) -> np.ndarray:
     return np.concatenate([f, w[3:] - cross(r, f)])
 
 
-class FTSensorModel:
-    """Sample-by-sample sensor + processing. Deep-copyable (the unit's rollback state)."""
+@njit(cache=True)
+def _rot_wxyz(q, R):
+    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    w, x, y, z = q[0] / n, q[1] / n, q[2] / n, q[3] / n
+    R[0, 0] = 1 - 2 * (y * y + z * z)
+    R[0, 1] = 2 * (x * y - w * z)
+    R[0, 2] = 2 * (x * z + w * y)
+    R[1, 0] = 2 * (x * y + w * z)
+    R[1, 1] = 1 - 2 * (x * x + z * z)
+    R[1, 2] = 2 * (y * z - w * x)
+    R[2, 0] = 2 * (x * z - w * y)
+    R[2, 1] = 2 * (y * z + w * x)
+    R[2, 2] = 1 - 2 * (x * x + y * y)
 
-    def __init__(self, p: FTSensorParams, rng: np.random.Generator):
+
+@njit(cache=True)
+def _cross(a, b, out):
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@njit(cache=True)
+def _sample_kernel(flags, inp, noise, P, sos, zi, zi_unit, out):
+    """One sample. ``inp`` = wrench (6), tool position (3, unused), quaternion w,x,y,z (4),
+    tool acceleration (6). ``P`` = m, m_est, g (3), com (3), com_est (3), r_t (3), shift (6),
+    shift_est (6). ``flags`` = (transmitted, filter start, tare). ``out`` = F_s (6, S),
+    F_r (6, tool axes at the tool origin), F_r (6, world axes at the tool origin),
+    F_s - G_est (6, S; for the tare)."""
+    transmitted, start, tare = flags[0], flags[1], flags[2]
+    m, m_est = P[0], P[1]
+    g, com, com_est, r_t = P[2:5], P[5:8], P[8:11], P[11:14]
+    shift, shift_est = P[14:20], P[20:26]
+    R = np.empty((3, 3))
+    _rot_wxyz(inp[9:13], R)
+    f = np.empty(3)
+    tau = np.empty(3)
+    tmp = np.empty(3)
+    if transmitted:
+        # wrench of the payload on the sensor, world axes about the sensor origin
+        for i in range(3):
+            f[i] = inp[i]
+            tau[i] = inp[3 + i]
+    else:
+        # contact wrench on the payload at the tool origin + payload gravity and inertia
+        rt = np.empty(3)
+        rc = np.empty(3)
+        for i in range(3):
+            rt[i] = R[i, 0] * r_t[0] + R[i, 1] * r_t[1] + R[i, 2] * r_t[2]
+            rc[i] = R[i, 0] * com[0] + R[i, 1] * com[1] + R[i, 2] * com[2]
+        d = rc - rt
+        _cross(inp[16:19], d, tmp)
+        fm = np.empty(3)
+        for i in range(3):
+            fm[i] = m * (g[i] - (inp[13 + i] + tmp[i]))
+            f[i] = inp[i] + fm[i]
+        _cross(rt, inp[0:3], tmp)
+        t2 = np.empty(3)
+        _cross(rc, fm, t2)
+        for i in range(3):
+            tau[i] = inp[3 + i] + tmp[i] + t2[i]
+    x = np.empty(6)
+    for i in range(3):
+        x[i] = R[0, i] * f[0] + R[1, i] * f[1] + R[2, i] * f[2] + shift[i] + noise[i]
+        x[3 + i] = (R[0, i] * tau[0] + R[1, i] * tau[1] + R[2, i] * tau[2] + shift[3 + i]
+                    + noise[3 + i])
+    ns = sos.shape[0]
+    if ns > 0:
+        if start:
+            for k in range(ns):
+                for c in range(6):
+                    zi[k, 0, c] = zi_unit[k, 0] * x[c]
+                    zi[k, 1, c] = zi_unit[k, 1] * x[c]
+        for k in range(ns):
+            b0, b1, b2, a1, a2 = sos[k, 0], sos[k, 1], sos[k, 2], sos[k, 4], sos[k, 5]
+            for c in range(6):
+                y = b0 * x[c] + zi[k, 0, c]
+                zi[k, 0, c] = b1 * x[c] - a1 * y + zi[k, 1, c]
+                zi[k, 1, c] = b2 * x[c] - a2 * y
+                x[c] = y
+    # processing: gravity compensation with the payload model, zero-shift removal
+    for i in range(3):
+        tmp[i] = R[2, i] * m_est * g[2] + R[1, i] * m_est * g[1] + R[0, i] * m_est * g[0]
+    Gt = np.empty(3)
+    _cross(com_est, tmp, Gt)
+    for i in range(3):
+        out[i] = x[i]
+        out[3 + i] = x[3 + i]
+        out[18 + i] = x[i] - tmp[i]
+        out[21 + i] = x[3 + i] - Gt[i]
+    for i in range(12):
+        out[6 + i] = 0.0
+    if tare:
+        return
+    fr = np.empty(3)
+    tr = np.empty(3)
+    for i in range(3):
+        fr[i] = out[18 + i] - shift_est[i]
+        tr[i] = out[21 + i] - shift_est[3 + i]
+    _cross(r_t, fr, tmp)
+    for i in range(3):
+        out[6 + i] = fr[i]
+        out[9 + i] = tr[i] - tmp[i]
+    for i in range(3):
+        out[12 + i] = R[i, 0] * out[6] + R[i, 1] * out[7] + R[i, 2] * out[8]
+        out[15 + i] = R[i, 0] * out[9] + R[i, 1] * out[10] + R[i, 2] * out[11]
+
+
+_NOISE_BLOCK = 256
+
+
+class FTSensorModel:
+    """Sample-by-sample sensor + processing. Deep-copyable (the unit's rollback state).
+
+    ``transmitted = False``: the input wrench is the contact wrench on the payload (world
+    axes at the tool origin) and the payload's gravity and inertia are added here.
+    ``transmitted = True``: the input is the wrench the payload exerts on the sensor (world
+    axes about the sensor origin), as computed by a contact model that carries the payload
+    as its own body; nothing is added.
+    """
+
+    def __init__(self, p: FTSensorParams, rng: np.random.Generator, transmitted: bool = False):
         self.p = p
         self.rng = rng
+        self.transmitted = bool(transmitted)
         self._g = np.asarray(p.gravity, dtype=float)
         self._shift = np.asarray(p.zero_shift, dtype=float)
         self._com = np.asarray(p.payload_com, dtype=float)
         self._com_est = np.asarray(p.payload_com_est, dtype=float)
         self._r_t = np.asarray(p.tool_offset, dtype=float)
         self._sigma = np.array([p.noise_force] * 3 + [p.noise_torque] * 3)
+        self._noisy = bool(self._sigma.any())
         if p.filter_order:
             self._sos = butter(p.filter_order, p.cutoff, fs=p.rate, output="sos")
             self._zi_unit = sosfilt_zi(self._sos)
-            self._zi = np.zeros((self._sos.shape[0], 2, 6))
         else:
-            self._sos = None
-        self._started = False
+            self._sos = np.zeros((0, 6))
+            self._zi_unit = np.zeros((0, 2))
+        self._zi = np.zeros((self._sos.shape[0], 2, 6))
         self._n_tare = 0
         self._tare_sum = np.zeros(6)
         self.shift_est = (np.asarray(p.zero_shift_est, dtype=float) if p.tare_samples == 0
                           else np.zeros(6))
-
-    # ------------------------------------------------------------ measurement
-    def load_wrench(self, wrench_c: np.ndarray, R: np.ndarray,
-                    acc: np.ndarray | None = None) -> np.ndarray:
-        """Noise-free, unfiltered wrench on the sensor, in S [N, N m]."""
-        p = self.p
-        f_c = wrench_c[:3]
-        r_t = R @ self._r_t
-        r_c = R @ self._com
-        a_c = np.zeros(3) if acc is None else acc[:3] + cross(acc[3:], r_c - r_t)
-        f_m = p.payload_mass * (self._g - a_c)
-        f = f_c + f_m
-        tau = wrench_c[3:] + cross(r_t, f_c) + cross(r_c, f_m)
-        return np.concatenate([R.T @ f, R.T @ tau])
-
-    def _filter(self, x: np.ndarray) -> np.ndarray:
-        if self._sos is None:
-            return x
-        sos, zi = self._sos, self._zi
-        if not self._started:
-            # start at the steady state of the first sample: no start-up transient
-            self._zi = self._zi_unit[:, :, None] * x[None, None, :]
-            zi = self._zi
-        y = x
-        for k in range(sos.shape[0]):
-            b0, b1, b2, _, a1, a2 = sos[k]
-            out = b0 * y + zi[k, 0]
-            zi[k, 0] = b1 * y - a1 * out + zi[k, 1]
-            zi[k, 1] = b2 * y - a2 * out
-            y = out
-        return y
-
-    def measure(self, wrench_c: np.ndarray, R: np.ndarray,
-                acc: np.ndarray | None = None) -> np.ndarray:
-        """One raw sample F_s in S [N, N m] (advances the noise generator and the filter)."""
-        x = self.load_wrench(wrench_c, R, acc) + self._shift
-        if self._sigma.any():
-            x = x + self._sigma * self.rng.standard_normal(6)
-        y = self._filter(x)
-        self._started = True
-        return y
-
-    # ------------------------------------------------------------- processing
-    def compensate(self, F_s: np.ndarray, R: np.ndarray) -> np.ndarray:
-        """F_s minus the payload-model gravity wrench (no zero-shift removal), in S."""
-        G = payload_gravity_wrench(R, self.p.payload_mass_est, self._com_est, self._g)
-        return F_s - G
+        self.out = np.zeros(24)
+        self._zero6 = np.zeros(6)
+        self._P = np.concatenate([[p.payload_mass, p.payload_mass_est], self._g, self._com,
+                                  self._com_est, self._r_t, self._shift, self.shift_est])
+        # transmitted, filter start, tare running
+        self._flags = np.array([self.transmitted, True, p.tare_samples > 0])
+        self._k_noise = _NOISE_BLOCK
+        self._noise = np.zeros((0, 6))
 
     @property
     def tare_done(self) -> bool:
         return self._n_tare >= self.p.tare_samples
 
-    def sample(self, wrench_c: np.ndarray, R: np.ndarray, acc: np.ndarray | None = None):
-        """One sensor cycle: returns (F_s in S, F_r at the tool in tool axes, F_r at the tool
-        in world axes)."""
-        F_s = self.measure(wrench_c, R, acc)
-        comp = self.compensate(F_s, R)
-        if not self.tare_done:
-            self._tare_sum += comp
+    def step(self, inp: np.ndarray) -> np.ndarray:
+        """One sensor cycle from the packed input (wrench 6, tool position 3, tool
+        quaternion w,x,y,z 4, tool acceleration 6); returns the packed output (F_s in S,
+        F_r in tool axes at the tool origin, F_r in world axes at the tool origin, each 6).
+        During the tare F_r is zero."""
+        if self._noisy:
+            # drawn in blocks (the same stream as one draw per sample, far cheaper)
+            if self._k_noise >= _NOISE_BLOCK:
+                self._noise = self._sigma * self.rng.standard_normal((_NOISE_BLOCK, 6))
+                self._k_noise = 0
+            noise = self._noise[self._k_noise]
+            self._k_noise += 1
+        else:
+            noise = self._zero6
+        f = self._flags
+        tare = f[2]
+        _sample_kernel(f, inp, noise, self._P, self._sos, self._zi, self._zi_unit, self.out)
+        f[1] = False
+        if tare:
+            self._tare_sum += self.out[18:24]
             self._n_tare += 1
-            if self.tare_done:
+            if self._n_tare >= self.p.tare_samples:
                 self.shift_est = self._tare_sum / self._n_tare
-            return F_s, np.zeros(6), np.zeros(6)
-        F_r_s = comp - self.shift_est
-        F_r_tool = shift_wrench(F_r_s, self._r_t)
-        F_r_world = np.concatenate([R @ F_r_tool[:3], R @ F_r_tool[3:]])
-        return F_s, F_r_tool, F_r_world
+                self._P[20:26] = self.shift_est
+                f[2] = False
+        return self.out[:18]
+
+    def sample(self, wrench: np.ndarray, R: np.ndarray, acc: np.ndarray | None = None):
+        """Convenience form of :meth:`step`: returns (F_s, F_r tool axes, F_r world axes)."""
+        inp = np.zeros(19)
+        inp[0:6] = wrench
+        inp[9:13] = _quat_wxyz(R)
+        if acc is not None:
+            inp[13:19] = acc
+        o = self.step(inp)
+        return o[0:6].copy(), o[6:12].copy(), o[12:18].copy()
+
+
+def _quat_wxyz(R: np.ndarray) -> np.ndarray:
+    from .model import quat_wxyz
+    return quat_wxyz(np.asarray(R, dtype=float))

@@ -262,6 +262,11 @@ class FTSensor(Unit):
     gravity = Parameter(True, type="boolean", description="gravity on (ground test)")
     g_world = Vector(Causality.PARAMETER, "g_world", XYZ, (0.0, 0.0, -9.81), unit="m/s2",
                      description="gravity vector in world axes when gravity is on")
+    input_kind = Parameter("contact", type="string", description="'contact': wrench_c is "
+                           "the contact wrench on the payload at the tool origin (payload "
+                           "gravity and inertia added here); 'transmitted': wrench_c is the "
+                           "wrench of the payload on the sensor, world axes about the sensor "
+                           "origin (from a contact model that carries the payload)")
 
     wrench_c = Vector(Causality.INPUT, "wrench_c", WRENCH, 0.0, unit="N|N.m",
                       description="contact wrench on the tool, tool origin, world axes")
@@ -296,21 +301,27 @@ class FTSensor(Unit):
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
         self._params = params
+        if self.input_kind not in ("contact", "transmitted"):
+            raise ConfigError(f"input_kind '{self.input_kind}': expected 'contact' or "
+                              "'transmitted'", field=f"{self.name}.input_kind")
 
     def initialize(self, t0):
-        self._model = FTSensorModel(self._params, np.random.default_rng(self.seed))
+        self._model = FTSensorModel(self._params, np.random.default_rng(self.seed),
+                                    transmitted=self.input_kind == "transmitted")
         self.F_s = np.zeros(6)
         self.F_r = np.zeros(6)
         self.F_r_world = np.zeros(6)
+        self._i_in = FTSensor.wrench_c.index
+        self._i_out = FTSensor.F_s.index
 
     def do_step(self, t, h):
         if abs(h * self.rate - 1.0) > 1e-6:
             raise SimulationError(f"step h = {h:.6g} s but the sensor samples at rate = "
                                   f"{self.rate:.6g} Hz: give this unit a step of 1/rate "
                                   "(step_multiple)", unit=self.name, time=t)
-        R = rotation_from_quat_wxyz(self.tool_quat)
-        F_s, F_r_tool, F_r_world = self._model.sample(self.wrench_c, R, self.tool_acc)
-        self.F_s = F_s
-        self.F_r = F_r_tool
-        self.F_r_world = F_r_world
+        v = self.v
+        i, o = self._i_in, self._i_out
+        # inputs wrench_c, tool.pos, tool.quat, tool.acc are contiguous in v (19 values)
+        out = self._model.step(np.array(v[i:i + 19]))
+        v[o:o + 18] = out.tolist()
         return True
