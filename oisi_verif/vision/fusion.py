@@ -15,7 +15,8 @@ both cameras over one pose ``T_G^W`` also uses the parallax between the views,
 the parallax is immune to a symmetric shrinking of the corners. It also resolves the
 two-fold IPPE ambiguity of a small, far planar target (the flipped solution does not
 fit the other view), and it satisfies both equalities of eq (5) by construction. The
-cost is a small Levenberg-Marquardt problem (7 unknowns, 16 residuals for one marker).
+cost is a small Levenberg-Marquardt problem (7 unknowns, 16 residuals for one marker),
+solved here with an analytic Jacobian (about 1 ms).
 
 Apparent marker scale (the 7th unknown, ``kappa``). With the range fixed by parallax,
 corners pulled inwards by the refinement are no longer explained by a larger range,
@@ -39,7 +40,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from .camera import Camera
 from .detect import Detection
@@ -102,23 +102,108 @@ def _points(views, markers: dict[int, MarkerSpec]):
     return out
 
 
-def _residuals(T_G_W: np.ndarray, data) -> np.ndarray:
-    res = []
+def _residuals(T_G_W: np.ndarray, data, kappa: float = 1.0) -> np.ndarray:
+    """Reprojection residuals [px] of every corner (object points scaled by ``kappa``)."""
+    return _residuals_jacobian(T_G_W, data, kappa, jacobian=False)[0]
+
+
+def _residuals_jacobian(T_G_W: np.ndarray, data, kappa: float = 1.0, *,
+                        jacobian: bool = True, with_scale: bool = False):
+    """Residuals ``r`` (2 per corner) and their Jacobian ``J`` with respect to
+    ``(omega, delta_p[, delta_kappa])``: the pose is perturbed on the left in W,
+    ``X_W = exp([omega]) R kappa X_G + p + delta_p``, so at zero perturbation
+    ``dX_W/domega = -[X_W - p]_x``, ``dX_W/ddelta_p = I``, ``dX_W/dkappa = R X_G``.
+    The projection's derivative includes OpenCV's distortion model. A point behind a
+    camera gives a large constant residual (and a zero Jacobian row)."""
+    R, p = T_G_W[:3, :3], T_G_W[:3, 3]
+    n = 7 if with_scale else 6
+    rs, Js = [], []
     for cam, T_W_C, X_G, uv in data:
-        T = T_W_C @ T_G_W
-        X_C = X_G @ T[:3, :3].T + T[:3, 3]
-        if np.any(X_C[:, 2] <= 1e-6):
-            return np.full(sum(len(d[3]) * 2 for d in data), 1e6)
-        res.append((cam.intrinsics.project(X_C) - uv).ravel())
-    return np.concatenate(res)
+        intr = cam.intrinsics
+        A = X_G @ R.T                                   # R X_G
+        X_W = kappa * A + p
+        R_CW = T_W_C[:3, :3]
+        X_C = X_W @ R_CW.T + T_W_C[:3, 3]
+        z = X_C[:, 2]
+        if np.any(z <= 1e-6):
+            rs.append(np.full(2 * len(uv), 1e6))
+            Js.append(np.zeros((2 * len(uv), n)))
+            continue
+        x, y = X_C[:, 0] / z, X_C[:, 1] / z
+        xd, yd = intr.distort_normalized(x, y)
+        r = np.column_stack((intr.fx * xd + intr.cx - uv[:, 0],
+                             intr.fy * yd + intr.cy - uv[:, 1])).ravel()
+        rs.append(r)
+        if not jacobian:
+            continue
+        # d(xd, yd)/d(x, y)
+        if intr.has_distortion:
+            k1, k2, p1, p2, k3 = intr.dist
+            r2 = x * x + y * y
+            rad = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+            drad = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
+            a11 = rad + 2.0 * x * x * drad + 2.0 * p1 * y + 6.0 * p2 * x
+            a12 = 2.0 * x * y * drad + 2.0 * p1 * x + 2.0 * p2 * y
+            a21 = a12
+            a22 = rad + 2.0 * y * y * drad + 6.0 * p1 * y + 2.0 * p2 * x
+        else:
+            a11 = a22 = np.ones_like(x)
+            a12 = a21 = np.zeros_like(x)
+        iz = 1.0 / z
+        N = len(uv)
+        # d(u, v)/dX_C = diag(fx, fy) d(xd, yd)/d(x, y) [[1/z, 0, -x/z], [0, 1/z, -y/z]]
+        Fc = np.empty((N, 2, 3))
+        Fc[:, 0, 0] = intr.fx * a11 * iz
+        Fc[:, 0, 1] = intr.fx * a12 * iz
+        Fc[:, 0, 2] = -intr.fx * (a11 * x + a12 * y) * iz
+        Fc[:, 1, 0] = intr.fy * a21 * iz
+        Fc[:, 1, 1] = intr.fy * a22 * iz
+        Fc[:, 1, 2] = -intr.fy * (a21 * x + a22 * y) * iz
+        G = Fc @ R_CW                                   # d(u, v)/dX_W, (N, 2, 3)
+        q = (X_W - p)[:, None, :]
+        J = np.empty((N, 2, n))
+        # each row g of G: g (-[q]_x) = -(g x q) = q x g
+        J[..., 0] = q[..., 1] * G[..., 2] - q[..., 2] * G[..., 1]
+        J[..., 1] = q[..., 2] * G[..., 0] - q[..., 0] * G[..., 2]
+        J[..., 2] = q[..., 0] * G[..., 1] - q[..., 1] * G[..., 0]
+        J[..., 3:6] = G
+        if with_scale:
+            J[..., 6] = (G * A[:, None, :]).sum(axis=2)
+        Js.append(J.reshape(2 * N, n))
+    r = np.concatenate(rs)
+    return r, (np.vstack(Js) if jacobian else None)
 
 
-def _perturbed(T0: np.ndarray, x: np.ndarray) -> np.ndarray:
-    return make_T(rotvec_to_R(x[:3]) @ T0[:3, :3], T0[:3, 3] + x[3:6])
-
-
-def _scaled(data, kappa: float):
-    return [(cam, T_W_C, X_G * kappa, uv) for cam, T_W_C, X_G, uv in data]
+def _lm(T0: np.ndarray, data, with_scale: bool, max_iter: int = 50):
+    """Levenberg-Marquardt on the left perturbation (re-linearised at every accepted
+    step), Marquardt's diagonal scaling. Returns ``(T, kappa, r, J)`` at the solution."""
+    T, kappa = T0.copy(), 1.0
+    r, J = _residuals_jacobian(T, data, kappa, with_scale=with_scale)
+    cost = float(r @ r)
+    mu = 1e-3
+    for _ in range(max_iter):
+        H = J.T @ J
+        g = J.T @ r
+        try:
+            delta = -np.linalg.solve(H + mu * np.diag(np.diag(H) + 1e-12), g)
+        except np.linalg.LinAlgError:
+            break
+        T_new = make_T(rotvec_to_R(delta[:3]) @ T[:3, :3], T[:3, 3] + delta[3:6])
+        k_new = kappa + (delta[6] if with_scale else 0.0)
+        r_new, J_new = _residuals_jacobian(T_new, data, k_new, with_scale=with_scale)
+        c_new = float(r_new @ r_new)
+        if c_new < cost:
+            small = cost - c_new < 1e-12 * (1.0 + cost) or \
+                (np.linalg.norm(delta[:3]) < 1e-10 and np.linalg.norm(delta[3:6]) < 1e-12)
+            T, kappa, r, J, cost = T_new, k_new, r_new, J_new, c_new
+            mu = max(mu / 3.0, 1e-9)
+            if small:
+                break
+        else:
+            mu *= 4.0
+            if mu > 1e8:
+                break
+    return T, kappa, r, J
 
 
 def _refine(T0: np.ndarray, data, method: str, estimate_scale: bool = False) -> PoseEstimate:
@@ -130,26 +215,15 @@ def _refine(T0: np.ndarray, data, method: str, estimate_scale: bool = False) -> 
     error of the whole drawing would do.
     """
     n = 7 if estimate_scale else 6
-    x0 = np.zeros(n)
-    if estimate_scale:
-        x0[6] = 1.0
-        fun = lambda x: _residuals(_perturbed(T0, x), _scaled(data, x[6]))  # noqa: E731
-    else:
-        fun = lambda x: _residuals(_perturbed(T0, x), data)  # noqa: E731
-    sol = least_squares(fun, x0, method="lm",
-                        x_scale=np.array([1e-2] * 3 + [1e-3] * 3 + [1e-3] * (n - 6)))
-    T = _perturbed(T0, sol.x)
-    r = sol.fun
+    T, kappa, r, J = _lm(T0, data, estimate_scale)
     m = r.size
     rms = float(np.sqrt(r @ r / (m // 2)))          # RMS image distance per corner [px]
-    J = sol.jac
     s2 = float(r @ r) / (m - n) if m > n else float("nan")
     try:
         cov = (s2 * np.linalg.inv(J.T @ J))[:6, :6]
     except np.linalg.LinAlgError:
         cov = np.full((6, 6), np.nan)
-    kappa = float(sol.x[6]) if estimate_scale else 1.0
-    return PoseEstimate(T, rms, cov, len(data), m // 2, method, kappa)
+    return PoseEstimate(T, rms, cov, len(data), m // 2, method, float(kappa))
 
 
 def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
@@ -176,10 +250,7 @@ def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
     T_G_C = mp.T_M_C @ inv_T(mk.T_M_G)
     T_G_W = chain_eq5(T_E_W, view.camera.T_C_E, T_G_C)
     data = _points([CameraView(view.camera, view.T_C_W, (det,))], markers)
-    r = _residuals(T_G_W, data)
-    eps = 1e-7
-    J = np.column_stack([(_residuals(_perturbed(T_G_W, e), data) - r) / eps
-                         for e in np.eye(6) * eps])
+    r, J = _residuals_jacobian(T_G_W, data)
     s2 = float(r @ r) / (r.size - 6)
     try:
         cov = s2 * np.linalg.inv(J.T @ J)

@@ -136,7 +136,7 @@ class Renderer:
         exposure = auto_exposure(self.sensor, peak)
         sigma_bg = background_noise_sigma_dn(self.sensor, exposure)
         if sigma_bg >= 0.5:
-            bg = rng.normal(0.0, sigma_bg, size=(H, W)).astype(np.float32)
+            bg = np.float32(sigma_bg) * rng.standard_normal((H, W), dtype=np.float32)
             image = np.clip(np.rint(bg), 0, 2 ** self.sensor.bits - 1).astype(np.uint8)
         else:
             image = np.zeros((H, W), np.uint8)

@@ -140,7 +140,7 @@ def expose(rate_e_per_s: np.ndarray, sensor: SensorParams, exposure: Exposure,
         if rng is None:
             raise ValueError("sensor noise is on but no numpy Generator was given")
         e = rng.poisson(mean_e).astype(np.float32)
-        e += rng.normal(0.0, sensor.read_noise_e, size=e.shape).astype(np.float32)
+        e += np.float32(sensor.read_noise_e) * rng.standard_normal(e.shape, dtype=np.float32)
     else:
         e = mean_e.astype(np.float32, copy=False)
     np.clip(e, 0.0, sensor.full_well_e, out=e)

@@ -11,7 +11,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 __all__ = [
-    "make_T", "inv_T", "quat_to_R", "R_to_quat", "rotvec_to_R", "R_to_rotvec", "rot_x",
+    "make_T", "inv_T", "skew", "quat_to_R", "R_to_quat", "rotvec_to_R", "R_to_rotvec", "rot_x",
     "rot_y", "rot_z", "rotation_angle", "pose_to_T", "T_to_pose",
 ]
 
@@ -49,9 +49,22 @@ def R_to_quat(R: np.ndarray) -> np.ndarray:
     return -q if q[0] < 0 else q
 
 
+def skew(v) -> np.ndarray:
+    """``[v]_x``: the matrix of the cross product ``v x .``."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
 def rotvec_to_R(r) -> np.ndarray:
-    """Rotation matrix of a rotation vector (axis times angle [rad])."""
-    return Rotation.from_rotvec(np.asarray(r, dtype=float)).as_matrix()
+    """Rotation matrix of a rotation vector (axis times angle [rad]), Rodrigues' formula
+    (series near zero; scipy's ``Rotation`` costs ten times more per call in the
+    refinement loop)."""
+    r = np.asarray(r, dtype=float).ravel()
+    th2 = float(r @ r)
+    K = skew(r)
+    if th2 < 1e-12:
+        return np.eye(3) + K + 0.5 * K @ K
+    th = np.sqrt(th2)
+    return np.eye(3) + (np.sin(th) / th) * K + ((1.0 - np.cos(th)) / th2) * (K @ K)
 
 
 def R_to_rotvec(R: np.ndarray) -> np.ndarray:

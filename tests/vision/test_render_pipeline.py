@@ -210,3 +210,23 @@ def test_unknown_dictionary_is_a_config_error():
     from oisi_verif.errors import ConfigError
     with pytest.raises(ConfigError, match="DICT_9X9"):
         MarkerSpec(dictionary="DICT_9X9_1")
+
+
+@pytest.mark.parametrize("dist", [(0.0,) * 5, (-0.06, 0.03, 0.0005, -0.0003, 0.001)])
+def test_refinement_jacobian_matches_finite_differences(dist):
+    from oisi_verif.vision import fusion as F
+    rig = d405_rig(intrinsics=d405_intrinsics(dist=dist))
+    T_G_W = make_T(rot_x(np.pi) @ rot_y(0.3), [0.02, 0.01, 0.3])
+    rng = np.random.default_rng(1)
+    views = [CameraView(c, c.T_C_W(np.eye(4)), (Detection(0, rng.uniform(300, 700, (4, 2))),))
+             for c in rig]
+    data = F._points(views, {0: MarkerSpec()})
+    r, J = F._residuals_jacobian(T_G_W, data, 0.99, with_scale=True)
+    eps = 1e-7
+    Jn = np.empty_like(J)
+    for k in range(7):
+        d = np.zeros(7)
+        d[k] = eps
+        T2 = make_T(rotvec_to_R(d[:3]) @ T_G_W[:3, :3], T_G_W[:3, 3] + d[3:6])
+        Jn[:, k] = (F._residuals(T2, data, 0.99 + d[6]) - r) / eps
+    assert np.abs(J - Jn).max() < 1e-5 * np.abs(J).max()

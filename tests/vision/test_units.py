@@ -139,3 +139,17 @@ def test_pbvs_scenario_reaches_the_predocking_pose_through_the_vision_loop():
     assert s["pbvs.err.pos"][-1] <= 1e-3
     valid = s["cam.valid"] > 0.5
     assert valid[1:].all() and np.max(s["cam.err.pos"][valid]) < 2e-3
+
+
+def test_led_outage_scenario_turns_invalid_without_error_and_recovers():
+    from pathlib import Path
+
+    from oisi_verif.cosim.simulate import simulate
+    scn = Path(__file__).resolve().parents[2] / "scenarios" / "vision_led_outage.yml"
+    r = simulate(str(scn))
+    t, s = r.time, r.signals
+    dark = (t > 0.55) & (t < 0.99)
+    lit = ((t > 0.05) & (t < 0.49)) | (t > 1.05)
+    assert np.all(s["cam.valid"][dark] == 0.0) and np.all(s["cam.valid"][lit] == 1.0)
+    assert s["cam.latency"][dark].max() > 0.45            # age of the held estimate
+    assert np.max(s["cam.err.pos"][lit]) < 0.5e-3
