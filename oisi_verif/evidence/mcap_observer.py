@@ -1,0 +1,534 @@
+"""``McapObserver``: one MCAP file per run, for Foxglove and for the reports.
+
+Channels (all ``json`` messages with a ``jsonschema`` schema; log time = simulation
+time in ns, shifted so that it is never negative):
+
+- ``/signals/<unit>``: the unit's outputs and locals (``causalities``) every
+  ``decimation`` ticks, as one nested JSON object (``tool.pos.x`` -> ``{"tool":
+  {"pos": {"x": ...}}}``) plus ``t`` [s]. The schema is generated from the unit's
+  declared variables: each leaf carries the variable's full name (``title``), its SI
+  ``unit`` and its ``description``. Non-finite values are written as ``null``.
+  A unit stepping every ``k`` ticks is written every ``k`` ticks when ``k`` is a
+  multiple of ``decimation`` (its outputs change at its steps only).
+- ``/tf`` (``foxglove.FrameTransform``): every pose a unit exposes. Convention: a unit
+  whose *outputs* include ``<p>.pos.x/y/z`` [m] and ``<p>.quat.w/x/y/z`` (scalar-first
+  unit quaternion) exposes the frame ``<unit>/<p>`` (``<unit>`` when ``<p>`` is empty),
+  the pose of that frame in its parent frame. The parent is ``world`` unless the unit
+  class names one in ``frame_parents = {"<p>": "<frame id>"}`` (``{unit}`` in the frame
+  id is replaced by the instance name, e.g. ``"{unit}/link7"``); the observer's own
+  ``frame_parents={"<child frame>": "<parent frame>"}`` overrides both (for wiring
+  frames of different units in a scenario).
+- ``/scene`` (``foxglove.SceneUpdate``): entities of units that define
+  ``scene_entities(t) -> list[dict]`` (``evidence/scene.py`` builds them), every
+  ``scene_period`` seconds of simulation time, at the start and at the end.
+- ``/events`` (``oisi.Event``): every change of a boolean, integer or string output
+  (``"unit.var: old -> new"``), checked at every tick whatever the decimation, and a
+  final ``run_end``/``run_error`` event.
+
+Metadata records: ``oisi.run`` (what the caller passed: scenario, requirement, point,
+seed, ...), ``oisi.system`` (units, types, step, stop time), ``oisi.parameters`` (every
+unit parameter value), ``oisi.versions`` and, at the end, ``oisi.result`` (status,
+error, ticks, end time). Files given as ``attachments`` (scenario, requirement) are
+attached. Chunk CRCs and the data-section CRC are written.
+
+A run that raises still leaves a complete file: the master calls ``finish(master,
+error)`` in every case and ``finish`` closes the writer whatever happens; a run that
+fails before the master exists is recorded by calling ``finish(None, error)``.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import operator
+import platform
+import time as _time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
+
+import numpy as np
+from mcap.writer import CompressionType, Writer
+
+from ..cosim.observers import Observer
+from ..cosim.variables import Causality, VarType
+from ..errors import ConfigError
+from . import scene as _scene
+from .schemas import (FRAME_TRANSFORM, SCENE_UPDATE, dumps, events_schema,
+                      frame_transform_schema, scene_update_schema)
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..cosim.master import Master
+
+log = logging.getLogger(__name__)
+
+SIGNALS_PREFIX = "/signals/"
+TF_TOPIC, SCENE_TOPIC, EVENTS_TOPIC = "/tf", "/scene", "/events"
+_DISCRETE = (VarType.BOOLEAN, VarType.INTEGER, VarType.STRING)
+_JSON_TYPES = {VarType.REAL: "number", VarType.INTEGER: "integer",
+               VarType.BOOLEAN: "boolean", VarType.STRING: "string"}
+_MEDIA = {".yml": "application/yaml", ".yaml": "application/yaml",
+          ".json": "application/json", ".csv": "text/csv", ".txt": "text/plain",
+          ".md": "text/markdown", ".urdf": "application/xml", ".xml": "application/xml"}
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
+                "none": CompressionType.NONE}
+
+
+def _getter(indices: Sequence[int]) -> Callable[[list], tuple]:
+    """``v -> tuple(v[i] for i in indices)`` at itemgetter speed (always a tuple)."""
+    if len(indices) == 1:
+        i = indices[0]
+        return lambda v: (v[i],)
+    return operator.itemgetter(*indices)
+
+
+# types whose str() is a JSON number (numpy's floats and ints print plainly with str())
+_FI = frozenset((float, int, np.float64, np.float32, np.int64, np.int32))
+
+
+def _fmt_real(x: Any) -> str:
+    try:
+        f = float(x)
+    except (TypeError, ValueError):
+        return "null"
+    return repr(f) if math.isfinite(f) else "null"
+
+
+def _fmt_int(x: Any) -> str:
+    try:
+        return str(int(x))
+    except (TypeError, ValueError, OverflowError):
+        return "null"
+
+
+def _fmt_bool(x: Any) -> str:
+    return "true" if x else "false"
+
+
+def _fmt_str(x: Any) -> str:
+    return json.dumps(str(x))
+
+
+_FORMATTERS = {VarType.REAL: _fmt_real, VarType.INTEGER: _fmt_int,
+               VarType.BOOLEAN: _fmt_bool, VarType.STRING: _fmt_str}
+
+
+def _plain(x: Any) -> Any:
+    """A JSON-able Python value (numpy scalars, non-finite floats as strings)."""
+    if hasattr(x, "item") and callable(x.item):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    return x
+
+
+def _key(name: str) -> str:
+    """A JSON object key for a %-template ("%" doubled)."""
+    return json.dumps(name).replace("%", "%%")
+
+
+def _record(d: Mapping[str, Any]) -> dict[str, str]:
+    """MCAP metadata maps str -> str: strings stay, anything else is JSON."""
+    return {str(k): v if isinstance(v, str) else json.dumps(_plain(v), default=str)
+            for k, v in d.items()}
+
+
+class _UnitChannel:
+    """Precompiled message template and schema of one unit's signals."""
+
+    def __init__(self, unit, variables, every: int):
+        self.unit = unit
+        self.every = every
+        tree: dict = {}
+        flat: dict[str, Any] = {}
+        for var in variables:
+            parts = var.name.split(".")
+            node = tree
+            ok = True
+            for p in parts[:-1]:
+                nxt = node.setdefault(p, {})
+                if not isinstance(nxt, dict):
+                    ok = False
+                    break
+                node = nxt
+            if ok and parts[-1] not in node:
+                node[parts[-1]] = var
+            else:  # a name that is also a prefix of another name: kept whole, at the top
+                flat[var.name] = var
+        tree.update(flat)
+        order: list = []
+
+        def emit(node: dict) -> str:
+            items = []
+            for key, val in node.items():
+                if isinstance(val, dict):
+                    items.append(f"{_key(key)}:{emit(val)}")
+                else:
+                    order.append(val)
+                    items.append(f"{_key(key)}:%s")
+            return "{" + ",".join(items) + "}"
+
+        def schema(node: dict) -> dict:
+            props = {}
+            for key, val in node.items():
+                if isinstance(val, dict):
+                    props[key] = {"type": "object", "properties": schema(val)}
+                else:
+                    desc = val.description or val.name
+                    if val.unit:
+                        desc = f"{desc} [{val.unit}]"
+                    props[key] = {"type": _JSON_TYPES[val.type], "title": val.name,
+                                  "description": desc, "unit": val.unit,
+                                  "causality": val.causality.value}
+            return props
+
+        body = emit(tree)
+        self.template = ('{"t":%s,' + body[1:]) if order else '{"t":%s}'
+        self.variables = order
+        self.getter = _getter([v.index for v in order]) if order else (lambda v: ())
+        self.formatters = tuple(_FORMATTERS[v.type] for v in order)
+        props = {"t": {"type": "number", "title": "t", "unit": "s",
+                       "description": "simulation time [s]"}}
+        props.update(schema(tree))
+        tname = unit.type_name or type(unit).__name__
+        self.schema = {"title": tname, "type": "object",
+                       "description": f"signals of a {tname} unit", "properties": props}
+        self.channel_id = -1
+
+    def encode(self, t: float) -> bytes:
+        vals = self.getter(self.unit.v)
+        # fast path: builtin numbers only; a bool, a string or a numpy scalar takes the
+        # per-slot path, which writes each value as its declared type
+        if set(map(type, vals)) <= _FI:
+            try:
+                if math.isfinite(sum(vals)):
+                    return (self.template % ((t,) + vals)).encode()
+            except OverflowError:  # pragma: no cover - integers beyond the float range
+                pass
+        return (self.template % ((t,) + tuple(f(x) for f, x in zip(self.formatters, vals)))
+                ).encode()
+
+
+class _Pose:
+    """A frame a unit exposes: indices of pos.x/y/z and quat.x/y/z/w."""
+
+    def __init__(self, unit, prefix: str, child: str, parent: str):
+        self.unit = unit
+        dot = f"{prefix}." if prefix else ""
+        idx = [unit.index_of(f"{dot}pos.{a}") for a in "xyz"]
+        idx += [unit.index_of(f"{dot}quat.{a}") for a in "xyzw"]  # FrameTransform order
+        self.getter = operator.itemgetter(*idx)
+        self.child, self.parent = child, parent
+        self.template = ('{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
+                         + json.dumps(parent).replace("%", "%%") + ',"child_frame_id":'
+                         + json.dumps(child).replace("%", "%%")
+                         + ',"translation":{"x":%s,"y":%s,"z":%s},'
+                         '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}')
+
+    def encode(self, ns: int) -> bytes:
+        vals = self.getter(self.unit.v)
+        if not (set(map(type, vals)) <= _FI and math.isfinite(sum(vals))):
+            vals = tuple(_fmt_real(x) for x in vals)
+        return (self.template % ((ns // 1_000_000_000, ns % 1_000_000_000) + vals)).encode()
+
+
+def find_poses(unit) -> list[str]:
+    """Prefixes ``p`` for which the unit's outputs hold ``<p>.pos.*`` and ``<p>.quat.*``."""
+    outs = {v.name for v in unit.variables_of(Causality.OUTPUT)}
+    found = []
+    for name in sorted(outs):
+        if name == "pos.x" or name.endswith(".pos.x"):
+            prefix = name[:-len("pos.x")].rstrip(".")
+            dot = f"{prefix}." if prefix else ""
+            need = [f"{dot}pos.{a}" for a in "yz"] + [f"{dot}quat.{a}" for a in "wxyz"]
+            if all(n in outs for n in need):
+                found.append(prefix)
+    return found
+
+
+def frame_id(unit_name: str, prefix: str) -> str:
+    """Frame id of pose ``prefix`` of unit ``unit_name``: ``unit/prefix`` or ``unit``."""
+    return f"{unit_name}/{prefix}" if prefix else unit_name
+
+
+class McapObserver(Observer):
+    """Writes one run to an MCAP file (see the module docstring for the contents).
+
+    ``path``: the file (its folder is created). ``metadata``: written as the ``oisi.run``
+    record (values that are not strings are JSON-encoded). ``attachments``: files
+    attached as they are (read now; a missing file is a ``ConfigError``).
+    ``decimation``: signals and ``/tf`` every N ticks (events: every tick).
+    ``causalities``: which variables go to ``/signals/<unit>``. ``scene_period`` [s].
+    """
+
+    def __init__(self, path: str | Path, *, metadata: Mapping[str, Any] | None = None,
+                 attachments: Iterable[str | Path] = (), decimation: int = 1,
+                 causalities: Sequence[str] = ("output", "local"),
+                 frame_parents: Mapping[str, str] | None = None, scene_period: float = 0.1,
+                 compression: str = "zstd", chunk_size: int = 1 << 20,
+                 max_events_per_variable: int = 1000):
+        if isinstance(decimation, bool) or not isinstance(decimation, int) or decimation < 1:
+            raise ConfigError(f"decimation must be a positive integer, got {decimation!r}",
+                              source="McapObserver", field="decimation")
+        if compression not in _COMPRESSION:
+            raise ConfigError(f"compression must be one of {', '.join(_COMPRESSION)}",
+                              source="McapObserver", field="compression")
+        if not scene_period > 0:
+            raise ConfigError("scene_period must be a positive number of seconds",
+                              source="McapObserver", field="scene_period")
+        self.path = Path(path)
+        self.metadata = dict(metadata or {})
+        self.decimation = decimation
+        self.causalities = tuple(Causality(c) for c in causalities)
+        self.frame_parents = dict(frame_parents or {})
+        self.scene_period = float(scene_period)
+        self.compression = compression
+        self.chunk_size = int(chunk_size)
+        self.max_events = int(max_events_per_variable)
+        self._attachments: list[tuple[str, str, bytes, int]] = []
+        seen: set[str] = set()
+        for a in attachments:
+            p = Path(a)
+            try:
+                data = p.read_bytes()
+            except OSError as exc:
+                raise ConfigError(f"cannot read the file to attach: {exc.strerror or exc}",
+                                  source=str(p), field="attachments") from None
+            name = p.name
+            k = 2
+            while name in seen:
+                name = f"{p.stem}-{k}{p.suffix}"
+                k += 1
+            seen.add(name)
+            self._attachments.append((name, _MEDIA.get(p.suffix.lower(),
+                                                       "application/octet-stream"),
+                                      data, int(p.stat().st_mtime * 1e9)))
+        self.messages: dict[str, int] = {}
+        self._file = None
+        self._writer: Writer | None = None
+        self._finished = False
+        self._last_logged = -1
+        self._t_offset = 0.0
+
+    # ------------------------------------------------------------- opening
+    def _open(self, master: "Master | None") -> None:
+        if self._file is not None:
+            raise RuntimeError("a McapObserver writes one run; make a new one for each run")
+        from .. import __version__
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = open(self.path, "wb")
+        w = Writer(self._file, chunk_size=self.chunk_size,
+                   compression=_COMPRESSION[self.compression], enable_crcs=True,
+                   enable_data_crcs=True)
+        self._writer = w
+        w.start(profile="", library=f"oisi-verif {__version__}")
+        self._event_channel = self._channel(EVENTS_TOPIC, "oisi.Event", events_schema())
+        w.add_metadata("oisi.run", _record(self.metadata))
+        w.add_metadata("oisi.versions", _record(_versions()))
+        now = _time.time_ns()
+        for name, media, data, mtime in self._attachments:
+            w.add_attachment(create_time=mtime, log_time=now, name=name, media_type=media,
+                             data=data)
+        self._units: list[_UnitChannel] = []
+        self._poses: list[_Pose] = []
+        self._scene_units: list = []
+        self._discrete: list = []
+        self._tf_channel = self._scene_channel = -1
+        self._periods: list[int] = []
+        self._scene_every = 1
+        if master is None:
+            return
+        system = master.system
+        self._t_offset = -min(master.start_time, 0.0)
+        w.add_metadata("oisi.system", _record({
+            "source": str(master.source or ""), "step_s": master.step,
+            "start_time_s": master.start_time, "stop_time_s": master.stop_time,
+            "algorithm": master.algorithm,
+            "units": {n: e.unit.type_name for n, e in system.entries.items()},
+            "step_multiples": {n: e.step_multiple for n, e in system.entries.items()},
+            "connections": [f"{c.src} -> {c.dst}" for c in system.connections]}))
+        params = {}
+        for n, e in system.entries.items():
+            u = e.unit
+            for var in u.variables_of(Causality.PARAMETER):
+                params[f"{n}.{var.name}"] = e.parameters.get(var.name, u.v[var.index])
+        w.add_metadata("oisi.parameters", _record(params))
+        schema_ids: dict[str, int] = {}
+        d = self.decimation
+        for n, e in system.entries.items():
+            u = e.unit
+            variables = [v for v in u.variables if v.causality in self.causalities]
+            k = e.step_multiple
+            every = k if k % d == 0 else d
+            uc = _UnitChannel(u, variables, every)
+            body = dumps(uc.schema)
+            sid = schema_ids.get(body)
+            if sid is None:
+                sid = w.register_schema(uc.schema["title"], "jsonschema", body)
+                schema_ids[body] = sid
+            uc.channel_id = w.register_channel(f"{SIGNALS_PREFIX}{n}", "json", sid,
+                                               {"unit_type": str(u.type_name),
+                                                "step_multiple": str(k)})
+            self.messages[f"{SIGNALS_PREFIX}{n}"] = 0
+            self._units.append(uc)
+            declared = getattr(type(u), "frame_parents", None) or {}
+            for prefix in find_poses(u):
+                child = frame_id(n, prefix)
+                parent = declared.get(prefix, "world").replace("{unit}", n)
+                parent = self.frame_parents.get(child, parent)
+                self._poses.append(_Pose(u, prefix, child, parent))
+            if callable(getattr(u, "scene_entities", None)):
+                self._scene_units.append(u)
+            disc = [v for v in u.variables_of(Causality.OUTPUT) if v.type in _DISCRETE]
+            if disc:
+                g = _getter([v.index for v in disc])
+                self._discrete.append([n, disc, g, u.v, g(u.v), [0] * len(disc)])
+        if self._poses:
+            self._tf_channel = self._channel(TF_TOPIC, FRAME_TRANSFORM, frame_transform_schema())
+        if self._scene_units:
+            self._scene_channel = self._channel(SCENE_TOPIC, SCENE_UPDATE, scene_update_schema())
+        self._scene_every = max(1, int(round(self.scene_period / master.step)))
+        self._periods = sorted({self.decimation} | {uc.every for uc in self._units})
+
+    def _channel(self, topic: str, schema_name: str, schema: dict) -> int:
+        sid = self._writer.register_schema(schema_name, "jsonschema", dumps(schema))
+        self.messages[topic] = 0
+        return self._writer.register_channel(topic, "json", sid)
+
+    def _ns(self, t: float) -> int:
+        return int(round((t + self._t_offset) * 1e9))
+
+    def _add(self, topic: str, channel: int, ns: int, data: bytes) -> None:
+        self._writer.add_message(channel, ns, data, ns)
+        self.messages[topic] += 1
+
+    # ------------------------------------------------------------- observing
+    def start(self, master: "Master") -> None:
+        self._open(master)
+
+    def observe(self, tick: int, t: float) -> None:
+        if self._discrete:
+            self._check_events(t)
+        for p in self._periods:
+            if tick % p == 0:
+                self._log(tick, t)
+                return
+
+    def _log(self, tick: int, t: float, force: bool = False) -> None:
+        ns = self._ns(t)
+        add = self._writer.add_message
+        msgs = self.messages
+        for uc in self._units:
+            if force or tick % uc.every == 0:
+                add(uc.channel_id, ns, uc.encode(t), ns)
+                msgs[SIGNALS_PREFIX + uc.unit.name] += 1
+        if self._poses and (force or tick % self.decimation == 0):
+            ch = self._tf_channel
+            for p in self._poses:
+                add(ch, ns, p.encode(ns), ns)
+            msgs[TF_TOPIC] += len(self._poses)
+        if self._scene_units and (force or tick % self._scene_every == 0 or tick == 0):
+            self._log_scene(t, ns)
+        self._last_logged = tick
+
+    def _log_scene(self, t: float, ns: int) -> None:
+        stamp = {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+        entities = []
+        for u in list(self._scene_units):
+            try:
+                for ent in u.scene_entities(t) or []:
+                    ent = _scene.complete(ent)
+                    ent["timestamp"] = stamp
+                    entities.append(ent)
+            except Exception as exc:  # drawing must never stop a run: drop this unit
+                log.warning("unit %s: scene_entities failed (%s: %s); no more scene from it",
+                            u.name, type(exc).__name__, exc)
+                self._scene_units.remove(u)
+        if entities:
+            data = json.dumps({"deletions": [], "entities": _plain(entities)},
+                              separators=(",", ":"), allow_nan=False).encode()
+            self._add(SCENE_TOPIC, self._scene_channel, ns, data)
+
+    def _check_events(self, t: float) -> None:
+        for item in self._discrete:
+            name, disc, g, v, last, counts = item
+            cur = g(v)
+            if cur == last:
+                continue
+            ns = self._ns(t)
+            for j, (a, b) in enumerate(zip(last, cur)):
+                if a == b:
+                    continue
+                counts[j] += 1
+                var = disc[j].name
+                if counts[j] > self.max_events:
+                    continue
+                if counts[j] == self.max_events:
+                    text = f"{name}.{var}: changes too often; further changes not logged"
+                else:
+                    text = f"{name}.{var}: {_show(a)} -> {_show(b)}"
+                self._event(ns, t, "change", text, unit=name, variable=var, old=a, new=b)
+            item[4] = cur
+
+    def _event(self, ns: int, t: float, kind: str, text: str, **fields) -> None:
+        msg = {"timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
+               "t": t, "kind": kind, "text": text}
+        msg.update({k: _plain(v) for k, v in fields.items()})
+        self._add(EVENTS_TOPIC, self._event_channel, ns,
+                  json.dumps(msg, separators=(",", ":"), default=str).encode())
+
+    # ------------------------------------------------------------- finishing
+    def finish(self, master: "Master | None" = None, error: BaseException | None = None
+               ) -> None:
+        """Write the end of the run and close the file, whatever happened before."""
+        if self._finished:
+            return
+        self._finished = True
+        try:
+            if self._writer is None:
+                self._open(master)
+            tick = master.tick if master is not None else 0
+            t_end = master.time_of(tick) if master is not None else 0.0
+            if master is not None and self._units and self._last_logged != tick \
+                    and error is None:
+                self._log(tick, t_end, force=True)
+            result = {"status": "ok" if error is None else "error",
+                      "ticks": tick, "t_end_s": t_end,
+                      "n_ticks": master.n_ticks if master is not None else None,
+                      "stopped_early": bool(master is not None and error is None
+                                            and tick < master.n_ticks)}
+            if error is not None:
+                result["error"] = f"{type(error).__name__}: {error}"
+            ns = self._ns(t_end)
+            self._event(ns, t_end, "run_end" if error is None else "run_error",
+                        "run finished" if error is None else f"run failed: {result['error']}")
+            self._writer.add_metadata("oisi.result", _record(result))
+        finally:
+            try:
+                if self._writer is not None:
+                    self._writer.finish()
+            finally:
+                if self._file is not None:
+                    self._file.close()
+
+
+def _show(x: Any) -> str:
+    return str(_plain(x))
+
+
+def _versions() -> dict[str, str]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    from .. import __version__
+    out = {"oisi_verif": __version__, "python": platform.python_version(),
+           "platform": platform.platform()}
+    for pkg in ("numpy", "scipy", "mcap", "fmpy", "pin", "opencv-python-headless"):
+        try:
+            out[pkg] = version(pkg)
+        except PackageNotFoundError:
+            continue
+    return out
