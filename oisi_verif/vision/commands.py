@@ -48,8 +48,8 @@ def _fmt(x, nd=3):
 
 def _table(s: dict) -> str:
     lines = [f"vision study: {s['cases']} frames ({s['cases_led_on']} LED on, "
-             f"{s['cases_led_off']} LED off), {s['frames_per_second']:.1f} stereo frames/s, "
-             f"{s['wall_time_s']:.1f} s",
+             f"{s['cases_led_off']} LED off), {s['frames_per_second']:.1f} stereo frames/s "
+             f"({s['frames_per_second_cpu']:.1f} per CPU second), {s['wall_time_s']:.1f} s",
              f"detection rate: LED on {_fmt(s['detection_rate']['led_on'], 3)}, "
              f"LED off {_fmt(s['detection_rate']['led_off'], 3)}",
              "",

@@ -103,6 +103,7 @@ def run_study(cfg: StudyConfig, progress=None) -> dict:
     records = []
     t_start = time.perf_counter()
     t_frames = 0.0
+    cpu_frames = 0.0
     idx = 0
     for d in cfg.distances:
         for lat in cfg.laterals:
@@ -118,10 +119,11 @@ def run_study(cfg: StudyConfig, progress=None) -> dict:
                             T_G_W = T_E_W @ T_G_E
                             scene = Scene((Module("m", T_G_W, (marker,)),),
                                           Lighting(led_on=led, ambient_lux=amb))
-                            t0 = time.perf_counter()
+                            t0, c0 = time.perf_counter(), time.process_time()
                             fr = vision.observe(T_E_W, scene, "m", rng,
                                                 compare_fixed_scale=True)
                             t_frames += time.perf_counter() - t0
+                            cpu_frames += time.process_time() - c0
                             rec = dict(distance=float(d), dx=float(lat[0]), dy=float(lat[1]),
                                        tilt_deg=float(tilt), tilt_axis=axis, led=bool(led),
                                        ambient_lux=float(amb), repeat=rep, valid=fr.valid,
@@ -142,7 +144,8 @@ def run_study(cfg: StudyConfig, progress=None) -> dict:
                             if progress is not None:
                                 progress(idx, cfg.n_cases)
     wall = time.perf_counter() - t_start
-    return dict(config=cfg, records=records, wall_time_s=wall, frame_time_s=t_frames)
+    return dict(config=cfg, records=records, wall_time_s=wall, frame_time_s=t_frames,
+                frame_cpu_time_s=cpu_frames)
 
 
 def _errors(est, T_G_W):
@@ -251,7 +254,11 @@ def summarize(result: dict) -> dict:
             "single_C1": _envelope(recs, "C1", cfg.distances),
             "single_C2": _envelope(recs, "C2", cfg.distances)},
         by_distance=by_distance,
+        # stereo frames (render + detect + PnP + both joint fits) per second of wall
+        # time, and per second of this process's CPU time (one dedicated core)
         frames_per_second=n_frames / result["frame_time_s"] if result["frame_time_s"] else None,
+        frames_per_second_cpu=(n_frames / result["frame_cpu_time_s"]
+                               if result.get("frame_cpu_time_s") else None),
         wall_time_s=result["wall_time_s"],
         grid=dict(distances_m=[float(d) for d in cfg.distances],
                   laterals_m=[list(map(float, l)) for l in cfg.laterals],
