@@ -139,7 +139,7 @@ class PbvsController(Unit):
             self.vel = np.zeros(3)
             self.omega = np.zeros(3)
             self.sp_pos = T_E_W[:3, 3]
-            self.sp_quat = R_to_quat(T_E_W[:3, :3])
+            self.sp_quat = R_to_quat(T_E_W[:3, :3], ref=self.ee_quat)
             self.converged = False
             return
         T_t = predocking_pose(pose_to_T(self.est_pos, self.est_quat), float(self.standoff))
@@ -148,9 +148,9 @@ class PbvsController(Unit):
         self.vel = v
         self.omega = w
         self.target_pos = T_t[:3, 3]
-        self.target_quat = R_to_quat(T_t[:3, :3])
+        self.target_quat = R_to_quat(T_t[:3, :3], ref=self.target_quat)
         self.sp_pos = T_E_W[:3, 3] + v * hc
-        self.sp_quat = R_to_quat(rotvec_to_R(w * hc) @ T_E_W[:3, :3])
+        self.sp_quat = R_to_quat(rotvec_to_R(w * hc) @ T_E_W[:3, :3], ref=self.ee_quat)
         self.err_pos = float(np.linalg.norm(e_t))
         self.err_rot = float(np.linalg.norm(th))
         self.converged = bool(self.err_pos <= self.tol_pos and self.err_rot <= self.tol_rot)

@@ -42,10 +42,17 @@ def quat_to_R(q_wxyz) -> np.ndarray:
     return Rotation.from_quat([x / n, y / n, z / n, w / n]).as_matrix()
 
 
-def R_to_quat(R: np.ndarray) -> np.ndarray:
-    """Scalar-first unit quaternion of ``R``, with ``w >= 0`` (one of the two signs)."""
+def R_to_quat(R: np.ndarray, ref=None) -> np.ndarray:
+    """Scalar-first unit quaternion of ``R``.
+
+    Of the two signs, the one closest to ``ref`` (``q . ref >= 0``) when given, so that a
+    published quaternion signal does not jump between ``q`` and ``-q`` (a module facing
+    the camera has ``w ~ 0``); else ``w >= 0``.
+    """
     x, y, z, w = Rotation.from_matrix(R).as_quat()
     q = np.array([w, x, y, z])
+    if ref is not None and np.dot(q, np.asarray(ref, dtype=float)) != 0.0:
+        return -q if np.dot(q, np.asarray(ref, dtype=float)) < 0 else q
     return -q if q[0] < 0 else q
 
 

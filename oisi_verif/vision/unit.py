@@ -129,7 +129,7 @@ class CameraPairUnit(Unit):
         if frame.valid:
             est = frame.fused
             self.est_pos = est.T_G_W[:3, 3]
-            self.est_quat = R_to_quat(est.T_G_W[:3, :3])
+            self.est_quat = R_to_quat(est.T_G_W[:3, :3], ref=self.est_quat)
             self.rms = est.rms_px
             self.err_pos = float(np.linalg.norm(est.T_G_W[:3, 3] - T_G_W[:3, 3]))
             self.err_rot = rotation_angle(est.T_G_W[:3, :3], T_G_W[:3, :3])
@@ -166,13 +166,13 @@ class KinematicEndEffector(Unit):
 
     def initialize(self, t0):
         self.pos = self.pos0
-        self.quat = R_to_quat(quat_to_R(self.quat0))
+        self.quat = R_to_quat(quat_to_R(self.quat0), ref=self.quat0)
 
     def do_step(self, t, h):
         R = rotvec_to_R(self.omega * h) @ quat_to_R(self.quat)
         T = make_T(R, self.pos + self.vel * h)
         self.pos = T[:3, 3]
-        self.quat = R_to_quat(T[:3, :3])
+        self.quat = R_to_quat(T[:3, :3], ref=self.quat)
         return True
 
 

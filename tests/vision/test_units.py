@@ -153,3 +153,16 @@ def test_led_outage_scenario_turns_invalid_without_error_and_recovers():
     assert np.all(s["cam.valid"][dark] == 0.0) and np.all(s["cam.valid"][lit] == 1.0)
     assert s["cam.latency"][dark].max() > 0.45            # age of the held estimate
     assert np.max(s["cam.err.pos"][lit]) < 0.5e-3
+
+
+def test_published_quaternion_keeps_its_sign_for_a_module_facing_the_camera():
+    """Facing the camera the module's quaternion has w ~ 0; noise must not flip q to -q."""
+    u = _camera(seed=5)
+    T_G_W = make_T(rot_x(np.pi) @ rot_y(np.radians(0.5)), [0.0, 0.0, 0.3])
+    _set_module(u, T_G_W)
+    qs = []
+    for n in range(8):
+        u.do_step(n * H, H)
+        qs.append(u.est_quat)
+    dots = [float(np.dot(a, b)) for a, b in zip(qs, qs[1:])]
+    assert min(dots) > 0.99
