@@ -1,0 +1,258 @@
+"""Which campaign runs are logged as MCAP, and logging them.
+
+After a campaign, ``log_campaign_runs`` re-runs chosen cases of each requirement
+deterministically (same scenario file, point, seed and campaign ``--set`` values as in
+the campaign, so the same run) with a ``McapObserver`` into
+``out_dir/mcap/<UID>-<kind>.mcap``. Policies (``--mcap``):
+
+- ``none``: nothing;
+- ``failures`` (default): every requirement's **worst case** (one run each: the run a
+  reviewer opens first, whatever the verdict); for a requirement that did not pass, also
+  its **counterexample** and up to ``cap`` of its **error runs** (runs that raised);
+- ``all``: the above, plus the **nominal case** (the scenario's nominal parameters), the
+  **first failing point** past an extent's boundary, and a **sample** of up to ``cap``
+  further runs of the campaign, evenly spaced in campaign order.
+
+A paired requirement (``baseline_scenario``) logs each case on both scenarios, with the
+same point and seed (``<kind>`` and ``<kind>-baseline``). Requirements without a
+scenario (convergence) log nothing. A run that fails still leaves its file (the
+observer records the error in ``oisi.result`` and ``/events``).
+
+The folder ``out_dir/mcap`` belongs to this function: it is emptied of ``*.mcap`` first
+(evidence from another campaign would be misleading), and an ``index.json`` lists what
+each file is.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from ..errors import ConfigError
+from .mcap_observer import McapObserver
+
+log = logging.getLogger(__name__)
+
+POLICIES = ("none", "failures", "all")
+MCAP_DIR = "mcap"
+INDEX = "index.json"
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run to log: requirement, kind, scenario file, point (edge units) and seed."""
+
+    uid: str
+    kind: str
+    scenario: str
+    point: Mapping[str, Any]
+    seed: int
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    attachments: tuple[str, ...] = ()
+    metadata: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def file_name(self) -> str:
+        return f"{self.uid}-{self.kind}.mcap"
+
+    def identity(self) -> str:
+        return json.dumps([self.scenario, _plain(self.point), self.seed], sort_keys=True,
+                          default=str)
+
+
+def _plain(d: Mapping[str, Any]) -> dict:
+    return {k: (float(v) if isinstance(v, float) else v) for k, v in sorted(d.items())}
+
+
+def _read_runs(out_dir: Path) -> list[dict]:
+    """The campaign's ``runs.jsonl`` (empty when absent); cut lines are skipped."""
+    p = out_dir / "runs.jsonl"
+    if not p.exists():
+        return []
+    runs = []
+    for line in p.read_text().splitlines():
+        try:
+            runs.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return runs
+
+
+def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str | Path, *,
+                 runs: Sequence[dict] = (), requirements_dir: str | Path | None = None,
+                 cap: int = 4) -> list[Case]:
+    """The cases ``policy`` logs for the requirements of ``results_doc`` (in order)."""
+    if policy not in POLICIES:
+        raise ConfigError(f"expected one of {', '.join(POLICIES)}, got {policy!r}",
+                          source="<cli>", field="--mcap")
+    if isinstance(cap, bool) or not isinstance(cap, int) or cap < 0:
+        raise ConfigError(f"cap must be a non-negative integer, got {cap!r}", source="<cli>",
+                          field="cap")
+    if policy == "none":
+        return []
+    from ..verification.campaign import stable_seed
+    from ..verification.runner import Task
+    camp = results_doc.get("campaign") or {}
+    overrides = dict(camp.get("overrides") or {})
+    campaign_seed = int(camp.get("seed", 0))
+    sdir = Path(scenarios_dir)
+    cases: list[Case] = []
+    for req in results_doc.get("requirements", []):
+        uid = req["uid"]
+        if not req.get("scenario"):
+            continue
+        primary = sdir / req["scenario"]
+        base = sdir / req["baseline_scenario"] if req.get("baseline_scenario") else None
+        if not primary.exists() or (base is not None and not base.exists()):
+            missing = primary if not primary.exists() else base
+            raise ConfigError(f"scenario of {uid} not found (results.json names "
+                              f"'{missing.name}')", source=str(missing),
+                              field="requirements.scenario")
+        attach = [str(primary)] + ([str(base)] if base is not None else [])
+        if requirements_dir is not None:
+            rf = Path(requirements_dir) / f"{uid}.yml"
+            if rf.exists():
+                attach.append(str(rf))
+        seen: set[str] = set()
+        mine: list[Case] = []
+
+        def add(kind: str, point: Mapping[str, Any] | None, seed: Any, on_base=True,
+                path: Path = primary) -> None:
+            if point is None or seed is None or not isinstance(point, Mapping):
+                return
+            c = Case(uid, kind, str(path), dict(point), int(seed), overrides, tuple(attach),
+                     {"requirement": uid, "title": req.get("title", ""), "kind": kind,
+                      "verdict": req.get("verdict"), "margin": req.get("margin"),
+                      "unit": req.get("unit"), "criterion": req.get("criterion"),
+                      "scenario": Path(path).name, "point": dict(point), "seed": int(seed),
+                      "campaign_seed": campaign_seed, "profile": camp.get("profile"),
+                      "overrides": overrides})
+            if c.identity() in seen:
+                return
+            seen.add(c.identity())
+            mine.append(c)
+            if base is not None and on_base and path == primary:
+                add(f"{kind}-baseline", point, seed, path=base)
+
+        # runs of this requirement on its primary scenario, in campaign order
+        keys = {}
+        own = [r for r in runs if r.get("requirement") == uid and r.get("step_scale", 1.0) == 1.0]
+        for r in own:
+            t = Task(str(primary), r.get("point", {}), r.get("seed", 0), 1.0, overrides)
+            keys[r.get("key")] = t.key() == r.get("key")
+        on_primary = [r for r in own if keys.get(r.get("key"))]
+        wc = req.get("worst_case") or {}
+        add("worst", wc.get("parameters"), wc.get("seed"))
+        if req.get("verdict") != "PASS":
+            ce = req.get("counterexample") or {}
+            add("counterexample", ce.get("parameters"), ce.get("seed"))
+            errors = [r for r in own if r.get("status") == "error"]
+            for k, r in enumerate(errors[:cap]):
+                path = primary if keys.get(r.get("key")) else (base or primary)
+                add(f"error-{k + 1}", r.get("point"), r.get("seed"), on_base=False, path=path)
+        if policy == "all":
+            add("nominal", {}, stable_seed(campaign_seed, uid, {}))
+            ff = wc.get("first_failure")
+            if ff:
+                add("first-failure", ff, stable_seed(campaign_seed, uid,
+                                                     {k: repr(v) for k, v in sorted(ff.items())}))
+            ok = [r for r in on_primary if r.get("status") == "ok"]
+            if ok and cap:
+                step = max(1, len(ok) // cap)
+                n = 0
+                for r in ok[::step]:
+                    before = len(mine)
+                    add(f"sample-{n + 1}", r.get("point"), r.get("seed"))
+                    if len(mine) > before:
+                        n += 1
+                    if n >= cap:
+                        break
+        cases += mine
+    return cases
+
+
+def _record_list(scenario: str) -> list[str]:
+    """The signals the scenario's metrics read: recorded as in the campaign's runner, so
+    a divergence check trips exactly where it tripped in the campaign."""
+    from ..verification.runner import prepared
+    _, _, metrics = prepared(scenario)
+    return sorted({s for m in metrics.values() for s in m.signals()})
+
+
+def log_case(case: Case, out_dir: str | Path, *, decimation: int = 1) -> dict[str, Any]:
+    """Run one case with a ``McapObserver``; never raises for a failing run."""
+    from ..cosim.simulate import simulate
+    mdir = Path(out_dir) / MCAP_DIR
+    path = mdir / case.file_name
+    meta = dict(case.metadata)
+    from ..verification.runner import replay_command
+    meta["replay"] = replay_command(case.uid, case.scenario, case.point, case.seed,
+                                    case.overrides)
+    obs = McapObserver(path, metadata=meta, attachments=case.attachments,
+                       decimation=decimation)
+    status, error = "ok", None
+    try:
+        simulate(case.scenario, overrides={**case.overrides, **case.point, "seed": case.seed},
+                 record=_record_list(case.scenario), observers=[obs], strict=False)
+    except Exception as exc:  # the failure is evidence too: it is in the file
+        status, error = "error", f"{type(exc).__name__}: {exc}"
+        log.info("%s %s: run failed: %s", case.uid, case.kind, error)
+        obs.finish(None, exc)  # no-op when the master already finished the file
+    return {"uid": case.uid, "kind": case.kind, "file": f"{MCAP_DIR}/{case.file_name}",
+            "scenario": Path(case.scenario).name, "point": dict(case.point),
+            "seed": case.seed, "status": status, "error": error,
+            "bytes": path.stat().st_size if path.exists() else 0}
+
+
+def _log_case_job(args):
+    case, out_dir, decimation = args
+    return log_case(case, out_dir, decimation=decimation)
+
+
+def log_campaign_runs(out_dir: str | Path, results_doc: Mapping[str, Any],
+                      policy: str = "failures", scenarios_dir: str | Path | None = None, *,
+                      requirements_dir: str | Path | None = None, cap: int = 4,
+                      decimation: int = 1, jobs: int = 1) -> dict[str, list[str]]:
+    """Log the runs ``policy`` selects; return ``{UID: [file, ...]}`` with paths relative
+    to ``out_dir`` (``mcap/<UID>-<kind>.mcap``), every UID of ``results_doc`` present."""
+    out = Path(out_dir)
+    if scenarios_dir is None:
+        from ..verification.commands import default_dir
+        scenarios_dir = default_dir("scenarios")
+    cases = select_cases(results_doc, policy, scenarios_dir, runs=_read_runs(out),
+                         requirements_dir=requirements_dir, cap=cap)
+    mdir = out / MCAP_DIR
+    if mdir.exists():
+        for old in mdir.glob("*.mcap"):
+            old.unlink()
+        (mdir / INDEX).unlink(missing_ok=True)
+    files: dict[str, list[str]] = {r["uid"]: [] for r in results_doc.get("requirements", [])}
+    if not cases:
+        return files
+    mdir.mkdir(parents=True, exist_ok=True)
+    if jobs > 1 and len(cases) > 1:
+        with ProcessPoolExecutor(max_workers=min(jobs, len(cases))) as pool:
+            entries = list(pool.map(_log_case_job, [(c, out, decimation) for c in cases]))
+    else:
+        entries = [log_case(c, out, decimation=decimation) for c in cases]
+    for e in entries:
+        files.setdefault(e["uid"], []).append(e["file"])
+    (mdir / INDEX).write_text(json.dumps({"policy": policy, "cap": cap,
+                                          "decimation": decimation, "files": entries},
+                                         indent=2, default=str) + "\n")
+    return files
+
+
+def read_index(out_dir: str | Path) -> list[dict]:
+    """Entries of ``out_dir/mcap/index.json`` (empty when there is none)."""
+    p = Path(out_dir) / MCAP_DIR / INDEX
+    if not p.exists():
+        return []
+    try:
+        return list(json.loads(p.read_text()).get("files", []))
+    except (json.JSONDecodeError, AttributeError):
+        return []

@@ -1,0 +1,304 @@
+"""Reports from ``results.json``: ``report.html``, ``summary.md``, ``junit.xml``, ``vcd.csv``.
+
+``build_reports(out_dir)`` reads ``out_dir/results.json`` (``docs/results-schema.md``)
+and the MCAP files of ``out_dir/mcap`` (``policy.py``) and writes the four files next to
+it. Everything is generic over the requirements: a figure appears when the results hold
+the data it needs (``details.margins``/``pairs``: margin distribution; ``details.boundary``:
+the polar tolerance boundary, Fig. 10 of the paper; MCAP files of both scenarios of a
+paired requirement: signals, forces when there are any, against time, Fig. 12; a
+``details`` entry mapping names to numbers: bars).
+
+The closed-form circle on an extent plot: a requirement with the ``value`` quantifier
+whose unit is a length is the extent's closed-form companion when either links to the
+other (``links``); failing that, when both link to a common parent. Its ``value``
+(converted to the extent's unit) is drawn beside the required radius.
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import json
+import logging
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+import jinja2
+
+from ..errors import ConfigError, OisiError
+from ..quantities import factor
+from . import plots
+from .junit import write_junit
+from .policy import MCAP_DIR, read_index
+from .tables import write_summary_md, write_vcd
+
+log = logging.getLogger(__name__)
+
+TEMPLATES = Path(__file__).with_name("templates")
+OUTPUTS = ("report.html", "summary.md", "junit.xml", "vcd.csv")
+LENGTH_SI = "m"
+
+
+def load_results(out_dir: str | Path) -> dict:
+    p = Path(out_dir) / "results.json"
+    try:
+        doc = json.loads(p.read_text())
+    except FileNotFoundError:
+        raise ConfigError("no results.json here (run oisi-verif verify --out DIR first)",
+                          source=str(p)) from None
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"not valid JSON: line {exc.lineno}, column {exc.colno}: {exc.msg}",
+                          source=str(p)) from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("requirements"), list):
+        raise ConfigError("expected an object with a 'requirements' list", source=str(p),
+                          field="requirements")
+    for k, r in enumerate(doc["requirements"]):
+        if not isinstance(r, dict) or "uid" not in r or "verdict" not in r:
+            raise ConfigError("expected a requirement with 'uid' and 'verdict'", source=str(p),
+                              field=f"requirements[{k}]")
+    return doc
+
+
+def num(x: Any) -> float | None:
+    """A results.json number ("inf"/"-inf"/"nan" strings included) or None."""
+    return plots._num(x)
+
+
+def fmt(x: Any, unit: str = "") -> str:
+    v = num(x)
+    if v is None:
+        return "-"
+    s = f"{v:.4g}" if math.isfinite(v) else str(v)
+    return f"{s} {unit}".strip()
+
+
+def evidence_of(out_dir: Path, doc: Mapping[str, Any]) -> dict[str, list[dict]]:
+    """Per UID the logged runs: ``{file, kind, status, error}``, from results.json's
+    ``evidence`` lists, the MCAP index, or the file names (in this order)."""
+    index = {e["file"]: e for e in read_index(out_dir) if "file" in e}
+    out: dict[str, list[dict]] = {}
+    for r in doc["requirements"]:
+        uid = r["uid"]
+        files = r.get("evidence")
+        if files is None:
+            files = [e["file"] for e in index.values() if e.get("uid") == uid]
+        if not files:
+            files = sorted(f"{MCAP_DIR}/{p.name}" for p in (out_dir / MCAP_DIR).glob(
+                f"{uid}-*.mcap"))
+        items = []
+        for f in files:
+            e = index.get(f, {})
+            kind = e.get("kind") or Path(f).stem[len(uid) + 1:]
+            items.append({"file": f, "kind": kind, "status": e.get("status"),
+                          "error": e.get("error"), "exists": (out_dir / f).exists(),
+                          "bytes": (out_dir / f).stat().st_size if (out_dir / f).exists()
+                          else 0})
+        out[uid] = items
+    return out
+
+
+def _is_length(unit: str) -> bool:
+    try:
+        factor(unit, LENGTH_SI)
+        return True
+    except ValueError:
+        return False
+
+
+def closed_form_companions(req: Mapping[str, Any], doc: Mapping[str, Any]) -> list[dict]:
+    """``value`` requirements in a length unit linked with ``req`` (see module doc)."""
+    others = [r for r in doc["requirements"] if r is not req and r.get("quantifier") == "value"
+              and _is_length(r.get("unit") or "") and num(r.get("value")) is not None]
+    mine = set(req.get("links") or [])
+    direct = [r for r in others if r["uid"] in mine or req["uid"] in (r.get("links") or [])]
+    if direct:
+        return direct
+    return [r for r in others if mine & set(r.get("links") or [])]
+
+
+def _circles(req: Mapping[str, Any], doc: Mapping[str, Any]) -> list[tuple[str, float]]:
+    det = req.get("details") or {}
+    unit = det.get("radius_unit") or req.get("unit") or ""
+    out = []
+    thr = num(req.get("threshold"))
+    if thr is not None:
+        out.append((f"required {req.get('comparator', '')} {thr:g} {req.get('unit', '')}",
+                    thr * factor(req.get("unit") or unit, unit)))
+    for c in closed_form_companions(req, doc):
+        try:
+            v = num(c["value"]) * factor(c["unit"], unit)
+        except ValueError:
+            continue
+        out.append((f"closed form ({c['uid']}): {v:.4g} {unit}", v))
+    for key, val in det.items():  # a closed-form value the quantifier itself reported
+        if key.startswith(("closed_form", "analytic")) and num(val) is not None:
+            out.append((f"{key}: {num(val):.4g} {unit}", num(val)))
+    return out
+
+
+def scenario_space(path: Path | None) -> list[dict]:
+    """Rows (name, distribution, unit, nominal, bound to) of a scenario's parameters."""
+    if path is None or not path.exists():
+        return []
+    from ..cosim.parameters import parse_parameters
+    from ..cosim.scenario import load_scenario
+    try:
+        scn = load_scenario(path)
+        sp = parse_parameters(scn.raw, scn.source)
+    except OisiError as exc:
+        log.warning("scenario space of %s unreadable: %s", path, exc)
+        return []
+    rows = []
+    nominal = sp.nominal()
+    polar = {}
+    for b in sp.polar:
+        for n in (b.r, b.angle):
+            polar[n] = f"polar({b.r}, {b.angle}) -> {b.to_x}, {b.to_y}"
+    for name, d in {**sp.parameters, **sp.space}.items():
+        varied = name in sp.space
+        a = d.args
+        if d.kind == "range":
+            dist = f"range [{a[0]:g}, {a[1]:g}]"
+        elif d.kind == "choice":
+            dist = "one of " + ", ".join(str(x) for x in a)
+        elif d.kind == "normal":
+            dist = f"normal({a[0]:g}, {a[1]:g}) clipped to [{a[2]:g}, {a[3]:g}]"
+        else:
+            dist = f"= {a[0]}"
+        rows.append({"name": name, "dist": dist if varied else f"fixed ({dist})",
+                     "unit": d.unit, "nominal": nominal.get(name, d.nominal),
+                     "to": ", ".join(list(d.to) + ([polar[name]] if name in polar else [])),
+                     "varied": varied})
+    rows.sort(key=lambda r: not r["varied"])
+    return rows
+
+
+def _scenario_path(name: str | None, req: Mapping[str, Any], out_dir: Path,
+                   scenarios_dir: Path | None) -> Path | None:
+    if not name:
+        return None
+    cands = []
+    if scenarios_dir is not None:
+        cands.append(Path(scenarios_dir) / name)
+    replay = ((req.get("worst_case") or {}).get("replay") or "").split()
+    if "simulate" in replay and replay.index("simulate") + 1 < len(replay):
+        shown = Path(replay[replay.index("simulate") + 1])
+        cands += [shown, out_dir / shown]
+    from ..verification.commands import default_dir
+    cands.append(default_dir("scenarios") / name)
+    for c in cands:
+        if c.name == Path(name).name and c.exists():
+            return c
+    return None
+
+
+def _b64(png: bytes | None) -> str | None:
+    return base64.b64encode(png).decode() if png else None
+
+
+def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
+    from .mcap_read import read_run
+    figs: list[dict] = []
+    notes: list[str] = []
+    uid = req["uid"]
+    det = req.get("details") or {}
+
+    def add(caption: str, make, note: str = ""):
+        try:
+            png = make()
+        except Exception as exc:  # one broken figure must not cost the whole report
+            log.warning("%s: figure '%s' failed: %s: %s", uid, caption, type(exc).__name__,
+                        exc)
+            notes.append(f"figure '{caption}' could not be drawn: {type(exc).__name__}: {exc}")
+            return
+        if png:
+            figs.append({"caption": caption, "png": _b64(png), "note": note})
+
+    add("Margin of every run of the batch, and against each varied parameter",
+        lambda: plots.margin_figure(req))
+    if det.get("boundary"):
+        circles = _circles(req, doc)
+        add("Tolerance boundary along rays (bisection)", lambda: plots.extent_figure(
+            req, circles), "circles: " + "; ".join(label for label, _ in circles))
+    files = {e["kind"]: out_dir / e["file"] for e in ev if e["exists"]}
+    runs: dict[str, Any] = {}
+
+    def run(kind):
+        if kind not in runs:
+            runs[kind] = read_run(files[kind])
+        return runs[kind]
+
+    if req.get("baseline_scenario"):
+        for kind in ("counterexample", "worst", "nominal"):
+            if kind in files and f"{kind}-baseline" in files:
+                labels = (req.get("scenario") or "scenario",
+                          req.get("baseline_scenario") or "baseline")
+                add(f"{kind.capitalize()} case on both scenarios (same point and seed)",
+                    lambda k=kind: plots.paired_figure(req, run(k), run(f"{k}-baseline"),
+                                                       labels))
+                break
+    else:
+        for kind in ("counterexample", "worst"):
+            if kind in files:
+                add(f"Signals of the {kind} run",
+                    lambda k=kind: plots.signals_figure(f"{uid}: {k} run", run(k)))
+                break
+    for key, val in det.items():
+        if isinstance(val, dict) and val and all(num(v) is not None for v in val.values()):
+            unit = "%" if key.endswith("percent") else ""
+            # the criterion's threshold applies when the entry is in the criterion's unit
+            thr = num(req.get("threshold")) if unit and unit == req.get("unit") else None
+            add(key.replace("_", " "), lambda k=key, v=val, u=unit, t=thr:
+                plots.bars_figure(f"{uid}: {k}", v, u, t))
+    return figs, notes
+
+
+def _case(c: Mapping[str, Any] | None, unit: str) -> dict | None:
+    if not c:
+        return None
+    return {"parameters": c.get("parameters") or {}, "value": fmt(c.get("value"), unit),
+            "margin": fmt(c.get("margin"), unit), "seed": c.get("seed"),
+            "replay": c.get("replay"), "first_failure": c.get("first_failure")}
+
+
+def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = None
+                  ) -> dict[str, Path]:
+    """Write report.html, summary.md, junit.xml and vcd.csv into ``out_dir``; return their
+    paths by name."""
+    out = Path(out_dir)
+    doc = load_results(out)
+    ev = evidence_of(out, doc)
+    sdir = Path(scenarios_dir) if scenarios_dir else None
+    uids = {r["uid"] for r in doc["requirements"]}
+    sections = []
+    for r in doc["requirements"]:
+        unit = r.get("unit") or ""
+        figs, notes = _figures(r, doc, ev[r["uid"]], out)
+        sections.append({
+            "r": r, "unit": unit, "figures": figs, "notes": notes,
+            "value": fmt(r.get("value"), unit), "margin": fmt(r.get("margin"), unit),
+            "threshold": fmt(r.get("threshold"), unit),
+            "worst": _case(r.get("worst_case"), unit),
+            "counter": _case(r.get("counterexample"), unit),
+            "space": scenario_space(_scenario_path(r.get("scenario"), r, out, sdir)),
+            "evidence": ev[r["uid"]],
+            "diagnostics": (r.get("diagnostics") or [])[:12],
+            "more_diagnostics": max(0, len(r.get("diagnostics") or []) - 12),
+            "links": [(u, u in uids) for u in r.get("links") or []],
+        })
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
+                             autoescape=jinja2.select_autoescape(["html", "j2"]),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True,
+                             lstrip_blocks=True)
+    camp = doc.get("campaign") or {}
+    page = env.get_template("report.html.j2").render(
+        doc=doc, camp=camp, sections=sections, summary=doc.get("summary") or {},
+        total_runs=sum(int(r.get("runs") or 0) for r in doc["requirements"]),
+        built=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+    paths = {name: out / name for name in OUTPUTS}
+    paths["report.html"].write_text(page)
+    write_summary_md(paths["summary.md"], doc, ev)
+    write_junit(paths["junit.xml"], doc, ev)
+    write_vcd(paths["vcd.csv"], doc, ev)
+    return paths

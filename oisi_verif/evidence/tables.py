@@ -1,0 +1,108 @@
+"""``summary.md`` (a pull-request comment) and ``vcd.csv`` (the verification control
+document: one row per requirement with its method, verdict, margin and evidence)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any, Mapping
+
+from .plots import _num
+
+#: GitHub refuses comments above 65,536 characters; stay well below.
+MAX_SUMMARY_CHARS = 60_000
+MARK = {"PASS": "✅ PASS", "FAIL": "❌ FAIL", "ERROR": "💥 ERROR", "INCONCLUSIVE": "❔ INCONCLUSIVE"}
+
+
+def _fmt(x: Any, unit: str = "") -> str:
+    v = _num(x)
+    if v is None:
+        return "-"
+    return f"{v:.4g} {unit}".strip()
+
+
+def _cell(s: Any) -> str:
+    return str(s).replace("|", "\\|").replace("\n", " ")
+
+
+def summary_md(doc: Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None,
+               max_chars: int = MAX_SUMMARY_CHARS) -> str:
+    """A short Markdown summary: counts, one table row per requirement, then the replay
+    command and first diagnostic of every requirement that did not pass."""
+    reqs = doc["requirements"]
+    camp = doc.get("campaign") or {}
+    counts: dict[str, int] = {}
+    for r in reqs:
+        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+    head = ", ".join(f"{n} {v}" for v, n in sorted(counts.items()))
+    wall = _num(camp.get("wall_time_s"))
+    lines = [f"### oisi-verif: {head}",
+             "",
+             f"{len(reqs)} requirements, {sum(int(r.get('runs') or 0) for r in reqs)} runs, "
+             f"profile `{camp.get('profile', '?')}`, seed {camp.get('seed', '?')}"
+             + (f", {wall:.1f} s" if wall is not None else "") + ".",
+             "",
+             "| UID | verdict | margin | method | runs | title |",
+             "|---|---|---|---|---:|---|"]
+    for r in reqs:
+        lines.append(f"| {_cell(r['uid'])} | {MARK.get(r['verdict'], r['verdict'])} | "
+                     f"{_fmt(r.get('margin'), r.get('unit') or '')} | {_cell(r.get('method', ''))}"
+                     f" | {r.get('runs', 0)} | {_cell(r.get('title', ''))} |")
+    bad = [r for r in reqs if r["verdict"] != "PASS"]
+    if bad:
+        lines += ["", "<details><summary>Not passing: how to replay</summary>", ""]
+        for r in bad:
+            case = r.get("counterexample") or r.get("worst_case") or {}
+            lines.append(f"- **{r['uid']}** {r['verdict']}: {_cell(r.get('criterion', ''))}, "
+                         f"value {_fmt(r.get('value'), r.get('unit') or '')}")
+            if case.get("replay"):
+                lines.append(f"  `{case['replay']}`")
+            for d in (r.get("diagnostics") or [])[:1]:
+                lines.append(f"  {_cell(d)[:300]}")
+            for e in (evidence or {}).get(r["uid"], [])[:3]:
+                lines.append(f"  MCAP: `{e['file']}`")
+        lines += ["", "</details>"]
+    lines += ["", "Full report: `report.html` (self-contained); JUnit: `junit.xml`; "
+              "compliance matrix: `vcd.csv`."]
+    text = "\n".join(lines) + "\n"
+    if len(text) > max_chars:  # keep the head and the table rows that fit
+        cut = text[:max_chars - 80]
+        text = cut[:cut.rfind("\n")] + "\n\n… (truncated; see report.html)\n"
+    return text
+
+
+def write_summary_md(path: Path, doc, evidence=None) -> None:
+    Path(path).write_text(summary_md(doc, evidence))
+
+
+VCD_COLUMNS = ("UID", "title", "text", "method", "criterion", "verdict", "value", "margin",
+               "unit", "runs", "errors", "evidence")
+
+
+def vcd_rows(doc: Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
+             ) -> list[dict]:
+    """Rows of the verification control document. ``evidence`` lists the MCAP files of
+    the requirement, then ``results.json#UID`` (the verdict's own record)."""
+    rows = []
+    for r in doc["requirements"]:
+        files = [e["file"] for e in (evidence or {}).get(r["uid"], [])]
+        files.append(f"results.json#{r['uid']}")
+        rows.append({"UID": r["uid"], "title": r.get("title", ""), "text": r.get("text", ""),
+                     "method": r.get("method", ""), "criterion": r.get("criterion", ""),
+                     "verdict": r["verdict"], "value": _csv_num(r.get("value")),
+                     "margin": _csv_num(r.get("margin")), "unit": r.get("unit", ""),
+                     "runs": r.get("runs", 0), "errors": r.get("errors", 0),
+                     "evidence": "; ".join(files)})
+    return rows
+
+
+def _csv_num(x: Any) -> str:
+    v = _num(x)
+    return "" if v is None else repr(v)
+
+
+def write_vcd(path: Path, doc, evidence=None) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=VCD_COLUMNS)
+        w.writeheader()
+        w.writerows(vcd_rows(doc, evidence))
