@@ -29,6 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .kernels import (euler_update, joint_stops, joint_torque, over_mask, rk4_combine,
+                      rk_stage)
 from .model import ArmModel
 
 __all__ = ["JointServo", "ArmDynamics", "StepReport", "cross"]
@@ -112,6 +114,12 @@ class ArmDynamics:
         self._q_mid = 0.5 * (self.q_min + self.q_max)
         self._inv_half = 2.0 / (self.q_max - self.q_min)
         self._inv_dqmax = 1.0 / self.dq_max
+        n = arm.nq
+        self._zeros = np.zeros(n)
+        self._eye = np.eye(n)
+        self._net = np.zeros(n)
+        self._tau_s = np.zeros(n)
+        self._tmp = tuple(np.zeros(n) for _ in range(4))
 
     def gravity_torque(self, q: np.ndarray) -> np.ndarray:
         """g(q) [N m] for this model's gravity."""
@@ -124,25 +132,22 @@ class ArmDynamics:
         self._f7.linear = f7
         self._f7.angular = R_tool.T @ wrench[3:] + cross(self._t_tool, f7)
 
-    def _accel(self, q, dq, tau_cmd, servo, q_d, report):
-        """(ddq, tau applied) at (q, dq): servo law (position mode) or the held command,
-        torque saturation, viscous damping, aba with the external force."""
+    def _accel(self, q, dq, tau_cmd, servo, q_d, report, tau):
+        """ddq at (q, dq): servo law (position mode) or the held command, torque
+        saturation, viscous damping, aba with the external force. Writes ``tau``."""
         model, data = self.model, self.data
         if servo is not None:
-            tau = servo.kp @ (q_d - q) - servo.kd @ dq
-            if servo.gravity_ff:
-                tau = tau + pin.computeGeneralizedGravity(model, data, q)
+            g = (pin.computeGeneralizedGravity(model, data, q) if servo.gravity_ff
+                 else self._zeros)
+            mask = joint_torque(True, servo.kp, servo.kd, q_d, q, dq, g, self._zeros,
+                                self.tau_max, self.damping, tau, self._net)
         else:
-            tau = tau_cmd
-        # comparisons through max() of a list: ndarray.any() and np.clip cost 2-3 us each
-        if max((np.abs(tau) * self._inv_tmax).tolist()) > 1.0:
-            over = np.abs(tau) > self.tau_max
-            tau = np.clip(tau, -self.tau_max, self.tau_max)
-            if report is not None:
-                report.saturated += 1
-                report.saturated_mask |= _mask(over)
-        net = tau - self.damping * dq if self._damped else tau
-        return pin.aba(model, data, q, dq, net, self._fext), tau
+            mask = joint_torque(False, self._eye, self._eye, q, q, dq, self._zeros, tau_cmd,
+                                self.tau_max, self.damping, tau, self._net)
+        if mask and report is not None:
+            report.saturated += 1
+            report.saturated_mask |= mask
+        return pin.aba(model, data, q, dq, self._net, self._fext)
 
     def step(self, q: np.ndarray, dq: np.ndarray, h: float, n_substeps: int,
              wrench: np.ndarray, R_tool: np.ndarray, tau_cmd: np.ndarray | None = None,
@@ -157,7 +162,8 @@ class ArmDynamics:
         inner loop). ``wrench`` = (f, tau) [N, N m] at the tool origin, world axes, held
         over the step; ``R_tool`` the tool orientation at ``q`` (from
         :meth:`tool_kinematics`). ``integrator``: ``"rk4"`` (classical Runge-Kutta) or
-        ``"euler"`` (semi-implicit Euler), per substep.
+        ``"euler"`` (semi-implicit Euler), per substep. The arithmetic between the
+        Pinocchio calls runs in compiled kernels (:mod:`oisi_verif.arm.kernels`).
         """
         hs = h / n_substeps
         # The wrench is set once per step in the joint-7 frame: over one step (1 ms) that
@@ -167,36 +173,37 @@ class ArmDynamics:
         else:
             self._f7.setZero()
         acc = self._accel
-        rk4 = integrator == "rk4"
-        ddq = tau = None
+        q = np.array(q, dtype=float)
+        dq = np.array(dq, dtype=float)
+        if tau_cmd is not None:
+            tau_cmd = np.asarray(tau_cmd, dtype=float)
+        tau = np.empty(q.shape[0])
+        tmp = self._tmp
+        ddq = None
         for _ in range(n_substeps):
-            if rk4:
-                a1, tau = acc(q, dq, tau_cmd, servo, q_d, report)
+            if integrator == "rk4":
+                qs, v2, v3, v4 = tmp
+                a1 = acc(q, dq, tau_cmd, servo, q_d, report, tau).copy()
                 ddq = a1
-                v2 = dq + 0.5 * hs * a1
-                a2, _ = acc(q + 0.5 * hs * dq, v2, tau_cmd, servo, q_d, report)
-                v3 = dq + 0.5 * hs * a2
-                a3, _ = acc(q + 0.5 * hs * v2, v3, tau_cmd, servo, q_d, report)
-                v4 = dq + hs * a3
-                a4, _ = acc(q + hs * v3, v4, tau_cmd, servo, q_d, report)
-                q = q + (hs / 6.0) * (dq + 2.0 * (v2 + v3) + v4)
-                dq = dq + (hs / 6.0) * (a1 + 2.0 * (a2 + a3) + a4)
+                rk_stage(q, dq, dq, a1, 0.5 * hs, qs, v2)
+                a2 = acc(qs, v2, tau_cmd, servo, q_d, report, self._tau_s).copy()
+                rk_stage(q, dq, v2, a2, 0.5 * hs, qs, v3)
+                a3 = acc(qs, v3, tau_cmd, servo, q_d, report, self._tau_s).copy()
+                rk_stage(q, dq, v3, a3, hs, qs, v4)
+                a4 = acc(qs, v4, tau_cmd, servo, q_d, report, self._tau_s)
+                qn, dqn = np.empty_like(q), np.empty_like(q)
+                rk4_combine(q, dq, v2, v3, v4, a1, a2, a3, a4, hs, qn, dqn)
+                q, dq = qn, dqn
             else:
-                ddq, tau = acc(q, dq, tau_cmd, servo, q_d, report)
-                dq = dq + hs * ddq
-                q = q + hs * dq
-            if max((np.abs(q - self._q_mid) * self._inv_half).tolist()) > 1.0:
-                lo = q < self.q_min
-                hi = q > self.q_max
-                q = np.clip(q, self.q_min, self.q_max)
-                dq = np.where(lo & (dq < 0.0), 0.0, dq)
-                dq = np.where(hi & (dq > 0.0), 0.0, dq)
-                if report is not None:
-                    report.at_stop += 1
-                    report.stop_mask |= _mask(lo | hi)
-        if report is not None and max((np.abs(dq) * self._inv_dqmax).tolist()) > 1.0:
-            report.overspeed_mask |= _mask(np.abs(dq) > self.dq_max)
-        return q, dq, np.array(ddq), np.array(tau)
+                ddq = acc(q, dq, tau_cmd, servo, q_d, report, tau).copy()
+                euler_update(q, dq, ddq, hs)
+            mask = joint_stops(q, dq, self.q_min, self.q_max)
+            if mask and report is not None:
+                report.at_stop += 1
+                report.stop_mask |= mask
+        if report is not None:
+            report.overspeed_mask |= over_mask(dq, self.dq_max)
+        return q, dq, ddq, tau
 
     def tool_kinematics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray):
         """Tool pose and motion, world-aligned at the tool origin.
@@ -204,13 +211,13 @@ class ArmDynamics:
         Returns (p [m], R, twist (v [m/s], omega [rad/s]), classical acceleration
         (a [m/s^2], alpha [rad/s^2])).
         """
-        model, data = self.model, self.data
+        model, data, tool = self.model, self.data, self._tool
         pin.forwardKinematics(model, data, q, dq, ddq)
-        oMf = pin.updateFramePlacement(model, data, self._tool)
+        oMf = pin.updateFramePlacement(model, data, tool)
         ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        twist = pin.getFrameVelocity(model, data, self._tool, ref).vector
-        acc = pin.getFrameClassicalAcceleration(model, data, self._tool, ref).vector
-        return oMf.translation.copy(), oMf.rotation.copy(), twist.copy(), acc.copy()
+        twist = pin.getFrameVelocity(model, data, tool, ref).vector
+        acc = pin.getFrameClassicalAcceleration(model, data, tool, ref).vector
+        return oMf.translation, oMf.rotation, twist, acc
 
     def energy(self, q: np.ndarray, dq: np.ndarray) -> tuple[float, float]:
         """(kinetic, potential) energy [J] for this model's gravity."""

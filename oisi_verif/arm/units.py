@@ -18,12 +18,13 @@ import math
 import numpy as np
 
 from ..cosim.registry import register_unit
-from ..cosim.unit import Causality, Input, Local, Output, Parameter, Unit, Vector
+from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
 from .dynamics import ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams
 from .iiwa14_data import ArmSpec
-from .model import load_arm, quat_wxyz, rotation_from_quat_wxyz
+from .kernels import quat_wxyz_of
+from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
 
@@ -65,7 +66,7 @@ class IiwaArm(Unit):
 
     type_name = "oisi.arm.iiwa"
     feedthrough = {}
-    state_attributes = ("_q", "_dq", "_ddq", "_R", "_saturated", "_at_stop")
+    state_attributes = ("_q", "_dq", "_ddq", "_tau", "_R", "_saturated", "_at_stop")
 
     mode = Parameter("position", type="string", description="'position' or 'torque'")
     mass_set = Parameter("identified", type="string",
@@ -148,6 +149,8 @@ class IiwaArm(Unit):
         self._q = self.q0
         self._dq = self.dq0
         self._ddq = np.zeros(7)
+        self._tau = np.zeros(7)
+        self._quat = np.zeros(4)
         self._saturated = 0
         self._at_stop = 0
         self._publish()
@@ -166,8 +169,7 @@ class IiwaArm(Unit):
         if not math.isfinite(q @ q + dq @ dq):
             raise SimulationError("arm state is not finite (diverged)", unit=self.name,
                                   time=t + h)
-        self._q, self._dq, self._ddq = q, dq, ddq
-        self.tau_applied = tau
+        self._q, self._dq, self._ddq, self._tau = q, dq, ddq, tau
         if rep.saturated:
             self._saturated += rep.saturated
             self._warn_once("sat", "joint torque saturated at the data-sheet limit on joints "
@@ -186,19 +188,12 @@ class IiwaArm(Unit):
         q, dq = self._q, self._dq
         p, R, twist, acc = self.dyn.tool_kinematics(q, dq, self._ddq)
         self._R = R
-        v = self.v
+        quat_wxyz_of(R, self._quat)
+        # q, dq, tau_applied, tool.pos, tool.quat, tool.twist, tool.acc are declared in this
+        # order: one contiguous block of 40 values
         i = IiwaArm.q.index
-        v[i:i + 7] = q.tolist()
-        i = IiwaArm.dq.index
-        v[i:i + 7] = dq.tolist()
-        i = IiwaArm.tool_pos.index
-        v[i:i + 3] = p.tolist()
-        i = IiwaArm.tool_quat.index
-        v[i:i + 4] = quat_wxyz(R).tolist()
-        i = IiwaArm.tool_twist.index
-        v[i:i + 6] = twist.tolist()
-        i = IiwaArm.tool_acc.index
-        v[i:i + 6] = acc.tolist()
+        self.v[i:i + 40] = np.concatenate((q, dq, self._tau, p, self._quat, twist,
+                                           acc)).tolist()
         self.saturated = self._saturated
         self.at_stop = self._at_stop
         if self.compute_energy:

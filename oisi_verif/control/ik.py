@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from ..arm.kernels import dls_step
 from ..arm.model import ArmModel
 from ..errors import SimulationError
 
@@ -50,7 +51,8 @@ class DampedLeastSquaresIK:
         self.model = arm.model
         self.data = arm.model.createData()
         self.q_rest = None if q_rest is None else np.asarray(q_rest, dtype=float)
-        self._lam2 = params.damping ** 2 * np.eye(6)
+        self._lam2s = params.damping ** 2
+        self._e = np.zeros(6)
 
     def tool_pose(self, q: np.ndarray) -> pin.SE3:
         pin.framesForwardKinematics(self.model, self.data, q)
@@ -63,17 +65,26 @@ class DampedLeastSquaresIK:
 
     def iterate(self, q: np.ndarray, p_d: np.ndarray, R_d: np.ndarray):
         """One DLS iteration from ``q``: returns (new q, error at the old q)."""
-        model, data = self.model, self.data
-        e = self.error(q, p_d, R_d)
-        J = pin.computeFrameJacobian(model, data, q, self.arm.tool_id,
+        q_new, _, _ = self.step(q, p_d, R_d)
+        return q_new, self._e.copy()
+
+    def step(self, q: np.ndarray, p_d: np.ndarray, R_d: np.ndarray):
+        """One DLS iteration from ``q``: (new q, |e_pos| [m], |e_rot| [rad] at the old q).
+
+        The hot path: one Pinocchio call (Jacobian and tool placement) and one compiled
+        kernel (:func:`oisi_verif.arm.kernels.dls_step`)."""
+        model, data, fid = self.model, self.data, self.arm.tool_id
+        J = pin.computeFrameJacobian(model, data, q, fid,
                                      pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        JJt = J @ J.T
-        dq = J.T @ np.linalg.solve(JJt + self._lam2, e)
+        oMf = data.oMf[fid]
+        q_new = np.empty(model.nv)
+        ep, er = dls_step(q, J, oMf.translation, oMf.rotation, p_d, R_d, self._lam2s,
+                          self.arm.q_min, self.arm.q_max, q_new, self._e)
         if self.p.nullspace_gain and self.q_rest is not None:
-            Jpinv = J.T @ np.linalg.inv(JJt + 1e-9 * np.eye(6))
-            dq = dq + (np.eye(model.nv) - Jpinv @ J) @ (self.p.nullspace_gain
-                                                          * (self.q_rest - q))
-        return np.clip(q + dq, self.arm.q_min, self.arm.q_max), e
+            Jpinv = J.T @ np.linalg.inv(J @ J.T + 1e-9 * np.eye(6))
+            dqn = (np.eye(model.nv) - Jpinv @ J) @ (self.p.nullspace_gain * (self.q_rest - q))
+            q_new = np.clip(q_new + dqn, self.arm.q_min, self.arm.q_max)
+        return q_new, ep, er
 
     def converged(self, e: np.ndarray) -> bool:
         return (np.linalg.norm(e[:3]) <= self.p.tol_pos

@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..arm.model import ArmModel
+from .kernels import impedance_torque
 
 __all__ = ["CompliantGains", "CompliantDocking", "ImpedanceGains", "CartesianImpedance"]
 
@@ -110,30 +111,49 @@ class CartesianImpedance:
         self.K = gains.K
         self.q_rest = None if q_rest is None else np.asarray(q_rest, dtype=float)
         self.last_D = np.zeros(6)
+        self._ref = np.zeros(18)
 
     def torque(self, q: np.ndarray, dq: np.ndarray, p_d: np.ndarray, R_d: np.ndarray,
                v_d: np.ndarray, w_d: np.ndarray) -> np.ndarray:
         """Joint torques [N m] at (q [rad], dq [rad/s]) for the desired pose (p_d [m], R_d)
-        and twist (v_d [m/s], w_d [rad/s]), world axes at the tool origin."""
+        and twist (v_d [m/s], w_d [rad/s]), world axes at the tool origin.
+
+        Pinocchio gives J, M^-1 and g(q); the arithmetic runs in
+        :func:`oisi_verif.control.kernels.impedance_torque` (checked against
+        :meth:`torque_reference`)."""
         model, data, tid = self.model, self.data, self.arm.tool_id
         pin.computeJointJacobians(model, data, q)      # also the placements
-        pin.updateFramePlacement(model, data, tid)
-        oMf = data.oMf[tid]
+        oMf = pin.updateFramePlacement(model, data, tid)
+        J = pin.getFrameJacobian(model, data, tid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        Minv = pin.computeMinverse(model, data, q)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        ref = self._ref
+        ref[0:3] = p_d
+        ref[3:12] = R_d.ravel()
+        ref[12:15] = v_d
+        ref[15:18] = w_d
+        tau = np.empty(model.nv)
+        use_null = self.q_rest is not None
+        impedance_torque(J, Minv, oMf.translation, oMf.rotation, ref, q, dq,
+                         self.q_rest if use_null else q, self.K, self.g.zeta,
+                         self.g.k_null if use_null else 0.0,
+                         self.g.d_null if use_null else 0.0, g, tau, self.last_D)
+        return tau
+
+    def torque_reference(self, q, dq, p_d, R_d, v_d, w_d) -> np.ndarray:
+        """The same law in plain numpy (the specification the kernel is tested against)."""
+        model, data, tid = self.model, self.data, self.arm.tool_id
+        pin.computeJointJacobians(model, data, q)
+        oMf = pin.updateFramePlacement(model, data, tid)
         J = pin.getFrameJacobian(model, data, tid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         pin.computeMinverse(model, data, q)
         Minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T
-        JMinv = J @ Minv
-        Lam = np.linalg.inv(JMinv @ J.T)
+        Lam = np.linalg.inv(J @ Minv @ J.T)
         D = 2.0 * self.g.zeta * np.sqrt(self.K * np.diag(Lam))
-        self.last_D = D
         e = np.concatenate([p_d - oMf.translation, pin.log3(R_d @ oMf.rotation.T)])
-        twist = J @ dq
-        edot = np.concatenate([v_d, w_d]) - twist
-        F = self.K * e + D * edot
+        F = self.K * e + D * (np.concatenate([v_d, w_d]) - J @ dq)
         tau = J.T @ F + pin.computeGeneralizedGravity(model, data, q)
         if self.q_rest is not None and (self.g.k_null or self.g.d_null):
-            # dynamically consistent null-space projector N = I - J^T Jbar^T,
-            # Jbar = M^-1 J^T Lambda
             Jbar = Minv @ J.T @ Lam
             N = np.eye(model.nv) - J.T @ Jbar.T
             tau = tau + N @ (self.g.k_null * (self.q_rest - q) - self.g.d_null * dq)

@@ -89,18 +89,13 @@ class ApproachPlan:
         if self.d_standoff + self.d_over < self.v * self.t_acc:
             raise ValueError("ApproachPlan: the feed distance d_standoff + d_over is shorter "
                              "than the speed ramps need (v t_acc)")
-
-    @property
-    def z_T(self) -> np.ndarray:
-        return np.asarray(self.R_T)[:, 2]
-
-    @property
-    def R_dock(self) -> np.ndarray:
-        return np.asarray(self.R_T) @ R_flip(self.yaw)
-
-    @property
-    def p_standoff(self) -> np.ndarray:
-        return np.asarray(self.p_T) + self.d_standoff * self.z_T
+        # derived poses, computed once (at() runs every control cycle)
+        z_T = np.asarray(self.R_T, dtype=float)[:, 2].copy()
+        object.__setattr__(self, "z_T", z_T)
+        object.__setattr__(self, "R_dock", np.asarray(self.R_T, dtype=float) @ R_flip(self.yaw))
+        object.__setattr__(self, "p_standoff", np.asarray(self.p_T, dtype=float)
+                           + self.d_standoff * z_T)
+        object.__setattr__(self, "_zero3", np.zeros(3))
 
     @property
     def feed_length(self) -> float:
@@ -173,4 +168,4 @@ class ApproachPlan:
         depth = self.feed_depth(t)
         speed = self.feed_speed(t)
         return PoseRef(self.p_standoff - depth * self.z_T, self.R_dock,
-                       -speed * self.z_T, np.zeros(3))
+                       -speed * self.z_T, self._zero3)

@@ -32,12 +32,14 @@ import numpy as np
 import pinocchio as pin
 
 from ..arm.iiwa14_data import ArmSpec
-from ..arm.model import load_arm, quat_wxyz, rotation_from_quat_wxyz
+from ..arm.kernels import quat_wxyz_of
+from ..arm.model import load_arm, rotation_from_quat_wxyz
 from ..arm.units import DEFAULT_Q0, JOINTS, QUAT, WRENCH, XYZ
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .ik import DampedLeastSquaresIK, IKParams
+from .kernels import compliant_update
 from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
 from .trajectory import ApproachPlan
 
@@ -86,6 +88,7 @@ class _DockingController(Unit):
             raise ConfigError(str(exc), field=f"{self.name}.mass_set") from None
         self.ik = DampedLeastSquaresIK(self.arm, IKParams(damping=self.ik_damping,
                                                           tol_pos=1e-7, tol_rot=1e-6))
+        self._quat = np.zeros(4)
         d = self.arm.model.createData()
         pin.framesForwardKinematics(self.arm.model, d, self.q0)
         oMf = d.oMf[self.arm.tool_id]
@@ -110,7 +113,8 @@ class _DockingController(Unit):
         i = _DockingController.xd_pos.index
         self.v[i:i + 3] = p.tolist()
         i = _DockingController.xd_quat.index
-        self.v[i:i + 4] = quat_wxyz(R).tolist()
+        quat_wxyz_of(R, self._quat)
+        self.v[i:i + 4] = self._quat.tolist()
 
 
 class _JointSetpointController(_DockingController):
@@ -129,17 +133,23 @@ class _JointSetpointController(_DockingController):
         self._publish(t0)
 
     def _solve(self, t):
+        """Joint set-point for the current x_d, warm-started from the previous one.
+
+        x_d moves by about 10 um per cycle: one DLS step from there leaves a residual of a
+        few percent of that, so the step is accepted once the error it started from is
+        below 0.1 mm / 1 mrad; larger errors (a jump of x_d) iterate to the tolerance, and
+        a target that cannot be reached raises SimulationError."""
         q = self._q_d
-        ik = self.ik
-        # warm start from the previous set-point: the target moves by < 0.1 mm per cycle
+        ik, p_d, R_d = self.ik, self._p_d, self._R_d
         for _ in range(self.ik_max_iter):
-            q_new, e = ik.iterate(q, self._p_d, self._R_d)
-            if ik.converged(e):
+            q_new, ep, er = ik.step(q, p_d, R_d)
+            if ep <= ik.p.tol_pos and er <= ik.p.tol_rot:
                 break
             q = q_new
+            if ep < 1e-4 and er < 1e-3:
+                break
         else:
-            self._q_d = ik.solve(q, self._p_d, self._R_d, where=self.name, time=t)
-            return
+            q = ik.solve(q, p_d, R_d, where=self.name, time=t)
         self._q_d = q
 
     def _publish(self, t):
@@ -200,6 +210,10 @@ class CompliantController(_JointSetpointController):
     F_r = Vector(Causality.INPUT, "F_r", WRENCH, 0.0, unit="N|N.m",
                  description="processed contact wrench, tool axes at tool origin")
 
+    def initialize(self, t0):
+        super().initialize(t0)
+        self._plan_p = self._p_d
+
     def setup(self, parameters):
         super().setup(parameters)
         try:
@@ -219,14 +233,17 @@ class CompliantController(_JointSetpointController):
         if tn < pl.T1:
             ref = pl.at(tn)
             self._p_d, self._R_d = ref.p, ref.R
+            self._plan_p = ref.p
             self.phase = 0
         else:
             self.phase = 1
             scale = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.T1) / pl.t_acc)
-            dx = self.law.delta(self.F_r, scale)
-            R = self._R_d
-            self._p_d = self._p_d + R @ dx[:3]
-            self._R_d = R @ pin.exp3(dx[3:])
+            if self._p_d is self._plan_p:      # own copies before updating in place
+                self._p_d, self._R_d = self._p_d.copy(), self._R_d.copy()
+            i = CompliantController.F_r.index
+            g = self.law.g
+            compliant_update(self._p_d, self._R_d, np.array(self.v[i:i + 6]), scale, g.K_f,
+                             g.K_c, g.K_c_rot, g.F_d)
         self._solve(tn)
         self._publish(tn)
         return True

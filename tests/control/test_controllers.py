@@ -128,3 +128,25 @@ def test_impedance_gains_outside_kuka_ranges_are_rejected():
 def test_unreachable_target_fails_at_initialize_with_a_clear_message(ctrl):
     with pytest.raises(SimulationError, match="inverse kinematics failed"):
         simulate(scenario(ctrl, stop_time=0.01, ctrl_params={"target.pos.x": 1.5}))
+
+
+def test_impedance_kernel_matches_the_numpy_law():
+    arm = load_arm()
+    law = CartesianImpedance(arm, ImpedanceGains(), q_rest=np.zeros(7))
+    q = np.array([0.1, 0.45, -0.1, -1.5, 0.05, 1.1, 0.2])
+    dq = np.array([0.02, -0.01, 0.03, 0.0, -0.02, 0.01, 0.05])
+    args = (q, dq, np.array([0.5, 0.05, 0.3]), pin.exp3(np.array([3.0, 0.1, -0.2])),
+            np.array([0.0, 0.0, -0.01]), np.array([0.0, 0.01, 0.0]))
+    np.testing.assert_allclose(law.torque(*args), law.torque_reference(*args), atol=1e-10)
+
+
+def test_compliant_kernel_applies_eq_6_in_the_tool_frame():
+    from oisi_verif.control.kernels import compliant_update
+    g = CompliantGains(K_f=1e-6, K_c=2e-6, K_c_rot=3e-4, F_d=10.0)
+    F_r = np.array([1.0, -2.0, -4.0, 0.1, 0.2, -0.3])
+    R = pin.exp3(np.array([3.0, 0.2, 0.1]))
+    p, Rd = np.array([0.5, 0.0, 0.3]), R.copy()
+    compliant_update(p, Rd, F_r, 0.7, g.K_f, g.K_c, g.K_c_rot, g.F_d)
+    dx = CompliantDocking(g).delta(F_r, 0.7)
+    np.testing.assert_allclose(p, [0.5, 0.0, 0.3] + R @ dx[:3], atol=1e-15)
+    np.testing.assert_allclose(Rd, R @ pin.exp3(dx[3:]), atol=1e-14)

@@ -1,0 +1,199 @@
+"""Small compiled (numba) kernels for the 1 kHz hot paths of the arm and its controllers.
+
+Pinocchio does the dynamics and the Jacobians; these kernels only replace the numpy glue
+between its calls, where a handful of 3- and 6-vector operations cost more in Python
+call overhead (about 1 us each) than in arithmetic. Each kernel has a plain-numpy
+reference it is tested against (``tests/arm/test_kernels.py``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["quat_wxyz_of", "log3", "dls_step"]
+
+
+@njit(cache=True)
+def quat_wxyz_of(R, out):
+    """Unit quaternion (w, x, y, z), w >= 0, of the rotation matrix R (Shepperd's method)."""
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    if tr > 0.0:
+        s = math.sqrt(tr + 1.0) * 2.0
+        w = 0.25 * s
+        x = (R[2, 1] - R[1, 2]) / s
+        y = (R[0, 2] - R[2, 0]) / s
+        z = (R[1, 0] - R[0, 1]) / s
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2]) * 2.0
+        w = (R[2, 1] - R[1, 2]) / s
+        x = 0.25 * s
+        y = (R[0, 1] + R[1, 0]) / s
+        z = (R[0, 2] + R[2, 0]) / s
+    elif R[1, 1] > R[2, 2]:
+        s = math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2]) * 2.0
+        w = (R[0, 2] - R[2, 0]) / s
+        x = (R[0, 1] + R[1, 0]) / s
+        y = 0.25 * s
+        z = (R[1, 2] + R[2, 1]) / s
+    else:
+        s = math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2.0
+        w = (R[1, 0] - R[0, 1]) / s
+        x = (R[0, 2] + R[2, 0]) / s
+        y = (R[1, 2] + R[2, 1]) / s
+        z = 0.25 * s
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    if w < 0.0:
+        n = -n
+    out[0] = w / n
+    out[1] = x / n
+    out[2] = y / n
+    out[3] = z / n
+
+
+@njit(cache=True)
+def log3(R, out):
+    """Rotation vector [rad] of the rotation matrix R (angle in [0, pi])."""
+    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    c = min(1.0, max(-1.0, c))
+    th = math.acos(c)
+    vx = R[2, 1] - R[1, 2]
+    vy = R[0, 2] - R[2, 0]
+    vz = R[1, 0] - R[0, 1]
+    if th < 1e-6:
+        k = 0.5 + th * th / 12.0
+    elif th < math.pi - 1e-4:
+        k = th / (2.0 * math.sin(th))
+    else:
+        # near pi: the axis from the symmetric part B = (R + R^T)/2 - cos(th) I
+        # = (1 - cos th) a a^T, its sign from the antisymmetric part (2 sin(th) a)
+        kk = 0
+        if R[1, 1] > R[kk, kk]:
+            kk = 1
+        if R[2, 2] > R[kk, kk]:
+            kk = 2
+        one_c = 1.0 - c
+        bkk = R[kk, kk] - c
+        s = math.sqrt(max(bkk * one_c, 1e-300))
+        a0 = (0.5 * (R[0, kk] + R[kk, 0]) - (c if kk == 0 else 0.0)) / s
+        a1 = (0.5 * (R[1, kk] + R[kk, 1]) - (c if kk == 1 else 0.0)) / s
+        a2 = (0.5 * (R[2, kk] + R[kk, 2]) - (c if kk == 2 else 0.0)) / s
+        if a0 * vx + a1 * vy + a2 * vz < 0.0:
+            a0, a1, a2 = -a0, -a1, -a2
+        n = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+        out[0] = th * a0 / n
+        out[1] = th * a1 / n
+        out[2] = th * a2 / n
+        return
+    out[0] = k * vx
+    out[1] = k * vy
+    out[2] = k * vz
+
+
+@njit(cache=True)
+def dls_step(q, J, p, R, p_d, R_d, lam2, q_min, q_max, q_out, e):
+    """One damped-least-squares IK step.
+
+    e = (p_d - p, log(R_d R^T)); q_out = clip(q + J^T (J J^T + lam2 I)^-1 e). Writes the
+    error at q into ``e`` and returns (|e_pos| [m], |e_rot| [rad]).
+    """
+    Rerr = R_d @ R.T
+    w = np.empty(3)
+    log3(Rerr, w)
+    for i in range(3):
+        e[i] = p_d[i] - p[i]
+        e[3 + i] = w[i]
+    A = J @ J.T
+    for i in range(6):
+        A[i, i] += lam2
+    y = np.linalg.solve(A, e)
+    dq = J.T @ y
+    for i in range(q.shape[0]):
+        v = q[i] + dq[i]
+        q_out[i] = min(q_max[i], max(q_min[i], v))
+    return (math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]),
+            math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))
+
+
+# ------------------------------------------------------------- arm integration glue
+@njit(cache=True)
+def joint_torque(servo, kp, kd, q_d, q, dq, g, tau_cmd, tmax, damping, tau, net):
+    """Applied torque ``tau`` and net torque ``net`` = tau - damping dq [N m].
+
+    ``servo``: tau = kp (q_d - q) - kd dq + g (kp, kd matrices; g the gravity feed-forward,
+    zeros when off), else tau = tau_cmd; then clipped to +/- tmax. Returns the bit mask of
+    the joints that were clipped."""
+    n = q.shape[0]
+    mask = 0
+    for i in range(n):
+        if servo:
+            s = g[i]
+            for j in range(n):
+                s += kp[i, j] * (q_d[j] - q[j]) - kd[i, j] * dq[j]
+        else:
+            s = tau_cmd[i]
+        if s > tmax[i]:
+            s = tmax[i]
+            mask |= 1 << i
+        elif s < -tmax[i]:
+            s = -tmax[i]
+            mask |= 1 << i
+        tau[i] = s
+        net[i] = s - damping[i] * dq[i]
+    return mask
+
+
+@njit(cache=True)
+def rk_stage(q, dq, v, a, c, q_s, v_s):
+    """q_s = q + c v, v_s = dq + c a (one Runge-Kutta stage point)."""
+    for i in range(q.shape[0]):
+        q_s[i] = q[i] + c * v[i]
+        v_s[i] = dq[i] + c * a[i]
+
+
+@njit(cache=True)
+def rk4_combine(q, dq, v2, v3, v4, a1, a2, a3, a4, h, q_out, dq_out):
+    """Classical RK4 update of (q, dq) from the four stages."""
+    k = h / 6.0
+    for i in range(q.shape[0]):
+        q_out[i] = q[i] + k * (dq[i] + 2.0 * (v2[i] + v3[i]) + v4[i])
+        dq_out[i] = dq[i] + k * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i])
+
+
+@njit(cache=True)
+def euler_update(q, dq, a, h):
+    """Semi-implicit Euler in place: dq += h a; q += h dq."""
+    for i in range(q.shape[0]):
+        dq[i] += h * a[i]
+        q[i] += h * dq[i]
+
+
+@njit(cache=True)
+def joint_stops(q, dq, q_min, q_max):
+    """Inelastic joint stops in place: q back on the limit, velocity into it cancelled.
+    Returns the bit mask of the joints on a stop."""
+    mask = 0
+    for i in range(q.shape[0]):
+        if q[i] < q_min[i]:
+            q[i] = q_min[i]
+            if dq[i] < 0.0:
+                dq[i] = 0.0
+            mask |= 1 << i
+        elif q[i] > q_max[i]:
+            q[i] = q_max[i]
+            if dq[i] > 0.0:
+                dq[i] = 0.0
+            mask |= 1 << i
+    return mask
+
+
+@njit(cache=True)
+def over_mask(x, limit):
+    """Bit mask of |x_i| > limit_i."""
+    mask = 0
+    for i in range(x.shape[0]):
+        if abs(x[i]) > limit[i]:
+            mask |= 1 << i
+    return mask
