@@ -22,7 +22,7 @@ from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
 from .dynamics import ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams
-from .iiwa14_data import ArmSpec
+from .iiwa14_data import ArmSpec, Cylinder, ToolStack
 from .kernels import quat_wxyz_of
 from .model import load_arm
 
@@ -83,6 +83,11 @@ class IiwaArm(Unit):
     servo_zeta = Parameter(1.0, unit="1", description="joint servo damping ratio")
     servo_gravity_ff = Parameter(True, type="boolean",
                                  description="gravity feed-forward in the joint servo")
+    payload_in_model = Parameter(True, type="boolean", description="the active interface's "
+                                 "1 kg is part of link 7 (false: a contact model carries it "
+                                 "as its own body on the sensor)")
+    wrench_point = Parameter("tool", type="string", description="reduction point of "
+                             "wrench_ext: 'tool' (mating face) or 'sensor' (F/T frame)")
     compute_energy = Parameter(False, type="boolean",
                                description="update energy_kinetic/energy_potential each step")
     q0 = Vector(Causality.PARAMETER, "q0", JOINTS, DEFAULT_Q0, unit="rad",
@@ -110,6 +115,12 @@ class IiwaArm(Unit):
                         description="tool twist, world axes at tool origin")
     tool_acc = Vector(Causality.OUTPUT, "tool.acc", ACC, 0.0, unit="m/s2|rad/s2",
                       description="tool classical acceleration, world axes at tool origin")
+    sensor_pos = Vector(Causality.OUTPUT, "sensor.pos", XYZ, 0.0, unit="m",
+                        description="F/T sensor frame origin (measuring plane) in world")
+    sensor_quat = Vector(Causality.OUTPUT, "sensor.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
+                         unit="1", description="F/T sensor frame orientation (= tool's)")
+    sensor_twist = Vector(Causality.OUTPUT, "sensor.twist", TWIST, 0.0, unit="m/s|rad/s",
+                          description="sensor frame twist, world axes at its origin")
     saturated = Output(0, type="integer", description="substeps with a clipped joint torque")
     at_stop = Output(0, type="integer", description="substeps with a joint on its stop")
     energy_kinetic = Local(0.0, unit="J", description="kinetic energy (compute_energy)")
@@ -123,11 +134,19 @@ class IiwaArm(Unit):
                               field=f"{self.name}.mode")
         try:
             spec = ArmSpec(mass_set=self.mass_set)
+            if not self.payload_in_model:
+                tool = spec.tool
+                spec = ArmSpec(mass_set=self.mass_set, tool=ToolStack(
+                    sensor=tool.sensor, interface=Cylinder(0.0, tool.interface.radius,
+                                                           tool.interface.height)))
         except ValueError as exc:
             raise ConfigError(str(exc), field=f"{self.name}.mass_set") from None
         if self.integrator not in ("rk4", "euler"):
             raise ConfigError(f"integrator '{self.integrator}': expected 'rk4' or 'euler'",
                               field=f"{self.name}.integrator")
+        if self.wrench_point not in ("tool", "sensor"):
+            raise ConfigError(f"wrench_point '{self.wrench_point}': expected 'tool' or "
+                              "'sensor'", field=f"{self.name}.wrench_point")
         if self.n_substeps < 1:
             raise ConfigError(f"n_substeps = {self.n_substeps}: expected >= 1",
                               field=f"{self.name}.n_substeps")
@@ -143,6 +162,9 @@ class IiwaArm(Unit):
                                                 self.servo_zeta, self.servo_gravity_ff)
                       if mode == "position" else None)
         self._position = mode == "position"
+        self._w_at_sensor = self.wrench_point == "sensor"
+        # sensor origin from the tool origin, along the tool's z [m] (negative: behind)
+        self._t_s = -float(self.arm.tool_in_sensor().translation[2])
         self._warned: set[str] = set()  # once per run: not part of the rolled-back state
 
     def initialize(self, t0):
@@ -158,6 +180,13 @@ class IiwaArm(Unit):
     def do_step(self, t, h):
         rep = StepReport()
         w = self.wrench_ext
+        if self._w_at_sensor:
+            # move the reduction point from the sensor origin to the tool origin:
+            # tau_tool = tau_s + (p_s - p_tool) x f, p_s - p_tool = t_s z_tool
+            r = self._R[:, 2] * self._t_s
+            f = w[:3]
+            w[3:] += np.array([r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+                               r[0] * f[1] - r[1] * f[0]])
         if self._position:
             q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
                                             servo=self.servo, q_d=self.q_d, report=rep,
@@ -189,11 +218,16 @@ class IiwaArm(Unit):
         p, R, twist, acc = self.dyn.tool_kinematics(q, dq, self._ddq)
         self._R = R
         quat_wxyz_of(R, self._quat)
-        # q, dq, tau_applied, tool.pos, tool.quat, tool.twist, tool.acc are declared in this
-        # order: one contiguous block of 40 values
+        # q, dq, tau_applied, tool.pos, tool.quat, tool.twist, tool.acc, sensor.pos,
+        # sensor.quat, sensor.twist are declared in this order: one block of 53 values
         i = IiwaArm.q.index
-        self.v[i:i + 40] = np.concatenate((q, dq, self._tau, p, self._quat, twist,
-                                           acc)).tolist()
+        # sensor frame: same axes, origin t_s behind the tool along its z
+        r = R[:, 2] * self._t_s                       # sensor origin - tool origin
+        w = twist[3:]
+        v_s = twist[:3] + np.array([w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2],
+                                    w[0] * r[1] - w[1] * r[0]])
+        self.v[i:i + 53] = np.concatenate((q, dq, self._tau, p, self._quat, twist, acc,
+                                           p + r, self._quat, v_s, w)).tolist()
         self.saturated = self._saturated
         self.at_stop = self._at_stop
         if self.compute_energy:

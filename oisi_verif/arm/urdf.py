@@ -28,6 +28,8 @@ def _f(x: float) -> str:
 
 
 def _inertial(c: Cylinder, z0: float = 0.0) -> str:
+    if c.mass == 0.0:
+        return ""   # a massless link (e.g. the interface when a contact model carries it)
     ixx, iyy, izz = c.inertia_com
     return (f'    <inertial>\n'
             f'      <origin xyz="0 0 {_f(z0 + c.com_z)}" rpy="0 0 0"/>\n'

@@ -186,3 +186,36 @@ def test_bad_mode_and_start_outside_limits_are_config_errors():
         make(mode="velocity")
     with pytest.raises(ConfigError, match="q0"):
         make(**{"q0.a2": 2.5})
+
+
+def test_sensor_frame_outputs_match_pinocchio_frame():
+    u = make(mode="torque", gravity=False, **FREE_SPIN)
+    run(u, 25)
+    arm = load_arm()
+    d = arm.model.createData()
+    pin.forwardKinematics(arm.model, d, u.q, u.dq)
+    oMs = pin.updateFramePlacement(arm.model, d, arm.sensor_id)
+    np.testing.assert_allclose(u.v[u.index_of("sensor.pos.x"):u.index_of("sensor.pos.x") + 3],
+                               oMs.translation, atol=1e-12)
+    tw = pin.getFrameVelocity(arm.model, d, arm.sensor_id,
+                              pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).vector
+    i = u.index_of("sensor.twist.vx")
+    np.testing.assert_allclose(u.v[i:i + 6], tw, atol=1e-12)
+
+
+def test_wrench_given_at_the_sensor_point_equals_the_same_wrench_moved_to_the_tool():
+    a = make(mode="torque", gravity=False, wrench_point="sensor")
+    b = make(mode="torque", gravity=False)
+    f = np.array([3.0, -2.0, 5.0])
+    a.wrench_ext = np.concatenate([f, [0.1, 0.0, 0.0]])
+    # the sensor origin is 86 mm behind the tool along the tool z (pointing down: world -z)
+    r = a.v[a.index_of("sensor.pos.x"):a.index_of("sensor.pos.x") + 3] - a.tool_pos
+    b.wrench_ext = np.concatenate([f, np.array([0.1, 0.0, 0.0]) + np.cross(r, f)])
+    run(a, 20)
+    run(b, 20)
+    np.testing.assert_allclose(a.q, b.q, atol=1e-14)
+
+
+def test_payload_out_of_the_model_removes_the_interface_mass():
+    u = make(payload_in_model=False)
+    assert pin.computeTotalMass(u.dyn.model) == pytest.approx(21.97 - 1.0, abs=1e-9)
