@@ -211,9 +211,10 @@ def test_wrench_given_at_the_sensor_point_equals_the_same_wrench_moved_to_the_to
     # the sensor origin is 86 mm behind the tool along the tool z (pointing down: world -z)
     r = a.v[a.index_of("sensor.pos.x"):a.index_of("sensor.pos.x") + 3] - a.tool_pos
     b.wrench_ext = np.concatenate([f, np.array([0.1, 0.0, 0.0]) + np.cross(r, f)])
-    run(a, 20)
-    run(b, 20)
-    np.testing.assert_allclose(a.q, b.q, atol=1e-14)
+    run(a, 1)    # one step: afterwards the lever arm turns with the tool in a, not in b
+    run(b, 1)
+    np.testing.assert_allclose(a._ddq, b._ddq, rtol=1e-12, atol=1e-12)
+    assert np.abs(a._ddq).max() > 1e-3
 
 
 def test_payload_out_of_the_model_removes_the_interface_mass():
