@@ -142,6 +142,8 @@ def extent_figure(req: Mapping[str, Any], circles: Sequence[tuple[str, float]] =
     kmin = int(np.argmin(rr))
     ax.plot([th[kmin]], [rr[kmin]], "x", color=FAIL_C, ms=9, mew=2,
             label=f"worst ray: {rr[kmin]:.3g} {unit}")
+    top = max([float(np.nanmax(rr))] + [r for _, r in circles])
+    ax.set_rmax(1.12 * top if top > 0 else 1.0)  # circles on the rim would hide under it
     ax.set_title(f"{req['uid']}: tolerance boundary [{unit}]", fontsize=9)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.85, 1.12))
     return _png(fig, tight=True)  # the legend sits outside the polar axes

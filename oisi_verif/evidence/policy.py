@@ -68,7 +68,7 @@ def _plain(d: Mapping[str, Any]) -> dict:
     return {k: (float(v) if isinstance(v, float) else v) for k, v in sorted(d.items())}
 
 
-def _read_runs(out_dir: Path) -> list[dict]:
+def read_runs(out_dir: Path) -> list[dict]:
     """The campaign's ``runs.jsonl`` (empty when absent); cut lines are skipped."""
     p = out_dir / "runs.jsonl"
     if not p.exists():
@@ -223,7 +223,7 @@ def log_campaign_runs(out_dir: str | Path, results_doc: Mapping[str, Any],
     if scenarios_dir is None:
         from ..verification.commands import default_dir
         scenarios_dir = default_dir("scenarios")
-    cases = select_cases(results_doc, policy, scenarios_dir, runs=_read_runs(out),
+    cases = select_cases(results_doc, policy, scenarios_dir, runs=read_runs(out),
                          requirements_dir=requirements_dir, cap=cap)
     mdir = out / MCAP_DIR
     if mdir.exists():
