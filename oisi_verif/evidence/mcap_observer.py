@@ -8,8 +8,8 @@ time in ns, shifted so that it is never negative):
   {"pos": {"x": ...}}}``) plus ``t`` [s]. The schema is generated from the unit's
   declared variables: each leaf carries the variable's full name (``title``), its SI
   ``unit`` and its ``description``. Non-finite values are written as ``null``.
-  A unit stepping every ``k`` ticks is written every ``k`` ticks when ``k`` is a
-  multiple of ``decimation`` (its outputs change at its steps only).
+  A unit stepping every ``k`` ticks is written (signals and poses) every ``k`` ticks when
+  ``k`` is a multiple of ``decimation``: its outputs change at its own steps only.
 - ``/tf`` (``foxglove.FrameTransform``): every pose a unit exposes. Convention: a unit
   whose *outputs* include ``<p>.pos.x/y/z`` [m] and ``<p>.quat.w/x/y/z`` (scalar-first
   unit quaternion) exposes the frame ``<unit>/<p>`` (``<unit>`` when ``<p>`` is empty),
@@ -216,8 +216,9 @@ class _UnitChannel:
 class _Pose:
     """A frame a unit exposes: indices of pos.x/y/z and quat.x/y/z/w."""
 
-    def __init__(self, unit, prefix: str, child: str, parent: str):
+    def __init__(self, unit, prefix: str, child: str, parent: str, every: int = 1):
         self.unit = unit
+        self.every = every
         dot = f"{prefix}." if prefix else ""
         idx = [unit.index_of(f"{dot}pos.{a}") for a in "xyz"]
         idx += [unit.index_of(f"{dot}quat.{a}") for a in "xyzw"]  # FrameTransform order
@@ -380,7 +381,7 @@ class McapObserver(Observer):
                 child = frame_id(n, prefix)
                 parent = declared.get(prefix, "world").replace("{unit}", n)
                 parent = self.frame_parents.get(child, parent)
-                self._poses.append(_Pose(u, prefix, child, parent))
+                self._poses.append(_Pose(u, prefix, child, parent, every))
             if callable(getattr(u, "scene_entities", None)):
                 self._scene_units.append(u)
             disc = [v for v in u.variables_of(Causality.OUTPUT) if v.type in _DISCRETE]
@@ -426,11 +427,12 @@ class McapObserver(Observer):
             if force or tick % uc.every == 0:
                 add(uc.channel_id, ns, uc.encode(t), ns)
                 msgs[SIGNALS_PREFIX + uc.unit.name] += 1
-        if self._poses and (force or tick % self.decimation == 0):
+        if self._poses:
             ch = self._tf_channel
             for p in self._poses:
-                add(ch, ns, p.encode(ns), ns)
-            msgs[TF_TOPIC] += len(self._poses)
+                if force or tick % p.every == 0:
+                    add(ch, ns, p.encode(ns), ns)
+                    msgs[TF_TOPIC] += 1
         if self._scene_units and (force or tick % self._scene_every == 0 or tick == 0):
             self._log_scene(t, ns)
         self._last_logged = tick
