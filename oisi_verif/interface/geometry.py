@@ -75,10 +75,18 @@ def fold_angle(theta):
 
 @dataclass(frozen=True)
 class GuideRing:
-    """The guide ring of ``design`` with ``clearance`` [m] to the housing faces."""
+    """The guide ring of ``design`` with ``clearance`` [m] to the housing faces.
+
+    ``at_clearance`` [m]: each anti-torsional face of a lobe is set back into the lobe by
+    this distance (parallel to the radial plane), the groove flank continuing up to it.
+    Zero gives the exact reconstruction (androgynous, zero-clearance fit); a real part
+    needs some clearance there, or two zero-clearance vertical faces jam the insertion
+    (see the doc). The mate then has a tangential play of twice this value per face.
+    """
 
     design: GuideRingDesign = TABLE_III
     clearance: float = 1.0e-3
+    at_clearance: float = 0.0
 
     # ----------------------------------------------------------- parameters
     @property
@@ -122,6 +130,12 @@ class GuideRing:
         flank = 0.5 * (d.H - d.h) + self.tan_alpha * r * (math.pi / 8.0 - a)
         return floor, flank
 
+    def _in_lobe(self, r, a):
+        """Inside the lobe sector (folded angle a), anti-torsional set-back applied."""
+        if self.at_clearance == 0.0:
+            return a < math.pi / 8.0
+        return (a < math.pi / 8.0) & (r * np.sin(math.pi / 8.0 - a) > self.at_clearance)
+
     def height(self, r, theta):
         """Surface height ``f(r, theta)`` [m]; central flat inside R_i, housing outside R_o."""
         d = self.design
@@ -129,7 +143,7 @@ class GuideRing:
         a = np.abs(fold_angle(theta))
         cone, circ = self.lobe_faces(r, a)
         floor, flank = self.groove_faces(r, a)
-        z = np.where(a < math.pi / 8.0, np.minimum(cone, circ), np.maximum(floor, flank))
+        z = np.where(self._in_lobe(r, a), np.minimum(cone, circ), np.maximum(floor, flank))
         z = np.where(r > d.R_o, self.z_out, z)
         if np.any(r < d.R_i):
             z = np.where(r < d.R_i, self.z_centre, z)
@@ -144,7 +158,7 @@ class GuideRing:
         floor, flank = self.groove_faces(r, a)
         lobe = np.where(cone <= circ, Face.RADIAL, Face.CIRCUMFERENTIAL)
         groove = np.where(floor >= flank, Face.GROOVE_RADIAL, Face.GROOVE_CIRCUMFERENTIAL)
-        f = np.where(a < math.pi / 8.0, lobe, groove)
+        f = np.where(self._in_lobe(r, a), lobe, groove)
         f = np.where(r > d.R_o, Face.OUTSIDE, f)
         f = np.where(r < d.R_i, Face.CENTRE, f)
         return f.astype(int)
@@ -171,7 +185,8 @@ class GuideRing:
         k = np.arange(4) * math.pi / 2.0
         return np.sort(np.concatenate([k - math.pi / 8.0, k + math.pi / 8.0]))
 
-    def crest_edges(self, spacing: float = 2.5e-3) -> dict[str, np.ndarray]:
+    def crest_edges(self, spacing: float = 2.5e-3,
+                    rim_spacing: float | None = None) -> dict[str, np.ndarray]:
         """Sample points [m] on the convex (crest) edges, ring frame, ``{name: (N, 3)}``.
 
         - ``vertices``: the guide-surface vertices;
@@ -179,8 +194,10 @@ class GuideRing:
         - ``anti_torsional``: top edges of the anti-torsional faces (8 segments);
         - ``outer_rim`` / ``inner_rim``: ring edges at R_o and R_i (the housing and the
           central flat are lower, so both rims are convex edges).
-        ``spacing`` is the largest distance between neighbouring samples.
+        ``spacing`` is the largest distance between neighbouring samples (``rim_spacing``
+        on the rims, default ``spacing``).
         """
+        rim_spacing = spacing if rim_spacing is None else rim_spacing
         d = self.design
         nr = max(2, int(math.ceil((d.R_o - d.R_i) / spacing)) + 1)
         r = np.linspace(d.R_o, d.R_i, nr)[1:]          # vertex excluded (own entry)
@@ -193,13 +210,13 @@ class GuideRing:
         rr = np.linspace(d.R_i, d.R_o, nr)
         at = []
         for th in self.anti_torsional_angles():
-            # just on the lobe side, so the sample belongs to the higher face
-            a = th - math.copysign(1e-9, fold_angle(th))
-            at.append(np.column_stack([rr * math.cos(a), rr * math.sin(a),
+            # on the (set-back) face, just on the lobe side so the sample belongs to the lobe
+            a = th - np.sign(fold_angle(th)) * (np.arcsin(self.at_clearance / rr) + 1e-9)
+            at.append(np.column_stack([rr * np.cos(a), rr * np.sin(a),
                                        np.full(nr, 0.5 * (d.H + d.h))]))
 
         def rim(radius: float) -> np.ndarray:
-            n = max(16, int(math.ceil(2 * math.pi * radius / spacing)))
+            n = max(16, int(math.ceil(2 * math.pi * radius / rim_spacing)))
             n = 8 * int(math.ceil(n / 8))               # keep the 45-degree symmetry
             th = (np.arange(n) + 0.5) * 2 * math.pi / n
             return np.column_stack([radius * np.cos(th), radius * np.sin(th),
@@ -209,9 +226,10 @@ class GuideRing:
                 "anti_torsional": np.vstack(at), "outer_rim": rim(d.R_o),
                 "inner_rim": rim(d.R_i)}
 
-    def contact_points(self, spacing: float = 2.5e-3) -> np.ndarray:
+    def contact_points(self, spacing: float = 2.5e-3,
+                       rim_spacing: float | None = None) -> np.ndarray:
         """All crest samples in one (N, 3) array [m] (vertices first)."""
-        return np.vstack(list(self.crest_edges(spacing).values()))
+        return np.vstack(list(self.crest_edges(spacing, rim_spacing).values()))
 
     # --------------------------------------------------------------- mating
     def seated_transform(self) -> tuple[np.ndarray, np.ndarray]:
@@ -247,19 +265,23 @@ class LightweightPlate:
     """The lightweight interface: plate with a circular slot around a central island.
 
     Plate frame: origin at the centre of the plate top (``z = 0``), z towards the
-    mate. Island ``r < R_i`` and plate ``r > slot_outer_radius`` at ``z = 0``; slot
-    floor at ``z = -slot_depth``. Defaults (assumptions, see the doc): the slot is
-    ``tan(beta)(R_o - R_i) + clearance`` deep so the seated vertices do not bottom,
-    and its outer radius ``2 R_o - R_i + clearance`` keeps every vertex of an offset up
-    to ``R_o - R_i`` inside it.
+    mate. Island ``r < R_i - island_play`` and plate ``r > slot_outer_radius`` at
+    ``z = 0``; slot floor at ``z = -slot_depth``. Docking: the island rim rides down the
+    active's radial guide surfaces (centring), slips into the active ring's central
+    bore (radius R_i; the island is a spigot with ``island_play`` radial play) and the
+    active's vertices come to rest on the slot floor: that is the seat. Defaults
+    (assumptions, see the doc): the slot is ``tan(beta)(R_o - R_i) + clearance`` deep, so
+    the spigot engages ``clearance`` deep; its outer radius ``2 R_o - R_i + clearance``
+    keeps every vertex of an offset up to ``R_o - R_i`` inside it.
     """
 
     design: GuideRingDesign = TABLE_III
     clearance: float = 2.0e-3
+    island_play: float = 0.2e-3
 
     @property
     def island_radius(self) -> float:
-        return self.design.R_i
+        return self.design.R_i - self.island_play
 
     @property
     def slot_outer_radius(self) -> float:
@@ -301,10 +323,9 @@ class LightweightPlate:
         return np.vstack(list(self.crest_edges(spacing).values()))
 
     def seated_transform(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(R, p)`` of the active ring seated on the plate: turned over, its radial guide
-        surfaces resting at R_i on the island rim (base at ``H - tan(beta)(R_o - R_i)``)."""
-        d = self.design
-        return rot_x(math.pi), np.array([0.0, 0.0, d.H - math.tan(d.beta) * (d.R_o - d.R_i)])
+        """``(R, p)`` of the active ring seated on the plate: turned over, its vertices on
+        the slot floor (base at ``H - slot_depth``), the island in its central bore."""
+        return rot_x(math.pi), np.array([0.0, 0.0, self.design.H - self.slot_depth])
 
     def mate_transform(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0,
                        yaw: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

@@ -81,10 +81,13 @@ def test_lightweight_vertices_leave_the_slot_beyond_r_b_along_a_lobe_axis():
         assert Face.ISLAND in faces if expect == Face.ISLAND else np.all(faces == Face.SLOT)
 
 
-def test_seated_active_rests_on_the_island_rim_with_its_radial_surfaces():
+def test_seated_active_has_its_vertices_on_the_slot_floor_and_the_island_in_its_bore():
     ring, plate = GuideRing(), LightweightPlate()
     R, p = plate.seated_transform()
     d = TABLE_III
-    z_rim_contact = p[2] - (d.H - math.tan(d.beta) * (d.R_o - d.R_i))
-    assert z_rim_contact == pytest.approx(0.0, abs=1e-12)
-    assert p[2] - d.H > -plate.slot_depth   # the vertices do not bottom in the slot
+    v = ring.vertices() @ R.T + p
+    assert np.allclose(v[:, 2], -plate.slot_depth, atol=1e-12)
+    # the lowest point of the bore wall (lobe cone at R_i) reaches below the island top
+    z_bore_low = p[2] - (d.H - math.tan(d.beta) * (d.R_o - d.R_i))
+    assert z_bore_low == pytest.approx(-plate.clearance, abs=1e-12)
+    assert plate.island_radius < d.R_i

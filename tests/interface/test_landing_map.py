@@ -68,10 +68,14 @@ def test_seated_vertices_first_touch_in_the_grooves():
 
 
 @pytest.mark.parametrize("design", DESIGNS)
-def test_lightweight_rule_inscribed_radius_is_eq_4(design):
+def test_lightweight_rule_inscribed_radius_is_eq_4_plus_the_island_play(design):
     ring = GuideRing(design)
-    res = inscribed_radius(ring, variant="lightweight", rays=360, plate=LightweightPlate(design))
-    assert res.radius == pytest.approx(design.r_b, abs=2e-6)
+    plate = LightweightPlate(design)
+    res = inscribed_radius(ring, variant="lightweight", rays=360, plate=plate)
+    assert res.radius == pytest.approx(design.r_b + plate.island_play, abs=2e-6)
+    exact = inscribed_radius(ring, variant="lightweight", rays=360,
+                             plate=LightweightPlate(design, island_play=0.0))
+    assert exact.radius == pytest.approx(design.r_b, abs=2e-6)
 
 
 def test_lightweight_vertex_on_island_is_the_failure_mode_along_an_axis():

@@ -1,0 +1,398 @@
+"""Co-simulation units of the standard interface.
+
+- ``oisi.interface.contact``  -- :class:`ContactUnit`, rigid active interface on a compliant
+  mount against the passive ring or the lightweight plate (contact mechanics, Hall sensor,
+  ``docked`` flag);
+- ``oisi.interface.approach`` -- :class:`ApproachUnit`, the docking-trial mount motion (a
+  position-controlled manipulator stand-in: offset, yaw, straight approach along -Z);
+- ``oisi.interface.locking``  -- :class:`~oisi_verif.interface.locking.LockingUnit`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..cosim.registry import register_unit
+from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
+from ..errors import ConfigError
+from .contact import (BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot,
+                      rot_to_quat, summarize)
+from .design import GuideRingDesign
+# from .locking import LockingUnit  # noqa: F401  (registers oisi.interface.locking)
+
+__all__ = ["ContactUnit", "ApproachUnit", "LockingUnit", "hall_field"]
+
+XYZ = ("x", "y", "z")
+QUAT = ("w", "x", "y", "z")
+TWIST = ("vx", "vy", "vz", "wx", "wy", "wz")
+WRENCH = ("fx", "fy", "fz", "tx", "ty", "tz")
+MU0_4PI = 1.0e-7  # mu_0 / (4 pi) [T m/A]
+
+
+def hall_field(p_sensor: np.ndarray, axis: np.ndarray, p_magnet: np.ndarray,
+               moment: np.ndarray) -> float:
+    """Field of a point dipole ``moment`` [A m^2] at ``p_magnet``, read along ``axis`` at
+    ``p_sensor`` [T]: B = mu0/(4 pi) (3 r^ (m . r^) - m) / |r|^3."""
+    r = p_sensor - p_magnet
+    d = float(np.linalg.norm(r))
+    if d < 1e-6:
+        d = 1e-6
+    u = r / d
+    B = MU0_4PI * (3.0 * u * float(np.dot(moment, u)) - moment) / d ** 3
+    return float(np.dot(B, axis))
+
+
+@register_unit
+class ContactUnit(Unit):
+    """Rigid active interface on a compliant mount against the passive ring or lightweight plate.
+
+    Frames. *Counterpart frame* C: the passive ring frame (or the plate frame); the
+    counterpart is fixed. *Interface frame* A: the active ring frame (origin at the ring
+    base centre, z out of the face towards the mate). *Sensor frame* S: A's axes, origin
+    on A's axis at the back of the active interface (the flange side, where the 6-axis
+    sensor sits; ``H - 86 mm`` along A's z by default). *World*: C placed at
+    ``counterpart.pos``/``counterpart.quat``.
+
+    Inputs (the arm issue connects a flange here):
+    - ``mount.pos``, ``mount.quat`` (w, x, y, z), ``mount.twist`` (vx..wz, world axes at the
+      mount point): pose and twist of the mount (flange). The mount is the target pose of S:
+      a 6-DoF spring-damper (``k_*``/``c_*``, diagonal in the mount frame) pulls S to it.
+      With ``mount_frame = "seated"`` (default) pose and twist are displacements from the
+      seated pose of S, in C axes (all zero = seated); with ``"world"`` they are absolute,
+      in world.
+    - ``applied.wrench`` (fx..tz): an extra wrench on the active, world axes, about S.
+
+    Outputs:
+    - ``contact.wrench``: contact wrench on the active, A axes, about A's origin [N, N m];
+    - ``sensor.wrench``: the same moved to S (S axes) -- the quasi-static sensor reading;
+    - ``mount.wrench``: wrench of the active on the mount, world axes about the mount point
+      (what the flange feels; connect to the arm's external wrench);
+    - ``penetration`` [m] (deepest contact), ``contact.count`` (contacts carrying force);
+    - ``rel.pos`` [m] (A from its seated pose, C axes), ``rel.yaw``, ``rel.tilt`` [rad],
+      ``lateral_error`` [m], ``seat_depth`` [m] (= rel.pos.z, positive above the seat);
+    - ``active.pos``/``active.quat``: pose of A in world; ``active.twist``: world axes at A;
+    - ``hall.b`` [T]: dipole magnet in C on its axis, Hall sensor on A's axis, read along
+      -z of A (positive when seated); ``docked``: ``hall.b`` above the field the sensor sees
+      ``docked_margin`` above the seat (the paper's completion check).
+
+    Physics: :mod:`oisi_verif.interface.contact`. Outputs depend on the state only
+    (no direct feed-through); ``do_step`` holds the mount input but moves the mount along
+    its twist within the step.
+    """
+
+    type_name = "oisi.interface.contact"
+    feedthrough = {}
+    state_attributes = ("_st",)
+
+    # --- design (Table III defaults)
+    R_o = Parameter(47.5e-3, unit="m", description="outer radius of the guide ring")
+    R_i = Parameter(30.0e-3, unit="m", description="inner radius of the guide ring")
+    H = Parameter(30.0e-3, unit="m", description="height of the guide lobe")
+    h = Parameter(4.0e-3, unit="m", description="width of the anti-torsional surface")
+    beta = Parameter(math.radians(30.0), unit="rad", description="radial guide angle")
+    counterpart = Parameter("passive", type="string",
+                            description="'passive' (guide ring) or 'lightweight' (plate)")
+    # --- body
+    mass = Parameter(1.0, unit="kg", description="mass of the active interface (Table II)")
+    gravity = Vector(Causality.PARAMETER, "gravity", XYZ, 0.0, unit="m/s2",
+                     description="gravity in C axes (0: carried by the arm / on orbit)")
+    # --- contact law
+    K = Parameter(2.3e9, unit="N/m^1.5", description="Hunt-Crossley stiffness")
+    n = Parameter(1.5, unit="1", description="Hunt-Crossley exponent")
+    c_hc = Parameter(10.0, unit="s/m", description="Hunt-Crossley dissipation")
+    mu = Parameter(0.2, unit="1", description="Coulomb friction coefficient")
+    v_eps = Parameter(1.0e-4, unit="m/s", description="friction regularisation velocity")
+    substep = Parameter(5.0e-4, unit="s", description="internal integration step")
+    edge_spacing = Parameter(3.0e-3, unit="m", description="sample spacing on ridges/AT edges")
+    rim_spacing = Parameter(6.0e-3, unit="m", description="sample spacing on the rims")
+    at_clearance = Parameter(0.2e-3, unit="m", description="anti-torsional face set-back")
+    edge_radius = Parameter(0.5e-3, unit="m", description="fillet radius of convex edges")
+    sleep = Parameter(True, type="boolean", description="skip steps at rest (static mount)")
+    # --- mount compliance (mount frame: x, y lateral; z axial)
+    k_lat = Parameter(300.0, unit="N/m", description="mount stiffness, lateral")
+    k_ax = Parameter(4000.0, unit="N/m", description="mount stiffness, axial")
+    k_tilt = Parameter(20.0, unit="N.m/rad", description="mount stiffness, tilt")
+    k_yaw = Parameter(2.0, unit="N.m/rad", description="mount stiffness, yaw")
+    c_lat = Parameter(24.0, unit="N.s/m", description="mount damping, lateral")
+    c_ax = Parameter(88.0, unit="N.s/m", description="mount damping, axial")
+    c_tilt = Parameter(0.34, unit="N.m.s/rad", description="mount damping, tilt")
+    c_yaw = Parameter(0.067, unit="N.m.s/rad", description="mount damping, yaw")
+    mount_frame = Parameter("seated", type="string",
+                            description="'seated' (inputs relative to the seated pose) or 'world'")
+    counterpart_pos = Vector(Causality.PARAMETER, "counterpart.pos", XYZ, 0.0, unit="m",
+                             description="counterpart frame origin in world")
+    counterpart_quat = Vector(Causality.PARAMETER, "counterpart.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
+                              unit="1", description="counterpart frame orientation in world")
+    start_at_mount = Parameter(True, type="boolean",
+                               description="place the active at the mount (spring relaxed) at "
+                               "the first step")
+    # --- Hall sensor and magnet
+    magnet_moment = Parameter(0.0877, unit="A.m2", description="dipole moment (NdFeB 6x3 mm)")
+    magnet_z = Parameter(float("nan"), unit="m", description="magnet on C's axis "
+                         "(nan: 1 mm under the central flat / the island top)")
+    hall_z = Parameter(float("nan"), unit="m", description="Hall sensor on A's axis "
+                       "(nan: 1 mm under A's central flat)")
+    docked_margin = Parameter(0.5e-3, unit="m", description="docked when the field exceeds "
+                              "the field at this height above the seat")
+
+    # --- inputs
+    mount_pos = Vector(Causality.INPUT, "mount.pos", XYZ, 0.0, unit="m",
+                       description="mount (flange) position")
+    mount_quat = Vector(Causality.INPUT, "mount.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
+                        description="mount orientation")
+    mount_twist = Vector(Causality.INPUT, "mount.twist", TWIST, 0.0, unit="m/s|rad/s",
+                         description="mount twist at the mount point")
+    applied_wrench = Vector(Causality.INPUT, "applied.wrench", WRENCH, 0.0, unit="N|N.m",
+                            description="applied wrench on the active, world axes about S")
+
+    # --- outputs
+    contact_wrench = Vector(Causality.OUTPUT, "contact.wrench", WRENCH, 0.0, unit="N|N.m",
+                            description="contact wrench on the active, interface frame A")
+    sensor_wrench = Vector(Causality.OUTPUT, "sensor.wrench", WRENCH, 0.0, unit="N|N.m",
+                           description="contact wrench at the sensor frame S")
+    mount_wrench = Vector(Causality.OUTPUT, "mount.wrench", WRENCH, 0.0, unit="N|N.m",
+                          description="wrench of the active on the mount, world, mount point")
+    penetration = Output(0.0, unit="m", description="deepest contact penetration")
+    contact_count = Output(0, name="contact.count", type="integer",
+                           description="contacts carrying force")
+    rel_pos = Vector(Causality.OUTPUT, "rel.pos", XYZ, 0.0, unit="m",
+                     description="A from its seated pose, C axes")
+    rel_yaw = Output(0.0, name="rel.yaw", unit="rad", description="yaw from seated (mod 90 deg)")
+    rel_tilt = Output(0.0, name="rel.tilt", unit="rad", description="tilt of A's axis from seated")
+    lateral_error = Output(0.0, unit="m", description="|rel.pos.xy|")
+    seat_depth = Output(0.0, unit="m", description="rel.pos.z (positive above the seat)")
+    active_pos = Vector(Causality.OUTPUT, "active.pos", XYZ, 0.0, unit="m",
+                        description="origin of A in world")
+    active_quat = Vector(Causality.OUTPUT, "active.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
+                         description="orientation of A in world")
+    active_twist = Vector(Causality.OUTPUT, "active.twist", TWIST, 0.0, unit="m/s|rad/s",
+                          description="twist of A, world axes at A's origin")
+    hall_b = Output(0.0, name="hall.b", unit="T", description="Hall sensor reading")
+    docked = Output(False, type="boolean", description="Hall reading above the docked threshold")
+    sleeping = Local(False, type="boolean", description="step skipped at rest")
+
+    # ------------------------------------------------------------ life cycle
+    def setup(self, parameters):
+        super().setup(parameters)
+        try:
+            design = GuideRingDesign(R_o=self.R_o, R_i=self.R_i, H=self.H, h=self.h,
+                                     beta=self.beta)
+        except ConfigError as exc:
+            raise ConfigError(exc.detail, field=exc.field) from None
+        if self.counterpart not in ("passive", "lightweight"):
+            raise ConfigError(f"'{self.counterpart}': expected 'passive' or 'lightweight'",
+                              field="counterpart")
+        if self.mount_frame not in ("seated", "world"):
+            raise ConfigError(f"'{self.mount_frame}': expected 'seated' or 'world'",
+                              field="mount_frame")
+        for name in ("K", "n", "substep", "edge_spacing", "rim_spacing", "mass"):
+            if not getattr(self, name) > 0.0:
+                raise ConfigError(f"must be > 0, got {getattr(self, name)!r}", field=name)
+        if self.mu < 0.0:
+            raise ConfigError(f"must be >= 0, got {self.mu!r}", field="mu")
+        cp = ContactParams(K=self.K, n=self.n, c_hc=self.c_hc, mu=self.mu, v_eps=self.v_eps,
+                           substep=self.substep, edge_spacing=self.edge_spacing,
+                           rim_spacing=self.rim_spacing, at_clearance=self.at_clearance,
+                           edge_radius=self.edge_radius,
+                           sleep_time=ContactParams.sleep_time if self.sleep else 0.0)
+        mp = MountParams(self.k_lat, self.k_ax, self.k_tilt, self.k_yaw, self.c_lat, self.c_ax,
+                         self.c_tilt, self.c_yaw)
+        body = BodyParams(mass=self.mass, front_z=design.H)
+        self.model = ContactModel(design, self.counterpart, cp, body, mp,
+                                  tuple(float(g) for g in self.gravity))
+        self._Rw = quat_to_rot(*self.counterpart_quat)       # C -> world
+        self._pw = np.array(self.counterpart_pos, dtype=float)
+        self._seat_R, self._seat_x = self.model.sensor_pose_of(*self.model.seated_pose())
+        ring = self.model.ring
+        zc = ring.z_centre - 1.0e-3
+        if self.counterpart == "passive":
+            self._mag = np.array([0.0, 0.0, zc if math.isnan(self.magnet_z) else self.magnet_z])
+        else:
+            self._mag = np.array([0.0, 0.0, -1.0e-3 if math.isnan(self.magnet_z)
+                                  else self.magnet_z])
+        self._hall_local = np.array([0.0, 0.0, zc if math.isnan(self.hall_z) else self.hall_z])
+        self._moment = np.array([0.0, 0.0, self.magnet_moment])
+        R0, x0 = self.model.seated_pose(0.0, 0.0, self.docked_margin, 0.0)
+        self._b_docked = self._hall(R0, x0)
+        self._st = None
+        self._first = True
+        self._world = self.mount_frame == "world"
+        self._res = np.zeros(33)
+        self._ix = {var.name: var.index for var in self.variables}
+        self._last_in = None
+
+    def _hall(self, R: np.ndarray, x_A: np.ndarray) -> float:
+        p = x_A + R @ self._hall_local
+        return hall_field(p, -R[:, 2], self._mag, self._moment)
+
+    # mount input (world or seated-relative) -> sensor target in C
+    def _mount_in_c(self):
+        v = self.v
+        i = self.index_of("mount.pos.x")
+        pos = np.array(v[i:i + 3], dtype=float)
+        j = self.index_of("mount.quat.w")
+        Rq = quat_to_rot(*v[j:j + 4])
+        k = self.index_of("mount.twist.vx")
+        tw = np.array(v[k:k + 6], dtype=float)
+        if self.mount_frame == "seated":
+            Rm = Rq @ self._seat_R
+            xm = self._seat_x + pos
+            return Rm, xm, tw[:3], tw[3:]
+        Rw = self._Rw
+        Rm = Rw.T @ Rq
+        xm = Rw.T @ (pos - self._pw)
+        return Rm, xm, Rw.T @ tw[:3], Rw.T @ tw[3:]
+
+    def _apply_inputs(self) -> None:
+        i, j = self._ix["mount.pos.x"], self._ix["applied.wrench.tz"]
+        cur = self.v[i:j + 1]
+        if cur == self._last_in:
+            # unchanged input (a source slower than this unit): the model keeps moving the
+            # mount along its twist; a static mount stays put, so a sleeping model sleeps on
+            return
+        self._last_in = list(cur)
+        Rm, xm, vm, wm = self._mount_in_c()
+        k = self.index_of("applied.wrench.fx")
+        aw = np.array(self.v[k:k + 6], dtype=float)
+        if self.mount_frame == "world":
+            aw = np.concatenate([self._Rw.T @ aw[:3], self._Rw.T @ aw[3:]])
+        self.model.set_mount(Rm, xm, vm, wm, aw)
+
+    def _place_at_mount(self) -> None:
+        Rm, xm, vm, wm = self._mount_in_c()
+        R, xA = self.model.ring_pose_of_sensor(Rm, xm)
+        # body twist = mount twist (moving with the mount, spring relaxed)
+        r_com = R @ (self.model.body.com - self.model.body.sensor)
+        self.model.set_pose(R, xA, vm + np.cross(wm, r_com), wm)
+
+    def initialize(self, t0):
+        self._place_at_mount()
+        self._apply_inputs()
+        self._write_outputs()
+
+    def do_step(self, t, h):
+        if self._first and self.start_at_mount:
+            self._place_at_mount()
+            self._last_in = None
+        self._first = False
+        self._apply_inputs()
+        try:
+            self.model.advance(h)
+        except FloatingPointError:
+            return False
+        if not self.model.sleeping:
+            self._write_outputs()
+        return True
+
+    # -------------------------------------------------------------- outputs
+    def _write_outputs(self) -> None:
+        m = self.model
+        v = self.v
+        res = self._res
+        summarize(m.s, m.out, m.body.com, m.body.sensor, m.seat_R, m.seat_p, self._hall_local,
+                  self._mag, self._moment, res)
+        r = res.tolist()
+        o = m.out.tolist()
+        ix = self._ix
+        v[ix["contact.wrench.fx"]:ix["contact.wrench.fx"] + 6] = r[0:6]
+        v[ix["sensor.wrench.fx"]:ix["sensor.wrench.fx"] + 6] = r[6:12]
+        if self._world:
+            Rw = self._Rw
+            mw = np.concatenate([Rw @ m.out[8:11], Rw @ m.out[11:14]]).tolist()
+        else:
+            mw = o[8:14]
+        v[ix["mount.wrench.fx"]:ix["mount.wrench.fx"] + 6] = mw
+        v[ix["penetration"]] = o[6]
+        v[ix["contact.count"]] = int(o[7])
+        v[ix["rel.pos.x"]:ix["rel.pos.x"] + 3] = r[12:15]
+        yaw = (r[15] + math.pi / 4.0) % (math.pi / 2.0) - math.pi / 4.0   # 90-degree symmetry
+        v[ix["rel.yaw"]] = yaw
+        v[ix["rel.tilt"]] = r[16]
+        v[ix["lateral_error"]] = math.hypot(r[12], r[13])
+        v[ix["seat_depth"]] = r[14]
+        R = res[20:29].reshape(3, 3)
+        if self._world:
+            Rw = self._Rw
+            xw = (Rw @ res[17:20] + self._pw).tolist()
+            Rworld = Rw @ R
+            tw = np.concatenate([Rw @ res[29:32], Rw @ m.s[15:18]]).tolist()
+        else:
+            xw = r[17:20]
+            Rworld = R
+            tw = r[29:32] + m.s[15:18].tolist()
+        v[ix["active.pos.x"]:ix["active.pos.x"] + 3] = xw
+        v[ix["active.quat.w"]:ix["active.quat.w"] + 4] = rot_to_quat(Rworld).tolist()
+        v[ix["active.twist.vx"]:ix["active.twist.vx"] + 6] = tw
+        v[ix["hall.b"]] = r[32]
+        v[ix["docked"]] = bool(r[32] >= self._b_docked)
+        v[ix["sleeping"]] = bool(m.sleeping)
+
+    # ---------------------------------------------------------------- state
+    def get_state(self):
+        m = self.model
+        return (list(self.v), (m.s.copy(), m.mvec.copy(), m.out.copy(), m._m_last.copy(),
+                               m._quiet, m.sleeping, self._first))
+
+    def set_state(self, state):
+        values, (s, mv, out, ml, quiet, sleeping, first) = state
+        self.v[:] = values
+        self._last_in = None
+        m = self.model
+        m.s[:] = s
+        m.mvec[:] = mv
+        m.out[:] = out
+        m._m_last[:] = ml
+        m._quiet = quiet
+        m.sleeping = sleeping
+        self._first = first
+
+
+@register_unit
+class ApproachUnit(Unit):
+    """Docking-trial mount motion (stand-in for the position-controlled manipulator).
+
+    Outputs a mount pose relative to the seated pose (connect to a ``ContactUnit`` with
+    ``mount_frame = "seated"``): offset ``(dx, dy)`` [m] and ``yaw`` [rad] held, height
+    ``z0`` [m] above the seat at t = 0, descending along -Z at ``speed`` [m/s] until
+    ``overtravel`` [m] below the seat, then held (the axial mount spring then presses with
+    ``k_ax * overtravel``). Pose and twist are exact at every step end.
+    """
+
+    type_name = "oisi.interface.approach"
+    feedthrough = {}
+    state_attributes = ()
+
+    dx = Parameter(0.0, unit="m", description="lateral offset x")
+    dy = Parameter(0.0, unit="m", description="lateral offset y")
+    yaw = Parameter(0.0, unit="rad", description="yaw offset about the axis")
+    z0 = Parameter(32.0e-3, unit="m", description="start height above the seat")
+    speed = Parameter(0.03, unit="m/s", description="approach speed along -Z")
+    overtravel = Parameter(6.0e-3, unit="m", description="end below the seat")
+
+    mount_pos = Vector(Causality.OUTPUT, "mount.pos", XYZ, 0.0, unit="m",
+                       description="mount position from seated")
+    mount_quat = Vector(Causality.OUTPUT, "mount.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
+                        description="mount rotation from seated")
+    mount_twist = Vector(Causality.OUTPUT, "mount.twist", TWIST, 0.0, unit="m/s|rad/s",
+                         description="mount twist")
+
+    def _write(self, t: float) -> None:
+        z_end = -self.overtravel
+        t_end = (self.z0 - z_end) / self.speed if self.speed > 0 else math.inf
+        moving = t < t_end - 1e-12
+        z = self.z0 - self.speed * t if moving else z_end
+        v = self.v
+        i = self.index_of("mount.pos.x")
+        v[i:i + 3] = [self.dx, self.dy, z]
+        i = self.index_of("mount.quat.w")
+        v[i:i + 4] = [math.cos(0.5 * self.yaw), 0.0, 0.0, math.sin(0.5 * self.yaw)]
+        i = self.index_of("mount.twist.vx")
+        v[i:i + 6] = [0.0, 0.0, -self.speed if moving else 0.0, 0.0, 0.0, 0.0]
+
+    def initialize(self, t0):
+        self._write(t0)
+
+    def do_step(self, t, h):
+        self._write(t + h)
