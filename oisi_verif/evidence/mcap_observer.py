@@ -313,6 +313,7 @@ class McapObserver(Observer):
         self._writer: Writer | None = None
         self._finished = False
         self._last_logged = -1
+        self._tick_seen = -1
         self._t_offset = 0.0
 
     # ------------------------------------------------------------- opening
@@ -412,6 +413,7 @@ class McapObserver(Observer):
         self._open(master)
 
     def observe(self, tick: int, t: float) -> None:
+        self._tick_seen = tick
         if self._discrete:
             self._check_events(t)
         for p in self._periods:
@@ -501,6 +503,8 @@ class McapObserver(Observer):
             result = {"status": "ok" if error is None else "error",
                       "ticks": tick, "t_end_s": t_end,
                       "n_ticks": master.n_ticks if master is not None else None,
+                      "last_tick_observed": self._tick_seen,
+                      "last_tick_logged": self._last_logged,
                       "stopped_early": bool(master is not None and error is None
                                             and tick < master.n_ticks)}
             if error is not None:

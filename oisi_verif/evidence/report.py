@@ -38,6 +38,10 @@ log = logging.getLogger(__name__)
 TEMPLATES = Path(__file__).with_name("templates")
 OUTPUTS = ("report.html", "summary.md", "junit.xml", "vcd.csv")
 LENGTH_SI = "m"
+#: fields the HTML shows, for results written by older or partial campaigns
+REQUIREMENT_DEFAULTS = {"title": "", "text": "", "method": "", "quantifier": "",
+                        "criterion": "", "comparator": "", "scenario": "",
+                        "baseline_scenario": "", "rationale": "", "runs": 0, "errors": 0}
 
 
 def load_results(out_dir: str | Path) -> dict:
@@ -275,6 +279,7 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
     for r in doc["requirements"]:
         unit = r.get("unit") or ""
         figs, notes = _figures(r, doc, ev[r["uid"]], out)
+        r = {**REQUIREMENT_DEFAULTS, **{k: v for k, v in r.items() if v is not None}}
         sections.append({
             "r": r, "unit": unit, "figures": figs, "notes": notes,
             "value": fmt(r.get("value"), unit), "margin": fmt(r.get("margin"), unit),

@@ -53,8 +53,10 @@ def summary_md(doc: Mapping[str, Any], evidence: Mapping[str, list[dict]] | None
         lines += ["", "<details><summary>Not passing: how to replay</summary>", ""]
         for r in bad:
             case = r.get("counterexample") or r.get("worst_case") or {}
-            lines.append(f"- **{r['uid']}** {r['verdict']}: {_cell(r.get('criterion', ''))}, "
-                         f"value {_fmt(r.get('value'), r.get('unit') or '')}")
+            what = ", ".join(x for x in (_cell(r.get("criterion") or ""),
+                                          f"value {_fmt(r.get('value'), r.get('unit') or '')}")
+                             if x and x != "value -")
+            lines.append(f"- **{r['uid']}** {r['verdict']}" + (f": {what}" if what else ""))
             if case.get("replay"):
                 lines.append(f"  `{case['replay']}`")
             for d in (r.get("diagnostics") or [])[:1]:
