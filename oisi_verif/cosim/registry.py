@@ -23,7 +23,7 @@ ENTRY_POINT_GROUP = "oisi_verif.units"
 #: modules of the prefix asked for are imported (a two-mass test needs no OpenCV).
 BUILTIN_MODULES: dict[str, tuple[str, ...]] = {
     "oisi.lib.": ("oisi_verif.library.basic", "oisi_verif.library.bench"),
-    "oisi.interface.": ("oisi_verif.interface.units",),
+    "oisi.interface.": ("oisi_verif.interface.units", "oisi_verif.interface.design_unit"),
     "oisi.arm.": ("oisi_verif.arm.units",),
     "oisi.control.": ("oisi_verif.control.units",),
     "oisi.vision.": ("oisi_verif.vision.unit", "oisi_verif.vision.pbvs"),

@@ -181,7 +181,8 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
             try:
                 unit = FmuUnit(uname, str(path))
             except ConfigError as exc:
-                raise ConfigError(exc.detail, source=src, field=f"{fld}.fmu") from None
+                detail = exc.detail if str(path) in exc.detail else f"{path}: {exc.detail}"
+                raise ConfigError(detail, source=src, field=f"{fld}.fmu") from None
         else:
             tname = spec["type"]
             if not isinstance(tname, str):

@@ -1,0 +1,17 @@
+active: true
+derived: false
+header: ''
+level: 3.1
+links: []
+normative: true
+ref: ''
+reviewed: null
+title: Active interface diameter within Table II
+text: >-
+  The guide ring of the active interface shall fit within the 95 mm diameter of the
+  active interface given in Table II.
+rationale: Paper Table II (95 mm diameter, 86 mm height, 1 / 0.35 / 0.08 kg).
+verification:
+  method: inspection
+  scenario: interface_design.yml
+criterion: {metric: diameter_mm, comparator: '<=', threshold: 95, unit: mm, quantifier: value}

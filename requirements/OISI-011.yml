@@ -1,0 +1,15 @@
+active: true
+derived: false
+header: ''
+level: 3.2
+links: []
+normative: true
+ref: ''
+reviewed: null
+title: Active interface mass within Table II
+text: The active interface shall have a mass of at most 1.0 kg.
+rationale: Paper Table II (ours 1 kg, against 1 to 1.55 kg for iSSI, HOTDOCK and SIROM).
+verification:
+  method: inspection
+  scenario: interface_design.yml
+criterion: {metric: m_active_kg, comparator: '<=', threshold: 1.0, unit: kg, quantifier: value}

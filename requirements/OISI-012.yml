@@ -1,0 +1,15 @@
+active: true
+derived: false
+header: ''
+level: 3.3
+links: []
+normative: true
+ref: ''
+reviewed: null
+title: Passive interface mass within Table II
+text: The passive interface shall have a mass of at most 0.35 kg.
+rationale: Paper Table II.
+verification:
+  method: inspection
+  scenario: interface_design.yml
+criterion: {metric: m_passive_kg, comparator: '<=', threshold: 0.35, unit: kg, quantifier: value}

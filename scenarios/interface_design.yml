@@ -1,0 +1,26 @@
+# The design record of the standard interface: closed-form tolerance (eqs 1-4) and the
+# Table II sizes and masses. No dynamics (stop_time 0): used for verification by
+# analysis and by inspection. Design overrides use the edge names of the paper's
+# Table III (R_o_mm, R_i_mm, H_mm, h_mm, beta_deg), e.g. `--set R_o_mm=40`.
+name: interface-design
+parameters:
+  R_o_mm:   {value: 47.5, unit: mm, to: [design.R_o]}
+  R_i_mm:   {value: 30.0, unit: mm, to: [design.R_i]}
+  H_mm:     {value: 30.0, unit: mm, to: [design.H]}
+  h_mm:     {value: 4.0, unit: mm, to: [design.h]}
+  beta_deg: {value: 30.0, unit: deg, to: [design.beta]}
+system:
+  step: 0.001
+  stop_time: 0.0
+  units:
+    design: {type: oisi.interface.design}
+metrics:
+  alpha_deg:      {fn: final, signal: design.alpha, unit: deg}
+  phi_r_deg:      {fn: final, signal: design.phi_r, unit: deg}
+  r_a_mm:         {fn: final, signal: design.r_a, unit: mm}
+  r_b_mm:         {fn: final, signal: design.r_b, unit: mm}
+  diameter_mm:    {fn: final, signal: design.diameter, unit: mm}
+  height_mm:      {fn: final, signal: design.height, unit: mm}
+  m_active_kg:    {fn: final, signal: design.m_active, unit: kg}
+  m_passive_kg:   {fn: final, signal: design.m_passive, unit: kg}
+  m_lightweight_kg: {fn: final, signal: design.m_lightweight, unit: kg}
