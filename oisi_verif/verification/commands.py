@@ -154,18 +154,25 @@ def cmd_verify(args) -> int:
         "requirements": results,
     }
     (out / "results.json").write_text(json.dumps(sanitize(doc), indent=2) + "\n")
+    _write_evidence(out, doc, args, scn_dir, req_dir)
     _print_summary(results, out, wall)
-    if not args.no_report:
-        _write_reports(out, args)
     return 0 if all(r["verdict"] == "PASS" for r in results) else 1
 
 
-def _write_reports(out: Path, args) -> None:
+def _write_evidence(out: Path, doc: dict, args, scn_dir: Path, req_dir: Path) -> None:
+    """MCAP logs of the selected runs (``--mcap``), then the reports, next to results.json."""
     try:
+        from ..evidence.policy import log_campaign_runs
         from ..evidence.report import build_reports
-    except ModuleNotFoundError:
+    except ModuleNotFoundError:  # an installation without the evidence layer
         return
-    build_reports(out)
+    files = log_campaign_runs(out, doc, policy=args.mcap, scenarios_dir=scn_dir,
+                              requirements_dir=req_dir, jobs=args.jobs or 2)
+    for r in doc["requirements"]:
+        r["evidence"] = files.get(r["uid"], [])
+    (out / "results.json").write_text(json.dumps(sanitize(doc), indent=2) + "\n")
+    if not args.no_report:
+        build_reports(out, scenarios_dir=scn_dir)
 
 
 def _print_summary(results, out, wall) -> None:
