@@ -20,7 +20,7 @@ from ..errors import ConfigError
 from .contact import (BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot,
                       rot_to_quat, summarize)
 from .design import GuideRingDesign
-# from .locking import LockingUnit  # noqa: F401  (registers oisi.interface.locking)
+from .locking import LockingUnit  # noqa: F401  (registers oisi.interface.locking)
 
 __all__ = ["ContactUnit", "ApproachUnit", "LockingUnit", "hall_field"]
 
