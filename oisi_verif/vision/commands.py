@@ -51,7 +51,9 @@ def _table(s: dict) -> str:
              f"{s['cases_led_off']} LED off), {s['frames_per_second']:.1f} stereo frames/s "
              f"({s['frames_per_second_cpu']:.1f} per CPU second), {s['wall_time_s']:.1f} s",
              f"detection rate: LED on {_fmt(s['detection_rate']['led_on'], 3)}, "
-             f"LED off {_fmt(s['detection_rate']['led_off'], 3)}",
+             f"LED off {_fmt(s['detection_rate']['led_off'], 3)}; by ambient [lx]: "
+             + ", ".join(f"{a}: on {_fmt(v['led_on'], 2)} off {_fmt(v['led_off'], 2)}"
+                         for a, v in s["detection_rate_by_ambient_lux"].items()),
              "",
              f"{'estimator':<22}{'n':>5}{'mean mm':>10}{'p95 mm':>10}{'max mm':>10}"
              f"{'mean deg':>10}{'p95 deg':>10}{'max deg':>10}"]

@@ -245,6 +245,11 @@ def summarize(result: dict) -> dict:
                           "C2": _stats(*single_lists(lit, (1,)))},
         detection_rate={"led_on": float(np.mean([r["valid"] for r in lit])) if lit else None,
                         "led_off": float(np.mean([r["valid"] for r in dark])) if dark else None},
+        detection_rate_by_ambient_lux={
+            f"{a:g}": {k: (float(np.mean(v)) if v else None) for k, v in (
+                ("led_on", [r["valid"] for r in lit if r["ambient_lux"] == a]),
+                ("led_off", [r["valid"] for r in dark if r["ambient_lux"] == a]))}
+            for a in cfg.ambient_lux},
         envelope_below_2mm={
             "criterion": "every LED-on case at that distance (all lateral offsets and tilts "
                          "of the grid, every repeat) gives a valid estimate with position "
