@@ -110,6 +110,28 @@ class PolarBinding:
     field: str = ""
 
 
+@dataclass(frozen=True)
+class TiltBinding:
+    """Orientation ``q = base * q(axis(azimuth), angle)``: a tilt by ``angle`` about the
+    axis ``(cos azimuth, sin azimuth, 0)`` of the base frame (quaternions scalar first)."""
+
+    angle: str
+    azimuth: str | None
+    base: tuple[float, float, float, float]
+    to_quat: tuple[str, str, str, str]
+    field: str = ""
+
+    def quaternion(self, angle: float, azimuth: float) -> tuple[float, float, float, float]:
+        c, s = math.cos(angle / 2.0), math.sin(angle / 2.0)
+        q2 = (c, s * math.cos(azimuth), s * math.sin(azimuth), 0.0)
+        w1, x1, y1, z1 = self.base
+        w2, x2, y2, z2 = q2
+        return (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+                w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
+
+
 @dataclass
 class ScenarioSpace:
     """Parameters, space and bindings of one scenario file."""
@@ -118,6 +140,7 @@ class ScenarioSpace:
     parameters: dict[str, Dimension] = field(default_factory=dict)
     space: dict[str, Dimension] = field(default_factory=dict)
     polar: list[PolarBinding] = field(default_factory=list)
+    tilt: list[TiltBinding] = field(default_factory=list)
     seed_to: tuple[str, ...] = ()
     target_units: dict[str, str] = field(default_factory=dict)
 
@@ -158,6 +181,12 @@ class ScenarioSpace:
             a_si = a * to_si(self.dimension(b.angle).unit)[0]
             out[b.to_x] = self._convert(r_si * math.cos(a_si), "m", b.to_x, b.field)
             out[b.to_y] = self._convert(r_si * math.sin(a_si), "m", b.to_y, b.field)
+        for b in self.tilt:
+            ang = values[b.angle] * to_si(self.dimension(b.angle).unit)[0]
+            az = (values[b.azimuth] * to_si(self.dimension(b.azimuth).unit)[0]
+                  if b.azimuth else 0.0)
+            for target, q in zip(b.to_quat, b.quaternion(ang, az)):
+                out[target] = float(q)
         if seed is not None:
             for target in self.seed_to:
                 out[target] = int(seed)
@@ -233,6 +262,33 @@ def _dimension(name: str, spec: Any, source: str, fld: str, base: Dimension | No
     return Dimension(name, kind, args, unit, tuple(to), integer, fld)
 
 
+def _tilt_binding(b, sp, source, fld) -> TiltBinding:
+    t = b["tilt"]
+    if not isinstance(t, dict) or not isinstance(t.get("angle"), str):
+        raise ConfigError("expected tilt: {angle: NAME[, azimuth: NAME]}", source=source,
+                          field=f"{fld}.tilt")
+    for key in ("angle", "azimuth"):
+        n = t.get(key)
+        if n is not None and not sp.knows(n):
+            raise ConfigError(f"'{n}' is neither a parameter nor a space dimension",
+                              source=source, field=f"{fld}.tilt.{key}")
+    base = b.get("base", [1.0, 0.0, 0.0, 0.0])
+    if (not isinstance(base, list) or len(base) != 4
+            or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in base)):
+        raise ConfigError("expected a quaternion [w, x, y, z]", source=source, field=f"{fld}.base")
+    norm = math.sqrt(sum(x * x for x in base))
+    if abs(norm - 1.0) > 1e-6:
+        raise ConfigError(f"base quaternion has norm {norm:.6g}, expected 1", source=source,
+                          field=f"{fld}.base")
+    to = b.get("to_quat")
+    if not isinstance(to, list) or len(to) != 4 or not all(isinstance(x, str) and "." in x
+                                                            for x in to):
+        raise ConfigError("expected 4 targets unit.w, unit.x, unit.y, unit.z", source=source,
+                          field=f"{fld}.to_quat")
+    return TiltBinding(t["angle"], t.get("azimuth"), tuple(float(x) for x in base), tuple(to),
+                       fld)
+
+
 def parse_parameters(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
     """Read ``parameters``, ``space``, ``bindings`` and ``seed_to`` of a scenario mapping."""
     sp = ScenarioSpace(source)
@@ -254,8 +310,13 @@ def parse_parameters(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
         sp.space[name] = _dimension(name, spec, source, fld, sp.parameters.get(name))
     for k, b in enumerate(raw.get("bindings") or []):
         fld = f"bindings[{k}]"
+        if isinstance(b, dict) and "tilt" in b:
+            sp.tilt.append(_tilt_binding(b, sp, source, fld))
+            continue
         if not isinstance(b, dict) or "polar" not in b:
-            raise ConfigError("expected {polar: {r, angle}, to_x, to_y}", source=source, field=fld)
+            raise ConfigError("expected {polar: {r, angle}, to_x, to_y} or "
+                              "{tilt: {angle[, azimuth]}, base: [w, x, y, z], to_quat: [4 targets]}",
+                              source=source, field=fld)
         pol = b["polar"]
         try:
             pb = PolarBinding(pol["r"], pol["angle"], b["to_x"], b["to_y"], fld)
@@ -285,6 +346,8 @@ def _resolve_targets(sp: ScenarioSpace, raw: Mapping[str, Any], source: str) -> 
         targets += [(t, f"{d.field}.to") for t in d.to]
     for b in sp.polar:
         targets += [(b.to_x, f"{b.field}.to_x"), (b.to_y, f"{b.field}.to_y")]
+    for b in sp.tilt:
+        targets += [(t, f"{b.field}.to_quat") for t in b.to_quat]
     targets += [(t, "seed_to") for t in sp.seed_to]
     for target, fld in targets:
         un, pn = target.split(".", 1)

@@ -13,7 +13,8 @@ A scenario declares its metrics by name; nothing in the file is evaluated::
 A metric's natural unit comes from the signal's declared unit (a time is in s, a flag
 is dimensionless); ``unit`` converts it (``m`` -> ``mm``). The window arguments
 (``start_s``, ``end_s``, ``start_when`` + ``start_delay_s``, ``duration_s``) restrict
-the samples a peak, mean or rms looks at.
+the samples a peak, mean or rms looks at; ``empty_value`` is its value when the window
+holds no sample (``.inf`` makes "never valid" fail an upper bound).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from ..quantities import factor
 SIGNAL, SIGNALS, NUMBER, STRING = "signal", "signals", "number", "string"
 
 WINDOW_ARGS = {"start_s": NUMBER, "end_s": NUMBER, "start_when": SIGNAL,
-               "start_delay_s": NUMBER, "duration_s": NUMBER}
+               "start_delay_s": NUMBER, "duration_s": NUMBER, "empty_value": NUMBER}
 
 
 @dataclass(frozen=True)
@@ -90,35 +91,35 @@ def _windowed(time, sig, a):
 def _peak(time, sig, **a):
     """Largest value of a signal (in the window)."""
     x = _windowed(time, sig, a)
-    return float(np.max(x)) if len(x) else math.nan
+    return float(np.max(x)) if len(x) else a.get("empty_value", math.nan)
 
 
 @metric_function("peak_abs", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
 def _peak_abs(time, sig, **a):
     """Largest magnitude of a signal (in the window)."""
     x = _windowed(time, sig, a)
-    return float(np.max(np.abs(x))) if len(x) else 0.0
+    return float(np.max(np.abs(x))) if len(x) else a.get("empty_value", 0.0)
 
 
 @metric_function("minimum", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
 def _minimum(time, sig, **a):
     """Smallest value of a signal (in the window)."""
     x = _windowed(time, sig, a)
-    return float(np.min(x)) if len(x) else math.nan
+    return float(np.min(x)) if len(x) else a.get("empty_value", math.nan)
 
 
 @metric_function("mean", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
 def _mean(time, sig, **a):
     """Mean of a signal over the window."""
     x = _windowed(time, sig, a)
-    return float(np.mean(x)) if len(x) else math.nan
+    return float(np.mean(x)) if len(x) else a.get("empty_value", math.nan)
 
 
 @metric_function("rms", {"signal": SIGNAL, **WINDOW_ARGS}, ["signal"])
 def _rms(time, sig, **a):
     """Root mean square of a signal over the window."""
     x = _windowed(time, sig, a)
-    return float(np.sqrt(np.mean(x * x))) if len(x) else math.nan
+    return float(np.sqrt(np.mean(x * x))) if len(x) else a.get("empty_value", math.nan)
 
 
 @metric_function("final", {"signal": SIGNAL}, ["signal"])
