@@ -3,16 +3,39 @@
 from __future__ import annotations
 
 import math
+import shutil
 
 import fmpy
 import numpy as np
 import pytest
+from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
+from fmpy.model_description import read_model_description
 
+from oisi_verif.cosim.fmu import release_pythonfmu_state
 from oisi_verif.cosim.simulate import simulate
 from oisi_verif.errors import ConfigError
 
 from .conftest_fmu import (fmu_build_dir, integrator2_fmu, msd_python_fmu,  # noqa: F401
                            oscillator3_fmu)
+
+
+def fmpy_reference(path, **kw):
+    """``fmpy.simulate_fmu`` on an instance freed here, after the pythonfmu unload
+    workaround (see ``release_pythonfmu_state``): plain ``simulate_fmu`` on a pythonfmu
+    FMU can abort the test process at exit."""
+    md = read_model_description(str(path))
+    unzipdir = fmpy.extract(str(path))
+    cls = FMU3Slave if md.fmiVersion.startswith("3") else FMU2Slave
+    fmu = cls(guid=md.guid, unzipDirectory=unzipdir, instanceName="reference",
+              modelIdentifier=md.coSimulation.modelIdentifier)
+    fmu.instantiate()
+    try:
+        return fmpy.simulate_fmu(unzipdir, model_description=md, fmu_instance=fmu, **kw)
+    finally:
+        release_pythonfmu_state(fmu.dll, md)
+        fmu.freeInstance()
+        shutil.rmtree(unzipdir, ignore_errors=True)
 
 
 def scenario(units, *, step, stop_time, record, connections=(), events=(), **extra):
@@ -33,8 +56,8 @@ def test_single_fmu_equals_fmpy_simulate_fmu_at_the_same_step(which, oscillator3
     step, stop = 0.01, 2.0
     res = simulate(scenario({"f": {"fmu": str(path), "parameters": params}}, step=step,
                             stop_time=stop, record=[f"f.{o}" for o in outputs]))
-    ref = fmpy.simulate_fmu(str(path), start_time=0.0, stop_time=stop, output_interval=step,
-                            start_values=params, output=outputs)
+    ref = fmpy_reference(path, start_time=0.0, stop_time=stop, output_interval=step,
+                         start_values=params, output=outputs)
     assert len(res.time) == len(ref["time"]) == 201
     np.testing.assert_allclose(res.time, ref["time"], rtol=0, atol=1e-12)
     for o in outputs:
@@ -62,8 +85,8 @@ def test_discarding_fmu_is_rolled_back_and_stepped_in_halves(oscillator3_fmu):
     params = {"h_max": 0.005, "F": 1.0}
     res = simulate(scenario({"osc": {"fmu": str(oscillator3_fmu), "parameters": params}},
                             step=0.01, stop_time=1.0, record=["osc.x", "osc.n_steps"]))
-    ref = fmpy.simulate_fmu(str(oscillator3_fmu), stop_time=1.0, output_interval=0.005,
-                            start_values=params, output=["x"])
+    ref = fmpy_reference(oscillator3_fmu, stop_time=1.0, output_interval=0.005,
+                         start_values=params, output=["x"])
     np.testing.assert_allclose(res.signals["osc.x"], ref["x"][::2], rtol=1e-12, atol=1e-14)
     assert res.info.rejected_steps == 100
     assert res.signals["osc.n_steps"][-1] == 200

@@ -122,7 +122,8 @@ def test_locals_option_limits_the_exposed_locals(oscillator3_fmu):
 def test_all_real_fmu_steps_straight_in_a_c_double_value_array(integrator2_fmu, running):
     u = running(integrator2_fmu)
     assert isinstance(u.v, ctypes.Array) and u.v._type_ is ctypes.c_double
-    assert [v.name for v in u.variables] == ["k", "x0", "u", "y"]  # params, inputs, outputs
+    # parameters, then inputs, then outputs: one Set and one Get per step
+    assert [v.name for v in u.variables] == ["k", "x0", "h_max", "t_fail", "u", "y"]
 
 
 # ----------------------------------------------------------------------- stepping
@@ -363,3 +364,69 @@ def test_terminate_removes_the_extracted_files(integrator2_fmu):
     assert (d / "modelDescription.xml").exists()
     u.terminate()
     assert not d.exists()
+
+
+# ------------------------------------------------------------- native stepping
+def real_only_oscillator3(oscillator3_fmu, tmp_path):
+    """oscillator3 with its string, integer and boolean variables left out of the model
+    description: every variable a Float64, so it steps through the native path."""
+    def drop(text):
+        text = re.sub(r'\s*<String name="label".*?</String>', "", text, flags=re.S)
+        return re.sub(r'\s*<(Int32|Boolean) name="\w+"[^>]*/>', "", text)
+    return rewrite_fmu(oscillator3_fmu, tmp_path / "osc_real.fmu", xml=drop)
+
+
+native_available = pytest.mark.skipif(
+    not __import__("importlib").util.find_spec("numba"), reason="numba not installed")
+
+
+@native_available
+@pytest.mark.parametrize("which", ["integrator2", "oscillator3-real"])
+def test_native_and_ctypes_stepping_agree_bit_for_bit(which, integrator2_fmu, oscillator3_fmu,
+                                                      tmp_path, running):
+    path, inp = ((integrator2_fmu, "u") if which == "integrator2"
+                 else (real_only_oscillator3(oscillator3_fmu, tmp_path), "F"))
+    runs = []
+    for native in (True, False):
+        u = running(path, native=native)
+        assert u.native is native
+        i = u.index_of(inp)
+        trace = []
+        for n in range(200):
+            u.v[i] = math.cos(0.05 * n)
+            assert u.do_step(n * 0.01, 0.01) is True
+            trace.append(list(u.v))
+        u.v[i] = 2.0
+        u.update_outputs(2.0)
+        trace.append(list(u.v))
+        runs.append(trace)
+    assert runs[0] == runs[1]
+
+
+@native_available
+@pytest.mark.parametrize("which", ["integrator2", "oscillator3-real"])
+def test_native_stepping_reports_discard_and_error(which, integrator2_fmu, oscillator3_fmu,
+                                                   tmp_path, running):
+    path = integrator2_fmu if which == "integrator2" else real_only_oscillator3(oscillator3_fmu,
+                                                                                tmp_path)
+    u = running(path, {"h_max": 0.005, "t_fail": 0.02}, name="probe")
+    assert u.native
+    before = list(u.v)
+    assert u.do_step(0.0, 0.01) is False
+    assert list(u.v) == before
+    assert u.do_step(0.0, 0.005) is True
+    with pytest.raises(SimulationError) as err:
+        for n in range(1, 10):
+            u.do_step(n * 0.005, 0.005)
+    assert err.value.unit == "probe" and err.value.time == pytest.approx(0.02)
+    assert "returned error" in str(err.value) and "forced failure" in str(err.value)
+
+
+@native_available
+def test_native_step_after_terminate_is_an_error_not_a_crash(integrator2_fmu):
+    u = FmuUnit("i", integrator2_fmu, native=True)
+    u.setup({})
+    u.initialize(0.0)
+    u.terminate()
+    with pytest.raises(SimulationError, match="not instantiated"):
+        u.do_step(0.0, 0.01)

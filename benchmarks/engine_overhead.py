@@ -1,0 +1,243 @@
+"""Engine overhead: microseconds per unit-step for chains of 1, 10 and 100 trivial units.
+
+    python benchmarks/engine_overhead.py            # full table (about a minute)
+    python benchmarks/engine_overhead.py --quick    # fewer steps, for a smoke run
+    python benchmarks/engine_overhead.py --profile compiled-fmu:10
+
+The trivial unit is the integrator y' = k u (u held over the step, y depends on the
+state only), in every form:
+
+- ``native``: ``oisi.lib.bench_integrator`` (oisi_verif/library/bench.py);
+- ``native feed-through``: ``oisi.lib.bench_gain`` y = k u (the master refreshes outputs);
+- ``compiled FMU``: ``integrator2.fmu``, FMI 2.0, C (tests/fixtures/fmus/integrator2);
+- ``pythonfmu FMU``: ``PyIntegrator.fmu`` (tests/fixtures/fmus/python/py_integrator.py);
+- the same two FMUs under libcosim (``libcosimpy``), fixed-step algorithm.
+
+Unit i feeds unit i + 1 (``u{i}.y -> u{i+1}.u``); the first has u = 1. Only the last
+output is recorded. The time counted is the stepping alone: an observer reads the clock
+after the first and after the last communication step, so instantiation, initialization
+and termination are left out (for libcosim: ``execution.step(n)`` after one first step).
+Every case is run ``--repeat`` times and the fastest run is kept (the machine is shared).
+oisi runs with ``rollback: false``; the cost of saving every unit's state every step
+(``rollback: auto`` when all units can) is measured separately.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import os
+import platform
+import pstats
+import sys
+import tempfile
+import time
+from importlib import metadata
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from fmpy.model_description import read_model_description  # noqa: E402
+
+from oisi_verif.cosim.observers import Observer  # noqa: E402
+from oisi_verif.cosim.simulate import prepare  # noqa: E402
+from tests.fixtures.fmus import build  # noqa: E402
+
+SIZES = (1, 10, 100)
+STEP = 1e-3  # [s]
+
+
+class Stopwatch(Observer):
+    """Wall clock [s] from the end of the first communication step to the end of the last."""
+
+    def __init__(self):
+        self.t_first = self.t_last = None
+        self.tick_first = self.tick_last = 0
+
+    def observe(self, tick: int, t: float) -> None:
+        now = time.perf_counter()
+        if tick == 1:
+            self.t_first, self.tick_first = now, tick
+        self.t_last, self.tick_last = now, tick
+
+    @property
+    def ticks(self) -> int:
+        return self.tick_last - self.tick_first
+
+    @property
+    def seconds(self) -> float:
+        return self.t_last - self.t_first
+
+
+def chain_scenario(unit_spec: dict, n: int, ticks: int, *, rollback) -> dict:
+    units = {f"u{i}": dict(unit_spec) for i in range(n)}
+    units["u0"] = {**unit_spec, "parameters": {"u": 1.0}}
+    return {"name": f"chain-{n}",
+            "system": {"step": STEP, "stop_time": (ticks + 1) * STEP, "units": units,
+                       "connections": [{"from": f"u{i}.y", "to": f"u{i + 1}.u"}
+                                       for i in range(n - 1)],
+                       "record": [f"u{n - 1}.y"], "rollback": rollback}}
+
+
+def run_oisi(unit_spec: dict, n: int, ticks: int, *, rollback=False, profile=None):
+    """(us per unit-step, final value of the last output)."""
+    watch = Stopwatch()
+    _, master, rec = prepare(chain_scenario(unit_spec, n, ticks, rollback=rollback),
+                             observers=[watch])
+    master.initialize()
+    if profile is not None:
+        profile.enable()
+    master.run()
+    if profile is not None:
+        profile.disable()
+    return watch.seconds / (watch.ticks * n) * 1e6, float(rec.signals[f"u{n - 1}.y"][-1])
+
+
+def run_libcosim(fmu: Path, n: int, ticks: int):
+    """(us per unit-step, final value of the last output) under libcosim."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.ERROR)
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    ex = CosimExecution.from_step_size(round(STEP * 1e9))  # libcosim time: nanoseconds
+    slaves = [CosimLocalSlave(fmu_path=str(fmu), instance_name=f"u{i}") for i in range(n)]
+    idx = [ex.add_local_slave(s) for s in slaves]
+    ex.real_initial_value(idx[0], vr["u"], 1.0)
+    for i in range(n - 1):
+        ex.connect_real_variables(idx[i], vr["y"], idx[i + 1], vr["u"])
+    last = CosimObserver.create_last_value()
+    ex.add_observer(last)
+    if not ex.step(1):
+        raise RuntimeError("libcosim: first step failed")
+    t0 = time.perf_counter()
+    ok = ex.step(ticks)
+    dt = time.perf_counter() - t0
+    if not ok:
+        raise RuntimeError("libcosim: stepping failed")
+    y = last.last_real_values(idx[-1], [vr["y"]])[0]
+    return dt / (ticks * n) * 1e6, float(y)
+
+
+def machine_info() -> list[str]:
+    cpu = platform.processor() or "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    versions = []
+    for pkg in ("numpy", "fmpy", "pythonfmu", "libcosimpy"):
+        try:
+            versions.append(f"{pkg} {metadata.version(pkg)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{pkg} -")
+    load = os.getloadavg() if hasattr(os, "getloadavg") else ("?",) * 3
+    return [f"machine: {platform.platform()}; {cpu}; {os.cpu_count()} logical CPUs; "
+            f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}",
+            f"python {platform.python_version()} ({platform.python_implementation()}); "
+            + ", ".join(versions)]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="a tenth of the steps")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per case, fastest kept")
+    ap.add_argument("--build-dir", default=str(Path(tempfile.gettempdir()) / "oisi-bench-fmus"),
+                    help="where the benchmark FMUs are built (reused when up to date)")
+    ap.add_argument("--no-libcosim", action="store_true")
+    ap.add_argument("--profile", metavar="KIND:N",
+                    help="cProfile the stepping of one case (native, native-ft, compiled-fmu, "
+                         "python-fmu) and print the top functions")
+    args = ap.parse_args(argv)
+
+    compiled = build.build_c_fmu("integrator2", args.build_dir)
+    python_fmu = build.build_python_fmu("py_integrator", args.build_dir)
+    specs = {
+        "native": {"type": "oisi.lib.bench_integrator"},
+        "native-ft": {"type": "oisi.lib.bench_gain"},
+        "compiled-fmu": {"fmu": str(compiled)},
+        "python-fmu": {"fmu": str(python_fmu)},
+    }
+    # total unit-steps per case: enough for a stable figure, small enough for 2 cores
+    budget = {"native": 400_000, "native-ft": 400_000, "compiled-fmu": 200_000,
+              "python-fmu": 20_000, "libcosim compiled-fmu": 100_000,
+              "libcosim python-fmu": 10_000}
+    scale = 0.1 if args.quick else 1.0
+
+    def ticks_for(kind, n):
+        return max(int(budget[kind] * scale) // n, 100)
+
+    if args.profile:
+        kind, n = args.profile.split(":")
+        n = int(n)
+        prof = cProfile.Profile()
+        us, _ = run_oisi(specs[kind], n, ticks_for(kind, n), profile=prof)
+        out = io.StringIO()
+        pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(12)
+        print(f"{kind}, {n} units: {us:.3f} us per unit-step (under cProfile)")
+        print(out.getvalue())
+        return 0
+
+    rows: dict[str, dict[int, float]] = {}
+    finals: dict[str, dict[int, float]] = {}
+
+    def best(fn, *a, **kw):
+        results = [fn(*a, **kw) for _ in range(args.repeat)]
+        return min(r[0] for r in results), results[0][1]
+
+    for kind in ("native", "native-ft", "compiled-fmu", "python-fmu"):
+        for n in SIZES:
+            us, y = best(run_oisi, specs[kind], n, ticks_for(kind, n))
+            rows.setdefault(f"oisi {kind}", {})[n] = us
+            finals.setdefault(kind, {})[n] = y
+    if not args.no_libcosim:
+        for kind, fmu in (("compiled-fmu", compiled), ("python-fmu", python_fmu)):
+            for n in SIZES:
+                us, y = best(run_libcosim, fmu, n, ticks_for(f"libcosim {kind}", n))
+                rows.setdefault(f"libcosim {kind}", {})[n] = us
+    state_rows = {}
+    for kind in ("native", "compiled-fmu"):
+        us, _ = best(run_oisi, specs[kind], 10, ticks_for(kind, 10), rollback="auto")
+        state_rows[kind] = us
+
+    print("\n".join(machine_info()))
+    print(f"step {STEP} s; fastest of {args.repeat} runs; {'quick' if args.quick else 'full'}"
+          " budget")
+    print()
+    head = f"{'us per unit-step':<28}" + "".join(f"{f'{n} unit' + ('s' if n > 1 else ''):>12}"
+                                                  for n in SIZES)
+    print(head)
+    print("-" * len(head))
+    for name, by_n in rows.items():
+        print(f"{name:<28}" + "".join(f"{by_n[n]:>12.3f}" for n in SIZES))
+    print()
+    if not args.no_libcosim:
+        for kind in ("compiled-fmu", "python-fmu"):
+            ratio = [rows[f"libcosim {kind}"][n] / rows[f"oisi {kind}"][n] for n in SIZES]
+            print(f"libcosim / oisi, {kind}: " + ", ".join(f"{n}: {r:.1f}x"
+                                                           for n, r in zip(SIZES, ratio)))
+    for kind, us in state_rows.items():
+        print(f"oisi {kind}, 10 units, rollback auto (state saved every step): {us:.3f} us "
+              f"per unit-step (vs {rows[f'oisi {kind}'][10]:.3f} without)")
+    same = all(finals["native"][n] == finals["compiled-fmu"][n] for n in SIZES)
+    print(f"native and compiled-FMU chains end on bit-identical outputs: {same}")
+    targets = [("native <= 1.5 us", max(rows["oisi native"].values()) <= 1.5),
+               ("compiled FMU <= 3 us", max(rows["oisi compiled-fmu"].values()) <= 3.0)]
+    if not args.no_libcosim:
+        targets.append(("faster than libcosim on the same FMUs",
+                        all(rows[f"oisi {k}"][n] < rows[f"libcosim {k}"][n]
+                            for k in ("compiled-fmu", "python-fmu") for n in SIZES)))
+    print("targets: " + "; ".join(f"{t}: {'met' if ok else 'NOT met'}" for t, ok in targets))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
