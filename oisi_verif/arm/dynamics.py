@@ -29,8 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .kernels import (euler_update, joint_stops, joint_torque, over_mask, rk4_combine,
-                      rk_stage)
+from .kernels import (euler_update, joint7_force, joint_stops, joint_torque, over_mask,
+                      rk4_combine, rk_stage)
 from .model import ArmModel
 
 __all__ = ["JointServo", "ArmDynamics", "StepReport", "cross"]
@@ -120,17 +120,17 @@ class ArmDynamics:
         self._net = np.zeros(n)
         self._tau_s = np.zeros(n)
         self._tmp = tuple(np.zeros(n) for _ in range(4))
+        self._f7buf = np.zeros(6)
 
     def gravity_torque(self, q: np.ndarray) -> np.ndarray:
         """g(q) [N m] for this model's gravity."""
         return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
 
-    def _set_wrench(self, R_tool: np.ndarray, wrench: np.ndarray) -> None:
-        # tool and joint 7 share their axes (fixed joints without rotation), so with t the
-        # tool origin in joint 7: f_7 = R^T f, tau_7 = R^T tau + t x (R^T f)
-        f7 = R_tool.T @ wrench[:3]
-        self._f7.linear = f7
-        self._f7.angular = R_tool.T @ wrench[3:] + cross(self._t_tool, f7)
+    def _set_wrench(self, R_tool: np.ndarray, wrench: np.ndarray, t_s: float = 0.0) -> None:
+        # tool and joint 7 share their axes (fixed joints without rotation): see
+        # kernels.joint7_force
+        joint7_force(R_tool, wrench, self._t_tool, t_s, self._f7buf)
+        self._f7.vector[:] = self._f7buf
 
     def _accel(self, q, dq, tau_cmd, servo, q_d, report, tau):
         """ddq at (q, dq): servo law (position mode) or the held command, torque
@@ -152,7 +152,8 @@ class ArmDynamics:
     def step(self, q: np.ndarray, dq: np.ndarray, h: float, n_substeps: int,
              wrench: np.ndarray, R_tool: np.ndarray, tau_cmd: np.ndarray | None = None,
              servo: JointServo | None = None, q_d: np.ndarray | None = None,
-             report: StepReport | None = None, integrator: str = "rk4"
+             report: StepReport | None = None, integrator: str = "rk4",
+             wrench_offset: float = 0.0
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Advance (q, dq) by ``h`` [s]; returns (q, dq, ddq, tau applied), the last two at
         the start of the last substep.
@@ -161,17 +162,16 @@ class ArmDynamics:
         (the servo law is evaluated at every integration stage, standing for KUKA's fast
         inner loop). ``wrench`` = (f, tau) [N, N m] at the tool origin, world axes, held
         over the step; ``R_tool`` the tool orientation at ``q`` (from
-        :meth:`tool_kinematics`). ``integrator``: ``"rk4"`` (classical Runge-Kutta) or
-        ``"euler"`` (semi-implicit Euler), per substep. The arithmetic between the
-        Pinocchio calls runs in compiled kernels (:mod:`oisi_verif.arm.kernels`).
+        :meth:`tool_kinematics`). ``wrench_offset`` [m]: the wrench's reduction point is
+        that far along the tool z from the tool origin (0: the tool origin).
+        ``integrator``: ``"rk4"`` (classical Runge-Kutta) or ``"euler"`` (semi-implicit
+        Euler), per substep. The arithmetic between the Pinocchio calls runs in compiled
+        kernels (:mod:`oisi_verif.arm.kernels`).
         """
         hs = h / n_substeps
         # The wrench is set once per step in the joint-7 frame: over one step (1 ms) that
         # frame turns by omega h < 1e-3 rad, an error far below the wrench's own accuracy.
-        if wrench.any():
-            self._set_wrench(R_tool, wrench)
-        else:
-            self._f7.setZero()
+        self._set_wrench(R_tool, wrench, wrench_offset)
         acc = self._accel
         q = np.array(q, dtype=float)
         dq = np.array(dq, dtype=float)
@@ -218,6 +218,15 @@ class ArmDynamics:
         twist = pin.getFrameVelocity(model, data, tool, ref).vector
         acc = pin.getFrameClassicalAcceleration(model, data, tool, ref).vector
         return oMf.translation, oMf.rotation, twist, acc
+
+    def tool_kinematics_pos_vel(self, q: np.ndarray, dq: np.ndarray):
+        """(p, R, twist) only: no acceleration pass."""
+        model, data, tool = self.model, self.data, self._tool
+        pin.forwardKinematics(model, data, q, dq)
+        oMf = pin.updateFramePlacement(model, data, tool)
+        twist = pin.getFrameVelocity(model, data, tool,
+                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).vector
+        return oMf.translation, oMf.rotation, twist
 
     def energy(self, q: np.ndarray, dq: np.ndarray) -> tuple[float, float]:
         """(kinetic, potential) energy [J] for this model's gravity."""

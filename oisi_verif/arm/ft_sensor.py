@@ -22,9 +22,9 @@ Processing (what the paper calls the additional processing that yields F_r)::
     F_r,S      = F_s - G_est(R) - zero_shift_est
     F_r        = F_r,S moved to the tool origin (tool axes);  F_r_world = same, world axes
 
-The zero shift is estimated at the start ("tare") as the mean of F_s - G_est(R) over the
-first ``tare_samples`` samples, which must be taken in free space; during the tare F_r is
-zero. With ``tare_samples = 0`` the given ``zero_shift_est`` is used instead.
+The zero shift is estimated at the start ("tare") as the mean of F_s - G_est(R) over
+``tare_samples`` samples after the first ``tare_delay`` ones (let a payload that starts
+swinging settle), taken in free space and at rest; until the tare is done F_r is zero. With ``tare_samples = 0`` the given ``zero_shift_est`` is used instead.
 """
 
 from __future__ import annotations
@@ -58,6 +58,7 @@ class FTSensorParams:
     tool_offset: tuple = (0.0, 0.0, 0.086)     # [m] tool origin in S
     gravity: tuple = (0.0, 0.0, -9.81)         # [m/s^2] world
     tare_samples: int = 20
+    tare_delay: int = 0                        # samples skipped before the tare
     zero_shift_est: tuple = (0.0,) * 6
 
     def __post_init__(self):
@@ -70,8 +71,9 @@ class FTSensorParams:
                              f"frequency {0.5 * self.rate} Hz")
         if self.noise_force < 0 or self.noise_torque < 0:
             raise ValueError("noise sigmas must be >= 0")
-        if self.tare_samples < 0:
-            raise ValueError(f"tare_samples = {self.tare_samples}: expected >= 0")
+        if self.tare_samples < 0 or self.tare_delay < 0:
+            raise ValueError(f"tare_samples = {self.tare_samples}, tare_delay = "
+                             f"{self.tare_delay}: expected >= 0")
 
 
 def payload_gravity_wrench(R: np.ndarray, mass: float, com_s: np.ndarray,
@@ -229,6 +231,7 @@ class FTSensorModel:
             self._zi_unit = np.zeros((0, 2))
         self._zi = np.zeros((self._sos.shape[0], 2, 6))
         self._n_tare = 0
+        self._n_skip = 0
         self._tare_sum = np.zeros(6)
         self.shift_est = (np.asarray(p.zero_shift_est, dtype=float) if p.tare_samples == 0
                           else np.zeros(6))
@@ -264,6 +267,9 @@ class FTSensorModel:
         _sample_kernel(f, inp, noise, self._P, self._sos, self._zi, self._zi_unit, self.out)
         f[1] = False
         if tare:
+            if self._n_skip < self.p.tare_delay:
+                self._n_skip += 1
+                return self.out[:18]
             self._tare_sum += self.out[18:24]
             self._n_tare += 1
             if self._n_tare >= self.p.tare_samples:

@@ -197,3 +197,61 @@ def over_mask(x, limit):
         if abs(x[i]) > limit[i]:
             mask |= 1 << i
     return mask
+
+
+@njit(cache=True)
+def joint7_force(R, wrench, t_tool, t_s, out):
+    """External wrench -> the spatial force on joint 7 in its own frame (Pinocchio's fext).
+
+    ``wrench`` = (f, tau) acting on the tool, world axes, about the point t_s z_tool from
+    the tool origin (t_s = 0: the tool origin; t_s = -0.086: the sensor origin). Joint 7
+    and the tool share their axes R; t_tool is the tool origin in joint 7.
+    f_7 = R^T f; tau_7 = R^T (tau + (t_s z) x f) + t_tool x f_7."""
+    f = wrench[0:3]
+    rz0, rz1, rz2 = t_s * R[0, 2], t_s * R[1, 2], t_s * R[2, 2]
+    tx = wrench[3] + rz1 * f[2] - rz2 * f[1]
+    ty = wrench[4] + rz2 * f[0] - rz0 * f[2]
+    tz = wrench[5] + rz0 * f[1] - rz1 * f[0]
+    f7 = np.empty(3)
+    for i in range(3):
+        f7[i] = R[0, i] * f[0] + R[1, i] * f[1] + R[2, i] * f[2]
+        out[i] = f7[i]
+    for i in range(3):
+        out[3 + i] = R[0, i] * tx + R[1, i] * ty + R[2, i] * tz
+    out[3] += t_tool[1] * f7[2] - t_tool[2] * f7[1]
+    out[4] += t_tool[2] * f7[0] - t_tool[0] * f7[2]
+    out[5] += t_tool[0] * f7[1] - t_tool[1] * f7[0]
+
+
+@njit(cache=True)
+def pack_arm_outputs(q, dq, tau, p, R, twist, acc, t_s, out):
+    """The arm unit's 53 contiguous outputs: q, dq, tau (7 each), tool position (3),
+    quaternion w,x,y,z (4), twist (6), acceleration (6), sensor position (3), quaternion
+    (4), twist (6); the sensor origin is t_s along the tool z from the tool origin."""
+    n = q.shape[0]
+    for i in range(n):
+        out[i] = q[i]
+        out[n + i] = dq[i]
+        out[2 * n + i] = tau[i]
+    k = 3 * n
+    qt = np.empty(4)
+    quat_wxyz_of(R, qt)
+    r = np.empty(3)
+    for i in range(3):
+        out[k + i] = p[i]
+        r[i] = t_s * R[i, 2]
+    for i in range(4):
+        out[k + 3 + i] = qt[i]
+        out[k + 22 + i] = qt[i]
+    for i in range(6):
+        out[k + 7 + i] = twist[i]
+        out[k + 13 + i] = acc[i]
+    for i in range(3):
+        out[k + 19 + i] = p[i] + r[i]
+    w0, w1, w2 = twist[3], twist[4], twist[5]
+    out[k + 26] = twist[0] + w1 * r[2] - w2 * r[1]
+    out[k + 27] = twist[1] + w2 * r[0] - w0 * r[2]
+    out[k + 28] = twist[2] + w0 * r[1] - w1 * r[0]
+    out[k + 29] = w0
+    out[k + 30] = w1
+    out[k + 31] = w2

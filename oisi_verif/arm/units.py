@@ -23,7 +23,7 @@ from ..errors import ConfigError, SimulationError
 from .dynamics import ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams
 from .iiwa14_data import ArmSpec, Cylinder, ToolStack
-from .kernels import quat_wxyz_of
+from .kernels import pack_arm_outputs
 from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
@@ -88,6 +88,8 @@ class IiwaArm(Unit):
                                  "as its own body on the sensor)")
     wrench_point = Parameter("tool", type="string", description="reduction point of "
                              "wrench_ext: 'tool' (mating face) or 'sensor' (F/T frame)")
+    compute_acc = Parameter(True, type="boolean", description="compute tool.acc (the F/T "
+                            "sensor's payload inertia in 'contact' input mode)")
     compute_energy = Parameter(False, type="boolean",
                                description="update energy_kinetic/energy_potential each step")
     q0 = Vector(Causality.PARAMETER, "q0", JOINTS, DEFAULT_Q0, unit="rad",
@@ -168,6 +170,11 @@ class IiwaArm(Unit):
         self._warned: set[str] = set()  # once per run: not part of the rolled-back state
 
     def initialize(self, t0):
+        self._out = np.zeros(53)
+        self._zero6 = np.zeros(6)
+        self._i_q, self._i_w = IiwaArm.q.index, IiwaArm.wrench_ext.index
+        self._i_qd, self._i_tau = IiwaArm.q_d.index, IiwaArm.tau.index
+        self._i_sat, self._i_stop = IiwaArm.saturated.index, IiwaArm.at_stop.index
         self._q = self.q0
         self._dq = self.dq0
         self._ddq = np.zeros(7)
@@ -179,22 +186,21 @@ class IiwaArm(Unit):
 
     def do_step(self, t, h):
         rep = StepReport()
-        w = self.wrench_ext
-        if self._w_at_sensor:
-            # move the reduction point from the sensor origin to the tool origin:
-            # tau_tool = tau_s + (p_s - p_tool) x f, p_s - p_tool = t_s z_tool
-            r = self._R[:, 2] * self._t_s
-            f = w[:3]
-            w[3:] += np.array([r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
-                               r[0] * f[1] - r[1] * f[0]])
+        v = self.v
+        iw = self._i_w
+        w = np.array(v[iw:iw + 6])
+        off = self._t_s if self._w_at_sensor else 0.0
         if self._position:
+            iq = self._i_qd
             q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
-                                            servo=self.servo, q_d=self.q_d, report=rep,
-                                            integrator=self.integrator)
+                                            servo=self.servo, q_d=np.array(v[iq:iq + 7]),
+                                            report=rep, integrator=self.integrator,
+                                            wrench_offset=off)
         else:
+            it = self._i_tau
             q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
-                                            tau_cmd=self.tau, report=rep,
-                                            integrator=self.integrator)
+                                            tau_cmd=np.array(v[it:it + 7]), report=rep,
+                                            integrator=self.integrator, wrench_offset=off)
         if not math.isfinite(q @ q + dq @ dq):
             raise SimulationError("arm state is not finite (diverged)", unit=self.name,
                                   time=t + h)
@@ -215,21 +221,22 @@ class IiwaArm(Unit):
 
     def _publish(self):
         q, dq = self._q, self._dq
-        p, R, twist, acc = self.dyn.tool_kinematics(q, dq, self._ddq)
+        if self.compute_acc:
+            p, R, twist, acc = self.dyn.tool_kinematics(q, dq, self._ddq)
+        else:
+            p, R, twist = self.dyn.tool_kinematics_pos_vel(q, dq)
+            acc = self._zero6
         self._R = R
-        quat_wxyz_of(R, self._quat)
         # q, dq, tau_applied, tool.pos, tool.quat, tool.twist, tool.acc, sensor.pos,
-        # sensor.quat, sensor.twist are declared in this order: one block of 53 values
-        i = IiwaArm.q.index
-        # sensor frame: same axes, origin t_s behind the tool along its z
-        r = R[:, 2] * self._t_s                       # sensor origin - tool origin
-        w = twist[3:]
-        v_s = twist[:3] + np.array([w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2],
-                                    w[0] * r[1] - w[1] * r[0]])
-        self.v[i:i + 53] = np.concatenate((q, dq, self._tau, p, self._quat, twist, acc,
-                                           p + r, self._quat, v_s, w)).tolist()
-        self.saturated = self._saturated
-        self.at_stop = self._at_stop
+        # sensor.quat, sensor.twist are declared in this order: one block of 53 values;
+        # the sensor frame has the tool's axes, its origin t_s along the tool z
+        out = self._out
+        pack_arm_outputs(q, dq, self._tau, p, R, twist, acc, self._t_s, out)
+        i = self._i_q
+        v = self.v
+        v[i:i + 53] = out.tolist()
+        v[self._i_sat] = self._saturated
+        v[self._i_stop] = self._at_stop
         if self.compute_energy:
             ke, pe = self.dyn.energy(q, dq)
             self.energy_kinetic = ke
@@ -262,9 +269,9 @@ class FTSensor(Unit):
 
     Processing (the paper's "additional processing", Fig. 6): gravity compensation with the
     payload model (``payload_mass_est``, ``payload_com_est``) and the measured orientation,
-    then removal of the zero shift estimated at ``initialize`` (``zero_shift_est``: tare,
-    taken in free space from the first ``tare_samples`` samples, with their gravity removed;
-    or the configured value). Outputs ``F_r`` in the tool frame at the tool origin and
+    then removal of the zero shift: estimated by a tare (the mean of ``tare_samples``
+    samples after ``tare_delay``, gravity removed, in free space and at rest), or the
+    configured ``zero_shift_est`` when ``tare_samples = 0``. Outputs ``F_r`` in the tool frame at the tool origin and
     ``F_r_world`` in world axes at the tool origin. See :mod:`oisi_verif.arm.ft_sensor`.
     """
 
@@ -286,6 +293,8 @@ class FTSensor(Unit):
                                  "compensation (< 0: the model's)")
     tare_samples = Parameter(20, type="integer", description="samples averaged for the "
                              "zero-shift estimate at start (0: use zero_shift_est)")
+    tare_delay = Parameter(0.0, unit="s", description="wait before the tare (let the "
+                           "payload settle)")
     zero_shift_est = Vector(Causality.PARAMETER, "zero_shift_est", WRENCH, 0.0,
                             unit="N|N.m", description="known zero shift if tare_samples = 0")
     gravity = Parameter(True, type="boolean", description="gravity on (ground test)")
@@ -326,7 +335,9 @@ class FTSensor(Unit):
                 payload_com=tuple(arm.payload_com), payload_mass_est=m_est,
                 payload_com_est=tuple(arm.payload_com), tool_offset=tuple(
                     arm.tool_in_sensor().translation), gravity=tuple(g),
-                tare_samples=self.tare_samples, zero_shift_est=tuple(self.zero_shift_est))
+                tare_samples=self.tare_samples,
+                tare_delay=int(round(self.tare_delay * self.rate)),
+                zero_shift_est=tuple(self.zero_shift_est))
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
         self._params = params

@@ -9,11 +9,12 @@ where ``R_flip = R_y(pi) R_z(yaw)`` turns the tool over (faces towards each othe
 
 Phases (all positions in world, SI):
 
-1. **transfer**, 0 <= t < T1: minimum jerk (Flash & Hogan 1985) in position and in the
-   rotation angle, from the start pose to the stand-off pose ``p_T + d_s z_T``:
-   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = t / T1; zero velocity and acceleration
-   at both ends.
-2. **feed**, t >= T1: along -z_T with a trapezoidal speed profile: ramp to ``v`` over
+0. **hold**, t < t_start: the start pose (time for the F/T sensor's tare at rest).
+1. **transfer**, t_start <= t < t_start + T1: minimum jerk (Flash & Hogan 1985) in
+   position and in the rotation angle, from the start pose to the stand-off pose
+   ``p_T + d_s z_T``: s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = (t - t_start) / T1;
+   zero velocity and acceleration at both ends.
+2. **feed**, t >= t_feed = t_start + T1: along -z_T with a trapezoidal speed profile: ramp to ``v`` over
    ``t_acc``, constant ``v``, ramp down so as to stop exactly at depth ``d_s + d_over``
    below the stand-off pose (``d_over`` > 0: beyond the docked pose, the overtravel that an
    impedance controller needs to press). The orientation stays ``R_dock``.
@@ -67,7 +68,8 @@ class PoseRef:
 class ApproachPlan:
     """Transfer + feed (module docstring). ``p0``, ``R0``: start tool pose; ``p_T``,
     ``R_T``: believed target face frame; ``yaw`` [rad]; ``d_standoff`` [m] (> 0),
-    ``T1`` [s] transfer time (0: start at the stand-off pose), ``v`` [m/s] feed speed,
+    ``T1`` [s] transfer time (0: start at the stand-off pose), ``t_start`` [s] hold before
+    the transfer, ``v`` [m/s] feed speed,
     ``t_acc`` [s] feed speed ramp, ``d_over`` [m] overtravel beyond the docked pose."""
 
     p0: np.ndarray
@@ -80,9 +82,11 @@ class ApproachPlan:
     v: float = 0.01
     t_acc: float = 0.1
     d_over: float = 0.0
+    t_start: float = 0.0
 
     def __post_init__(self):
-        if self.d_standoff < 0 or self.v <= 0 or self.t_acc < 0 or self.T1 < 0:
+        if self.d_standoff < 0 or self.v <= 0 or self.t_acc < 0 or self.T1 < 0 \
+                or self.t_start < 0:
             raise ValueError("ApproachPlan: d_standoff >= 0, v > 0, t_acc >= 0, T1 >= 0 "
                              f"expected (got {self.d_standoff}, {self.v}, {self.t_acc}, "
                              f"{self.T1})")
@@ -96,6 +100,7 @@ class ApproachPlan:
         object.__setattr__(self, "p_standoff", np.asarray(self.p_T, dtype=float)
                            + self.d_standoff * z_T)
         object.__setattr__(self, "_zero3", np.zeros(3))
+        object.__setattr__(self, "t_feed", self.t_start + self.T1)
 
     @property
     def feed_length(self) -> float:
@@ -109,25 +114,25 @@ class ApproachPlan:
     @property
     def t_contact_nominal(self) -> float:
         """Time at which the feed reaches the docked pose if nothing stops it [s]."""
-        return self.T1 + self._time_at_depth(self.d_standoff)
+        return self.t_feed + self._time_at_depth(self.d_standoff)
 
     def _time_at_depth(self, d: float) -> float:
-        """Feed time [s] after T1 at which the depth ``d`` is reached (bisection on the
+        """Feed time [s] after t_feed at which the depth ``d`` is reached (bisection on the
         monotone ``feed_depth``)."""
         lo, hi = 0.0, self.feed_duration
         if d >= self.feed_length:
             return hi
         for _ in range(60):
             mid = 0.5 * (lo + hi)
-            if self.feed_depth(self.T1 + mid) < d:
+            if self.feed_depth(self.t_feed + mid) < d:
                 lo = mid
             else:
                 hi = mid
         return 0.5 * (lo + hi)
 
     def feed_speed(self, t: float) -> float:
-        """Feed speed [m/s] (>= 0, along -z_T) at time t; 0 before T1 and after the feed."""
-        tf = t - self.T1
+        """Feed speed [m/s] (>= 0, along -z_T) at time t; 0 before t_feed and after the feed."""
+        tf = t - self.t_feed
         if tf <= 0.0:
             return 0.0
         v, ta, tend = self.v, self.t_acc, self.feed_duration
@@ -140,8 +145,8 @@ class ApproachPlan:
         return v
 
     def feed_depth(self, t: float) -> float:
-        """Distance fed along -z_T since T1 [m] (exact integral of ``feed_speed``)."""
-        tf = t - self.T1
+        """Distance fed along -z_T since t_feed [m] (exact integral of ``feed_speed``)."""
+        tf = t - self.t_feed
         if tf <= 0.0:
             return 0.0
         v, ta, tend = self.v, self.t_acc, self.feed_duration
@@ -158,8 +163,11 @@ class ApproachPlan:
 
     def at(self, t: float) -> PoseRef:
         """Reference pose and velocity at time t [s]."""
-        if t < self.T1:
-            s, ds, _ = min_jerk(t / self.T1)
+        if t < self.t_start:
+            return PoseRef(np.array(self.p0, dtype=float), np.array(self.R0, dtype=float),
+                           self._zero3, self._zero3)
+        if t < self.t_feed:
+            s, ds, _ = min_jerk((t - self.t_start) / self.T1)
             sd = ds / self.T1
             dp = self.p_standoff - np.asarray(self.p0)
             rv = pin.log3(self.R_dock @ np.asarray(self.R0).T)   # world axes

@@ -16,8 +16,10 @@ controller reads its inputs (sampled at t) and outputs the command for the next 
 [t + h, t + 2 h] -- one cycle of latency, like the KUKA's external control interface.
 
 Target frame T (``target.pos``, ``target.quat``): the face frame of the passive interface
-*as the robot believes it* (origin on the face, z out of the face towards the robot). Pose
-errors are put in the contact model, not here.
+(origin on the face, z out of the face towards the robot). The robot aims at the target
+*as it believes it to be*: T displaced by ``pose_error`` [m, world axes] and turned by
+``pose_error_yaw`` [rad] about world z -- the pose error of the paper's docking tests
+(the vision error, or a deliberate offset).
 
 IK failure: an unreachable plan raises :class:`~oisi_verif.errors.SimulationError` at
 ``initialize`` (the stand-off pose, the docked pose and the end of the feed are solved
@@ -27,6 +29,7 @@ first); a set-point that cannot be solved during the run raises it at that time.
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 import pinocchio as pin
@@ -40,10 +43,12 @@ from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .ik import DampedLeastSquaresIK, IKParams
 from .kernels import compliant_update
+from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
 from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
 from .trajectory import ApproachPlan
 
-__all__ = ["PositionController", "CompliantController", "ImpedanceController"]
+__all__ = ["PositionController", "CompliantController", "ImpedanceController",
+           "DockingMonitor"]
 
 log = logging.getLogger(__name__)
 
@@ -60,9 +65,14 @@ class _DockingController(Unit):
                         description="believed target face origin, world")
     target_quat = Vector(Causality.PARAMETER, "target.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
                          unit="1", description="believed target face orientation, world")
+    pose_error = Vector(Causality.PARAMETER, "pose_error", XYZ, 0.0, unit="m",
+                        description="error of the believed target position (world axes)")
+    pose_error_yaw = Parameter(0.0, unit="rad", description="error of the believed target "
+                               "orientation about world z")
     yaw = Parameter(0.0, unit="rad", description="tool turn about the approach axis")
     d_standoff = Parameter(0.02, unit="m", description="stand-off distance above the face")
     T1 = Parameter(1.0, unit="s", description="duration of the transfer to the stand-off")
+    t_start = Parameter(0.0, unit="s", description="hold the start pose until then (tare)")
     v_feed = Parameter(0.01, unit="m/s", description="feed speed along -z of the target")
     t_acc = Parameter(0.1, unit="s", description="feed speed ramp time")
     ik_damping = Parameter(0.02, unit="m", description="DLS damping lambda")
@@ -92,12 +102,16 @@ class _DockingController(Unit):
         d = self.arm.model.createData()
         pin.framesForwardKinematics(self.arm.model, d, self.q0)
         oMf = d.oMf[self.arm.tool_id]
+        # the robot aims at the target as it believes it to be: true pose (+) pose error
+        c, s = math.cos(self.pose_error_yaw), math.sin(self.pose_error_yaw)
+        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         try:
             self.plan = ApproachPlan(
-                p0=oMf.translation.copy(), R0=oMf.rotation.copy(), p_T=self.target_pos,
-                R_T=rotation_from_quat_wxyz(self.target_quat), yaw=self.yaw,
+                p0=oMf.translation.copy(), R0=oMf.rotation.copy(),
+                p_T=self.target_pos + self.pose_error,
+                R_T=Rz @ rotation_from_quat_wxyz(self.target_quat), yaw=self.yaw,
                 d_standoff=self.d_standoff, T1=self.T1, v=self.v_feed, t_acc=self.t_acc,
-                d_over=self._d_over())
+                d_over=self._d_over(), t_start=self.t_start)
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
 
@@ -174,7 +188,7 @@ class PositionController(_JointSetpointController):
     def do_step(self, t, h):
         ref = self.plan.at(t + h)
         self._p_d, self._R_d = ref.p, ref.R
-        self.phase = 0 if t + h < self.plan.T1 else 1
+        self.phase = 0 if t + h < self.plan.t_feed else 1
         self._solve(t + h)
         self._publish(t + h)
         return True
@@ -184,7 +198,8 @@ class PositionController(_JointSetpointController):
 class CompliantController(_JointSetpointController):
     """The paper's compliant docking, eqs 6-7, over the inner position loop.
 
-    Transfer (t < T1): the plan's minimum-jerk motion. Docking (t >= T1), every cycle::
+    Hold and transfer (t < t_start + T1): the plan. Docking (t >= t_start + T1), every
+    cycle::
 
         Delta x = (F_r S - F_d) K_f + F_r (I - S) K_c       (eq 6, tool frame)
         x_d     = x_d + Delta x                             (eq 7)
@@ -230,14 +245,14 @@ class CompliantController(_JointSetpointController):
                                   unit=self.name, time=t)
         tn = t + h
         pl = self.plan
-        if tn < pl.T1:
+        if tn < pl.t_feed:
             ref = pl.at(tn)
             self._p_d, self._R_d = ref.p, ref.R
             self._plan_p = ref.p
             self.phase = 0
         else:
             self.phase = 1
-            scale = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.T1) / pl.t_acc)
+            scale = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.t_feed) / pl.t_acc)
             if self._p_d is self._plan_p:      # own copies before updating in place
                 self._p_d, self._R_d = self._p_d.copy(), self._R_d.copy()
             i = CompliantController.F_r.index
@@ -256,10 +271,9 @@ class ImpedanceController(_DockingController):
     tau = J^T (K (x_ref - x) + D (v_ref - v)) + g(q) + N (k_null (q_rest - q) - d_null dq)
 
     with D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda = (J M^-1 J^T)^-1 recomputed every cycle,
-    N the dynamically consistent null-space projector and q_rest = q0. The feed goes
-    ``F_d / K_t`` beyond the believed docked pose, so that in steady state the spring
-    presses with F_d along the approach axis -- the same quasi-static force as the
-    compliant controller's F_d.
+    N the dynamically consistent null-space projector and q_rest = q0. The reference
+    feeds ``d_over`` beyond the believed docked pose, so that the impedance spring presses
+    the interface into the seat (at most K_t d_over once the reference has stopped).
     """
 
     type_name = "oisi.control.impedance"
@@ -270,8 +284,8 @@ class ImpedanceController(_DockingController):
     zeta = Parameter(0.7, unit="1", description="damping ratio")
     k_null = Parameter(10.0, unit="N.m/rad", description="null-space stiffness")
     d_null = Parameter(2.0, unit="N.m.s/rad", description="null-space damping")
-    F_d = Parameter(10.0, unit="N", description="quasi-static pressing force (sets the "
-                    "overtravel F_d / K_t)")
+    d_over = Parameter(0.005, unit="m", description="reference overtravel beyond the docked "
+                       "pose")
     gravity = Parameter(True, type="boolean", description="compensate gravity (ground)")
     g_world = Vector(Causality.PARAMETER, "g_world", XYZ, (0.0, 0.0, -9.81), unit="m/s2",
                      description="gravity vector in world axes when gravity is on")
@@ -282,7 +296,7 @@ class ImpedanceController(_DockingController):
                  description="joint torque command (arm torque mode)")
 
     def _d_over(self):
-        return self.F_d / self.K_t if self.K_t > 0 else 0.0
+        return self.d_over
 
     def setup(self, parameters):
         super().setup(parameters)
@@ -304,7 +318,7 @@ class ImpedanceController(_DockingController):
         # the torque for [t + h, t + 2h] from the state measured at t and the reference
         # at t + h (one cycle of latency, as for the position controllers)
         ref = self.plan.at(t + h)
-        self.phase = 0 if t + h < self.plan.T1 else 1
+        self.phase = 0 if t + h < self.plan.t_feed else 1
         self.tau = self.law.torque(self.q, self.dq, ref.p, ref.R, ref.v, ref.omega)
         self._publish_xd(ref.p, ref.R)
         return True

@@ -70,13 +70,13 @@ def test_compliant_settles_at_F_d_and_yields_laterally_against_a_guide():
     assert res.signals["arm.tool.pos.x"][-1] > 0.5595
 
 
-def test_impedance_presses_with_F_d_at_the_end_of_the_overtravel():
+def test_impedance_presses_with_K_t_times_the_overtravel():
     wall = {"z_wall": 0.395, "k": 2e5, "c": 100.0}
     res = simulate(scenario("impedance", stop_time=2.5, wall_params=wall,
-                            ctrl_params={**START_AT_STANDOFF, "F_d": 10.0,
+                            ctrl_params={**START_AT_STANDOFF, "d_over": 0.005,
                                          "target.pos.z": 0.395, "d_standoff": 0.005},
                             record=["wall.wrench.fz"]))
-    # overtravel F_d / K_t = 5 mm: the 2000 N/m spring in series with the 2e5 N/m wall
+    # overtravel 5 mm: the 2000 N/m spring in series with the 2e5 N/m wall
     assert res.signals["wall.wrench.fz"][-1] == pytest.approx(10.0 * 2e5 / 2.02e5, rel=0.02)
 
 

@@ -1,0 +1,84 @@
+"""Docking monitor: the quasi-static part of the contact force and the contact phase.
+
+``oisi.control.docking_monitor`` reads the processed contact wrench F_r (world axes at the
+tool origin, from ``oisi.arm.ft_sensor``) and outputs
+
+- ``F_qs.*``: the wrench averaged over the last ``window`` seconds (a causal boxcar).
+  Contact transients shorter than the window (the impact when a guide vertex lands, a
+  vertex slipping over an edge) are averaged out; what stays is the quasi-static force
+  the controller presses with. The docking metrics split the peak of |F_z| into the
+  impact peak (the raw force just after first contact) and the quasi-static peak (the
+  peak of this average);
+- ``in_contact``: latched from the first sample with a contact (input ``n_contacts``,
+  the contact model's count of force-carrying contacts), so that a metric window opened
+  by it stays open; ``t_contact``: the time since then [s] (with a stop rule on
+  ``docked``, its final value is the docking duration from first contact).
+
+Nothing here feeds back into the loop: it is a monitor, stepped at the sensor's rate.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+
+from ..arm.units import WRENCH
+from ..cosim.registry import register_unit
+from ..cosim.unit import Causality, Input, Output, Parameter, Unit, Vector
+from ..errors import ConfigError
+
+__all__ = ["DockingMonitor"]
+
+
+@register_unit
+class DockingMonitor(Unit):
+    """Quasi-static contact force (boxcar average) and contact phase of a docking run."""
+
+    type_name = "oisi.control.docking_monitor"
+    feedthrough = {}
+    state_attributes = ("_buf", "_sum", "_t_first")
+
+    window = Parameter(0.05, unit="s", description="averaging window of the quasi-static force")
+    rate = Parameter(1000.0, unit="Hz", description="sampling rate (the unit's step is 1/rate)")
+
+    F_r = Vector(Causality.INPUT, "F_r", WRENCH, 0.0, unit="N|N.m",
+                 description="processed contact wrench, world axes at the tool origin")
+
+    n_contacts = Input(0.0, unit="1", description="contacts carrying force (contact model)")
+
+    F_qs = Vector(Causality.OUTPUT, "F_qs", WRENCH, 0.0, unit="N|N.m",
+                  description="F_r averaged over the window")
+    in_contact = Output(False, type="boolean", description="latched: contact has begun")
+    t_contact = Output(0.0, unit="s", description="time since the first contact")
+
+    def setup(self, parameters):
+        super().setup(parameters)
+        n = int(round(self.window * self.rate))
+        if n < 1:
+            raise ConfigError(f"window = {self.window} s is shorter than one sample at "
+                              f"{self.rate} Hz", field=f"{self.name}.window")
+        self._n = n
+
+    def initialize(self, t0):
+        self._buf = deque(maxlen=self._n)
+        self._sum = np.zeros(6)
+        self._t_first = math.nan
+        self.F_qs = np.zeros(6)
+
+    def do_step(self, t, h):
+        f = self.F_r
+        buf = self._buf
+        if len(buf) == self._n:
+            self._sum = self._sum - buf[0]
+        buf.append(f)
+        self._sum = self._sum + f
+        self.F_qs = self._sum / len(buf)
+        tn = t + h
+        if math.isnan(self._t_first) and self.n_contacts > 0.5:
+            self._t_first = tn
+        if not math.isnan(self._t_first):
+            self.in_contact = True
+            self.t_contact = tn - self._t_first
+        return True

@@ -1,0 +1,121 @@
+# Impedance docking (the paper's baseline, Fig. 12): KUKA-like Cartesian impedance
+# control in torque mode (2000 N/m, 200 N m/rad, damping ratio 0.7; D from the Cartesian
+# mass), tracking the same approach path (minimum-jerk transfer, then a 10 mm/s feed along
+# -z of the believed target, 30 mm past the seat), with the same arm, contact model,
+# sensor and stop rule as dock_compliant.yml. The robot believes the target 10 mm off
+# along X (parameter x_error_mm; also y_error_mm, yaw_error_deg).
+# Gains and their reasoning: docs/arm-and-control.md.
+
+name: dock-impedance
+
+# pose error of the believed target (the controllers aim at target (+) error)
+parameters:
+  x_error_mm: {value: 10.0, unit: mm, to: [ctrl.pose_error.x]}
+  y_error_mm: {value: 0.0, unit: mm, to: [ctrl.pose_error.y]}
+  yaw_error_deg: {value: 0.0, unit: deg, to: [ctrl.pose_error_yaw]}
+  mu: {value: 0.2, to: [contact.mu]}
+
+system:
+  step: 0.0005               # arm and contact; sensor, controller, monitor at 1 kHz
+  stop_time: 12.0
+  algorithm: gauss-seidel
+  rollback: false            # no unit discards steps here; saves a state copy a step
+  # contact first (takes the mount pose at the step start and moves it along its
+  # twist), then the arm (with the contact's new wrench), the sensor, the controller
+  order: [contact, arm, ft, ctrl, mon]
+  units:
+    arm: {type: oisi.arm.iiwa,
+          parameters: {mode: torque, payload_in_model: false, wrench_point: sensor, integrator: rk4,
+                       n_substeps: 1, q0.a1: 0.0, q0.a2: 0.3979, q0.a3: 0.0, q0.a4: -1.426,
+                       q0.a5: 0.0, q0.a6: 1.3176, q0.a7: 0.785398163}}
+    ft: {type: oisi.arm.ft_sensor, step_multiple: 2,
+         parameters: {input_kind: transmitted, tare_delay: 0.15, tare_samples: 100, seed: 1,
+                       noise_force: 0.05, noise_torque: 0.002, filter_order: 2, cutoff: 200.0}}
+    ctrl: {type: oisi.control.impedance, step_multiple: 2,
+           parameters: {target.pos.x: 0.55, target.pos.y: 0.0, target.pos.z: 0.3, yaw: 0.785398163,
+                       t_start: 0.3, T1: 0.5, d_standoff: 0.035, v_feed: 0.01, t_acc: 0.1, q0.a1: 0.0,
+                       q0.a2: 0.3979, q0.a3: 0.0, q0.a4: -1.426, q0.a5: 0.0, q0.a6: 1.3176,
+                       q0.a7: 0.785398163, K_t: 2000.0, K_r: 200.0, zeta: 0.7, k_null: 10.0,
+                       d_null: 2.0, d_over: 0.03}}
+    contact: {type: oisi.interface.contact,
+              parameters: {counterpart: passive, mount_frame: world, counterpart.pos.x: 0.55,
+                       counterpart.pos.y: 0.0, counterpart.pos.z: 0.3, gravity.z: -9.81, mu: 0.2,
+                       substep: 0.0005, k_lat: 150000.0, k_ax: 1000000.0, k_tilt: 2000.0,
+                       k_yaw: 100.0, c_lat: 232.0, c_ax: 600.0, c_tilt: 1.5, c_yaw: 0.2}}
+    mon: {type: oisi.control.docking_monitor, step_multiple: 2,
+          parameters: {window: 0.05}}
+  connections:
+    - {from: arm.q.a1, to: ctrl.q.a1}
+    - {from: arm.q.a2, to: ctrl.q.a2}
+    - {from: arm.q.a3, to: ctrl.q.a3}
+    - {from: arm.q.a4, to: ctrl.q.a4}
+    - {from: arm.q.a5, to: ctrl.q.a5}
+    - {from: arm.q.a6, to: ctrl.q.a6}
+    - {from: arm.q.a7, to: ctrl.q.a7}
+    - {from: arm.dq.a1, to: ctrl.dq.a1}
+    - {from: arm.dq.a2, to: ctrl.dq.a2}
+    - {from: arm.dq.a3, to: ctrl.dq.a3}
+    - {from: arm.dq.a4, to: ctrl.dq.a4}
+    - {from: arm.dq.a5, to: ctrl.dq.a5}
+    - {from: arm.dq.a6, to: ctrl.dq.a6}
+    - {from: arm.dq.a7, to: ctrl.dq.a7}
+    - {from: ctrl.tau.a1, to: arm.tau.a1}
+    - {from: ctrl.tau.a2, to: arm.tau.a2}
+    - {from: ctrl.tau.a3, to: arm.tau.a3}
+    - {from: ctrl.tau.a4, to: arm.tau.a4}
+    - {from: ctrl.tau.a5, to: arm.tau.a5}
+    - {from: ctrl.tau.a6, to: arm.tau.a6}
+    - {from: ctrl.tau.a7, to: arm.tau.a7}
+    - {from: arm.sensor.pos.x, to: contact.mount.pos.x}
+    - {from: arm.sensor.pos.y, to: contact.mount.pos.y}
+    - {from: arm.sensor.pos.z, to: contact.mount.pos.z}
+    - {from: arm.sensor.quat.w, to: contact.mount.quat.w}
+    - {from: arm.sensor.quat.x, to: contact.mount.quat.x}
+    - {from: arm.sensor.quat.y, to: contact.mount.quat.y}
+    - {from: arm.sensor.quat.z, to: contact.mount.quat.z}
+    - {from: arm.sensor.twist.vx, to: contact.mount.twist.vx}
+    - {from: arm.sensor.twist.vy, to: contact.mount.twist.vy}
+    - {from: arm.sensor.twist.vz, to: contact.mount.twist.vz}
+    - {from: arm.sensor.twist.wx, to: contact.mount.twist.wx}
+    - {from: arm.sensor.twist.wy, to: contact.mount.twist.wy}
+    - {from: arm.sensor.twist.wz, to: contact.mount.twist.wz}
+    - {from: contact.mount.wrench.fx, to: arm.wrench_ext.fx}
+    - {from: contact.mount.wrench.fy, to: arm.wrench_ext.fy}
+    - {from: contact.mount.wrench.fz, to: arm.wrench_ext.fz}
+    - {from: contact.mount.wrench.tx, to: arm.wrench_ext.tx}
+    - {from: contact.mount.wrench.ty, to: arm.wrench_ext.ty}
+    - {from: contact.mount.wrench.tz, to: arm.wrench_ext.tz}
+    - {from: contact.mount.wrench.fx, to: ft.wrench_c.fx}
+    - {from: contact.mount.wrench.fy, to: ft.wrench_c.fy}
+    - {from: contact.mount.wrench.fz, to: ft.wrench_c.fz}
+    - {from: contact.mount.wrench.tx, to: ft.wrench_c.tx}
+    - {from: contact.mount.wrench.ty, to: ft.wrench_c.ty}
+    - {from: contact.mount.wrench.tz, to: ft.wrench_c.tz}
+    - {from: arm.tool.quat.w, to: ft.tool.quat.w}
+    - {from: arm.tool.quat.x, to: ft.tool.quat.x}
+    - {from: arm.tool.quat.y, to: ft.tool.quat.y}
+    - {from: arm.tool.quat.z, to: ft.tool.quat.z}
+    - {from: ft.F_r_world.fx, to: mon.F_r.fx}
+    - {from: ft.F_r_world.fy, to: mon.F_r.fy}
+    - {from: ft.F_r_world.fz, to: mon.F_r.fz}
+    - {from: ft.F_r_world.tx, to: mon.F_r.tx}
+    - {from: ft.F_r_world.ty, to: mon.F_r.ty}
+    - {from: ft.F_r_world.tz, to: mon.F_r.tz}
+    - {from: contact.contact.count, to: mon.n_contacts}
+  record: [arm.tool.pos.x, arm.tool.pos.y, arm.tool.pos.z, ft.F_r_world.fx, ft.F_r_world.fy,
+           ft.F_r_world.fz, mon.F_qs.fx, mon.F_qs.fz, contact.rel.pos.x, contact.rel.pos.y,
+           contact.rel.pos.z, contact.rel.yaw, contact.contact.count, contact.docked,
+           contact.penetration, ctrl.phase, arm.saturated, arm.at_stop]
+  stop_when: {signal: contact.docked, above: 0.5}
+
+# Metrics on the processed sensor force F_r (world axes at the tool origin), as in the
+# paper's experiment; windows open at the first contact (mon.in_contact).
+metrics:
+  peak_fz_N: {fn: peak_abs, signal: ft.F_r_world.fz, start_when: mon.in_contact}
+  peak_fz_impact_N: {fn: peak_abs, signal: ft.F_r_world.fz, start_when: mon.in_contact,
+                     duration_s: 0.05}
+  peak_fz_quasi_static_N: {fn: peak_abs, signal: mon.F_qs.fz, start_when: mon.in_contact}
+  peak_fx_N: {fn: peak_abs, signal: ft.F_r_world.fx, start_when: mon.in_contact}
+  docked: {fn: success, signal: contact.docked}
+  time_to_dock_s: {fn: time_to, signal: contact.docked, above: 0.5}
+  docking_duration_s: {fn: final, signal: mon.t_contact}
