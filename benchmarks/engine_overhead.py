@@ -50,21 +50,22 @@ STEP = 1e-3  # [s]
 
 
 class Stopwatch(Observer):
-    """Wall clock [s] from the end of the first communication step to the end of the last."""
+    """Wall clock [s] from the end of the first communication step to the end of the last
+    (one clock read per step: its cost, about 0.1 us, is counted as engine overhead)."""
 
     def __init__(self):
-        self.t_first = self.t_last = None
-        self.tick_first = self.tick_last = 0
+        self.t_first = self.t_last = 0.0
+        self.tick_last = 0
 
-    def observe(self, tick: int, t: float) -> None:
-        now = time.perf_counter()
+    def observe(self, tick: int, t: float, _now=time.perf_counter) -> None:
+        self.t_last = now = _now()
+        self.tick_last = tick
         if tick == 1:
-            self.t_first, self.tick_first = now, tick
-        self.t_last, self.tick_last = now, tick
+            self.t_first = now
 
     @property
     def ticks(self) -> int:
-        return self.tick_last - self.tick_first
+        return self.tick_last - 1
 
     @property
     def seconds(self) -> float:
@@ -187,7 +188,6 @@ def main(argv=None) -> int:
         return 0
 
     rows: dict[str, dict[int, float]] = {}
-    finals: dict[str, dict[int, float]] = {}
 
     def best(fn, *a, **kw):
         results = [fn(*a, **kw) for _ in range(args.repeat)]
@@ -195,9 +195,8 @@ def main(argv=None) -> int:
 
     for kind in ("native", "native-ft", "compiled-fmu", "python-fmu"):
         for n in SIZES:
-            us, y = best(run_oisi, specs[kind], n, ticks_for(kind, n))
+            us, _ = best(run_oisi, specs[kind], n, ticks_for(kind, n))
             rows.setdefault(f"oisi {kind}", {})[n] = us
-            finals.setdefault(kind, {})[n] = y
     if not args.no_libcosim:
         for kind, fmu in (("compiled-fmu", compiled), ("python-fmu", python_fmu)):
             for n in SIZES:
@@ -227,7 +226,8 @@ def main(argv=None) -> int:
     for kind, us in state_rows.items():
         print(f"oisi {kind}, 10 units, rollback auto (state saved every step): {us:.3f} us "
               f"per unit-step (vs {rows[f'oisi {kind}'][10]:.3f} without)")
-    same = all(finals["native"][n] == finals["compiled-fmu"][n] for n in SIZES)
+    same = all(run_oisi(specs["native"], n, 1000)[1] == run_oisi(specs["compiled-fmu"], n, 1000)[1]
+               for n in SIZES)
     print(f"native and compiled-FMU chains end on bit-identical outputs: {same}")
     targets = [("native <= 1.5 us", max(rows["oisi native"].values()) <= 1.5),
                ("compiled FMU <= 3 us", max(rows["oisi compiled-fmu"].values()) <= 3.0)]

@@ -525,21 +525,21 @@ class _Group:
 class _SavedState:
     """A state returned by ``FmuUnit.get_state``: FMU state handle + copy of ``v``.
 
-    When the master drops it, the unit frees its FMU memory.
+    When the master drops it, the unit frees its FMU memory (at once, while the
+    instance lives; ``terminate`` frees the states still held).
     """
 
-    __slots__ = ("ptr", "values", "_unit", "__weakref__")
+    __slots__ = ("ptr", "values", "owner")
 
-    def __init__(self, unit: "FmuUnit", ptr: int, values):
+    def __init__(self, owner: "FmuUnit", ptr: int, values):
         self.ptr = ptr
         self.values = values
-        self._unit = weakref.ref(unit)
+        self.owner = owner
 
     def __del__(self):
-        unit = self._unit()
-        if unit is not None and self.ptr:
-            unit._release_state(self.ptr)
-        self.ptr = None
+        if self.ptr:
+            self.owner._release_state(id(self), self.ptr)
+            self.ptr = None
 
 
 # ------------------------------------------------------------------------ the unit
@@ -590,9 +590,10 @@ class FmuUnit(Unit):
         self._initialized = False
         self._terminated = False
         self._broken = 0         # worst error status returned so far (3 error, 4 fatal)
-        self._live: "weakref.WeakSet[_SavedState]" = weakref.WeakSet()
+        self._live: dict[int, int] = {}  # id of a live _SavedState -> its FMU state
         self._callbacks = None
         self._native_p = None
+        self._state_functions = None
         self._want_native = (os.environ.get("OISI_FMU_NATIVE", "1") != "0") if native is None \
             else bool(native)
 
@@ -828,6 +829,7 @@ class FmuUnit(Unit):
         self._native_p = p
         self._native_keep = (p, flags, d, gi, go)  # the block holds raw addresses of these
         pp, pd = ctypes.cast(p, c_void_p), ctypes.cast(d, c_void_p)
+        dv = memoryview(d).cast("B").cast("d")  # writes t and h a little faster than d[i]
         step, refresh = native.step, native.refresh
         discarded = native.DISCARDED
         fail = self._fail
@@ -843,8 +845,8 @@ class FmuUnit(Unit):
             fail(names[rc // 100], rc % 100, t)
 
         def do_step(t, h):
-            d[0] = t
-            d[1] = h
+            dv[0] = t
+            dv[1] = h
             rc = step(pp, pd)
             if rc:
                 if rc == discarded:
@@ -1049,27 +1051,33 @@ class FmuUnit(Unit):
         """True when the FMU can save and restore its state (canGetAndSetFMUstate)."""
         return self._can_state
 
+    def _state_fns(self):
+        """Raw (get, set, free) FMU-state functions, looked up once."""
+        if self._state_functions is None:
+            names = (("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState") if self._fmi3
+                     else ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate"))
+            self._state_functions = tuple(self._raw(n) for n in names)
+        return self._state_functions
+
     def get_state(self) -> _SavedState:
         """Save the FMU state (fmi2GetFMUstate/fmi3GetFMUState) and a copy of ``v``."""
         if not self._can_state:
             raise NotImplementedError(f"FMU {self.path.name} cannot save its state "
                                       "(canGetAndSetFMUstate is false)")
         ptr = c_void_p()
-        fn = self._slave.dll.fmi3GetFMUState if self._fmi3 else self._slave.dll.fmi2GetFMUstate
-        st = fn(self._comp, byref(ptr))
+        st = self._state_fns()[0](self._comp, byref(ptr))
         if st > 1:
             self._fail("GetFMUstate", st, None)
-        values = bytes(self.v) if self._all_real else list(self.v)
-        saved = _SavedState(self, ptr.value, values)
-        self._live.add(saved)
+        saved = _SavedState(self, ptr.value, bytes(self.v) if self._all_real else list(self.v))
+        self._live[id(saved)] = ptr.value  # a plain dict: cheaper than weak references
         return saved
 
     def set_state(self, state: _SavedState) -> None:
         """Restore a state saved by ``get_state`` of this unit."""
-        if not isinstance(state, _SavedState) or state._unit() is not self or not state.ptr:
+        if not isinstance(state, _SavedState) or state.owner is not self or not state.ptr \
+                or id(state) not in self._live:
             raise SimulationError("set_state: not a live state of this unit", unit=self.name)
-        fn = self._slave.dll.fmi3SetFMUState if self._fmi3 else self._slave.dll.fmi2SetFMUstate
-        st = fn(self._comp, c_void_p(state.ptr))
+        st = self._state_fns()[1](self._comp, c_void_p(state.ptr))
         if st > 1:
             self._fail("SetFMUstate", st, None)
         if self._all_real:
@@ -1077,21 +1085,17 @@ class FmuUnit(Unit):
         else:
             self.v[:] = state.values
 
-    def _release_state(self, ptr: int) -> None:
-        if self._instantiated and not self._terminated:
-            fn = self._slave.dll.fmi3FreeFMUState if self._fmi3 else \
-                self._slave.dll.fmi2FreeFMUstate
-            fn(self._comp, byref(c_void_p(ptr)))
+    def _release_state(self, key: int, ptr: int) -> None:
+        if self._live.pop(key, None) is not None and self._instantiated:
+            self._state_fns()[2](self._comp, byref(c_void_p(ptr)))
 
     def _free_states(self) -> None:
-        fn = self._slave.dll.fmi3FreeFMUState if self._fmi3 else self._slave.dll.fmi2FreeFMUstate
-        ptrs = []
-        for saved in list(self._live):
-            if saved.ptr:
-                ptrs.append(saved.ptr)
-                saved.ptr = None
-        for p in ptrs:
-            fn(self._comp, byref(c_void_p(p)))
+        if self._state_functions is None:
+            return  # no state was ever saved
+        free = self._state_fns()[2]
+        for ptr in self._live.values():
+            free(self._comp, byref(c_void_p(ptr)))
+        self._live.clear()
 
     def __repr__(self) -> str:
         return f"<FmuUnit {self.name!r} ({self.path.name}, FMI {self.fmi_version})>"

@@ -227,11 +227,14 @@ def test_dropped_states_are_freed_and_terminate_frees_the_rest(integrator2_fmu):
     u.initialize(0.0)
     for _ in range(2000):  # the master saves a state every step under rollback
         u.get_state()
+    assert len(u._live) == 0  # every dropped state was freed at once
     kept = u.get_state()
+    assert len(u._live) == 1
     u.terminate()
-    assert kept.ptr is None  # freed by terminate
+    assert len(u._live) == 0  # the state still held was freed by terminate
     with pytest.raises(SimulationError):
         u.set_state(kept)
+    del kept  # and dropping it now calls nothing in the freed instance
 
 
 def test_fmu_without_state_capability_says_so(integrator2_fmu, tmp_path):
