@@ -111,12 +111,13 @@ class CrawlMap:
                 out.append(n)
         return tuple(out)
 
-    def clearance_at(self, xy: np.ndarray) -> np.ndarray:
-        """Signed gap [m] between the envelope centred at each ``xy`` and the obstacles."""
+    def clearance_at(self, xy: np.ndarray, **search) -> np.ndarray:
+        """Signed gap [m] between the envelope centred at each ``xy`` and the obstacles
+        (``search``: options of ``support_gap``)."""
         xy = np.atleast_2d(np.asarray(xy, dtype=float))
         if not self.obstacles:
             return np.full(len(xy), math.inf)
-        return np.min([configuration_obstacle(o, self.envelope).signed_distance(xy)
+        return np.min([configuration_obstacle(o, self.envelope).signed_distance(xy, **search)
                        for o in self.obstacles], axis=0)
 
     def stats(self) -> dict[str, int]:

@@ -59,7 +59,8 @@ def transition_offsets(workspace: Iterable[Node], move: Node) -> tuple[Node, ...
     return tuple(sorted(p for p in w if (p[0] - move[0], p[1] - move[1]) in w))
 
 
-def transition_table(workspaces: Mapping[str, Iterable[Node]]) -> dict[int, dict[str, tuple[Node, ...]]]:
+def transition_table(workspaces: Mapping[str, Iterable[Node]]
+                     ) -> dict[int, dict[str, tuple[Node, ...]]]:
     """Direction number (1-8) -> branch -> transition offsets, from the geometry only."""
     return {k + 1: {b: transition_offsets(workspaces[b], m) for b in BRANCHES}
             for k, m in enumerate(MOVES)}
