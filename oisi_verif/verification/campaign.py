@@ -73,6 +73,34 @@ def stable_seed(*parts: Any) -> int:
     return int.from_bytes(h[:4], "little") & 0x7FFFFFFF
 
 
+class _no_local_constants:
+    """Reproducible hypothesis generation: without this, hypothesis mixes into its draws
+    constants harvested from whatever "local" modules happen to be imported (those under
+    the working directory), so the same seed would search different points depending on
+    the folder it is run from and on what the process imported before. The harvest is
+    switched off for the duration of a search (an internal of hypothesis; if it moves,
+    the search still runs, merely less reproducibly, and a warning says so)."""
+
+    def __enter__(self):
+        self._saved = None
+        try:
+            from hypothesis.internal.conjecture import providers as p
+            empty = p.Constants()
+            self._p, self._saved = p, p._get_local_constants
+            p._get_local_constants = lambda: empty
+            p.CONSTANTS_CACHE.cache.clear()
+        except (ImportError, AttributeError) as exc:  # pragma: no cover
+            log.warning("cannot pin hypothesis' local constants (%s); searches may differ "
+                        "between working directories", exc)
+        return self
+
+    def __exit__(self, *exc):
+        if self._saved is not None:
+            self._p._get_local_constants = self._saved
+            self._p.CONSTANTS_CACHE.cache.clear()
+        return False
+
+
 class RunStore:
     """Append-only store of finished runs (``runs.jsonl``), keyed by ``Task.key()``."""
 
@@ -81,12 +109,16 @@ class RunStore:
         self.runs: dict[str, dict] = {}
         self.reused = 0
         if path is not None and resume and path.exists():
+            good = []
             for line in path.read_text().splitlines():
                 try:
                     r = json.loads(line)
                 except json.JSONDecodeError:
                     continue  # a line cut by the interruption
                 self.runs[r["key"]] = r
+                good.append(line)
+            # drop the cut line so that new runs are appended on lines of their own
+            path.write_text("".join(g + "\n" for g in good))
 
     def get(self, key: str) -> dict | None:
         r = self.runs.get(key)
@@ -146,14 +178,17 @@ class Campaign:
         """Run tasks (reusing stored runs), store each, return results in task order."""
         keys = [t.key() for t in tasks]
         out: list[dict | None] = [self.store.get(k) for k in keys]
-        todo = [i for i, r in enumerate(out) if r is None]
+        todo: dict[str, int] = {}  # each distinct run once, even if asked for twice
+        for i, r in enumerate(out):
+            if r is None and keys[i] not in todo:
+                todo[keys[i]] = i
         if todo:
-            results = self.executor.map(run_task, [tasks[i] for i in todo],
+            results = self.executor.map(run_task, [tasks[i] for i in todo.values()],
                                         progress=lambda n: self.progress("run", n))
-            for i, r in zip(todo, results):
+            for r in results:
                 self.store.put(req.uid, r)
-                out[i] = r
             self.executed += len(todo)
+            out = [r if r is not None else self.store.runs[k] for r, k in zip(out, keys)]
         return out  # type: ignore[return-value]
 
     def metric_value(self, req: Requirement, run: dict, metric: str | None = None) -> float | None:
@@ -421,7 +456,8 @@ class Campaign:
         test = seed(stable_seed(self.seed, req.uid, "hypothesis"))(test)
         found = None
         try:
-            test()
+            with _no_local_constants():
+                test()
         except AssertionError:
             found = stats["fails"][-1] if stats["fails"] else None
         except Exception as exc:  # hypothesis' own complaints must not stop the campaign
