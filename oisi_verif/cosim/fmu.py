@@ -823,13 +823,12 @@ class FmuUnit(Unit):
             p[native.P_OUT_VALUES], p[native.P_OUT_NVALUES] = addr(go.buf), go.nvalues
         p[native.P_NO_PRIOR] = 0 if self._can_state else 1
         flags = (ctypes.c_uint8 * 3)()  # eventHandlingNeeded, terminateSimulation, earlyReturn
-        d = (c_double * 3)()            # t, h, lastSuccessfulTime
+        last = c_double()                # lastSuccessfulTime
         p[native.P_FLAGS] = addr(flags)
-        p[native.P_LAST] = addr(d) + 2 * ctypes.sizeof(c_double)
+        p[native.P_LAST] = addr(last)
         self._native_p = p
-        self._native_keep = (p, flags, d, gi, go)  # the block holds raw addresses of these
-        pp, pd = ctypes.cast(p, c_void_p), ctypes.cast(d, c_void_p)
-        dv = memoryview(d).cast("B").cast("d")  # writes t and h a little faster than d[i]
+        self._native_keep = (p, flags, last, gi, go)  # the block holds raw addresses of these
+        pa = addr(p)
         step, refresh = native.step, native.refresh
         discarded = native.DISCARDED
         fail = self._fail
@@ -845,9 +844,7 @@ class FmuUnit(Unit):
             fail(names[rc // 100], rc % 100, t)
 
         def do_step(t, h):
-            dv[0] = t
-            dv[1] = h
-            rc = step(pp, pd)
+            rc = step(pa, t, h)
             if rc:
                 if rc == discarded:
                     return False
@@ -855,7 +852,7 @@ class FmuUnit(Unit):
             return True
 
         def update_outputs(t):
-            rc = refresh(pp, pd)
+            rc = refresh(pa)
             if rc:
                 failed(rc, t)
 

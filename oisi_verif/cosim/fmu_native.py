@@ -1,16 +1,17 @@
-"""One C call per FMU step: SetReal + DoStep + GetReal from a block of addresses.
+"""One native call per FMU step: SetReal + DoStep + GetReal from a block of addresses.
 
 A ctypes call costs about 0.3-0.7 us; a co-simulation step of an FMU takes three FMI
 calls (set the inputs, step, get the outputs). This module compiles, with numba, two
-C-callable functions (``step`` and ``refresh``) that make those calls from a parameter
-block, so that ``FmuUnit.do_step`` crosses from Python to C once. The functions are
-compiled on first use and cached on disk by numba (about 2 s once per machine, then a
-fraction of a second per process). Importing this module needs numba and a 64-bit host
+functions (``step(p, t, h)`` and ``refresh(p)``) that make those calls from a parameter
+block of addresses, so that ``FmuUnit.do_step`` crosses from Python to native code once,
+through numba's dispatcher with three scalar arguments (cheaper than one ctypes call).
+They are compiled on first import and cached on disk by numba (a few seconds once per
+machine, then well under a second per process). Importing this module needs numba and a 64-bit host
 (it raises ``ImportError`` otherwise); ``FmuUnit`` imports it only for FMUs whose
 variables are all 64-bit reals, and keeps its plain ctypes path when it cannot: both
 paths give bit-identical results.
 
-Parameter block ``p`` (int64), one per FMU instance::
+Parameter block (int64 array whose address is ``p``), one per FMU instance::
 
     P_VERSION  2 or 3 (FMI major version)
     P_SET, P_STEP, P_GET   addresses of fmi2SetReal/fmi3SetFloat64, DoStep, Get...
@@ -21,7 +22,7 @@ Parameter block ``p`` (int64), one per FMU instance::
     P_FLAGS, P_LAST        FMI 3.0 only: address of 3 bytes (eventHandlingNeeded,
                            terminateSimulation, earlyReturn) and of lastSuccessfulTime
 
-``d`` (float64): ``d[0]`` = t, ``d[1]`` = h [s]. Return value: 0 accepted, ``DISCARDED``
+Return value: 0 accepted, ``DISCARDED``
 (fmi2Discard, fmi3Discard or an early return), ``TERMINATE`` (the FMU asked to stop),
 ``NO_INSTANCE`` (no instance: before setup or after terminate), otherwise
 ``100 * phase + status`` with phase 1 set, 2 step, 3 get.
@@ -36,7 +37,7 @@ from __future__ import annotations
 import ctypes
 
 from llvmlite import ir
-from numba import cfunc, types
+from numba import njit, types
 from numba.extending import intrinsic
 
 if ctypes.sizeof(ctypes.c_void_p) != 8:  # pragma: no cover - 32-bit host
@@ -103,26 +104,37 @@ def _load_u8(typingctx, addr):
     return types.int32(_t64), codegen
 
 
-_SIG = types.int32(types.CPointer(types.int64), types.CPointer(types.float64))
+@intrinsic
+def _load(typingctx, addr, k):
+    """The int64 at ``addr + 8 k`` (a field of the parameter block)."""
+    def codegen(context, builder, sig, args):
+        ptr = builder.inttoptr(args[0], _i64.as_pointer())
+        return builder.load(builder.gep(ptr, [args[1]]))
+    return types.int64(_t64, _t64), codegen
 
 
-@cfunc(_SIG, cache=True, nopython=True)
-def _step(p, d):
-    inst = p[P_INSTANCE]
+# Called from Python through numba's dispatcher (three scalars: cheaper than a ctypes
+# call), holding the GIL like any C extension (pythonfmu FMUs re-enter it safely).
+@njit(types.int32(types.int64, types.float64, types.float64), cache=True)
+def step(p, t, h):
+    """Set the inputs, doStep from ``t`` [s] over ``h`` [s], get the outputs; see the codes."""
+    inst = _load(p, P_INSTANCE)
     if inst == 0:
         return NO_INSTANCE
-    fmi3 = p[P_VERSION] == 3
-    if p[P_IN_N] > 0:
+    fmi3 = _load(p, P_VERSION) == 3
+    n_in = _load(p, P_IN_N)
+    if n_in > 0:
         if fmi3:
-            st = _call5(p[P_SET], inst, p[P_IN_VR], p[P_IN_N], p[P_IN_VALUES], p[P_IN_NVALUES])
+            st = _call5(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES),
+                        _load(p, P_IN_NVALUES))
         else:
-            st = _call4(p[P_SET], inst, p[P_IN_VR], p[P_IN_N], p[P_IN_VALUES])
+            st = _call4(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES))
         if st > 1:
             return 100 + st
     if fmi3:
-        flags = p[P_FLAGS]
-        st = _step3(p[P_STEP], inst, d[0], d[1], p[P_NO_PRIOR], flags, flags + 1, flags + 2,
-                    p[P_LAST])
+        flags = _load(p, P_FLAGS)
+        st = _step3(_load(p, P_STEP), inst, t, h, _load(p, P_NO_PRIOR), flags, flags + 1,
+                    flags + 2, _load(p, P_LAST))
         if st == 2 or (st < 2 and _load_u8(flags + 2) != 0):
             return DISCARDED
         if st > 1:
@@ -130,50 +142,46 @@ def _step(p, d):
         if _load_u8(flags + 1) != 0:
             return TERMINATE
     else:
-        st = _step2(p[P_STEP], inst, d[0], d[1], p[P_NO_PRIOR])
+        st = _step2(_load(p, P_STEP), inst, t, h, _load(p, P_NO_PRIOR))
         if st == 2:
             return DISCARDED
         if st > 1:
             return 200 + st
-    if p[P_OUT_N] > 0:
+    n_out = _load(p, P_OUT_N)
+    if n_out > 0:
         if fmi3:
-            st = _call5(p[P_GET], inst, p[P_OUT_VR], p[P_OUT_N], p[P_OUT_VALUES],
-                        p[P_OUT_NVALUES])
+            st = _call5(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES),
+                        _load(p, P_OUT_NVALUES))
         else:
-            st = _call4(p[P_GET], inst, p[P_OUT_VR], p[P_OUT_N], p[P_OUT_VALUES])
+            st = _call4(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES))
         if st > 1:
             return 300 + st
     return 0
 
 
-@cfunc(_SIG, cache=True, nopython=True)
-def _refresh(p, d):
-    inst = p[P_INSTANCE]
+@njit(types.int32(types.int64), cache=True)
+def refresh(p):
+    """Set the inputs and get the outputs again (direct feed-through); see the codes."""
+    inst = _load(p, P_INSTANCE)
     if inst == 0:
         return NO_INSTANCE
-    fmi3 = p[P_VERSION] == 3
-    if p[P_IN_N] > 0:
+    fmi3 = _load(p, P_VERSION) == 3
+    n_in = _load(p, P_IN_N)
+    if n_in > 0:
         if fmi3:
-            st = _call5(p[P_SET], inst, p[P_IN_VR], p[P_IN_N], p[P_IN_VALUES], p[P_IN_NVALUES])
+            st = _call5(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES),
+                        _load(p, P_IN_NVALUES))
         else:
-            st = _call4(p[P_SET], inst, p[P_IN_VR], p[P_IN_N], p[P_IN_VALUES])
+            st = _call4(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES))
         if st > 1:
             return 100 + st
-    if p[P_OUT_N] > 0:
+    n_out = _load(p, P_OUT_N)
+    if n_out > 0:
         if fmi3:
-            st = _call5(p[P_GET], inst, p[P_OUT_VR], p[P_OUT_N], p[P_OUT_VALUES],
-                        p[P_OUT_NVALUES])
+            st = _call5(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES),
+                        _load(p, P_OUT_NVALUES))
         else:
-            st = _call4(p[P_GET], inst, p[P_OUT_VR], p[P_OUT_N], p[P_OUT_VALUES])
+            st = _call4(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES))
         if st > 1:
             return 300 + st
     return 0
-
-
-# No argtypes: callers pass prebuilt c_void_p objects and ctypes converts nothing.
-# CFUNCTYPE releases the GIL during the call, as ctypes does for the FMI functions.
-_PROTO = ctypes.CFUNCTYPE(ctypes.c_int32)
-step = _PROTO(_step.address)
-"""``step(p, d)``: set the inputs, doStep from d[0] over d[1], get the outputs."""
-refresh = _PROTO(_refresh.address)
-"""``refresh(p, d)``: set the inputs, get the outputs (direct feed-through)."""
