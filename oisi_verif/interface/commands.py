@@ -130,8 +130,8 @@ def _text(rep: dict[str, Any]) -> str:
     paper = PAPER["passive_mm"] if v == "passive" else PAPER["lightweight_mm"]
     d = rep["design"]
     rot = s["rotation_tolerance_deg"]
-    rot_txt = (f">= {rot:.1f} deg (search limit)" if rot >= x["yaw_search_limit_deg"] - 1e-6
-               else f"{rot:.2f} deg")
+    limit = rot >= x["yaw_search_limit_deg"] - 1e-6
+    rot_txt = f">= {rot:.1f}" if limit else f"{rot:.2f}"
     lines = [
         f"standard interface tolerance, {v} interface",
         "design: " + ", ".join(f"{k} = {val:.3f}" for k, val in d.items()),
@@ -144,6 +144,8 @@ def _text(rep: dict[str, Any]) -> str:
         f"{'rotation tolerance [deg]':<28}{'-':>13}{'-':>13}{rot_txt:>11}"
         f"{PAPER['rotation_deg']:>8.1f}",
         "",
+        *([f"rotation: no failure up to the {rot:.0f} deg search limit (the plate does not "
+            "constrain yaw)"] if limit else []),
         f"simulated minimum along {x['angle_of_min_deg']:.1f} deg; landing-map minimum along "
         f"{x['landing_angle_of_min_deg']:.1f} deg; closed form is {eq}",
         f"{s['rays']} rays, {s['trials']} docking trials "

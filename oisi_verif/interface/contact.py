@@ -13,7 +13,10 @@ Physics (all SI):
   inside a lobe piece leaves through its nearest face (intersection semantics at
   ridges), a point inside several pieces gets one contact per piece (union semantics in
   grooves and concave corners), pieces the point is deeper than ``d_cut`` inside are
-  ignored when a shallow one exists (those faces are interior).
+  ignored when a shallow one exists (those faces are interior). Convex edges of a piece
+  are rounded (``edge_radius``): a point near an edge gets the normal of the rounded
+  edge, between the two faces, instead of either face's (edge-on-edge contacts).
+  The anti-torsional faces are set back by ``at_clearance`` (running-fit play).
 - **normal law** (Hunt-Crossley): ``F_n = K d^n (1 + c_hc d')``, ``F_n >= 0``
   (REFERENCES.md: Hertz K for Al-Al, R = 2 mm: 2.3e9 N/m^1.5, n = 1.5).
 - **friction**: regularised Coulomb ``F_t = -mu F_n v_t / sqrt(|v_t|^2 + v_eps^2)``.
@@ -24,9 +27,12 @@ Physics (all SI):
   stiffness, contact damping, friction (as a velocity-dependent damper with lagged
   coefficient) and mount stiffness in the implicit matrix, ``substep`` [s] internal step;
   rotation by the exponential map. The mount pose moves within a step with its twist.
+  A cheap envelope test (no atan2) skips points that cannot touch; in free flight the
+  rest of a step is taken at once; a body at rest under a static mount sleeps.
 
-The kernels are compiled with numba (``cache=True``): a docking trial needs some 10^4
-substeps with a few hundred contact queries each.
+Profiling (``benchmarks/docking_trial.py``) showed the contact queries and the 6x6
+assembly dominate (some 4000 substeps x 380 sample points per 2 s trial), so the kernels
+are compiled with numba (``cache=True``, compiled once per machine into ``__pycache__``).
 """
 
 from __future__ import annotations

@@ -223,7 +223,44 @@ def render_landing_figure(outdir: str | Path, ring: GuideRing | None = None) -> 
     return path
 
 
+def render_rotation_figure(outdir: str | Path, offsets_mm=(0, 5, 10, 15, 20, 25),
+                           k_yaw=(0.5, 2.0, 8.0)) -> Path:
+    """Simulated rotational tolerance against lateral offset (along a lobe axis and a groove
+    axis) and, at zero offset, against the mount's yaw stiffness; runs the trials."""
+    from .design import TABLE_III
+    from .tolerance import TrialParams, yaw_tolerance, yaw_tolerance_vs_offset
+
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    offs = np.asarray(offsets_mm, float) * 1e-3
+    for ang, lab in ((0.0, "offset along a lobe axis (0 deg)"),
+                     (math.pi / 4, "offset along a groove axis (45 deg)")):
+        o, y, _ = yaw_tolerance_vs_offset(TABLE_III, TrialParams(), offsets=offs, angle=ang)
+        ax[0].plot(o * 1e3, np.degrees(y), "o-", label=lab)
+    ax[0].axhline(12.0, color="C3", lw=0.8, label="paper: 12 deg")
+    ax[0].set_xlabel("lateral offset [mm]")
+    ax[0].set_ylabel("rotational tolerance [deg]")
+    ax[0].set_title("yaw capture vs offset (k_yaw = 2 N m/rad)")
+    ax[0].legend(fontsize=8)
+    ys = []
+    for k in k_yaw:
+        y, _ = yaw_tolerance(TABLE_III, TrialParams(contact={
+            "k_yaw": k, "c_yaw": 2 * 0.7 * math.sqrt(k * 1.13e-3)}))
+        ys.append(math.degrees(y))
+    ax[1].semilogx(k_yaw, ys, "o-")
+    ax[1].axhline(12.0, color="C3", lw=0.8)
+    ax[1].set_xlabel("mount yaw stiffness k_yaw [N m/rad]")
+    ax[1].set_ylabel("rotational tolerance at zero offset [deg]")
+    ax[1].set_title("yaw capture vs mount yaw stiffness")
+    fig.tight_layout()
+    path = Path(outdir) / "interface-rotation.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 if __name__ == "__main__":  # pragma: no cover
     _out = sys.argv[1] if len(sys.argv) > 1 else "docs/figures"
     for p in render_geometry_figures(_out) + [render_landing_figure(_out)]:
         sys.stdout.write(f"{p}\n")
+    if "--rotation" in sys.argv:       # runs some 150 docking trials
+        sys.stdout.write(f"{render_rotation_figure(_out)}\n")
