@@ -25,9 +25,9 @@ system:
   order: [contact, arm, ft, ctrl, mon]
   units:
     arm: {type: oisi.arm.iiwa,
-          parameters: {mode: torque, payload_in_model: false, wrench_point: sensor, integrator: rk4,
-                       n_substeps: 1, q0.a1: 0.0, q0.a2: 0.3979, q0.a3: 0.0, q0.a4: -1.426,
-                       q0.a5: 0.0, q0.a6: 1.3176, q0.a7: 0.785398163}}
+          parameters: {mode: torque, payload_in_model: false, wrench_point: sensor, integrator: euler,
+                       n_substeps: 1, compute_acc: false, q0.a1: 0.0, q0.a2: 0.3979, q0.a3: 0.0,
+                       q0.a4: -1.426, q0.a5: 0.0, q0.a6: 1.3176, q0.a7: 0.785398163}}
     ft: {type: oisi.arm.ft_sensor, step_multiple: 2,
          parameters: {input_kind: transmitted, tare_delay: 0.15, tare_samples: 100, seed: 1,
                        noise_force: 0.05, noise_torque: 0.002, filter_order: 2, cutoff: 200.0}}

@@ -75,7 +75,8 @@ class CompliantDocking:
 
 @dataclass(frozen=True)
 class ImpedanceGains:
-    """KUKA-like Cartesian impedance: ``K_t`` [N/m] (x, y, z), ``K_r`` [N m/rad],
+    """KUKA-like Cartesian impedance: ``K_t`` [N/m] (x, y, z; ``K_lat`` overrides x and
+    y), ``K_r`` [N m/rad],
     damping ratio ``zeta``; null-space stiffness ``k_null`` [N m/rad] and damping
     ``d_null`` [N m s/rad] towards the rest posture. Defaults: 2000 N/m, 200 N m/rad,
     0.7 (REFERENCES.md, KUKA's common default)."""
@@ -85,9 +86,12 @@ class ImpedanceGains:
     zeta: float = 0.7
     k_null: float = 10.0
     d_null: float = 2.0
+    K_lat: float | None = None   # [N/m] along world x and y, if not K_t (KUKA sets per axis)
 
     def __post_init__(self):
-        if not (0.0 <= self.K_t <= 5000.0 and 0.0 <= self.K_r <= 300.0):
+        k_lat = self.K_t if self.K_lat is None else self.K_lat
+        if not (0.0 <= self.K_t <= 5000.0 and 0.0 <= k_lat <= 5000.0
+                and 0.0 <= self.K_r <= 300.0):
             raise ValueError(f"KUKA's impedance ranges are K_t in [0, 5000] N/m and K_r in "
                              f"[0, 300] N m/rad (got {self.K_t}, {self.K_r})")
         if not 0.1 <= self.zeta <= 1.0:
@@ -95,7 +99,9 @@ class ImpedanceGains:
 
     @property
     def K(self) -> np.ndarray:
-        return np.array([self.K_t] * 3 + [self.K_r] * 3)
+        """Stiffness per world axis: x, y (K_lat or K_t), z (K_t), rotations (K_r)."""
+        k_lat = self.K_t if self.K_lat is None else self.K_lat
+        return np.array([k_lat, k_lat, self.K_t] + [self.K_r] * 3)
 
 
 class CartesianImpedance:

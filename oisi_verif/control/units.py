@@ -280,6 +280,8 @@ class ImpedanceController(_DockingController):
     state_attributes = ()
 
     K_t = Parameter(2000.0, unit="N/m", description="translational stiffness")
+    K_lat = Parameter(-1.0, unit="N/m", description="stiffness along world x and y "
+                      "(< 0: K_t)")
     K_r = Parameter(200.0, unit="N.m/rad", description="rotational stiffness")
     zeta = Parameter(0.7, unit="1", description="damping ratio")
     k_null = Parameter(10.0, unit="N.m/rad", description="null-space stiffness")
@@ -302,7 +304,8 @@ class ImpedanceController(_DockingController):
         super().setup(parameters)
         try:
             gains = ImpedanceGains(K_t=self.K_t, K_r=self.K_r, zeta=self.zeta,
-                                   k_null=self.k_null, d_null=self.d_null)
+                                   k_null=self.k_null, d_null=self.d_null,
+                                   K_lat=None if self.K_lat < 0 else self.K_lat)
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
         g = self.g_world if self.gravity else np.zeros(3)

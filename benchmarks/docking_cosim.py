@@ -1,0 +1,286 @@
+"""The full docking co-simulation (arm + F/T sensor + controller + contact): speed, step
+convergence, and the compliant-vs-impedance comparison of the paper's Fig. 12.
+
+    python benchmarks/docking_cosim.py bench                 # real-time factor (one core)
+    python benchmarks/docking_cosim.py convergence           # base-step / integrator study
+    python benchmarks/docking_cosim.py study [--jobs 2]      # grid of X, Y, yaw errors
+    python benchmarks/docking_cosim.py fig12                 # Fig. 12-like plots, 10 mm X
+
+Scenarios: scenarios/dock_compliant.yml and scenarios/dock_impedance.yml (identical
+except for the controller). Metrics are the scenarios' own (evaluated by the verification
+layer's metric functions). Results and figures: docs/arm-and-control.md,
+docs/figures/docking-*.png; ``--out FILE.json`` keeps the numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import itertools
+import json
+import math
+import sys
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from oisi_verif.cosim.scenario import load_scenario  # noqa: E402
+from oisi_verif.cosim.simulate import prepare, simulate  # noqa: E402
+from oisi_verif.verification.metrics import evaluate_scenario_metrics  # noqa: E402
+from oisi_verif.verification.runner import record_list_with_metrics  # noqa: E402
+
+SCENARIOS = {c: ROOT / "scenarios" / f"dock_{c}.yml" for c in ("compliant", "impedance")}
+FIGS = ROOT / "docs" / "figures"
+
+
+def _with_step(raw: dict, step: float, integrator: str | None) -> dict:
+    """A copy of a scenario mapping with another base step for the arm and the contact
+    (sensor, controller and monitor keep their 1 kHz through their step multiples)."""
+    raw = copy.deepcopy(raw)
+    sysm = raw["system"]
+    old = float(sysm["step"])
+    sysm["step"] = step
+    for name, spec in sysm["units"].items():
+        k = int(spec.get("step_multiple", 1))
+        if k > 1:
+            spec["step_multiple"] = int(round(k * old / step))
+    if integrator:
+        sysm["units"]["arm"]["parameters"]["integrator"] = integrator
+    sysm["units"]["contact"]["parameters"]["substep"] = min(step, 5e-4)
+    return raw
+
+
+def run_case(ctrl: str, overrides: dict | None = None, step: float | None = None,
+             integrator: str | None = None, record_extra=()) -> dict:
+    """One run: metrics (the scenario's), run info and the time series for plots."""
+    scn = load_scenario(SCENARIOS[ctrl])
+    if step is not None or integrator is not None:
+        raw = _with_step(scn.raw, step or float(scn.raw["system"]["step"]), integrator)
+        scn = load_scenario(raw, source=str(SCENARIOS[ctrl]), base_dir=ROOT / "scenarios")
+    record = list(dict.fromkeys(record_list_with_metrics(scn) + list(record_extra)))
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = simulate(scn, overrides=overrides, record=record)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    from oisi_verif.cosim.scenario import apply_overrides
+    metrics = evaluate_scenario_metrics(apply_overrides(scn, overrides), res)
+    return {"ctrl": ctrl, "overrides": overrides or {}, "metrics": metrics,
+            "sim_time_s": res.info.t_end, "wall_s": wall, "cpu_s": cpu,
+            "stopped_by": res.info.stopped_by,
+            "series": {k: res.signals[k].tolist() for k in record_extra},
+            "time": res.time.tolist() if record_extra else []}
+
+
+# ----------------------------------------------------------------- benchmark
+def bench(args) -> dict:
+    """Real-time factor of each docking scenario (CPU time of one process), with the
+    share of each unit; the first run of each scenario (numba JIT, caches) is discarded."""
+    out = {}
+    for ctrl, path in SCENARIOS.items():
+        simulate(path, stop_time=0.05)        # warm-up: compile/load the kernels
+        scn, master, _ = prepare(path)
+        acc, cnt = Counter(), Counter()
+        for name, e in master.system.entries.items():
+            f = e.unit.do_step
+
+            def timed(t, h, f=f, name=name):
+                t0 = time.perf_counter()
+                r = f(t, h)
+                acc[name] += time.perf_counter() - t0
+                cnt[name] += 1
+                return r
+            e.unit.do_step = timed
+        master._compile()
+        master.initialize()
+        t0, c0 = time.perf_counter(), time.process_time()
+        info = master.run()
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        units = {n: {"s": round(v, 3), "us_per_step": round(1e6 * v / cnt[n], 1),
+                     "steps": cnt[n]} for n, v in acc.most_common()}
+        out[ctrl] = {"sim_time_s": info.t_end, "wall_s": round(wall, 3),
+                     "cpu_s": round(cpu, 3), "real_time_factor": round(info.t_end / cpu, 2),
+                     "stopped_by": info.stopped_by, "units": units,
+                     "master_and_observers_s": round(wall - sum(acc.values()), 3)}
+        print(f"{ctrl:10s} simulated {info.t_end:.3f} s in {cpu:.2f} s CPU ({wall:.2f} s wall):"
+              f" {info.t_end / cpu:.2f} x real time; stopped by {info.stopped_by}")
+        for n, u in units.items():
+            print(f"    {n:8s} {u['s']:7.3f} s  {u['us_per_step']:7.1f} us/step "
+                  f"({u['steps']} steps)")
+    return out
+
+
+# --------------------------------------------------------------- convergence
+def convergence(args) -> dict:
+    """Nominal 10 mm X case at base steps 1, 0.5, 0.25, 0.125 ms, RK4 and semi-implicit
+    Euler arm integration: does the answer depend on the step?"""
+    out = []
+    for step in (1e-3, 5e-4, 2.5e-4, 1.25e-4):
+        for integ in ("euler", "rk4"):
+            row = {"step_s": step, "integrator": integ}
+            for ctrl in SCENARIOS:
+                try:
+                    r = run_case(ctrl, step=step, integrator=integ)
+                    row[ctrl] = r["metrics"]
+                    row[ctrl + "_cpu_s"] = r["cpu_s"]
+                except Exception as exc:  # an unstable coupling shows up as an error
+                    row[ctrl] = {"error": str(exc).splitlines()[0][:160]}
+            out.append(row)
+            _print_conv(row)
+    return {"convergence": out}
+
+
+def _print_conv(row):
+    def fmt(m):
+        if "error" in m:
+            return "ERROR " + m["error"][:60]
+        return (f"Fz {m['peak_fz_N']:6.2f} (imp {m['peak_fz_impact_N']:5.2f}, qs "
+                f"{m['peak_fz_quasi_static_N']:5.2f}) Fx {m['peak_fx_N']:5.2f} dock "
+                f"{m['time_to_dock_s']:.3f} s")
+    print(f"h = {row['step_s'] * 1e3:6.3f} ms {row['integrator']:5s} | compliant "
+          f"{fmt(row['compliant'])} | impedance {fmt(row['impedance'])}")
+
+
+# --------------------------------------------------------------------- study
+def _pair(point):
+    x, y, yaw, extra = point
+    ov = {"ctrl.pose_error.x": x * 1e-3, "ctrl.pose_error.y": y * 1e-3,
+          "ctrl.pose_error_yaw": math.radians(yaw), **extra}
+    res = {"x_error_mm": x, "y_error_mm": y, "yaw_error_deg": yaw, **{
+        k: v for k, v in extra.items()}}
+    for ctrl in SCENARIOS:
+        ovc = {k: v for k, v in ov.items() if not k.startswith("imp.")}
+        if ctrl == "impedance":
+            ovc.update({k.replace("imp.", "ctrl."): v for k, v in ov.items()
+                        if k.startswith("imp.")})
+        r = run_case(ctrl, ovc)
+        res[ctrl] = r["metrics"]
+        res[ctrl + "_cpu_s"] = round(r["cpu_s"], 2)
+    c, i = res["compliant"], res["impedance"]
+    for key in ("peak_fz_N", "peak_fz_impact_N", "peak_fz_quasi_static_N", "peak_fx_N"):
+        res["reduction_" + key] = 1.0 - c[key] / i[key] if i[key] > 0 else math.nan
+    return res
+
+
+def study(args) -> dict:
+    """Both controllers over a grid of pose errors (X, Y in mm, yaw in deg): the paper's
+    'repeated experiments under various position and orientation errors'."""
+    pts = [(x, y, w, {}) for x, y, w in itertools.product((-10, 0, 10), (-10, 0, 10),
+                                                         (-5, 0, 5))]
+    pts += [(x, 0, 0, {}) for x in (5, 15, 20)]
+    # sensitivities at the nominal 10 mm X error (gains unchanged): friction, and the
+    # impedance's lateral stiffness (KUKA lets it be set per axis)
+    pts += [(10, 0, 0, {"contact.mu": mu}) for mu in (0.1, 0.3)]
+    pts += [(10, 0, 0, {"imp.K_lat": k}) for k in (250.0, 500.0, 1000.0)]
+    with ProcessPoolExecutor(max_workers=args.jobs) as ex:
+        rows = list(ex.map(_pair, pts))
+    for r in rows:
+        c, i = r["compliant"], r["impedance"]
+        extra = {k: v for k, v in r.items() if "." in k}
+        print(f"x {r['x_error_mm']:4} y {r['y_error_mm']:4} yaw {r['yaw_error_deg']:3} "
+              f"{extra or ''} | comp Fz {c['peak_fz_N']:6.2f} qs {c['peak_fz_quasi_static_N']:6.2f}"
+              f" Fx {c['peak_fx_N']:5.2f} dock {int(c['docked'])} | imp Fz {i['peak_fz_N']:6.2f}"
+              f" qs {i['peak_fz_quasi_static_N']:6.2f} Fx {i['peak_fx_N']:5.2f} dock "
+              f"{int(i['docked'])} | reduction {100 * r['reduction_peak_fz_N']:5.1f} %")
+    grid = [r for r in rows if not any("." in k for k in r)]
+    both = [r for r in grid if r["compliant"]["docked"] and r["impedance"]["docked"]]
+    red = np.array([r["reduction_peak_fz_N"] for r in both])
+    summary = {"points": len(grid), "both_docked": len(both),
+               "compliant_docked": sum(int(r["compliant"]["docked"]) for r in grid),
+               "impedance_docked": sum(int(r["impedance"]["docked"]) for r in grid),
+               "reduction_peak_fz_mean": float(red.mean()) if red.size else math.nan,
+               "reduction_peak_fz_min": float(red.min()) if red.size else math.nan,
+               "reduction_peak_fz_max": float(red.max()) if red.size else math.nan}
+    print(json.dumps(summary, indent=2))
+    if args.plot:
+        _plot_study(rows, FIGS / "docking-reduction.png")
+    return {"study": rows, "summary": summary}
+
+
+def _plot_study(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    grid = [r for r in rows if not any("." in k for k in r)]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    lab = [f"{r['x_error_mm']},{r['y_error_mm']},{r['yaw_error_deg']}" for r in grid]
+    xs = np.arange(len(grid))
+    ax[0].bar(xs - 0.2, [r["impedance"]["peak_fz_N"] for r in grid], 0.4, label="impedance")
+    ax[0].bar(xs + 0.2, [r["compliant"]["peak_fz_N"] for r in grid], 0.4, label="compliant")
+    ax[0].set_xticks(xs, lab, rotation=90, fontsize=7)
+    ax[0].set_ylabel("peak |F_z| [N]")
+    ax[0].set_xlabel("pose error x [mm], y [mm], yaw [deg]")
+    ax[0].legend()
+    red = [100 * r["reduction_peak_fz_N"] for r in grid]
+    ax[1].bar(xs, red, color="tab:green")
+    ax[1].axhline(20.0, color="k", ls="--", lw=1, label="paper: ~20 %")
+    ax[1].set_xticks(xs, lab, rotation=90, fontsize=7)
+    ax[1].set_ylabel("1 - peak_fz(compliant) / peak_fz(impedance) [%]")
+    ax[1].legend()
+    for a in ax:
+        a.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
+# --------------------------------------------------------------------- fig 12
+def fig12(args) -> dict:
+    """F_x and F_z against time for both controllers at the 10 mm X error (Fig. 12 b, c)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    sig = ["ft.F_r_world.fx", "ft.F_r_world.fz", "mon.F_qs.fz", "contact.rel.pos.x",
+           "contact.rel.pos.z", "mon.in_contact"]
+    runs = {c: run_case(c, record_extra=sig) for c in SCENARIOS}
+    fig, ax = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    for c, r in runs.items():
+        t = np.asarray(r["time"])
+        s = {k: np.asarray(v) for k, v in r["series"].items()}
+        t_c = t[np.argmax(s["mon.in_contact"] > 0.5)]
+        tt = t - t_c
+        ax[0].plot(tt, s["ft.F_r_world.fx"], label=c)
+        ax[1].plot(tt, s["ft.F_r_world.fz"], label=c)
+        ax[1].plot(tt, s["mon.F_qs.fz"], ls="--", lw=0.8, label=c + " (50 ms mean)")
+        ax[2].plot(tt, 1e3 * s["contact.rel.pos.x"], label=c + " x")
+        ax[2].plot(tt, 1e3 * s["contact.rel.pos.z"], ls="--", label=c + " z")
+    ax[0].set_ylabel("F_x [N] (F/T sensor, processed)")
+    ax[1].set_ylabel("F_z [N]")
+    ax[2].set_ylabel("active from seated [mm]")
+    ax[2].set_ylim(-12, 15)
+    ax[2].set_xlabel("time from first contact [s]")
+    ax[0].set_xlim(-0.5, None)
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle("Docking at a 10 mm X pose error (cf. paper Fig. 12 b, c)")
+    fig.tight_layout()
+    path = FIGS / "docking-fig12.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"wrote {path}")
+    for c, r in runs.items():
+        print(c, json.dumps(r["metrics"]))
+    return {c: r["metrics"] for c, r in runs.items()}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", choices=("bench", "convergence", "study", "fig12"))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--no-plot", dest="plot", action="store_false")
+    ap.add_argument("--out", default=None, help="write the numbers to this JSON file")
+    a = ap.parse_args(argv)
+    res = {"bench": bench, "convergence": convergence, "study": study, "fig12": fig12}[a.what](a)
+    if a.out:
+        Path(a.out).write_text(json.dumps(res, indent=1, default=float))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
