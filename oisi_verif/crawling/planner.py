@@ -13,7 +13,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .astar import PathResult, astar
+from .astar import MOVES, PathResult, astar
 from .environment import CrawlMap, Node, build_map, fit_envelope
 from .locomotion import (
     Gait, footprint_points, locomotion_mask, plan_gait, point_labels, transition_table,
@@ -22,7 +22,7 @@ from .robot import BRANCHES, CrawlerModel
 from .spec import CrawlSpec
 from .superellipse import Superellipse, configuration_obstacle
 
-__all__ = ["CrawlPlan", "plan_crawl", "robot_workspaces", "robot_envelope"]
+__all__ = ["CrawlPlan", "plan_crawl", "robot_workspaces", "robot_envelope", "segment_mask"]
 
 
 @dataclass(frozen=True)
@@ -68,6 +68,41 @@ def robot_envelope(spec: CrawlSpec, workspaces: Mapping[str, tuple[Node, ...]]) 
     return fit_envelope(pts, spec.envelope_eps)
 
 
+def segment_mask(cmap: CrawlMap, margin: float = 0.0, samples: int = 7) -> np.ndarray:
+    """(nx, ny, 8): the straight body move keeps the envelope's clearance above ``margin``
+    [m] all the way between the two nodes, not only at them.
+
+    The gap is 1-Lipschitz, so a move between nodes whose gaps (less the margin) add up to
+    more than its length is clear; only the others are sampled at ``samples`` interior
+    points."""
+    truss = cmap.truss
+    nx, ny = truss.shape
+    out = np.ones((nx, ny, 8), dtype=bool)
+    if not cmap.obstacles:
+        return out
+    g = cmap.clearance - margin
+    s = np.linspace(0.0, 1.0, samples + 2)[1:-1]
+    moves, pts = [], []
+    for k, (di, dj) in enumerate(MOVES):
+        length = truss.pitch * math.hypot(di, dj)
+        i0, i1 = max(0, -di), min(nx, nx - di)
+        j0, j1 = max(0, -dj), min(ny, ny - dj)
+        ga = g[i0:i1, j0:j1]
+        gb = g[i0 + di:i1 + di, j0 + dj:j1 + dj]
+        doubt = (ga > 0) & (gb > 0) & (ga + gb <= length)
+        for i, j in zip(*np.nonzero(doubt)):
+            a = (int(i) + i0, int(j) + j0)
+            pa, pb = truss.xy(a), truss.xy((a[0] + di, a[1] + dj))
+            moves.append((a[0], a[1], k))
+            pts.append(pa + s[:, None] * (pb - pa))
+    if moves:
+        gap = cmap.clearance_at(np.concatenate(pts)).reshape(len(moves), samples).min(axis=1)
+        for (i, j, k), gm in zip(moves, gap):
+            if gm <= margin:
+                out[i, j, k] = False
+    return out
+
+
 def _why_removed(cmap: CrawlMap, spec: CrawlSpec, node: Node, what: str) -> str:
     if cmap.colliding[node]:
         gaps = [float(configuration_obstacle(o, cmap.envelope).signed_distance(
@@ -93,7 +128,7 @@ def plan_crawl(spec: CrawlSpec, model: CrawlerModel | None = None) -> CrawlPlan:
     cmap = build_map(spec.truss, spec.obstacles, envelope, ws,
                      interface_radius=spec.interface_radius,
                      clearance_margin=spec.clearance_margin)
-    mask = locomotion_mask(cmap)
+    mask = locomotion_mask(cmap) & segment_mask(cmap, spec.clearance_margin)
     t["map"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -116,3 +116,41 @@ def test_unreachable_goal_stops_at_once_with_reached_false():
     spec = parse_crawl(data, "blocked.yml")
     run = run_crawl(spec)
     assert not run.reached and run.sim_time_s == 0.0
+
+
+def test_campaign_scenario_validates_and_its_defaults_are_the_warehouse_crawl():
+    """scenarios/crawl_campaign.yml varies scenarios/crawl_warehouse.yml: the gait unit's
+    defaults must describe the same crawl."""
+    from pathlib import Path
+
+    from oisi_verif.cosim.simulate import prepare
+    from oisi_verif.crawling.commands import load_crawl_file
+    root = Path(__file__).resolve().parents[2]
+    _, master, _ = prepare(str(root / "scenarios" / "crawl_campaign.yml"))
+    gait = master.system.unit("gait")
+    gait.setup({})
+    expected = load_crawl_file(str(root / "scenarios" / "crawl_warehouse.yml"))
+    got = gait.crawl_spec()
+    assert (got.truss, got.start, got.goal, got.obstacles) == \
+        (expected.truss, expected.start, expected.goal, expected.obstacles)
+    for a, b in ((got.robot.branch.q_min, expected.robot.branch.q_min),
+                 (got.robot.branch.q_max, expected.robot.branch.q_max)):
+        assert a == pytest.approx(b, abs=1e-12)
+    p_got, p_exp = plan_crawl(got), plan_crawl(expected)
+    assert p_got.path.path == p_exp.path.path and p_got.gait.steps == p_exp.gait.steps
+
+
+def test_segment_mask_removes_a_move_whose_straight_line_grazes_an_obstacle():
+    from oisi_verif.crawling.environment import Truss, build_map
+    from oisi_verif.crawling.planner import segment_mask
+    from oisi_verif.crawling.superellipse import Superellipse
+    from oisi_verif.crawling.astar import MOVES
+    ws = {b: ((0, 0),) for b in BRANCHES}
+    pin_ = Superellipse(0.03, 0.03, 1.0, 0.0, 1.25, 1.25)   # at the middle of a diagonal
+    m = build_map(Truss(5, 5, 0.5), [pin_], Superellipse(0.2, 0.2, 1.0), ws,
+                  interface_radius=0.0)
+    assert not m.colliding[2, 2] and not m.colliding[3, 3]   # both ends are clear ...
+    mask = segment_mask(m)
+    k = MOVES.index((1, 1))
+    assert not mask[2, 2, k]                                 # ... the move between is not
+    assert mask[2, 2, MOVES.index((1, 0))] and mask[0, 0, k]
