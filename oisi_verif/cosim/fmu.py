@@ -594,6 +594,7 @@ class FmuUnit(Unit):
         self._callbacks = None
         self._native_p = None
         self._state_functions = None
+        self._pythonfmu_release = None
         self._want_native = (os.environ.get("OISI_FMU_NATIVE", "1") != "0") if native is None \
             else bool(native)
 
@@ -934,6 +935,10 @@ class FmuUnit(Unit):
             raise _fmu_error(f"instantiating {md.modelName} failed: {exc}"
                              + (f" ({detail})" if detail else ""), str(self.path)) from None
         self._comp.value = self._slave.component
+        if (md.generationTool or "").startswith("PythonFMU"):
+            # also when terminate is never called: at exit, before the library unloads
+            self._pythonfmu_release = weakref.finalize(self, release_pythonfmu_state,
+                                                       self._slave.dll, md)
         if self._native_p is not None:
             self._native_p[_native_slot("P_INSTANCE")] = self._comp.value
         self._instantiated = True
@@ -993,7 +998,8 @@ class FmuUnit(Unit):
             if self._native_p is not None:
                 self._native_p[_native_slot("P_INSTANCE")] = 0
             self._instantiated = False
-            release_pythonfmu_state(s.dll, self.model_description)
+            if self._pythonfmu_release is not None:
+                self._pythonfmu_release()
             if self._broken < 4:
                 try:
                     s.freeLibrary()

@@ -433,3 +433,23 @@ def test_native_step_after_terminate_is_an_error_not_a_crash(integrator2_fmu):
     u.terminate()
     with pytest.raises(SimulationError, match="not instantiated"):
         u.do_step(0.0, 0.01)
+
+
+def test_process_using_a_pythonfmu_fmu_exits_cleanly(msd_python_fmu):
+    # pythonfmu 0.7 frees its Python-state helper twice when its library unloads (at
+    # process exit here); loading numba afterwards makes the heap damage abort the
+    # process in most runs, unless FmuUnit empties that helper first
+    # (release_pythonfmu_state). The unit is deliberately not terminated.
+    import subprocess
+    import sys
+    script = (
+        "import oisi_verif.cosim.fmu as F\n"
+        f"u = F.FmuUnit('m', {str(msd_python_fmu)!r})\n"
+        "u.setup({}); u.initialize(0.0)\n"
+        "[u.do_step(k * 0.01, 0.01) for k in range(10)]\n"
+        "import numba\n"
+        "print('ok')\n")
+    for _ in range(2):
+        res = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                             timeout=120)
+        assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr[-500:]
