@@ -28,13 +28,15 @@ Life cycle and FMI calls::
     update_outputs   set inputs, get outputs and locals (feed-through units)
     terminate()      fmi2Terminate + fmi2FreeInstance (also after errors), unload
 
-Hot path. ``unit.v`` is allocated once. When every exposed variable is a 64-bit real
-it is a ctypes ``c_double`` array ordered parameters, inputs, outputs, locals: a step is
-ONE ``SetReal`` straight from the input block of ``v`` and ONE ``GetReal`` straight into
-the output+local block, with preallocated value-reference arrays and ctypes functions
-called directly (fmpy's ``getReal`` builds new arrays on every call). Otherwise ``v`` is
-a list and each type group is copied through a preallocated buffer with one slice
-assignment. A discard (``fmi2Discard``, ``fmi3Discard`` or an early return) makes
+Hot path. ``unit.v`` is allocated once (the master and the recorder keep a reference
+to it). When every exposed variable is a 64-bit real it is a ctypes ``c_double`` array
+ordered parameters, inputs, outputs, locals: a step is ONE ``SetReal`` straight from the
+input block of ``v`` and ONE ``GetReal`` straight into the output+local block, with
+preallocated value-reference arrays, no copy in Python (fmpy's ``getReal`` builds new
+arrays on every call). Those three FMI calls are made in one native call when numba is
+there (``fmu_native``, about 0.4 us per step), else by three ctypes calls without
+``argtypes`` on prebuilt arguments (about 1.2 us). Otherwise ``v`` is a list and each
+type group is copied through a preallocated buffer with one slice assignment. A discard (``fmi2Discard``, ``fmi3Discard`` or an early return) makes
 ``do_step`` return ``False``; an error raises ``SimulationError`` naming the unit and time.
 
 State: ``get_state``/``set_state`` through ``fmi2GetFMUstate``/``fmi3GetFMUState`` when the
@@ -58,7 +60,7 @@ import shutil
 import tempfile
 import weakref
 import zipfile
-from ctypes import (POINTER, byref, c_bool, c_char_p, c_double, c_float, c_int, c_int8,
+from ctypes import (byref, c_bool, c_char_p, c_double, c_float, c_int, c_int8,
                     c_int16, c_int32, c_int64, c_size_t, c_uint, c_uint8, c_uint16, c_uint32,
                     c_uint64, c_void_p)
 from dataclasses import dataclass
