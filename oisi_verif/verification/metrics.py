@@ -188,6 +188,41 @@ def _error_norm(time, sig, signals, references, at="max", **a):
     return float(np.max(n[m])) if np.any(m) else math.nan
 
 
+@metric_function("norm", {"signals": SIGNALS, "at": STRING, **WINDOW_ARGS}, ["signals"])
+def _norm(time, sig, signals, at="final", **a):
+    """Euclidean norm of several signals: at the last instant (``at: final``) or its maximum."""
+    d = np.stack([np.asarray(sig[s], float) for s in signals])
+    n = np.sqrt(np.sum(d * d, axis=0))
+    if not n.size:
+        return math.nan
+    if at == "final":
+        return float(n[-1])
+    if at != "max":
+        raise ValueError("at must be 'max' or 'final'")
+    m = _window(time, sig, a)
+    return float(np.max(n[m])) if np.any(m) else a.get("empty_value", math.nan)
+
+
+#: Composite metrics combine other metrics of the same scenario (evaluated after them).
+COMPOSITE = {"all_of"}
+
+
+def _all_of(values: Mapping[str, float], spec: "MetricSpec") -> float:
+    """1 when every listed condition holds: a flag metric (>= 0.5), or {metric: {below|above}}."""
+    for cond in spec.args["conditions"]:
+        if isinstance(cond, str):
+            if not values[cond] >= 0.5:
+                return 0.0
+            continue
+        (name, rel), = cond.items()
+        v = values[name]
+        if "below" in rel and not v < rel["below"]:
+            return 0.0
+        if "above" in rel and not v > rel["above"]:
+            return 0.0
+    return 1.0
+
+
 # --------------------------------------------------------------------- specs
 @dataclass(frozen=True)
 class MetricSpec:
@@ -200,6 +235,8 @@ class MetricSpec:
     field: str = ""
 
     def signals(self) -> list[str]:
+        if self.fn in COMPOSITE:
+            return []
         f = _FUNCTIONS[self.fn]
         out = []
         for k, kind in f.args.items():
@@ -224,6 +261,18 @@ def parse_metrics(spec: Any, source: str) -> dict[str, MetricSpec]:
             raise ConfigError("expected a mapping with 'fn' (a registered metric)", source=source,
                               field=fld)
         fn = m["fn"]
+        if fn in COMPOSITE:
+            conds = m.get("conditions")
+            ok = isinstance(conds, list) and conds and all(
+                isinstance(c, str) or (isinstance(c, dict) and len(c) == 1
+                                       and isinstance(next(iter(c.values())), dict)
+                                       and set(next(iter(c.values()))) <= {"below", "above"})
+                for c in conds)
+            if not ok or set(m) - {"fn", "conditions", "unit"}:
+                raise ConfigError("expected conditions: [flag_metric, {metric: {below: x}}, ...]",
+                                  source=source, field=f"{fld}.conditions")
+            out[name] = MetricSpec(name, fn, {"conditions": conds}, "1", fld)
+            continue
         if fn not in _FUNCTIONS:
             raise ConfigError(f"unknown metric function '{fn}' (known: "
                               f"{', '.join(sorted(_FUNCTIONS))})", source=source,
@@ -252,6 +301,8 @@ def parse_metrics(spec: Any, source: str) -> dict[str, MetricSpec]:
 
 
 def natural_unit(spec: MetricSpec, units: Mapping[str, str]) -> str:
+    if spec.fn in COMPOSITE:
+        return "1"
     rule = _FUNCTIONS[spec.fn].unit_rule
     if rule != "signal":
         return rule
@@ -262,6 +313,8 @@ def natural_unit(spec: MetricSpec, units: Mapping[str, str]) -> str:
 def compute(spec: MetricSpec, time: np.ndarray, signals: Mapping[str, np.ndarray],
             units: Mapping[str, str]) -> float:
     """Value of one metric, in ``spec.unit`` (or the natural unit)."""
+    if spec.fn in COMPOSITE:
+        raise ValueError("composite metrics are computed by compute_all")
     f = _FUNCTIONS[spec.fn]
     value = f.fn(time, signals, **spec.args)
     if spec.unit is not None:
@@ -273,6 +326,21 @@ def compute(spec: MetricSpec, time: np.ndarray, signals: Mapping[str, np.ndarray
     return float(value)
 
 
+def compute_all(specs: Mapping[str, MetricSpec], time, signals, units) -> dict[str, float]:
+    """Every metric of a scenario: the signal metrics, then the composites over them."""
+    values = {n: compute(s, time, signals, units) for n, s in specs.items()
+              if s.fn not in COMPOSITE}
+    for n, s in specs.items():
+        if s.fn in COMPOSITE:
+            missing = [c if isinstance(c, str) else next(iter(c)) for c in s.args["conditions"]]
+            missing = [m for m in missing if m not in values]
+            if missing:
+                raise ConfigError(f"unknown metric(s) {', '.join(missing)} in conditions",
+                                  field=s.field)
+            values[n] = _all_of(values, s)
+    return values
+
+
 def evaluate_scenario_metrics(scenario, result) -> dict[str, float] | None:
     """Metrics of a scenario file (path, mapping or Scenario) for one SimulationResult."""
     from ..cosim.scenario import Scenario, load_scenario
@@ -280,4 +348,4 @@ def evaluate_scenario_metrics(scenario, result) -> dict[str, float] | None:
     specs = parse_metrics(scn.raw.get("metrics"), scn.source)
     if not specs:
         return None
-    return {n: compute(s, result.time, result.signals, result.units) for n, s in specs.items()}
+    return compute_all(specs, result.time, result.signals, result.units)

@@ -126,9 +126,11 @@ def run_task(task: Task) -> dict:
             raw = copy.deepcopy(scn.raw)
             raw["system"]["step"] = raw["system"]["step"] * task.step_scale
             scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
-        record = sorted({s for m in wanted.values() for s in m.signals()})
+        record = sorted({s for m in metrics.values() for s in m.signals()})
         res = simulate(scn, overrides=values, record=record, strict=False)
-        values = {n: compute(m, res.time, res.signals, res.units) for n, m in wanted.items()}
+        from .metrics import compute_all
+        values = compute_all(metrics, res.time, res.signals, res.units)
+        values = {n: v for n, v in values.items() if n in wanted}
         from .metrics import natural_unit
         munits = {n: (m.unit if m.unit is not None else natural_unit(m, res.units))
                   for n, m in wanted.items()}

@@ -1,0 +1,26 @@
+active: true
+derived: false
+header: ''
+level: 1.2
+links: [OISI-001]
+normative: true
+ref: ''
+reviewed: null
+title: Passive-interface misalignment tolerance (simulated docking)
+text: >-
+  The active interface shall dock on the passive interface from any lateral offset of
+  up to 27 mm in any direction, in a docking trial of the paper's kind.
+rationale: >-
+  Paper Sec. V-A and Fig. 10(a): 27 mm simulated (ADAMS) and measured; here a
+  physics-based trial (Hunt-Crossley contact on the reconstructed guide ring, compliant
+  mount) searched by bisection along rays, then by property search inside the disk.
+verification:
+  method: test
+  scenario: interface_tolerance_passive.yml
+criterion:
+  metric: inscribed_radius_mm
+  comparator: '>='
+  threshold: 27
+  unit: mm
+  quantifier: extent
+  extent: {success: docked, radius: offset_mm, angle: offset_dir_deg, resolution: 0.25, rays: 72}

@@ -1,0 +1,25 @@
+active: true
+derived: false
+header: ''
+level: 1.5
+links: []
+normative: true
+ref: ''
+reviewed: null
+title: Rotational tolerance (simulated docking)
+text: >-
+  The active interface shall dock on the passive interface from any yaw error of up to
+  12 deg at zero lateral offset.
+rationale: >-
+  Paper Sec. V-A: "the rotational tolerance is 12 deg". In this model the yaw capture is
+  set by the mount's yaw stiffness (an assumption, docs/interface-geometry.md).
+verification:
+  method: test
+  scenario: interface_rotation_passive.yml
+criterion:
+  metric: yaw_tolerance_deg
+  comparator: '>='
+  threshold: 12
+  unit: deg
+  quantifier: extent
+  extent: {success: docked, radius: yaw_deg, resolution: 0.25}
