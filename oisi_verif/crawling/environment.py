@@ -84,7 +84,9 @@ class CrawlMap:
 
     Arrays have the truss shape (nx, ny). ``clearance`` [m] is the signed gap between the
     robot envelope centred on the node and the nearest obstacle (+inf without obstacles).
-    ``workspaces`` are the branches' grid offsets (see ``CrawlerModel.workspace``).
+    ``workspaces`` are the branches' grid offsets (see ``CrawlerModel.workspace``). The
+    clearance is exact within two pitches of the configuration obstacle and a lower bound
+    beyond (``clearance_at`` gives the exact gap anywhere).
     """
 
     truss: Truss
@@ -142,10 +144,22 @@ def build_map(truss: Truss, obstacles: Iterable[Superellipse], envelope: Superel
     support = truss.interfaces().ravel()
     clearance = np.full(len(xy), math.inf)
     disc = Superellipse(interface_radius, interface_radius, 1.0) if interface_radius > 0 else None
+    # Far from an obstacle the exact gap is not needed: |p - c| - R (R bounding the sum)
+    # is a lower bound of it (the gap is 1-Lipschitz), and a node whose bound exceeds
+    # ``far`` can neither collide nor have its interface covered.
+    far = 2.0 * truss.pitch + max(clearance_margin, 0.0)
     for o in obstacles:
-        clearance = np.minimum(clearance, configuration_obstacle(o, envelope).signed_distance(xy))
-        covered = (MinkowskiSum((o, disc)) if disc else MinkowskiSum((o,))).contains(xy)
-        support &= ~covered
+        for body, kind in ((configuration_obstacle(o, envelope), "clear"),
+                           (MinkowskiSum((o, disc)) if disc else MinkowskiSum((o,)), "cover")):
+            bound = np.linalg.norm(xy - body.center, axis=1) - body.bounding_radius
+            near = bound <= far
+            gap = bound.copy()
+            if near.any():
+                gap[near] = body.signed_distance(xy[near])
+            if kind == "clear":
+                clearance = np.minimum(clearance, gap)
+            else:
+                support &= gap > 0.0
     shape = truss.shape
     support = support.reshape(shape)
     clearance = clearance.reshape(shape)

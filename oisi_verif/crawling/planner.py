@@ -96,7 +96,8 @@ def segment_mask(cmap: CrawlMap, margin: float = 0.0, samples: int = 7) -> np.nd
             moves.append((a[0], a[1], k))
             pts.append(pa + s[:, None] * (pb - pa))
     if moves:
-        gap = cmap.clearance_at(np.concatenate(pts)).reshape(len(moves), samples).min(axis=1)
+        gap = cmap.clearance_at(np.concatenate(pts), refine=1, iterations=16
+                                ).reshape(len(moves), samples).min(axis=1)
         for (i, j, k), gm in zip(moves, gap):
             if gm <= margin:
                 out[i, j, k] = False

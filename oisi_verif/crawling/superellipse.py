@@ -252,7 +252,8 @@ def support_gap(points: np.ndarray, support, *, samples: int = 256, refine: int 
     is_peak = (f >= np.roll(f, 1, axis=1)) & (f >= np.roll(f, -1, axis=1))
     ranked = np.where(is_peak, f, -np.inf)
     k = min(refine, samples)
-    idx = np.argsort(-ranked, axis=1)[:, :k]            # (N, k)
+    idx = np.argpartition(-ranked, k - 1, axis=1)[:, :k] if k < samples else \
+        np.argsort(-ranked, axis=1)                     # (N, k): the k best peaks
     step = 2 * np.pi / samples
     lo = angles[idx] - step
     hi = angles[idx] + step
