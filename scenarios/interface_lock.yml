@@ -19,3 +19,15 @@ system:
     - {at: 1.0, set: {lock.cmd: 0, lock.fault: true}}
     - {at: 1.2, set: {lock.cmd: -1}}
     - {at: 1.6, set: {lock.passive.cmd: -1}}
+metrics:
+  locked_once:     {fn: ever, signal: lock.locked}
+  time_to_lock_s:  {fn: time_to, signal: lock.locked, above: 0.5}
+  peak_preload_N:  {fn: peak, signal: lock.preload}
+  highest_phase:   {fn: peak, signal: lock.phase}
+  locked_at_end:   {fn: final, signal: lock.locked}
+  lock_sequence_ok:
+    fn: all_of
+    conditions: [locked_once, {highest_phase: {above: 2.5}}, {peak_preload_N: {above: 180.0}}]
+  recovered:
+    fn: all_of
+    conditions: [locked_once, {locked_at_end: {below: 0.5}}]
