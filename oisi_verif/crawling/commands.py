@@ -1,9 +1,11 @@
 """``oisi-verif crawl``: plan (and execute) a crawl described by a scenario's ``crawl:``.
 
-    oisi-verif crawl SCENARIO.yml [--json] [--plot FILE.png] [--no-sim]
+    oisi-verif crawl SCENARIO.yml [--json] [--plot FILE.png] [--mcap FILE.mcap] [--no-sim]
 
 Prints the map statistics, the path, the gait and the transition table beside the paper's
-Table IV; then runs the crawling co-simulation (kinematic units) unless ``--no-sim``.
+Table IV; then runs the crawling co-simulation (kinematic units) unless ``--no-sim``,
+logged to an MCAP file with ``--mcap`` (body and interface frames on ``/tf``, the map and the
+branches on ``/scene``).
 ``--json`` prints ``{"reached", "reason", "path": [[x, y], ...] (m), "path_cost" (m),
 "removed_nodes": {"colliding", "suspending"}, "min_clearance_m", "min_attached_branches",
 "gait_steps", "planning_time_s", "transition_table"}``. Exit code 0 when the goal is
@@ -37,6 +39,7 @@ def add_commands(subparsers) -> None:
     p.add_argument("scenario", help="scenario file with a 'crawl:' section")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="write the map, regions and path")
+    p.add_argument("--mcap", metavar="FILE.mcap", help="log the co-simulation run (Foxglove)")
     p.add_argument("--no-sim", action="store_true",
                    help="plan only; do not run the crawling co-simulation")
     p.set_defaults(func=cmd_crawl)
@@ -158,11 +161,19 @@ def cmd_crawl(args) -> int:
         if not os.path.isdir(folder):
             raise ConfigError(f"folder '{folder}' does not exist", source="<cli>",
                               field="--plot")
+    if args.mcap and args.no_sim:
+        raise ConfigError("--mcap logs the co-simulation, which --no-sim skips",
+                          source="<cli>", field="--mcap")
     plan = plan_crawl(spec)
     run = None
     if plan.reached and not args.no_sim:
         from .cosim import run_crawl
-        run = run_crawl(spec)
+        observers = []
+        if args.mcap:
+            from ..evidence.mcap_observer import McapObserver
+            observers.append(McapObserver(args.mcap, metadata={"scenario": args.scenario},
+                                          attachments=[args.scenario], scene_period=1.0))
+        run = run_crawl(spec, observers=observers)
     if args.plot:
         from .plot import plot_plan
         plot_plan(plan, args.plot)

@@ -36,7 +36,7 @@ from .robot import (
 )
 from .schedule import GaitSchedule
 from .spec import PLACEMENTS, CrawlSpec, GaitTiming
-from .superellipse import Superellipse
+from .superellipse import Superellipse, configuration_obstacle
 
 log = logging.getLogger(__name__)
 
@@ -151,8 +151,9 @@ class GaitUnit(_RobotUnit):
     reached = Output(False, type="boolean", description="the planner reached the goal")
     done = Output(False, type="boolean", description="the gait is complete")
     period = Output(0, type="integer", description="motion period under way")
-    clearance = Output(0.0, unit="m", description="envelope-obstacle gap at the body pose")
-    path_cost = Output(0.0, unit="m", description="A* path cost")
+    clearance = Output(0.0, unit="m", description="envelope-obstacle gap at the body pose "
+                       "(1e9 without obstacles)")
+    path_cost = Output(0.0, unit="m", description="A* path cost (-1 when not reached)")
     feedthrough = {}
     state_attributes = ()
 
@@ -227,8 +228,47 @@ class GaitUnit(_RobotUnit):
         self.reached = bool(self.plan.reached and self.done)
 
     def initialize(self, t0):
-        self.path_cost = self.plan.path_cost if self.plan.reached else math.nan
+        self.path_cost = self.plan.path_cost if self.plan.reached else -1.0
         self._write(t0)
+        self._scene = None
+
+    def scene_entities(self, t):
+        """The map in the MCAP scene (static, built once): obstacles and their Minkowski
+        regions with the envelope, available support points, removed nodes, the path."""
+        if self._scene is None:
+            self._scene = self._build_scene()
+        return self._scene
+
+    def _build_scene(self) -> list[dict]:
+        from ..evidence import scene
+        cmap, truss = self.plan.cmap, self.spec.truss
+        xy = truss.nodes_xy()
+
+        def loop(pts2):
+            return np.column_stack((pts2, np.zeros(len(pts2))))
+
+        def crosses(mask, r):
+            """LINE_LIST points of an x-shaped cross of half-size r at every masked node."""
+            p = np.column_stack((xy[mask], np.zeros(int(mask.sum()))))
+            d1, d2 = np.array([r, r, 0.0]), np.array([r, -r, 0.0])
+            return np.stack((p - d1, p + d1, p - d2, p + d2), axis=1).reshape(-1, 3)
+
+        lines = []
+        for o in self.spec.obstacles:
+            lines.append(scene.line_loop(loop(o.boundary(120)), scene.rgba(0.2, 0.4, 0.9),
+                                         thickness=0.03))
+            m = configuration_obstacle(o, self.plan.envelope).boundary(240)
+            lines.append(scene.line_loop(loop(m), scene.rgba(0.9, 0.2, 0.2), thickness=0.01))
+        r = 0.05 * truss.pitch
+        lines.append(scene.line(crosses(cmap.support & cmap.free, r), scene.rgba(0.6, 0.6, 0.6),
+                                kind=scene.LINE_LIST, thickness=0.01))
+        lines.append(scene.line(crosses(cmap.colliding | cmap.suspending, 2 * r),
+                                scene.rgba(0.9, 0.5, 0.1), kind=scene.LINE_LIST,
+                                thickness=0.01))
+        if self.plan.path.path:
+            p = np.array([truss.xy(n) for n in self.plan.path.path])
+            lines.append(scene.line(loop(p), scene.rgba(0.1, 0.7, 0.2), thickness=0.04))
+        return [scene.entity("world", f"{self.name}/map", lines=lines)]
 
     def do_step(self, t, h):
         self._write(t + h)

@@ -118,3 +118,8 @@ def test_file_without_a_crawl_section_is_refused(capsys, tmp_path):
     p.write_text("name: x\nsystem: {step: 1, stop_time: 1, units: {}}\n")
     code, _, err = run(capsys, p)
     assert code == 2 and "field 'crawl'" in err
+
+
+def test_mcap_without_the_cosimulation_is_refused(capsys, tmp_path):
+    code, _, err = run(capsys, WAREHOUSE, "--no-sim", "--mcap", tmp_path / "x.mcap")
+    assert code == 2 and "field '--mcap'" in err

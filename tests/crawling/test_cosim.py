@@ -116,6 +116,9 @@ def test_unreachable_goal_stops_at_once_with_reached_false():
     spec = parse_crawl(data, "blocked.yml")
     run = run_crawl(spec)
     assert not run.reached and run.sim_time_s == 0.0
+    res = simulate(crawl_system(spec), record=["gait.path_cost", "gait.reached", "A.attached"])
+    assert res.final["gait.path_cost"] == -1.0 and res.final["gait.reached"] == 0.0
+    assert res.final["A.attached"] == 1.0     # the start is a valid stance: it holds on
 
 
 def test_campaign_scenario_validates_and_its_defaults_are_the_warehouse_crawl():
@@ -154,3 +157,16 @@ def test_segment_mask_removes_a_move_whose_straight_line_grazes_an_obstacle():
     k = MOVES.index((1, 1))
     assert not mask[2, 2, k]                                 # ... the move between is not
     assert mask[2, 2, MOVES.index((1, 0))] and mask[0, 0, k]
+
+
+def test_crawl_run_is_logged_to_mcap_with_body_and_interface_frames(spec, tmp_path):
+    from oisi_verif.evidence.mcap_observer import McapObserver
+    from oisi_verif.evidence.mcap_read import read_run
+    path = tmp_path / "crawl.mcap"
+    run = run_crawl(spec, observers=[McapObserver(path, decimation=4, scene_period=5.0)])
+    log = read_run(path)
+    assert log.topics["/tf"][1] > 0 and log.topics["/scene"][1] > 0
+    t, n = log.series("monitor.n_attached")
+    assert len(t) > 10 and min(n) == run.min_attached_branches == 3
+    for b in BRANCHES:
+        assert f"/signals/{b}" in log.topics

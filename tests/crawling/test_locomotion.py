@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from oisi_verif.crawling.astar import MOVES, astar
+from oisi_verif.crawling.astar import astar
 from oisi_verif.crawling.environment import Truss, build_map, fit_envelope
 from oisi_verif.crawling.locomotion import (
     PAPER_TABLE_IV, compare_with_table_iv, footprint_points, format_transition_table,
