@@ -1051,6 +1051,9 @@ class FmuUnit(Unit):
             self._fail(f"Set{slot.fmi_type}({self.variables[first].name})", st, t)
 
     # ------------------------------------------------------------------- state
+    #: any FMU may answer fmi2Discard / FMI 3 discard
+    may_discard = True
+
     @property
     def supports_state(self) -> bool:
         """True when the FMU can save and restore its state (canGetAndSetFMUstate)."""

@@ -23,8 +23,9 @@ One communication step at tick ``n``:
 
 Step rejection: when a unit returns ``False`` from ``do_step`` (discard) and rollback is
 on, every unit that stepped is restored to its state at ``t_n`` and the step is retried
-as two halves (recursively, at most ``max_halvings`` times). Rollback is on by default
-when every unit supports ``get_state``/``set_state`` (``rollback="auto"``).
+as two halves (recursively, at most ``max_halvings`` times). With ``rollback="auto"``
+(the default) it is on when every unit supports ``get_state``/``set_state`` and some
+unit declares ``may_discard`` (FMUs always may); ``rollback=True`` forces it.
 
 The same system and inputs give bit-identical outputs: nothing depends on wall time,
 hash order or a global random generator.
@@ -116,7 +117,9 @@ class Master:
                               field="system.order")
         all_state = all(e.unit.supports_state for e in system.entries.values())
         if rollback == "auto":
-            self.rollback = all_state
+            # saving every state every step costs; do it when some unit may discard
+            self.rollback = all_state and any(getattr(e.unit, "may_discard", False)
+                                              for e in system.entries.values())
         else:
             self.rollback = bool(rollback)
             if self.rollback and not all_state:
@@ -419,8 +422,9 @@ class Master:
                     if bad is not None:
                         self.rejected_steps += 1
                         raise SimulationError(
-                            "discarded the step and rollback is off (every unit must "
-                            "support get_state/set_state)", unit=bad, time=t)
+                            "discarded the step and rollback is off (it needs every unit to "
+                            "support get_state/set_state, and a unit that may discard to "
+                            "declare may_discard, or system.rollback: true)", unit=bad, time=t)
                     self.unit_steps += len(steps)
                 n += 1
                 self.tick = n

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import math
+from array import array
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
@@ -38,8 +39,10 @@ class Observer:
 class Recorder(Observer):
     """Records ``variables`` (``unit.variable`` names) every ``decimation`` ticks.
 
-    ``check_finite`` turns a NaN or an infinity in a recorded real variable into a
-    ``SimulationError`` (the run diverged), naming the variable.
+    Samples go into flat ``array('d')`` buffers (an append per sample is cheaper than a
+    numpy row write per tick) and become numpy arrays on access. ``check_finite`` turns
+    a NaN or an infinity in a recorded variable into a ``SimulationError`` (the run
+    diverged), naming the variable.
     """
 
     def __init__(self, variables: Sequence[str], decimation: int = 1, check_finite: bool = True):
@@ -48,44 +51,71 @@ class Recorder(Observer):
         self.names = list(variables)
         self.decimation = int(decimation)
         self.check_finite = check_finite
-        self._sources: list[tuple[list, int]] = []
-        self._data = np.empty((0, len(self.names)))
-        self._time = np.empty(0)
-        self._n = 0
+        self._data = array("d")
+        self._time = array("d")
 
     def start(self, master: "Master") -> None:
-        self._sources = [master.system.resolve(n, field="system.record") for n in self.names]
-        self._sources = [(u.v, i) for u, i in self._sources]
-        rows = master.n_ticks // self.decimation + 2
-        self._data = np.full((rows, len(self.names)), np.nan)
-        self._time = np.full(rows, np.nan)
-        self._n = 0
+        from ..errors import ConfigError
+        from .variables import VarType
+        sources = []
+        for n in self.names:
+            u, i = master.system.resolve(n, field="system.record")
+            if u.variables[i].type is VarType.STRING:
+                raise ConfigError(f"'{n}' is a string; only numbers can be recorded",
+                                  source=master.source, field="system.record")
+            sources.append((u.v, i))
+        self._data = array("d")
+        self._time = array("d")
+        self.observe = self._make_observe(sources)  # type: ignore[method-assign]
 
-    def observe(self, tick: int, t: float) -> None:
-        if tick % self.decimation:
-            return
-        k = self._n
-        if k >= len(self._time):  # a longer run than announced: grow
-            self._data = np.concatenate([self._data, np.full_like(self._data, np.nan)])
-            self._time = np.concatenate([self._time, np.full_like(self._time, np.nan)])
-        row = [float(v[i]) for v, i in self._sources]
-        self._data[k] = row
-        self._time[k] = t
-        self._n = k + 1
-        if self.check_finite and not math.isfinite(sum(row)):
-            bad = [n for n, x in zip(self.names, row) if not math.isfinite(x)]
+    def _make_observe(self, sources):
+        dec, check, names = self.decimation, self.check_finite, self.names
+        data, times = self._data, self._time
+        extend, add_t = data.extend, times.append
+
+        def diverged(row, t):
+            bad = [n for n, x in zip(names, row) if not math.isfinite(x)]
             raise SimulationError(f"diverged: non-finite value in {', '.join(bad)}", time=t)
+
+        if len(sources) == 1:
+            (v0, i0), = sources
+            add = data.append
+
+            def observe(tick: int, t: float) -> None:
+                if tick % dec:
+                    return
+                x = v0[i0]
+                add(x)
+                add_t(t)
+                if check and x - x:
+                    diverged([x], t)
+            return observe
+
+        def observe(tick: int, t: float) -> None:
+            if tick % dec:
+                return
+            row = [v[i] for v, i in sources]
+            extend(row)
+            add_t(t)
+            if check and row:
+                s = sum(row)
+                if s - s:  # NaN when any value is NaN or infinite
+                    diverged(row, t)
+        return observe
 
     @property
     def time(self) -> np.ndarray:
-        return self._time[:self._n].copy()
+        return np.array(self._time, dtype=float)
+
+    def array(self) -> np.ndarray:
+        a = np.array(self._data, dtype=float)
+        return a.reshape(len(self._time), len(self.names)) if self.names else \
+            np.empty((len(self._time), 0))
 
     @property
     def signals(self) -> dict[str, np.ndarray]:
-        return {n: self._data[:self._n, j].copy() for j, n in enumerate(self.names)}
-
-    def array(self) -> np.ndarray:
-        return self._data[:self._n].copy()
+        a = self.array()
+        return {n: a[:, j].copy() for j, n in enumerate(self.names)}
 
 
 def write_csv(path, time: np.ndarray, signals: dict[str, np.ndarray]) -> None:

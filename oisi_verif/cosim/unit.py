@@ -190,12 +190,16 @@ class Unit:
     - ``state_attributes``: names of instance attributes that, together with
       ``unit.v``, make the complete state; declaring it (even as ``()``) enables the
       default ``get_state``/``set_state`` and hence rollback.
+    - ``may_discard``: True when ``do_step`` may return False.
     """
 
     type_name: ClassVar[str | None] = None
     variables: ClassVar[tuple[Variable, ...]] = ()
     feedthrough: ClassVar[Mapping[str, Sequence[str]] | None] = None
     state_attributes: ClassVar[tuple[str, ...] | None] = None
+    #: True for a unit whose do_step may return False (discard). With ``rollback: auto``
+    #: states are saved before every step only when some unit may discard.
+    may_discard: ClassVar[bool] = False
     _decls: ClassVar[dict[str, _Decl]] = {}
 
     def __init_subclass__(cls, **kwargs):

@@ -83,6 +83,7 @@ class ContactUnit(Unit):
     """
 
     type_name = "oisi.interface.contact"
+    may_discard = True  # a floating-point failure inside the contact step discards it
     feedthrough = {}
     state_attributes = ("_st",)
 

@@ -131,6 +131,7 @@ class Oscillator(Unit):
     f_c = Output(0.0, unit="N", description="coupling force k_c (x_c - x)")
     feedthrough = {"f_c": ("x_c",)}
     state_attributes = ()
+    may_discard = True  # with max_step > 0
 
     def setup(self, parameters):
         super().setup(parameters)
