@@ -172,6 +172,10 @@ class Campaign:
 
     def task(self, scenario: str, point: Mapping[str, Any], seed: int,
              step_scale: float = 1.0) -> Task:
+        # a scenario without random inputs (no seed_to) ignores the seed: using 0 lets
+        # requirements on the same scenario share their runs
+        if not prepared(scenario)[1].seed_to:
+            seed = 0
         return Task(scenario, dict(point), seed, step_scale, self.overrides)
 
     def evaluate(self, req: Requirement, tasks: Sequence[Task]) -> list[dict]:
