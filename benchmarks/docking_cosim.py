@@ -186,19 +186,36 @@ def study(args) -> dict:
               f" Fx {c['peak_fx_N']:5.2f} dock {int(c['docked'])} | imp Fz {i['peak_fz_N']:6.2f}"
               f" qs {i['peak_fz_quasi_static_N']:6.2f} Fx {i['peak_fx_N']:5.2f} dock "
               f"{int(i['docked'])} | reduction {100 * r['reduction_peak_fz_N']:5.1f} %")
-    grid = [r for r in rows if not any("." in k for k in r)]
-    both = [r for r in grid if r["compliant"]["docked"] and r["impedance"]["docked"]]
-    red = np.array([r["reduction_peak_fz_N"] for r in both])
-    summary = {"points": len(grid), "both_docked": len(both),
-               "compliant_docked": sum(int(r["compliant"]["docked"]) for r in grid),
-               "impedance_docked": sum(int(r["impedance"]["docked"]) for r in grid),
-               "reduction_peak_fz_mean": float(red.mean()) if red.size else math.nan,
-               "reduction_peak_fz_min": float(red.min()) if red.size else math.nan,
-               "reduction_peak_fz_max": float(red.max()) if red.size else math.nan}
+    summary = summarize(rows)
     print(json.dumps(summary, indent=2))
     if args.plot:
+        _plot_sensitivity(rows, FIGS / "docking-sensitivity.png")
         _plot_study(rows, FIGS / "docking-reduction.png")
     return {"study": rows, "summary": summary}
+
+
+def summarize(rows) -> dict:
+    """Counts and reductions over the grid points (sensitivity rows excluded). A point
+    where neither controller touched the guide (zero error: the lobes interleave and the
+    Hall sensor trips before any contact) has no reduction and is left out of the
+    statistics; points where the impedance controller did not dock are reported apart."""
+    grid = [r for r in rows if not any("." in k for k in r)]
+    touched = [r for r in grid if r["impedance"]["peak_fz_N"] > 1.0]
+    both = [r for r in touched if r["compliant"]["docked"] and r["impedance"]["docked"]]
+
+    def stats(rs, key):
+        a = np.array([r[key] for r in rs])
+        return ({"mean": float(a.mean()), "min": float(a.min()), "max": float(a.max())}
+                if a.size else None)
+    return {"points": len(grid), "with_contact": len(touched),
+            "compliant_docked": sum(int(r["compliant"]["docked"]) for r in grid),
+            "impedance_docked": sum(int(r["impedance"]["docked"]) for r in grid),
+            "both_docked_with_contact": len(both),
+            "reduction_peak_fz_both_docked": stats(both, "reduction_peak_fz_N"),
+            "reduction_peak_fz_all_with_contact": stats(touched, "reduction_peak_fz_N"),
+            "reduction_quasi_static_both_docked": stats(both,
+                                                        "reduction_peak_fz_quasi_static_N"),
+            "reduction_impact_both_docked": stats(both, "reduction_peak_fz_impact_N")}
 
 
 def _plot_study(rows, path):
@@ -209,20 +226,71 @@ def _plot_study(rows, path):
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     lab = [f"{r['x_error_mm']},{r['y_error_mm']},{r['yaw_error_deg']}" for r in grid]
     xs = np.arange(len(grid))
-    ax[0].bar(xs - 0.2, [r["impedance"]["peak_fz_N"] for r in grid], 0.4, label="impedance")
-    ax[0].bar(xs + 0.2, [r["compliant"]["peak_fz_N"] for r in grid], 0.4, label="compliant")
+    ax[0].bar(xs - 0.2, [r["impedance"]["peak_fz_N"] for r in grid], 0.4, label="impedance",
+              color=["tab:blue" if r["impedance"]["docked"] else "lightsteelblue"
+                     for r in grid])
+    ax[0].bar(xs + 0.2, [r["compliant"]["peak_fz_N"] for r in grid], 0.4, label="compliant",
+              color=["tab:orange" if r["compliant"]["docked"] else "navajowhite"
+                     for r in grid])
+    ax[0].set_title("pale: did not dock before the 12 s limit", fontsize=9)
     ax[0].set_xticks(xs, lab, rotation=90, fontsize=7)
     ax[0].set_ylabel("peak |F_z| [N]")
     ax[0].set_xlabel("pose error x [mm], y [mm], yaw [deg]")
     ax[0].legend()
-    red = [100 * r["reduction_peak_fz_N"] for r in grid]
-    ax[1].bar(xs, red, color="tab:green")
+    red = [100 * r["reduction_peak_fz_N"] if r["impedance"]["peak_fz_N"] > 1.0 else 0.0
+           for r in grid]
+    ax[1].bar(xs, red, color=["tab:green" if r["impedance"]["docked"] else "palegreen"
+                              for r in grid])
     ax[1].axhline(20.0, color="k", ls="--", lw=1, label="paper: ~20 %")
     ax[1].set_xticks(xs, lab, rotation=90, fontsize=7)
     ax[1].set_ylabel("1 - peak_fz(compliant) / peak_fz(impedance) [%]")
     ax[1].legend()
     for a in ax:
         a.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
+def _plot_sensitivity(rows, path):
+    """Peak |F_z| of both controllers along the X error, and against the impedance's
+    lateral stiffness at 10 mm X."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    line = sorted((r for r in rows if r["y_error_mm"] == 0 and r["yaw_error_deg"] == 0
+                   and not any("." in k for k in r) and r["x_error_mm"] >= 0),
+                  key=lambda r: r["x_error_mm"])
+    klat = sorted((r for r in rows if "imp.K_lat" in r), key=lambda r: r["imp.K_lat"])
+    nominal = [r for r in line if r["x_error_mm"] == 10]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    x = [r["x_error_mm"] for r in line]
+    for c, mk in (("impedance", "o-"), ("compliant", "s-")):
+        ax[0].plot(x, [r[c]["peak_fz_N"] for r in line], mk, label=c + " peak")
+        ax[0].plot(x, [r[c]["peak_fz_quasi_static_N"] for r in line], mk[0] + "--",
+                   label=c + " quasi-static")
+    ax[0].set_xlabel("X pose error [mm]")
+    ax[0].set_ylabel("|F_z| [N]")
+    ax[0].legend(fontsize=8)
+    if klat and nominal:
+        k = [r["imp.K_lat"] for r in klat] + [2000.0]
+        red = [100 * r["reduction_peak_fz_N"] for r in klat] + \
+            [100 * nominal[0]["reduction_peak_fz_N"]]
+        ax[1].semilogx(k, red, "o-", label="reduction of peak |F_z|")
+        fx = [r["impedance"]["peak_fx_N"] for r in klat] + [nominal[0]["impedance"]["peak_fx_N"]]
+        ax[1].axhline(20.0, color="k", ls="--", lw=1, label="paper: ~20 %")
+        ax2 = ax[1].twinx()
+        ax2.semilogx(k, fx, "^:", color="tab:red", label="impedance peak |F_x|")
+        ax2.axhline(nominal[0]["compliant"]["peak_fx_N"], color="tab:red", lw=0.8,
+                    label="compliant peak |F_x|")
+        ax2.set_ylabel("|F_x| [N]", color="tab:red")
+        ax2.legend(fontsize=8, loc="lower right")
+        ax[1].set_xlabel("impedance lateral stiffness K_lat [N/m] (10 mm X error)")
+        ax[1].set_ylabel("1 - peak_fz(compliant)/peak_fz(impedance) [%]")
+        ax[1].legend(fontsize=8, loc="upper left")
+    for a in ax:
+        a.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -239,20 +307,23 @@ def fig12(args) -> dict:
            "contact.rel.pos.z", "mon.in_contact"]
     runs = {c: run_case(c, record_extra=sig) for c in SCENARIOS}
     fig, ax = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    colour = {"compliant": "tab:blue", "impedance": "tab:orange"}
     for c, r in runs.items():
         t = np.asarray(r["time"])
         s = {k: np.asarray(v) for k, v in r["series"].items()}
         t_c = t[np.argmax(s["mon.in_contact"] > 0.5)]
         tt = t - t_c
-        ax[0].plot(tt, s["ft.F_r_world.fx"], label=c)
-        ax[1].plot(tt, s["ft.F_r_world.fz"], label=c)
-        ax[1].plot(tt, s["mon.F_qs.fz"], ls="--", lw=0.8, label=c + " (50 ms mean)")
-        ax[2].plot(tt, 1e3 * s["contact.rel.pos.x"], label=c + " x")
-        ax[2].plot(tt, 1e3 * s["contact.rel.pos.z"], ls="--", label=c + " z")
+        col = colour[c]
+        ax[0].plot(tt, s["ft.F_r_world.fx"], color=col, label=c)
+        ax[1].plot(tt, s["ft.F_r_world.fz"], color=col, label=c)
+        ax[1].plot(tt, s["mon.F_qs.fz"], color="k" if c == "impedance" else "tab:cyan",
+                   ls="--", lw=0.8, label=c + " (50 ms mean: quasi-static)")
+        ax[2].plot(tt, 1e3 * s["contact.rel.pos.x"], color=col, label=c + " x")
+        ax[2].plot(tt, 1e3 * s["contact.rel.pos.z"], color=col, ls="--", label=c + " z")
     ax[0].set_ylabel("F_x [N] (F/T sensor, processed)")
     ax[1].set_ylabel("F_z [N]")
     ax[2].set_ylabel("active from seated [mm]")
-    ax[2].set_ylim(-12, 15)
+    ax[2].set_ylim(-1, 15)
     ax[2].set_xlabel("time from first contact [s]")
     ax[0].set_xlim(-0.5, None)
     for a in ax:

@@ -43,12 +43,13 @@ from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .ik import DampedLeastSquaresIK, IKParams
 from .kernels import compliant_update
+from .loop_unit import LoopMarginsUnit  # noqa: F401  (registers oisi.control.loop_margins)
 from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
 from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
 from .trajectory import ApproachPlan
 
 __all__ = ["PositionController", "CompliantController", "ImpedanceController",
-           "DockingMonitor"]
+           "DockingMonitor", "LoopMarginsUnit"]
 
 log = logging.getLogger(__name__)
 

@@ -150,3 +150,20 @@ def test_compliant_kernel_applies_eq_6_in_the_tool_frame():
     dx = CompliantDocking(g).delta(F_r, 0.7)
     np.testing.assert_allclose(p, [0.5, 0.0, 0.3] + R @ dx[:3], atol=1e-15)
     np.testing.assert_allclose(Rd, R @ pin.exp3(dx[3:]), atol=1e-14)
+
+
+def test_pose_error_moves_the_believed_target_not_the_true_one():
+    from oisi_verif.control.units import PositionController
+    c = PositionController("c")
+    c.setup({"pose_error.x": 0.01, "pose_error_yaw": np.radians(5.0)})
+    np.testing.assert_allclose(c.plan.p_T, [0.56, 0.0, 0.30], atol=1e-15)
+    # the believed face is turned by 5 deg about world z: so is the docking orientation
+    R_ref = PositionController("r")
+    R_ref.setup({})
+    dR = c.plan.R_dock @ R_ref.plan.R_dock.T
+    assert np.degrees(np.arctan2(dR[1, 0], dR[0, 0])) == pytest.approx(5.0)
+
+
+def test_impedance_lateral_stiffness_can_differ_from_the_axial_one():
+    np.testing.assert_allclose(ImpedanceGains(K_lat=500.0).K, [500, 500, 2000, 200, 200, 200])
+    np.testing.assert_allclose(ImpedanceGains().K, [2000, 2000, 2000, 200, 200, 200])

@@ -72,3 +72,17 @@ def test_predicted_gain_limit_matches_the_co_simulation():
     assert late < 0.5 * early and late < 0.1      # decays: stable
     early, late = ripple(1.5 * k_max)
     assert late > 5.0                             # bounces on the wall: unstable
+
+
+def test_loop_margins_unit_gives_the_analysis_as_outputs_for_a_requirement():
+    from oisi_verif.control.loop_unit import LoopMarginsUnit
+    u = LoopMarginsUnit("loop")
+    u.setup({"K": 1e-6, "axis": 2, "n_points": 7})
+    u.initialize(0.0)
+    lm = model_from_arm(1e-6, axis=2)
+    assert u.m_eff == pytest.approx(lm.m)
+    assert u.stable
+    assert u.gain_margin_min_db == pytest.approx(
+        min(r.gain_margin_db for r in sweep(lm, np.logspace(3, 9, 7))))
+    assert u.gain_factor == pytest.approx(u.K_max_rigid / 1e-6)
+    assert 2.0 < u.gain_factor < 10.0
