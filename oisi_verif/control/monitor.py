@@ -20,9 +20,9 @@ Nothing here feeds back into the loop: it is a monitor, stepped at the sensor's 
 from __future__ import annotations
 
 import math
-from collections import deque
 
 import numpy as np
+from numba import njit
 
 from ..arm.units import WRENCH
 from ..cosim.registry import register_unit
@@ -38,7 +38,7 @@ class DockingMonitor(Unit):
 
     type_name = "oisi.control.docking_monitor"
     feedthrough = {}
-    state_attributes = ("_buf", "_sum", "_t_first")
+    state_attributes = ("_buf", "_sum", "_k", "_t_first")
 
     window = Parameter(0.05, unit="s", description="averaging window of the quasi-static force")
     rate = Parameter(1000.0, unit="Hz", description="sampling rate (the unit's step is 1/rate)")
@@ -62,19 +62,21 @@ class DockingMonitor(Unit):
         self._n = n
 
     def initialize(self, t0):
-        self._buf = deque(maxlen=self._n)
+        self._buf = np.zeros((self._n, 6))
         self._sum = np.zeros(6)
+        self._k = np.zeros(1, dtype=np.int64)     # samples taken (ring index = k mod n)
+        self._out = np.zeros(6)
         self._t_first = math.nan
         self.F_qs = np.zeros(6)
+        self._i_in = DockingMonitor.F_r.index
+        self._i_out = DockingMonitor.F_qs.index
 
     def do_step(self, t, h):
-        f = self.F_r
-        buf = self._buf
-        if len(buf) == self._n:
-            self._sum = self._sum - buf[0]
-        buf.append(f)
-        self._sum = self._sum + f
-        self.F_qs = self._sum / len(buf)
+        v = self.v
+        i = self._i_in
+        _boxcar(self._buf, self._sum, self._k, np.array(v[i:i + 6]), self._out)
+        o = self._i_out
+        v[o:o + 6] = self._out.tolist()
         tn = t + h
         if math.isnan(self._t_first) and self.n_contacts > 0.5:
             self._t_first = tn
@@ -82,3 +84,17 @@ class DockingMonitor(Unit):
             self.in_contact = True
             self.t_contact = tn - self._t_first
         return True
+
+
+@njit(cache=True)
+def _boxcar(buf, acc, k, x, out):
+    """Running mean of the last len(buf) samples (ring buffer, running sum)."""
+    n = buf.shape[0]
+    j = k[0] % n
+    for c in range(6):
+        acc[c] += x[c] - buf[j, c]
+        buf[j, c] = x[c]
+    k[0] += 1
+    m = min(k[0], n)
+    for c in range(6):
+        out[c] = acc[c] / m
