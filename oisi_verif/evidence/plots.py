@@ -195,6 +195,8 @@ def paired_figure(req: Mapping[str, Any], run, base, labels=("scenario", "baseli
 def signals_figure(title: str, run, limit: int = 4) -> bytes | None:
     """Signals of one logged run against time (forces first)."""
     chosen, _ = _pick(run.signal_names, run.units, (run,), limit)
+    # a run of a single instant (an analysis or inspection record) has no time history
+    chosen = [n for n in chosen if len(run.series(n)[0]) > 1]
     if not chosen:
         return None
     fig = Figure(figsize=(6.4, 1.7 * len(chosen) + 0.6))
