@@ -19,7 +19,10 @@ system:
   step: 0.0005               # arm and contact; sensor, controller, monitor at 1 kHz
   stop_time: 12.0
   algorithm: gauss-seidel
-  rollback: false            # no unit discards steps here; saves a state copy a step
+  # no rollback: only the contact unit may discard a step (on a floating-point error);
+  # that then stops the run with a SimulationError. Rollback would copy every unit's
+  # state at every step (+70 % run time).
+  rollback: false
   # contact first (takes the mount pose at the step start and moves it along its
   # twist), then the arm (with the contact's new wrench), the sensor, the controller
   order: [contact, arm, ft, ctrl, mon]
