@@ -35,6 +35,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Mapping
 
 __all__ = [
     "JOINT_OFFSETS", "FLANGE_OFFSET", "JOINT_AXES", "Q_LIMIT_DEG", "TAU_MAX", "DQ_MAX_DEG",
@@ -60,10 +62,10 @@ TAU_MAX: tuple[float, ...] = (320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0)
 DQ_MAX_DEG: tuple[float, ...] = (85.0, 85.0, 100.0, 75.0, 130.0, 135.0, 135.0)
 
 #: Link masses [kg] for links 1..7 (REFERENCES.md). See the module docstring for the choice.
-MASS_SETS: dict[str, tuple[float, ...]] = {
+MASS_SETS: Mapping[str, tuple[float, ...]] = MappingProxyType({
     "identified": (3.948, 4.503, 2.455, 2.612, 3.410, 3.388, 0.354),  # Stuerz et al. 2017
     "tuned": (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2),                    # iiwa_stack / Drake
-}
+})
 
 #: Assumed link-housing radii [m] for the cylinder inertias (the iiwa's links are about
 #: 0.12-0.14 m across; the wrist is slimmer and link 7 is the flange disc). Assumption.
