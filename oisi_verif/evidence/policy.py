@@ -94,7 +94,7 @@ def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str
                           field="cap")
     if policy == "none":
         return []
-    from ..verification.campaign import stable_seed
+    from ..verification.campaign import run_seed_for
     from ..verification.runner import Task
     camp = results_doc.get("campaign") or {}
     overrides = dict(camp.get("overrides") or {})
@@ -155,11 +155,10 @@ def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str
                 path = primary if keys.get(r.get("key")) else (base or primary)
                 add(f"error-{k + 1}", r.get("point"), r.get("seed"), on_base=False, path=path)
         if policy == "all":
-            add("nominal", {}, stable_seed(campaign_seed, uid, {}))
+            add("nominal", {}, run_seed_for(campaign_seed, uid, primary, {}))
             ff = wc.get("first_failure")
             if ff:
-                add("first-failure", ff, stable_seed(campaign_seed, uid,
-                                                     {k: repr(v) for k, v in sorted(ff.items())}))
+                add("first-failure", ff, run_seed_for(campaign_seed, uid, primary, ff))
             ok = [r for r in on_primary if r.get("status") == "ok"]
             if ok and cap:
                 step = max(1, len(ok) // cap)

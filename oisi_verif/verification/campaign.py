@@ -73,6 +73,14 @@ def stable_seed(*parts: Any) -> int:
     return int.from_bytes(h[:4], "little") & 0x7FFFFFFF
 
 
+def run_seed_for(campaign_seed: int, uid: str, scenario: str | Path,
+                 point: Mapping[str, Any]) -> int:
+    """The seed the campaign gives a run of requirement ``uid`` at ``point``."""
+    if not prepared(str(scenario))[1].seed_to:
+        return 0
+    return stable_seed(campaign_seed, uid, {k: repr(v) for k, v in sorted(point.items())})
+
+
 class _no_local_constants:
     """Reproducible hypothesis generation: without this, hypothesis mixes into its draws
     constants harvested from whatever "local" modules happen to be imported (those under
@@ -168,6 +176,10 @@ class Campaign:
                                         if k in Profile.__dataclass_fields__ and k != "name"})
 
     def run_seed(self, req: Requirement, point: Mapping[str, Any]) -> int:
+        """The seed of one run: a hash of (campaign seed, requirement, point); 0 when the
+        requirement's scenario has no random inputs (no ``seed_to``)."""
+        if req.scenario:
+            return run_seed_for(self.seed, req.uid, self._primary(req), point)
         return stable_seed(self.seed, req.uid, {k: repr(v) for k, v in sorted(point.items())})
 
     def task(self, scenario: str, point: Mapping[str, Any], seed: int,
