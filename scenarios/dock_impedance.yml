@@ -15,6 +15,14 @@ parameters:
   yaw_error_deg: {value: 0.0, unit: deg, to: [ctrl.pose_error_yaw]}
   mu: {value: 0.2, to: [contact.mu]}
 
+# the pose-error envelope of the comparison ("repeated experiments under various position
+# and orientation error conditions", Sec. V-C); the range is ours
+space:
+  x_error_mm: {range: [-10.0, 10.0]}
+  y_error_mm: {range: [-10.0, 10.0]}
+  yaw_error_deg: {range: [-5.0, 5.0]}
+seed_to: [ft.seed]
+
 system:
   step: 0.0005               # arm and contact; sensor, controller, monitor at 1 kHz
   stop_time: 12.0

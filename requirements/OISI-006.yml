@@ -1,0 +1,33 @@
+active: true
+derived: false
+header: ''
+level: 2.2
+links: []
+normative: true
+ref: ''
+reviewed: null
+title: Lower peak Z contact force with compliant docking
+text: >-
+  Over the pose-error envelope (X and Y errors up to 10 mm, yaw up to 5 deg), compliant
+  docking (eqs 6-7) shall lower the peak Z contact force by at least 20 % compared with
+  Cartesian impedance control of the same arm, at every pose error.
+rationale: >-
+  Paper Sec. IV-B and V-C, Fig. 12: about 20 % lower maximum F_z at a 10 mm X error and
+  over repeated pose errors. Same arm, approach, contact model and stop rule in both
+  scenarios; only the controller differs (docs/arm-and-control.md). KUKA's impedance
+  parameters are the defaults (2000 N/m, 200 N m/rad, damping ratio 0.7).
+verification:
+  method: test
+  scenario: dock_compliant.yml
+  baseline_scenario: dock_impedance.yml
+criterion:
+  metric: peak_fz_N
+  comparator: '>='
+  threshold: 20
+  unit: '%'
+  quantifier: paired_ratio
+  aggregate: min
+campaign:
+  ci: {n_sobol: 0, examples: 1, shrink_budget: 1, max_corners: 4}
+  default: {n_sobol: 4, examples: 3, shrink_budget: 3, max_corners: 8}
+  deep: {n_sobol: 32, examples: 20, shrink_budget: 20}

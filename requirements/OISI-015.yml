@@ -1,0 +1,19 @@
+active: true
+derived: false
+header: ''
+level: 6.1
+links: [OISI-002, OISI-004, OISI-005, OISI-006, OISI-007]
+normative: true
+ref: ''
+reviewed: null
+title: Numerical convergence of the verified metrics
+text: >-
+  Halving the co-simulation base step shall change each metric verified by simulation
+  by less than 1 %, at the requirement's worst case.
+rationale: >-
+  A verdict resting on a step-dependent number is not evidence. Checked at each
+  requirement's worst case (for an extent, the boundary along the worst ray).
+verification:
+  method: analysis
+  of: [OISI-002, OISI-004, OISI-005, OISI-006, OISI-007]
+criterion: {metric: relative_change, comparator: '<', threshold: 1, unit: '%', quantifier: convergence}
