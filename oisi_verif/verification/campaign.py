@@ -700,20 +700,31 @@ class Campaign:
                 continue
             if oc.quantifier == "convergence":
                 continue
-            names = [other.scenario] + ([other.baseline_scenario]
-                                        if oc.quantifier == "paired_ratio" else [])
-            for name in names:
-                path = self.scenario_path(name, other, "verification.scenario")
-                seed = self.run_seed(other, pt)
-                full, half = self.evaluate(req, [self.task(path, pt, seed, 1.0),
-                                                 self.task(path, pt, seed, 0.5)])
-                runs += 2
-                if full["status"] != "ok" or half["status"] != "ok":
-                    diag += self._errors([full, half])
-                    continue
-                a, b = full["metrics"][oc.metric], half["metrics"][oc.metric]
-                ch = abs(a - b) / max(abs(a), abs(b), 1e-12) * 100.0
-                changes.append((f"{uid}:{name}", ch))
+            path = self.scenario_path(other.scenario, other, "verification.scenario")
+            seed = self.run_seed(other, pt)
+            paths = [path]
+            if oc.quantifier == "paired_ratio":
+                paths.append(self.scenario_path(other.baseline_scenario, other,
+                                                "verification.baseline_scenario"))
+            tasks = [self.task(p, pt, seed, k) for p in paths for k in (1.0, 0.5)]
+            got = self.evaluate(req, tasks)
+            runs += len(got)
+            if any(g["status"] != "ok" for g in got):
+                diag += self._errors(got)
+                continue
+            m = [g["metrics"][oc.metric] for g in got]
+            if oc.quantifier == "paired_ratio":
+                # the verified number is the reduction 1 - a / b, not either metric alone
+                a, b = (1.0 - m[0] / m[2]) if m[2] else math.nan, \
+                    (1.0 - m[1] / m[3]) if m[3] else math.nan
+                for name, full, half in ((other.scenario, m[0], m[1]),
+                                         (other.baseline_scenario, m[2], m[3])):
+                    diag.append(f"{uid}: {oc.metric} of {name}: {full:.6g} at the step, "
+                                f"{half:.6g} at half the step")
+            else:
+                a, b = m[0], m[1]
+            ch = abs(a - b) / max(abs(a), abs(b), 1e-12) * 100.0
+            changes.append((uid, ch))
         if not changes:
             return self._result(req, ERROR, None, None, runs, diagnostics=diag or [
                 "nothing to compare"], scenario="")
@@ -746,20 +757,36 @@ class Campaign:
                             "checked on nothing"]
         r_bad = abs(first_fail[rname])
         sign = 1.0 if pt[rname] >= 0 else -1.0
-        lo, hi = 0.0, max(r_bad * 1.5, r_ok + 1e-9)
         rdim = space.space[rname]
-        hi = min(hi, rdim.bounds()[1])
-        res_r = float(ext.get("resolution", hi / 64))
+        r_max = rdim.bounds()[1]
+        # the campaign's resolution is too coarse to resolve a 1 % change at a small
+        # boundary: refine both steps along the worst ray to 0.1 % of the radius
+        tol = max(1e-3 * r_ok, 1e-6)
         n = 0
-        while hi - lo > res_r / 2:
-            mid = 0.5 * (lo + hi)
-            p = {**pt, rname: sign * mid}
-            run = self.evaluate(other, [self.task(path, p, self.run_seed(other, p), 0.5)])[0]
-            n += 1
-            if run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5:
-                lo = mid
-            else:
-                hi = mid
-        base = 0.5 * (r_ok + r_bad)
-        half = 0.5 * (lo + hi)
-        return abs(half - base) / max(base, 1e-12) * 100.0, n, []
+        found = []
+        for scale in (1.0, 0.5):
+            lo, hi = max(0.0, r_ok - 2 * (r_bad - r_ok)), min(r_max, r_bad + 2 * (r_bad - r_ok))
+            for edge, want in ((lo, True), (hi, False)):
+                p = {**pt, rname: sign * edge}
+                run = self.evaluate(other, [self.task(path, p, self.run_seed(other, p),
+                                                      scale)])[0]
+                n += 1
+                good = run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5
+                if good != want:  # the boundary moved out of the bracket: widen it
+                    lo, hi = (0.0, r_max)
+                    break
+            while hi - lo > tol:
+                mid = 0.5 * (lo + hi)
+                p = {**pt, rname: sign * mid}
+                run = self.evaluate(other, [self.task(path, p, self.run_seed(other, p),
+                                                      scale)])[0]
+                n += 1
+                if run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5:
+                    lo = mid
+                else:
+                    hi = mid
+            found.append(0.5 * (lo + hi))
+        base, half = found
+        return abs(half - base) / max(base, 1e-12) * 100.0, n, [
+            f"{other.uid}: boundary along the worst ray {base:.6g} {rdim.unit} at the step, "
+            f"{half:.6g} {rdim.unit} at half the step"]

@@ -124,7 +124,14 @@ def run_task(task: Task) -> dict:
         if task.step_scale != 1.0:
             import copy
             raw = copy.deepcopy(scn.raw)
+            # Units at the base step (the continuous physics) get the finer step; units
+            # with a step multiple are sampled-data units at a design rate (sensors,
+            # controllers, cameras) and keep their rate.
             raw["system"]["step"] = raw["system"]["step"] * task.step_scale
+            for spec in raw["system"]["units"].values():
+                k = spec.get("step_multiple", 1)
+                if k > 1:
+                    spec["step_multiple"] = max(1, int(round(k / task.step_scale)))
             scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
         record = sorted({s for m in metrics.values() for s in m.signals()})
         res = simulate(scn, overrides=values, record=record, strict=False)
