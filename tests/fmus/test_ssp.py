@@ -1,0 +1,62 @@
+"""SSP export: the package reads back into the same scenario and runs in libcosim."""
+
+from __future__ import annotations
+
+import zipfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from oisi_verif.cosim.simulate import simulate
+from oisi_verif.fmus.ssp import NS, export_ssp, load_ssp_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCK = ROOT / "scenarios" / "interface_docking_trial.yml"
+STOP = 0.5  # 100 steps: libcosim with pythonfmu FMUs is slow
+
+
+@pytest.fixture(scope="module")
+def dock_ssp(tmp_path_factory, fmu_dir) -> Path:
+    return export_ssp(DOCK, tmp_path_factory.mktemp("ssp") / "dock.ssp", fmu_dir=fmu_dir)
+
+
+def test_ssp_package_holds_the_components_connections_parameters_and_fmus(dock_ssp):
+    with zipfile.ZipFile(dock_ssp) as zf:
+        names = set(zf.namelist())
+        root = ET.fromstring(zf.read("SystemStructure.ssd"))
+    assert {"SystemStructure.ssd", "resources/oisi_interface_approach.fmu",
+            "resources/oisi_interface_contact.fmu"} <= names
+    comps = {c.get("name"): c for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component",
+                                                     NS)}
+    assert set(comps) == {"approach", "contact"}
+    assert len(root.findall("ssd:System/ssd:Connections/ssd:Connection", NS)) == 13
+    mu = comps["contact"].find(".//ssv:Parameter[@name='mu']/ssv:Real", NS)
+    assert float(mu.get("value")) == 0.2
+    cp = comps["contact"].find(".//ssv:Parameter[@name='counterpart']/ssv:String", NS)
+    assert cp.get("value") == "passive"
+
+
+def test_simulating_the_ssp_gives_the_scenarios_signals(dock_ssp):
+    native = simulate(str(DOCK), stop_time=STOP)
+    back = simulate(load_ssp_scenario(dock_ssp), stop_time=STOP)
+    for k, x in native.signals.items():
+        np.testing.assert_array_equal(np.asarray(back.signals[k]), np.asarray(x), err_msg=k)
+
+
+def test_exported_ssp_runs_in_libcosim_like_the_engines_jacobi_run(dock_ssp):
+    pytest.importorskip("libcosimpy")
+    from oisi_verif.fmus.libcosim_run import run_ssp_in_libcosim
+    eng = simulate(str(DOCK), stop_time=STOP, algorithm="jacobi")
+    reals = [k for k in eng.signals if k not in ("contact.contact.count", "contact.docked")]
+    n = int(round(STOP / 0.005))
+    _, sig, _ = run_ssp_in_libcosim(dock_ssp, reals, 0.005, n)
+    fz = np.asarray(eng.signals["contact.contact.wrench.fz"])
+    assert np.abs(fz).max() > 10.0  # the 100 steps reach contact
+    for k in reals:
+        x = np.asarray(eng.signals[k], float)[1:n + 1]
+        # relative to the signal's range; signals that stay at rounding noise (|x| < 1e-9
+        # in SI) are compared to 1e-9
+        scale = max(np.abs(x).max(), 1e-9)
+        assert np.max(np.abs(x - sig[k][1:])) / scale <= 1e-6, k
