@@ -147,7 +147,7 @@ class Campaign:
     def __init__(self, requirements: Sequence[Requirement], scenarios_dir: Path, *,
                  profile: Profile, seed: int, executor, store: RunStore,
                  overrides: Mapping[str, Any] | None = None,
-                 progress: Callable[[str, int], None] | None = None):
+                 progress: Callable[[str, int], None] | None = None, backend: str = "native"):
         self.requirements = list(requirements)
         self.by_uid = {r.uid: r for r in self.requirements}
         self.scenarios_dir = Path(scenarios_dir)
@@ -156,6 +156,7 @@ class Campaign:
         self.executor = executor
         self.store = store
         self.overrides = dict(overrides or {})
+        self.backend = backend
         self.progress = progress or (lambda what, n: None)
         self.results: dict[str, dict] = {}
         self.executed = 0
@@ -188,7 +189,8 @@ class Campaign:
         # requirements on the same scenario share their runs
         if not prepared(scenario)[1].seed_to:
             seed = 0
-        return Task(scenario, dict(point), seed, step_scale, self.overrides)
+        return Task(scenario, dict(point), seed, step_scale, self.overrides,
+                    backend=self.backend)
 
     def evaluate(self, req: Requirement, tasks: Sequence[Task]) -> list[dict]:
         """Run tasks (reusing stored runs), store each, return results in task order."""
@@ -714,15 +716,19 @@ class Campaign:
                 continue
             m = [g["metrics"][oc.metric] for g in got]
             if oc.quantifier == "paired_ratio":
-                # the verified number is the reduction 1 - a / b, not either metric alone
-                a, b = (1.0 - m[0] / m[2]) if m[2] else math.nan, \
-                    (1.0 - m[1] / m[3]) if m[3] else math.nan
+                # the verified metric in each scenario; the reduction is reported beside it
+                # (a relative change of a reduction near zero would say nothing)
                 for name, full, half in ((other.scenario, m[0], m[1]),
                                          (other.baseline_scenario, m[2], m[3])):
                     diag.append(f"{uid}: {oc.metric} of {name}: {full:.6g} at the step, "
                                 f"{half:.6g} at half the step")
-            else:
-                a, b = m[0], m[1]
+                    changes.append((f"{uid}:{name}",
+                                    abs(full - half) / max(abs(full), abs(half), 1e-12) * 100.0))
+                if m[2] and m[3]:
+                    diag.append(f"{uid}: reduction {100 * (1 - m[0] / m[2]):.4g} % at the step, "
+                                f"{100 * (1 - m[1] / m[3]):.4g} % at half the step")
+                continue
+            a, b = m[0], m[1]
             ch = abs(a - b) / max(abs(a), abs(b), 1e-12) * 100.0
             changes.append((uid, ch))
         if not changes:

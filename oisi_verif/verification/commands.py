@@ -62,6 +62,8 @@ def add_commands(sub) -> None:
     p.add_argument("--mcap", choices=["all", "failures", "none"], default="failures",
                    help="which runs to log as MCAP (evidence layer)")
     p.add_argument("--no-report", action="store_true", help="write results.json only")
+    p.add_argument("--backend", choices=["native", "fmu"], default="native",
+                   help="run the units natively or each as its FMU (oisi_verif.fmus)")
     p.set_defaults(func=cmd_verify)
 
     g = sub.add_parser("gate", help="fail on a spec regression against a baseline")
@@ -127,7 +129,8 @@ def cmd_verify(args) -> int:
             prog.advance(t_req if what == "requirement" else t_run, n)
 
         campaign = Campaign(reqs, scn_dir, profile=profile, seed=args.seed, executor=executor,
-                            store=store, overrides=overrides, progress=progress)
+                            store=store, overrides=overrides, progress=progress,
+                            backend=args.backend)
         try:
             results = campaign.run()
         finally:
@@ -144,7 +147,7 @@ def cmd_verify(args) -> int:
         "campaign": {
             "profile": profile.name, "seed": args.seed, "started": started,
             "wall_time_s": wall, "version": __version__, "overrides": overrides,
-            "executor": executor.name, "workers": executor.workers,
+            "executor": executor.name, "workers": executor.workers, "backend": args.backend,
             "runs_executed": campaign.executed, "runs_reused": store.reused,
             "runs_per_second": (campaign.executed / wall) if wall > 0 else None,
             "peak_rss_mb": {"main": peak_mb, "largest_worker": peak_children_mb},

@@ -37,12 +37,14 @@ class Task:
     step_scale: float = 1.0             # 0.5 halves the base step (convergence checks)
     overrides: Mapping[str, Any] = field(default_factory=dict)  # campaign-wide --set values
     metrics: tuple[str, ...] = ()       # which metrics to compute (empty: all)
+    backend: str = "native"             # "fmu": every unit runs as its FMU
 
     def key(self) -> str:
         """Stable identity of the run (content of the scenario file included)."""
         payload = json.dumps({"s": file_digest(self.scenario), "p": _plain(self.point),
                               "seed": self.seed, "k": self.step_scale,
-                              "o": _plain(self.overrides), "m": list(self.metrics)},
+                              "o": _plain(self.overrides), "m": list(self.metrics),
+                              **({"b": self.backend} if self.backend != "native" else {})},
                              sort_keys=True, default=str)
         return hashlib.sha1(payload.encode()).hexdigest()[:16]
 
@@ -134,7 +136,8 @@ def run_task(task: Task) -> dict:
                     spec["step_multiple"] = max(1, int(round(k / task.step_scale)))
             scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
         record = sorted({s for m in metrics.values() for s in m.signals()})
-        res = simulate(scn, overrides=values, record=record, strict=False)
+        res = simulate(scn, overrides=values, record=record, strict=False,
+                       backend=task.backend)
         from .metrics import compute_all
         values = compute_all(metrics, res.time, res.signals, res.units)
         values = {n: v for n, v in values.items() if n in wanted}
