@@ -1,8 +1,9 @@
 """The master: owns time, steps the units of a ``System`` and moves values between them.
 
-Time is an integer count of base steps (``tick``); the time of tick ``n`` is computed
-afresh as ``start_time + n * step``, so 10,000 steps of 1 ms end exactly at 10 s with
-no drift. A unit with ``step_multiple = k`` steps at the ticks ``n = 0 (mod k)`` over
+Time is an integer count of base steps (``tick``) of a base step held as an integer
+number of nanoseconds; the time of tick ``n`` is computed afresh as
+``(t0_ns + n * step_ns) / 1e9`` (libcosim's convention, so that both give bit-identical
+times), and 10,000 steps of 1 ms end exactly at 10 s with no drift. A unit with ``step_multiple = k`` steps at the ticks ``n = 0 (mod k)`` over
 ``[t_n, t_n + k * step]`` with its inputs held (zero-order hold).
 
 One communication step at tick ``n``:
@@ -103,6 +104,15 @@ class Master:
             system.validate()
         self.step = float(step)
         self.start_time = float(start_time)
+        # time is kept in integer nanoseconds, as libcosim does: t_n = (t0 + n h) / 1e9
+        self.step_ns = int(round(self.step * 1e9))
+        self.start_ns = int(round(self.start_time * 1e9))
+        if self.step_ns < 1 or abs(self.step_ns - self.step * 1e9) > 1e-6 * self.step_ns:
+            raise ConfigError(f"step must be a whole number of nanoseconds, got {step!r} s",
+                              source=src, field="system.step")
+        if abs(self.start_ns - self.start_time * 1e9) > 1e-3:
+            raise ConfigError(f"start_time must be a whole number of nanoseconds, got "
+                              f"{start_time!r} s", source=src, field="system.start_time")
         n = (stop_time - start_time) / self.step
         self.n_ticks = int(math.floor(n + 1e-9))
         self.stop_time = self.time_of(self.n_ticks)
@@ -147,8 +157,12 @@ class Master:
 
     # ------------------------------------------------------------------ time
     def time_of(self, tick: int) -> float:
-        """Time [s] of tick ``tick``: exact multiple of the base step, no accumulation."""
-        return self.start_time + tick * self.step
+        """Time [s] of tick ``tick``: an exact integer count of nanoseconds, converted."""
+        return (self.start_ns + tick * self.step_ns) / 1e9
+
+    def step_of(self, k: int) -> float:
+        """Length [s] of a step of ``k`` base steps, from integer nanoseconds."""
+        return (k * self.step_ns) / 1e9
 
     # ----------------------------------------------------------- validation
     def _check_event(self, ev: Event) -> None:
@@ -217,7 +231,8 @@ class Master:
 
         def plan(phase: int | None):
             due = [e for e in self._entries if phase is None or phase % e.k == 0]
-            steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
+            steps = [(e.unit.do_step, e.plain, e.scaled, self.step_of(e.k), e.name)
+                     for e in due]
             due_names = {e.name for e in due}
             updates = [(entries[n].unit.update_outputs, entries[n].plain, entries[n].scaled, n)
                        for n in update_order if n in due_names]
@@ -237,7 +252,7 @@ class Master:
     def _plan_manual(self, tick: int):
         # multiples whose least common multiple is too large for a phase table
         due = [e for e in self._entries if tick % e.k == 0]
-        steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
+        steps = [(e.unit.do_step, e.plain, e.scaled, self.step_of(e.k), e.name) for e in due]
         names = {e.name for e in due}
         by = {e.name: e for e in self._entries}
         updates = [(by[n].unit.update_outputs, by[n].plain, by[n].scaled, n)
@@ -339,27 +354,25 @@ class Master:
                     for sv, si, dv, di, g, o in scaled:
                         dv[di] = sv[si] * g + o
                 if a == 0.0 and b == 1.0:
-                    for do_step, _, _, k, name in steps:
-                        if do_step(t, k * H) is False:
+                    for do_step, _, _, kh, name in steps:
+                        if do_step(t, kh) is False:
                             return name
                 else:
-                    for do_step, _, _, k, name in steps:
-                        kh = k * H
+                    for do_step, _, _, kh, name in steps:
                         if do_step(t + a * kh, b * kh) is False:
                             return name
             elif a == 0.0 and b == 1.0:
-                for do_step, plain, scaled, k, name in steps:
+                for do_step, plain, scaled, kh, name in steps:
                     for sv, si, dv, di in plain:
                         dv[di] = sv[si]
                     if scaled:
                         for sv, si, dv, di, g, o in scaled:
                             dv[di] = sv[si] * g + o
-                    if do_step(t, k * H) is False:
+                    if do_step(t, kh) is False:
                         return name
             else:
-                for do_step, plain, scaled, k, name in steps:
+                for do_step, plain, scaled, kh, name in steps:
                     _transfer(plain, scaled)
-                    kh = k * H
                     if do_step(t + a * kh, b * kh) is False:
                         return name
         except SimulationError:
@@ -407,14 +420,14 @@ class Master:
             stop_sources = self._stop_sources
             rollback = self.rollback
             plans, period = self._plans, self._period
-            t_start = self.start_time
+            t0_ns, h_ns = self.start_ns, self.step_ns
             n = self.tick
             while stopped_by is None and n < n_end:
                 if n in events:
                     self._apply_events(events[n])
                     plans, period = self._plans, self._period
                 steps, updates, units = plans[n % period] if period else self._plan_manual(n)
-                t = t_start + n * H
+                t = (t0_ns + n * h_ns) / 1e9
                 if rollback:
                     self._step_with_rollback(steps, units, t, H, 0.0, 1.0, 0)
                 else:
@@ -428,7 +441,7 @@ class Master:
                     self.unit_steps += len(steps)
                 n += 1
                 self.tick = n
-                t = t_start + n * H
+                t = (t0_ns + n * h_ns) / 1e9
                 if updates:
                     self._refresh(updates, t)
                 for ob in observers:

@@ -63,7 +63,8 @@ def test_time_grid_has_no_drift_after_ten_thousand_steps():
     res = simulate(two_mass(1e-3, stop=10.0))
     assert res.time[-1] == 10.0
     assert res.steps == 10_000
-    assert np.all(res.time == np.arange(10_001) * 1e-3)
+    # integer nanoseconds, converted once: no accumulation
+    assert np.all(res.time == (np.arange(10_001) * 1_000_000) / 1e9)
 
 
 def logger_system(step=0.01, stop=0.1, multiples=(1, 3), algorithm="gauss-seidel", events=None):
@@ -87,8 +88,8 @@ def test_multi_rate_units_step_exactly_at_their_multiples():
     units, _ = _run_and_get_units(logger_system(step=0.01, stop=0.1, multiples=(1, 3)))
     fast, slow = units["u0"].log, units["u1"].log
     assert [round(t / 0.01) for t, _, _ in fast] == list(range(10))
-    assert [t for t, _, _ in slow] == [0.0, 3 * 0.01, 6 * 0.01, 9 * 0.01]
-    assert all(h == 3 * 0.01 for _, h, _ in slow)
+    assert [t for t, _, _ in slow] == [0.0, 0.03, 0.06, 0.09]
+    assert all(h == 0.03 for _, h, _ in slow)
     # Gauss-Seidel: the slow unit sees the fast unit's output at the end of the fast step
     assert [u for _, _, u in slow] == [1.0, 4.0, 7.0, 10.0]
 
@@ -107,7 +108,7 @@ def test_event_fires_at_exactly_its_tick():
                        {"at": 0.9, "reset": "u.u"}]}})
     log = units["u"].log
     first = next(k for k, (_, _, u) in enumerate(log) if u == 7.0)
-    assert first == 500 and log[first][0] == 500 * 0.001
+    assert first == 500 and log[first][0] == 0.5
     assert log[749][2] == 7.0 and log[750][2] == 8.0
     assert log[899][2] == 8.0 and log[900][2] == 0.0
 

@@ -14,7 +14,7 @@ from oisi_verif.fmus.ssp import NS, export_ssp, load_ssp_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCK = ROOT / "scenarios" / "interface_docking_trial.yml"
-STOP = 0.5  # 100 steps: libcosim with pythonfmu FMUs is slow
+STOP = 0.5  # first 100 steps; over the whole 2 s the gap grows to ~1e-5 (docs/fmus.md)
 
 
 @pytest.fixture(scope="module")
