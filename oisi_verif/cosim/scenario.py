@@ -63,6 +63,20 @@ class Scenario:
         return self.raw["system"]
 
 
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that reads ``1e3`` and ``1.0e-6`` as numbers (YAML 1.2), not strings."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    __import__("re").compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+][0-9]+)?
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""", __import__("re").X),
+    list("-+0123456789."))
+
+
 def load_yaml(path: str | Path) -> Any:
     """Parse a YAML file; a syntax error names the file, line and column."""
     p = Path(path)
@@ -73,7 +87,7 @@ def load_yaml(path: str | Path) -> Any:
     except OSError as exc:
         raise ConfigError(f"cannot read: {exc.strerror}", source=str(path)) from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
@@ -160,7 +174,7 @@ def apply_overrides(scn: Scenario, overrides: Mapping[str, Any] | None) -> Scena
 def parse_cli_value(text: str) -> Any:
     """A ``--set`` value as a YAML scalar (``1e-3`` -> float, ``true`` -> bool)."""
     try:
-        v = yaml.safe_load(text)
+        v = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError:
         return text
     return text if v is None else v
