@@ -240,7 +240,7 @@ class GaitUnit(_RobotUnit):
         return self._scene
 
     def _build_scene(self) -> list[dict]:
-        from ..evidence import scene
+        from ..cosim import scene
         cmap, truss = self.plan.cmap, self.spec.truss
         xy = truss.nodes_xy()
 
@@ -371,7 +371,7 @@ class BranchUnit(_RobotUnit):
         self._solve()
 
     def scene_entities(self, t):
-        from ..evidence import scene
+        from ..cosim import scene
         model, b = self.model, self.branch
         pin.forwardKinematics(model.model, model.data, self._qfull)
         pts = [model.data.oMi[model.model.getJointId(f"{b}_{j}")].translation for j in JOINTS]

@@ -19,7 +19,7 @@ time in ns, shifted so that it is never negative):
   ``frame_parents={"<child frame>": "<parent frame>"}`` overrides both (for wiring
   frames of different units in a scenario).
 - ``/scene`` (``foxglove.SceneUpdate``): entities of units that define
-  ``scene_entities(t) -> list[dict]`` (``evidence/scene.py`` builds them), every
+  ``scene_entities(t) -> list[dict]`` (``cosim/scene.py`` builds them), every
   ``scene_period`` seconds of simulation time, at the start and at the end.
 - ``/events`` (``oisi.Event``): every change of a boolean, integer or string output
   (``"unit.var: old -> new"``), checked at every tick whatever the decimation, and a

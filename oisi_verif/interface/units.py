@@ -288,6 +288,48 @@ class ContactUnit(Unit):
         return True
 
     # -------------------------------------------------------------- outputs
+    def scene_entities(self, t: float) -> list[dict]:
+        """Foxglove 3D scene: the counterpart's surface (world frame, at its pose) and the
+        active ring's surface in the active frame ``<unit>/active`` (published on /tf from
+        the ``active.pos``/``active.quat`` outputs). Meshes of the same surfaces the
+        contact model uses (``geometry.GuideRing`` / ``LightweightPlate``), built once."""
+        if getattr(self, "_scene", None) is None:
+            from ..cosim import scene
+            model = self.model
+            ring = model.ring
+            d = ring.design
+
+            def surface(height, r_in, r_out, n_r=5, n_t=96):
+                r = np.linspace(r_in, r_out, n_r)
+                th = np.linspace(0.0, 2.0 * math.pi, n_t, endpoint=False)
+                rr, tt = np.meshgrid(r, th, indexing="ij")
+                zz = np.asarray(height(rr, tt), dtype=float)
+                verts = np.stack([rr * np.cos(tt), rr * np.sin(tt), zz], -1).reshape(-1, 3)
+                faces = []
+                for i in range(n_r - 1):
+                    for j in range(n_t):
+                        a, b = i * n_t + j, i * n_t + (j + 1) % n_t
+                        c, e = a + n_t, b + n_t
+                        faces += [(a, b, c), (b, e, c)]
+                return verts, faces
+
+            cp_pose = scene.pose(self.counterpart_pos, self.counterpart_quat)
+            if self.counterpart == "lightweight":
+                plate = model.plate
+                cv, cf = surface(lambda r, t: plate.height(r), 0.5 * plate.island_radius,
+                                 plate.slot_outer_radius + 0.01, n_r=9)
+            else:
+                cv, cf = surface(ring.height, d.R_i, d.R_o)
+            av, af = surface(ring.height, d.R_i, d.R_o)
+            self._scene = [
+                scene.entity("world", f"{self.name}/counterpart",
+                             triangles=[scene.mesh(cv, cf, scene.rgba(0.6, 0.65, 0.7),
+                                                   at=cp_pose)]),
+                scene.entity(f"{self.name}/active", f"{self.name}/active-ring",
+                             triangles=[scene.mesh(av, af, scene.rgba(0.85, 0.55, 0.2, 0.9))]),
+            ]
+        return self._scene
+
     def _write_outputs(self) -> None:
         m = self.model
         v = self.v
