@@ -1,15 +1,15 @@
 <?xml version='1.0' encoding='utf-8'?>
-<testsuites name="oisi-verif" tests="19" failures="2" errors="0" time="57.255">
-  <testsuite name="oisi-verif requirements" tests="19" failures="2" errors="0" skipped="0" time="57.255" timestamp="2026-12-13T21:50:25+00:00">
+<testsuites name="oisi-verif" tests="21" failures="3" errors="0" time="56.748">
+  <testsuite name="oisi-verif requirements" tests="21" failures="3" errors="0" skipped="0" time="56.748" timestamp="2026-12-13T22:00:01+00:00">
     <properties>
       <property name="profile" value="ci" />
       <property name="seed" value="0" />
       <property name="version" value="0.1.0" />
       <property name="executor" value="process" />
       <property name="workers" value="2" />
-      <property name="runs_executed" value="278" />
+      <property name="runs_executed" value="279" />
     </properties>
-    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.019">
+    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.018">
       <properties>
         <property name="uid" value="OISI-001" />
         <property name="verdict" value="PASS" />
@@ -29,7 +29,7 @@
 value: r_a_mm &gt;= 27 mm: value 27.9037624841619 mm, margin 0.9037624841618985 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="2.187">
+    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="2.093">
       <properties>
         <property name="uid" value="OISI-002" />
         <property name="verdict" value="PASS" />
@@ -69,7 +69,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_passive.yml --json --s
 value: r_b_mm &gt;= 17 mm: value 17.5 mm, margin 0.5 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="1.235">
+    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="1.184">
       <properties>
         <property name="uid" value="OISI-004" />
         <property name="verdict" value="FAIL" />
@@ -91,7 +91,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json
 extent: inscribed_radius_mm &gt;= 17 mm: value 4.39453125 mm, margin -12.60546875 mm over 77 runs
 replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json --set offset_mm=4.5703125 --set offset_dir_deg=45.0 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="0.750">
+    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="0.729">
       <properties>
         <property name="uid" value="OISI-005" />
         <property name="verdict" value="PASS" />
@@ -111,12 +111,12 @@ replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json
 extent: yaw_tolerance_deg &gt;= 12 deg: value 24.78515625 deg, margin 12.78515625 deg over 23 runs
 replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --set yaw_deg=24.78515625 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="14.095">
+    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="13.849">
       <properties>
         <property name="uid" value="OISI-006" />
         <property name="verdict" value="PASS" />
-        <property name="margin" value="53.40413276005653" />
-        <property name="value" value="73.40413276005653" />
+        <property name="margin" value="53.40413275971099" />
+        <property name="value" value="73.40413275971099" />
         <property name="threshold" value="20.0" />
         <property name="comparator" value="&gt;=" />
         <property name="unit" value="%" />
@@ -128,11 +128,11 @@ replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --se
         <property name="evidence" value="mcap/OISI-006-worst.mcap; mcap/OISI-006-worst-baseline.mcap" />
       </properties>
       <system-out>Over the pose-error envelope (X and Y errors up to 10 mm, yaw up to 5 deg), compliant docking (eqs 6-7) shall lower the peak Z contact force by at least 20 % compared with Cartesian impedance control of the same arm, at every pose error.
-paired_ratio: peak_fz_N &gt;= 20 %: value 73.40413276005653 %, margin 53.40413276005653 % over 16 runs
+paired_ratio: peak_fz_N &gt;= 20 %: value 73.40413275971099 %, margin 53.40413275971099 % over 16 runs
 replay: oisi-verif simulate scenarios/dock_compliant.yml --json --set x_error_mm=10.0 --set y_error_mm=0.0 --set yaw_error_deg=0.0 --set seed=468537337
 1 pair(s) with a zero reference metric left out (ratio undefined), e.g. {'x_error_mm': 0.0, 'y_error_mm': 0.0, 'yaw_error_deg': 0.0}</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.491">
+    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.509">
       <properties>
         <property name="uid" value="OISI-007" />
         <property name="verdict" value="PASS" />
@@ -152,7 +152,7 @@ replay: oisi-verif simulate scenarios/dock_compliant.yml --json --set x_error_mm
 forall: pos_error_mm &lt; 2 mm: value 0.20790078371859505 mm, margin 1.792099216281405 mm over 15 runs
 replay: oisi-verif simulate scenarios/vision_envelope.yml --json --set lateral_dir_deg=283.58571020160406 --set tilt_deg=25.280093899299562 --set distance_m=0.5 --set tilt_axis_deg=268.4398821583146 --set lateral_mm=21.91234183869781 --set seed=1744475759</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-008: Lock sequence completes" time="0.176">
+    <testcase classname="requirements.test" name="OISI-008: Lock sequence completes" time="0.171">
       <properties>
         <property name="uid" value="OISI-008" />
         <property name="verdict" value="PASS" />
@@ -292,12 +292,12 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: height_mm &lt;= 86 mm: value 86.0 mm, margin 0.0 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="6.063">
+    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="6.004">
       <properties>
         <property name="uid" value="OISI-015" />
         <property name="verdict" value="FAIL" />
-        <property name="margin" value="-0.4255684001898308" />
-        <property name="value" value="1.4255684001898308" />
+        <property name="margin" value="-0.4255684004334903" />
+        <property name="value" value="1.4255684004334903" />
         <property name="threshold" value="1.0" />
         <property name="comparator" value="&lt;" />
         <property name="unit" value="%" />
@@ -308,7 +308,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
         <property name="criterion" value="convergence: relative_change &lt; 1 %" />
         <property name="evidence" value="" />
       </properties>
-      <failure type="FAIL" message="margin -0.4255684001898308 % &lt; 0">convergence: relative_change &lt; 1 %: value 1.4255684001898308 %, margin -0.4255684001898308 % over 56 runs
+      <failure type="FAIL" message="margin -0.4255684004334903 % &lt; 0">convergence: relative_change &lt; 1 %: value 1.4255684004334903 %, margin -0.4255684004334903 % over 56 runs
 replay: oisi-verif verify --req OISI-006 --req OISI-015
 OISI-002: boundary along the worst ray 27.9025 mm at the step, 27.9025 mm at half the step
 OISI-004: boundary along the worst ray 4.5219 mm at the step, 4.5219 mm at half the step
@@ -317,7 +317,7 @@ OISI-006: peak_fz_N of dock_compliant.yml: 15.7142 at the step, 15.5682 at half 
 OISI-006: peak_fz_N of dock_impedance.yml: 59.0853 at the step, 58.243 at half the step
 OISI-006: reduction 73.4 % at the step, 73.27 % at half the step</failure>
       <system-out>Halving the co-simulation base step shall change each metric verified by simulation by less than 1 %, at the requirement's worst case.
-convergence: relative_change &lt; 1 %: value 1.4255684001898308 %, margin -0.4255684001898308 % over 56 runs
+convergence: relative_change &lt; 1 %: value 1.4255684004334903 %, margin -0.4255684004334903 % over 56 runs
 replay: oisi-verif verify --req OISI-006 --req OISI-015
 OISI-002: boundary along the worst ray 27.9025 mm at the step, 27.9025 mm at half the step
 OISI-004: boundary along the worst ray 4.5219 mm at the step, 4.5219 mm at half the step
@@ -326,7 +326,49 @@ OISI-006: peak_fz_N of dock_compliant.yml: 15.7142 at the step, 15.5682 at half 
 OISI-006: peak_fz_N of dock_impedance.yml: 59.0853 at the step, 58.243 at half the step
 OISI-006: reduction 73.4 % at the step, 73.27 % at half the step</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="18.778">
+    <testcase classname="requirements.analysis" name="OISI-016: Compliant loop gain margin" time="0.222">
+      <properties>
+        <property name="uid" value="OISI-016" />
+        <property name="verdict" value="FAIL" />
+        <property name="margin" value="-0.5318564892959863" />
+        <property name="value" value="5.468143510704014" />
+        <property name="threshold" value="6.0" />
+        <property name="comparator" value="&gt;=" />
+        <property name="unit" value="dB" />
+        <property name="method" value="analysis" />
+        <property name="quantifier" value="value" />
+        <property name="runs" value="1" />
+        <property name="errors" value="0" />
+        <property name="criterion" value="value: gain_margin_db &gt;= 6 dB" />
+        <property name="evidence" value="mcap/OISI-016-worst.mcap" />
+      </properties>
+      <failure type="FAIL" message="margin -0.5318564892959863 dB &lt; 0">value: gain_margin_db &gt;= 6 dB: value 5.468143510704014 dB, margin -0.5318564892959863 dB over 1 runs
+replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed=0</failure>
+      <system-out>The compliant docking loop along Z shall keep a gain margin of at least 6 dB at every contact stiffness from 1e3 to 1e9 N/m.
+value: gain_margin_db &gt;= 6 dB: value 5.468143510704014 dB, margin -0.5318564892959863 dB over 1 runs
+replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed=0</system-out>
+    </testcase>
+    <testcase classname="requirements.analysis" name="OISI-017: Compliant loop phase margin" time="0.000">
+      <properties>
+        <property name="uid" value="OISI-017" />
+        <property name="verdict" value="PASS" />
+        <property name="margin" value="9.589937906961666" />
+        <property name="value" value="54.589937906961666" />
+        <property name="threshold" value="45.0" />
+        <property name="comparator" value="&gt;=" />
+        <property name="unit" value="deg" />
+        <property name="method" value="analysis" />
+        <property name="quantifier" value="value" />
+        <property name="runs" value="1" />
+        <property name="errors" value="0" />
+        <property name="criterion" value="value: phase_margin_deg &gt;= 45 deg" />
+        <property name="evidence" value="mcap/OISI-017-worst.mcap" />
+      </properties>
+      <system-out>The compliant docking loop along Z shall keep a phase margin of at least 45 deg at every contact stiffness from 1e3 to 1e9 N/m.
+value: phase_margin_deg &gt;= 45 deg: value 54.589937906961666 deg, margin 9.589937906961666 deg over 1 runs
+replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed=0</system-out>
+    </testcase>
+    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="18.741">
       <properties>
         <property name="uid" value="OISI-020" />
         <property name="verdict" value="PASS" />
@@ -346,7 +388,7 @@ OISI-006: reduction 73.4 % at the step, 73.27 % at half the step</system-out>
 forall: reached &gt;= 1 1: value 1.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="4.434">
+    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="4.328">
       <properties>
         <property name="uid" value="OISI-021" />
         <property name="verdict" value="PASS" />
@@ -366,7 +408,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_
 forall: min_clearance_m &gt;= 0 m: value 0.037262557001845664 m, margin 0.037262557001845664 m over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 --set warehouse_yaw_deg=0.2804881925948179 --set warehouse_y_m=3.70534836800509 --set warehouse_x_m=5.82544320493682 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="4.587">
+    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="4.516">
       <properties>
         <property name="uid" value="OISI-022" />
         <property name="verdict" value="PASS" />
@@ -386,12 +428,12 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 
 forall: min_attached &gt;= 3 1: value 3.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="4.439">
+    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="4.381">
       <properties>
         <property name="uid" value="OISI-023" />
         <property name="verdict" value="PASS" />
-        <property name="margin" value="17.158513983190264" />
-        <property name="value" value="17.158513983190264" />
+        <property name="margin" value="17.158513983190314" />
+        <property name="value" value="17.158513983190314" />
         <property name="threshold" value="0.0" />
         <property name="comparator" value="&gt;" />
         <property name="unit" value="deg" />
@@ -403,8 +445,8 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_
         <property name="evidence" value="mcap/OISI-023-worst.mcap" />
       </properties>
       <system-out>While crawling, every branch joint shall stay within its limits.
-forall: min_limit_margin_deg &gt; 0 deg: value 17.158513983190264 deg, margin 17.158513983190264 deg over 15 runs
-replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=4.5 --set warehouse_y_m=2.8 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=3 --set seed=0</system-out>
+forall: min_limit_margin_deg &gt; 0 deg: value 17.158513983190314 deg, margin 17.158513983190314 deg over 15 runs
+replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=7.0 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
   </testsuite>
 </testsuites>
