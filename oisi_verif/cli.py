@@ -172,7 +172,11 @@ def cmd_inspect(args) -> int:
 
 # ---------------------------------------------------------------------- main
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="oisi-verif", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="oisi-verif",
+        description="Co-simulation and requirement verification of the On-orbit Standard "
+                    "Interface (OISI). Exit codes: 0 ok, 1 a verification or gate failure, "
+                    "2 bad input, 3 a simulation that failed.")
     p.add_argument("--version", action="version", version=f"oisi-verif {__version__}")
     p.add_argument("--debug", action="store_true", help="tracebacks and debug logging")
     p.add_argument("-v", "--verbose", action="store_true", help="info logging")
@@ -241,6 +245,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("oisi-verif: interrupted\n")
         return 130
+    except BrokenPipeError:  # output piped into `head` and the like
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover
