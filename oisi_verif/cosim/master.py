@@ -49,6 +49,10 @@ from .variables import Causality, VarType, coerce
 log = logging.getLogger(__name__)
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
+#: How the length of a step is passed to units: ``nominal`` (k * step, the same float every
+#: step) or ``endpoint`` (t_{n+k} - t_n as doubles, so that t + h is exactly the next time
+#: point: libcosim's convention, for runs compared with libcosim bit for bit).
+STEP_CONVENTIONS = ("nominal", "endpoint")
 _MAX_PHASES = 10_000
 
 
@@ -85,7 +89,7 @@ class Master:
                  stop_conditions: Iterable[StopCondition] = (),
                  observers: Iterable[Observer] = (), rollback: str | bool = "auto",
                  max_halvings: int = 10, source: str | None = None,
-                 order: Sequence[str] | None = None):
+                 order: Sequence[str] | None = None, step_convention: str = "nominal"):
         self.source = source or system.source
         src = self.source
         if isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step) \
@@ -117,6 +121,11 @@ class Master:
         self.n_ticks = int(math.floor(n + 1e-9))
         self.stop_time = self.time_of(self.n_ticks)
         self.algorithm = algorithm
+        if step_convention not in STEP_CONVENTIONS:
+            raise ConfigError(f"step_convention must be one of {', '.join(STEP_CONVENTIONS)}, "
+                              f"got {step_convention!r}", source=src,
+                              field="system.step_convention")
+        self.step_convention = step_convention
         self.observers = list(observers)
         self.stop_conditions = list(stop_conditions)
         self.max_halvings = int(max_halvings)
@@ -231,12 +240,11 @@ class Master:
 
         def plan(phase: int | None):
             due = [e for e in self._entries if phase is None or phase % e.k == 0]
-            steps = [(e.unit.do_step, e.plain, e.scaled, self.step_of(e.k), e.name)
-                     for e in due]
+            steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
             due_names = {e.name for e in due}
             updates = [(entries[n].unit.update_outputs, entries[n].plain, entries[n].scaled, n)
                        for n in update_order if n in due_names]
-            return steps, updates, [e.unit for e in due]
+            return steps, updates, [e.unit for e in due], tuple(sorted({e.k for e in due}))
 
         if self._period:
             self._plans = [plan(p) for p in range(self._period)]
@@ -244,20 +252,15 @@ class Master:
             self._plans = []
         self._plan_all = plan(None)
 
-    def _plan_for(self, tick: int):
-        if self._period:
-            return self._plans[tick % self._period]
-        return self._plan_manual(tick)
-
     def _plan_manual(self, tick: int):
         # multiples whose least common multiple is too large for a phase table
         due = [e for e in self._entries if tick % e.k == 0]
-        steps = [(e.unit.do_step, e.plain, e.scaled, self.step_of(e.k), e.name) for e in due]
+        steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
         names = {e.name for e in due}
         by = {e.name: e for e in self._entries}
         updates = [(by[n].unit.update_outputs, by[n].plain, by[n].scaled, n)
                    for n in self._update_units if n in names]
-        return steps, updates, [e.unit for e in due]
+        return steps, updates, [e.unit for e in due], tuple(sorted({e.k for e in due}))
 
     # ---------------------------------------------------------------- events
     def _apply_events(self, events: list[Event]) -> None:
@@ -321,7 +324,7 @@ class Master:
         # consistent outputs at t0: transfer everything, refresh feed-through outputs
         if 0 in self._events:
             self._apply_events(self._events.pop(0))
-        steps, updates, _ = self._plan_all
+        steps, updates, _, _ = self._plan_all
         for _, plain, scaled, _, _ in steps:
             _transfer(plain, scaled)
         self._refresh(updates, t0)
@@ -342,9 +345,10 @@ class Master:
                 raise SimulationError(f"update_outputs failed: {type(exc).__name__}: {exc}",
                                       unit=name, time=t) from exc
 
-    def _advance(self, steps, t: float, H: float, a: float, b: float) -> str | None:
-        """Step every entry over the fraction [a, a + b) of its macro step. Returns the
-        name of a unit that discarded, or None."""
+    def _advance(self, steps, t: float, hk: dict, a: float, b: float) -> str | None:
+        """Step every entry over the fraction [a, a + b) of its macro step; ``hk[k]`` is the
+        length [s] of a macro step of ``k`` base steps from ``t``. Returns the name of a
+        unit that discarded, or None."""
         name = ""
         try:
             if self.algorithm == "jacobi":
@@ -354,25 +358,27 @@ class Master:
                     for sv, si, dv, di, g, o in scaled:
                         dv[di] = sv[si] * g + o
                 if a == 0.0 and b == 1.0:
-                    for do_step, _, _, kh, name in steps:
-                        if do_step(t, kh) is False:
+                    for do_step, _, _, k, name in steps:
+                        if do_step(t, hk[k]) is False:
                             return name
                 else:
-                    for do_step, _, _, kh, name in steps:
+                    for do_step, _, _, k, name in steps:
+                        kh = hk[k]
                         if do_step(t + a * kh, b * kh) is False:
                             return name
             elif a == 0.0 and b == 1.0:
-                for do_step, plain, scaled, kh, name in steps:
+                for do_step, plain, scaled, k, name in steps:
                     for sv, si, dv, di in plain:
                         dv[di] = sv[si]
                     if scaled:
                         for sv, si, dv, di, g, o in scaled:
                             dv[di] = sv[si] * g + o
-                    if do_step(t, kh) is False:
+                    if do_step(t, hk[k]) is False:
                         return name
             else:
-                for do_step, plain, scaled, kh, name in steps:
+                for do_step, plain, scaled, k, name in steps:
                     _transfer(plain, scaled)
+                    kh = hk[k]
                     if do_step(t + a * kh, b * kh) is False:
                         return name
         except SimulationError:
@@ -382,10 +388,11 @@ class Master:
                                   time=t) from exc
         return None
 
-    def _step_with_rollback(self, steps, units, t: float, H: float, a: float, b: float,
+    def _step_with_rollback(self, steps, units, t: float, hk: dict, a: float, b: float,
                             depth: int) -> None:
         states = [u.get_state() for u in units] if self.rollback else None
-        bad = self._advance(steps, t, H, a, b)
+        bad = self._advance(steps, t, hk, a, b)
+        H = min(hk.values())
         if bad is None:
             self.unit_steps += len(steps)
             return
@@ -401,8 +408,8 @@ class Master:
         for u, s in zip(units, states):
             u.set_state(s)
         half = b * 0.5
-        self._step_with_rollback(steps, units, t, H, a, half, depth + 1)
-        self._step_with_rollback(steps, units, t, H, a + half, half, depth + 1)
+        self._step_with_rollback(steps, units, t, hk, a, half, depth + 1)
+        self._step_with_rollback(steps, units, t, hk, a + half, half, depth + 1)
 
     def run(self) -> RunInfo:
         """Initialize (if needed), run to ``stop_time`` or a stop condition, terminate."""
@@ -421,17 +428,25 @@ class Master:
             rollback = self.rollback
             plans, period = self._plans, self._period
             t0_ns, h_ns = self.start_ns, self.step_ns
+            endpoint = self.step_convention == "endpoint"
+            nominal = {k: self.step_of(k) for k in {e.k for e in self._entries}}
             n = self.tick
             while stopped_by is None and n < n_end:
                 if n in events:
                     self._apply_events(events[n])
                     plans, period = self._plans, self._period
-                steps, updates, units = plans[n % period] if period else self._plan_manual(n)
+                steps, updates, units, ks = plans[n % period] if period else \
+                    self._plan_manual(n)
                 t = (t0_ns + n * h_ns) / 1e9
-                if rollback:
-                    self._step_with_rollback(steps, units, t, H, 0.0, 1.0, 0)
+                t_next = (t0_ns + (n + 1) * h_ns) / 1e9
+                if endpoint:
+                    hk = {k: (t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks}
                 else:
-                    bad = self._advance(steps, t, H, 0.0, 1.0)
+                    hk = nominal
+                if rollback:
+                    self._step_with_rollback(steps, units, t, hk, 0.0, 1.0, 0)
+                else:
+                    bad = self._advance(steps, t, hk, 0.0, 1.0)
                     if bad is not None:
                         self.rejected_steps += 1
                         raise SimulationError(
@@ -441,7 +456,7 @@ class Master:
                     self.unit_steps += len(steps)
                 n += 1
                 self.tick = n
-                t = (t0_ns + n * h_ns) / 1e9
+                t = t_next
                 if updates:
                     self._refresh(updates, t)
                 for ob in observers:

@@ -10,6 +10,7 @@ the verification layer and are kept in ``Scenario.raw``)::
       start_time: 0.0            # [s], optional
       algorithm: gauss-seidel    # or jacobi
       rollback: auto             # auto | true | false
+      step_convention: nominal   # or endpoint: h = t_next - t (libcosim's convention)
       units:
         m1: {type: oisi.lib.oscillator, parameters: {m: 1.0}}
         m2: {fmu: relative/or/absolute/path.fmu, step_multiple: 2, parameters: {k: 10.0}}
@@ -44,7 +45,7 @@ from .variables import Causality
 
 SYSTEM_KEYS = {"step", "stop_time", "start_time", "algorithm", "rollback", "max_halvings",
                "units", "connections", "record", "record_every", "events", "stop_when",
-               "order"}
+               "order", "step_convention"}
 UNIT_KEYS = {"type", "fmu", "step_multiple", "parameters"}
 
 
@@ -265,7 +266,7 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
     master = Master(system, step=step, stop_time=t_stop, start_time=t0, algorithm=algo,
                     events=events, stop_conditions=stops, observers=[rec] + list(observers or []),
                     rollback=rollback, max_halvings=sysm.get("max_halvings", 10), source=src,
-                    order=order)
+                    order=order, step_convention=sysm.get("step_convention", "nominal"))
     return master, rec
 
 

@@ -37,8 +37,9 @@ def test_scenario_with_every_unit_as_fmu_gives_the_native_signals(scenario, stop
 
 
 @pytest.mark.slow
-def test_compliant_docking_with_every_unit_as_fmu_gives_the_native_signals():
-    path = ROOT / "scenarios" / "dock_compliant.yml"
+@pytest.mark.parametrize("scenario", ["dock_compliant.yml", "dock_impedance.yml"])
+def test_arm_docking_with_every_unit_as_fmu_gives_the_native_signals(scenario):
+    path = ROOT / "scenarios" / scenario
     native = simulate(str(path))
     fmu = simulate(str(path), backend="fmu")
     assert max_relative_difference(native, fmu) <= 1e-9

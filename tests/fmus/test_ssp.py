@@ -14,7 +14,7 @@ from oisi_verif.fmus.ssp import NS, export_ssp, load_ssp_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCK = ROOT / "scenarios" / "interface_docking_trial.yml"
-STOP = 0.5  # first 100 steps; over the whole 2 s the gap grows to ~1e-5 (docs/fmus.md)
+STOP = 0.5  # first 100 steps with the engine's nominal step lengths
 
 
 @pytest.fixture(scope="module")
@@ -58,5 +58,26 @@ def test_exported_ssp_runs_in_libcosim_like_the_engines_jacobi_run(dock_ssp):
         x = np.asarray(eng.signals[k], float)[1:n + 1]
         # relative to the signal's range; signals that stay at rounding noise (|x| < 1e-9
         # in SI) are compared to 1e-9
+        scale = max(np.abs(x).max(), 1e-9)
+        assert np.max(np.abs(x - sig[k][1:])) / scale <= 1e-6, k
+
+
+def test_the_whole_trial_in_libcosim_equals_the_engine_with_libcosims_step_convention(dock_ssp):
+    """libcosim passes h = t_next - t (as doubles); the engine does so with
+    ``step_convention: endpoint``. Then the two runs agree to the last bit over the whole
+    2 s trial, through the contact phase, where the nominal convention drifts to ~1e-5
+    (the approach unit's pose at t + h differs by an ulp and friction amplifies it)."""
+    pytest.importorskip("libcosimpy")
+    from oisi_verif.cosim.scenario import load_scenario
+    from oisi_verif.fmus.libcosim_run import run_ssp_in_libcosim
+    scn = load_scenario(DOCK)
+    scn.raw["system"]["step_convention"] = "endpoint"
+    eng = simulate(scn, algorithm="jacobi")
+    reals = [k for k in eng.signals if k not in ("contact.contact.count", "contact.docked")]
+    n = int(round(2.0 / 0.005))
+    _, sig, _ = run_ssp_in_libcosim(dock_ssp, reals, 0.005, n)
+    assert np.abs(np.asarray(eng.signals["contact.contact.wrench.fz"])).max() > 10.0
+    for k in reals:
+        x = np.asarray(eng.signals[k], float)[1:n + 1]
         scale = max(np.abs(x).max(), 1e-9)
         assert np.max(np.abs(x - sig[k][1:])) / scale <= 1e-6, k
