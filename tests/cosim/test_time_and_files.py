@@ -96,5 +96,5 @@ def test_a_binding_across_dimensions_is_refused():
     from oisi_verif.errors import ConfigError
     raw = {"parameters": {"r_mm": {"value": 10.0, "unit": "mm", "to": ["u.v0"]}},
            "system": {"units": {"u": {"type": "oisi.lib.oscillator"}}}}
-    with pytest.raises(ConfigError, match="cannot convert m to m/s"):
+    with pytest.raises(ConfigError, match="cannot convert mm to m/s"):
         parse_parameters(raw, "<test>").overrides({})
