@@ -89,7 +89,8 @@ class Master:
                  stop_conditions: Iterable[StopCondition] = (),
                  observers: Iterable[Observer] = (), rollback: str | bool = "auto",
                  max_halvings: int = 10, source: str | None = None,
-                 order: Sequence[str] | None = None, step_convention: str = "nominal"):
+                 order: Sequence[str] | None = None, step_convention: str = "nominal",
+                 max_wall_time: float | None = None):
         self.source = source or system.source
         src = self.source
         if isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step) \
@@ -126,6 +127,12 @@ class Master:
                               f"got {step_convention!r}", source=src,
                               field="system.step_convention")
         self.step_convention = step_convention
+        if max_wall_time is not None and not (isinstance(max_wall_time, (int, float))
+                                              and not isinstance(max_wall_time, bool)
+                                              and max_wall_time > 0):
+            raise ConfigError(f"max_wall_time_s must be a positive number, got {max_wall_time!r}",
+                              source=src, field="system.max_wall_time_s")
+        self.max_wall_time = max_wall_time
         self.observers = list(observers)
         self.stop_conditions = list(stop_conditions)
         self.max_halvings = int(max_halvings)
@@ -430,6 +437,7 @@ class Master:
             t0_ns, h_ns = self.start_ns, self.step_ns
             endpoint = self.step_convention == "endpoint"
             nominal = {k: self.step_of(k) for k in {e.k for e in self._entries}}
+            deadline = (wall0 + self.max_wall_time) if self.max_wall_time else None
             n = self.tick
             while stopped_by is None and n < n_end:
                 if n in events:
@@ -463,6 +471,10 @@ class Master:
                     ob.observe(n, t)
                 if stop_sources:
                     stopped_by = self._check_stop()
+                if deadline is not None and not n & 1023 and _time.perf_counter() > deadline:
+                    raise SimulationError(
+                        f"wall-clock limit of {self.max_wall_time:g} s exceeded at tick {n} "
+                        f"(a hung or far too slow run)", time=t)
         except BaseException as exc:  # keep what was computed; report the error
             error = exc
         finally:

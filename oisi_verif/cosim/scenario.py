@@ -11,6 +11,7 @@ the verification layer and are kept in ``Scenario.raw``)::
       algorithm: gauss-seidel    # or jacobi
       rollback: auto             # auto | true | false
       step_convention: nominal   # or endpoint: h = t_next - t (libcosim's convention)
+      max_wall_time_s: 600       # optional: a run still going after this is an error
       units:
         m1: {type: oisi.lib.oscillator, parameters: {m: 1.0}}
         m2: {fmu: relative/or/absolute/path.fmu, step_multiple: 2, parameters: {k: 10.0}}
@@ -45,7 +46,7 @@ from .variables import Causality
 
 SYSTEM_KEYS = {"step", "stop_time", "start_time", "algorithm", "rollback", "max_halvings",
                "units", "connections", "record", "record_every", "events", "stop_when",
-               "order", "step_convention"}
+               "order", "step_convention", "max_wall_time_s"}
 UNIT_KEYS = {"type", "fmu", "step_multiple", "parameters"}
 
 
@@ -266,7 +267,8 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
     master = Master(system, step=step, stop_time=t_stop, start_time=t0, algorithm=algo,
                     events=events, stop_conditions=stops, observers=[rec] + list(observers or []),
                     rollback=rollback, max_halvings=sysm.get("max_halvings", 10), source=src,
-                    order=order, step_convention=sysm.get("step_convention", "nominal"))
+                    order=order, step_convention=sysm.get("step_convention", "nominal"),
+                    max_wall_time=sysm.get("max_wall_time_s"))
     return master, rec
 
 

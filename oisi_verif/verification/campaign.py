@@ -147,7 +147,8 @@ class Campaign:
     def __init__(self, requirements: Sequence[Requirement], scenarios_dir: Path, *,
                  profile: Profile, seed: int, executor, store: RunStore,
                  overrides: Mapping[str, Any] | None = None,
-                 progress: Callable[[str, int], None] | None = None, backend: str = "native"):
+                 progress: Callable[[str, int], None] | None = None, backend: str = "native",
+                 run_timeout_s: float | None = None):
         self.requirements = list(requirements)
         self.by_uid = {r.uid: r for r in self.requirements}
         self.scenarios_dir = Path(scenarios_dir)
@@ -157,6 +158,7 @@ class Campaign:
         self.store = store
         self.overrides = dict(overrides or {})
         self.backend = backend
+        self.run_timeout_s = run_timeout_s
         self.progress = progress or (lambda what, n: None)
         self.results: dict[str, dict] = {}
         self.executed = 0
@@ -190,7 +192,7 @@ class Campaign:
         if not prepared(scenario)[1].seed_to:
             seed = 0
         return Task(scenario, dict(point), seed, step_scale, self.overrides,
-                    backend=self.backend)
+                    backend=self.backend, timeout_s=self.run_timeout_s)
 
     def evaluate(self, req: Requirement, tasks: Sequence[Task]) -> list[dict]:
         """Run tasks (reusing stored runs), store each, return results in task order."""

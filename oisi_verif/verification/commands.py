@@ -62,6 +62,9 @@ def add_commands(sub) -> None:
     p.add_argument("--mcap", choices=["all", "failures", "none"], default="failures",
                    help="which runs to log as MCAP (evidence layer)")
     p.add_argument("--no-report", action="store_true", help="write results.json only")
+    p.add_argument("--run-timeout", type=float, default=600.0, metavar="S",
+                   help="wall-clock limit of one run; a run still going is an ERROR run "
+                        "(default 600 s)")
     p.add_argument("--backend", choices=["native", "fmu"], default="native",
                    help="run the units natively or each as its FMU (oisi_verif.fmus)")
     p.set_defaults(func=cmd_verify)
@@ -93,6 +96,9 @@ def cmd_verify(args) -> int:
                                   source="<cli>", field="--req")
         reqs = [r for r in reqs if r.uid in args.req]
     overrides = parse_sets(args.set)
+    if not args.run_timeout > 0:
+        raise ConfigError("expected a positive number of seconds", source="<cli>",
+                          field="--run-timeout")
     if args.jobs is not None and args.jobs < 1:
         raise ConfigError("expected a positive number", source="<cli>", field="--jobs")
     profile = PROFILES[args.profile]
@@ -130,7 +136,7 @@ def cmd_verify(args) -> int:
 
         campaign = Campaign(reqs, scn_dir, profile=profile, seed=args.seed, executor=executor,
                             store=store, overrides=overrides, progress=progress,
-                            backend=args.backend)
+                            backend=args.backend, run_timeout_s=args.run_timeout)
         try:
             results = campaign.run()
         finally:

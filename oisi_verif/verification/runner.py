@@ -38,6 +38,7 @@ class Task:
     overrides: Mapping[str, Any] = field(default_factory=dict)  # campaign-wide --set values
     metrics: tuple[str, ...] = ()       # which metrics to compute (empty: all)
     backend: str = "native"             # "fmu": every unit runs as its FMU
+    timeout_s: float | None = None      # wall-clock limit of the run (not part of its key)
 
     def key(self) -> str:
         """Stable identity of the run (content of the scenario file included)."""
@@ -123,9 +124,14 @@ def run_task(task: Task) -> dict:
         values.update(task.point)
         values["seed"] = task.seed
         raw = scn.raw
-        if task.step_scale != 1.0:
+        if task.timeout_s and not scn.raw["system"].get("max_wall_time_s"):
             import copy
             raw = copy.deepcopy(scn.raw)
+            raw["system"]["max_wall_time_s"] = task.timeout_s
+            scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
+        if task.step_scale != 1.0:
+            import copy
+            raw = copy.deepcopy(raw)
             # Units at the base step (the continuous physics) get the finer step; units
             # with a step multiple are sampled-data units at a design rate (sensors,
             # controllers, cameras) and keep their rate.

@@ -205,3 +205,12 @@ def test_record_decimation_keeps_every_nth_point():
     spec["system"]["record_every"] = 10
     res = simulate(spec)
     assert len(res.time) == 201 and res.time[1] == pytest.approx(0.01)
+
+
+def test_a_run_past_its_wall_clock_limit_is_a_simulation_error_with_its_partial_record():
+    spec = {"name": "long", "system": {"step": 1e-3, "stop_time": 1e5, "max_wall_time_s": 0.05,
+                                       "units": {"u": {"type": "test.step_logger"}},
+                                       "record": ["u.y"]}}
+    with pytest.raises(SimulationError, match="wall-clock limit of 0.05 s") as exc:
+        simulate(spec)
+    assert 0 < len(exc.value.result.time) < 1e8
