@@ -119,7 +119,9 @@ class Vector(_Decl):
 
     ``Vector(Causality.OUTPUT, "tool.pos", ("x", "y", "z"), unit="m")`` declares
     ``tool.pos.x``, ``tool.pos.y`` and ``tool.pos.z`` with contiguous indices.
-    ``start`` is a scalar (same for all) or a sequence of the same length.
+    ``start`` is a scalar (same for all) or a sequence of the same length; ``unit`` is one
+    unit for all, a sequence (one per component) or a block form such as ``"N|N.m"`` for
+    a wrench (fx, fy, fz in N; tx, ty, tz in N.m).
     """
 
     def __init__(self, causality: Causality | str, prefix: str, components: Sequence[str],
@@ -149,11 +151,28 @@ class Vector(_Decl):
     def width(self) -> int:
         return len(self.components)
 
+    def component_units(self) -> list[str]:
+        """One unit per component: ``unit`` as a sequence, a block form ``"N|N.m"`` (the
+        components split evenly: forces then torques), or one unit for all."""
+        n = len(self.components)
+        u = self.unit
+        if isinstance(u, (list, tuple)):
+            if len(u) != n:
+                raise ValueError(f"Vector {self.name}: {len(u)} units for {n} components")
+            return [str(x) for x in u]
+        if "|" in u:
+            parts = u.split("|")
+            if n % len(parts):
+                raise ValueError(f"Vector {self.name}: unit '{u}' does not split {n} components")
+            block = n // len(parts)
+            return [parts[k // block] for k in range(n)]
+        return [u] * n
+
     def variables(self) -> list[Variable]:
         out = []
-        for c, s in zip(self.components, self.starts):
+        for c, s, unit in zip(self.components, self.starts, self.component_units()):
             n = f"{self.name}.{c}"
-            out.append(Variable(n, self.causality, self.type, self.unit,
+            out.append(Variable(n, self.causality, self.type, unit,
                                 None if self.required
                                 else coerce(Variable(n, self.causality, self.type), s),
                                 f"{self.description} ({c})" if self.description else "",
