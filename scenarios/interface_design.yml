@@ -24,3 +24,9 @@ metrics:
   m_active_kg:    {fn: final, signal: design.m_active, unit: kg}
   m_passive_kg:   {fn: final, signal: design.m_passive, unit: kg}
   m_lightweight_kg: {fn: final, signal: design.m_lightweight, unit: kg}
+  # sensitivities of eq (2) (automatic differentiation, oisi_verif/interface/casadi_model.py)
+  dr_a_dR_o:      {fn: final, signal: design.dr_a_dR_o}
+  dr_a_dR_i:      {fn: final, signal: design.dr_a_dR_i}
+  dr_a_dH:        {fn: final, signal: design.dr_a_dH}
+  dr_a_dh:        {fn: final, signal: design.dr_a_dh}
+  dr_a_dbeta_mm_per_deg: {fn: final, signal: design.dr_a_dbeta, unit: mm/deg}

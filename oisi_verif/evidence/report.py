@@ -258,12 +258,33 @@ def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
     return figs, notes
 
 
-def _case(c: Mapping[str, Any] | None, unit: str) -> dict | None:
+def _case(c: Mapping[str, Any] | None, unit: str,
+          runs: Mapping[str, dict] | None = None) -> dict | None:
     if not c:
         return None
+    run = (runs or {}).get(c.get("run") or "") or {}
+    units = run.get("metric_units") or {}
+    metrics = [(k, fmt(v, units.get(k, "")))
+               for k, v in sorted((run.get("metrics") or {}).items())]
     return {"parameters": c.get("parameters") or {}, "value": fmt(c.get("value"), unit),
             "margin": fmt(c.get("margin"), unit), "seed": c.get("seed"),
-            "replay": c.get("replay"), "first_failure": c.get("first_failure")}
+            "replay": c.get("replay"), "first_failure": c.get("first_failure"),
+            "metrics": metrics}
+
+
+def _runs_by_key(out: Path) -> dict[str, dict]:
+    """Finished runs of the campaign (``runs.jsonl``), for the metrics of a case."""
+    import json
+    path = out / "runs.jsonl"
+    runs: dict[str, dict] = {}
+    if path.exists():
+        for line in path.read_text().splitlines():
+            try:
+                r = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            runs[r.get("key", "")] = r
+    return runs
 
 
 def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = None
@@ -275,6 +296,7 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
     ev = evidence_of(out, doc)
     sdir = Path(scenarios_dir) if scenarios_dir else None
     uids = {r["uid"] for r in doc["requirements"]}
+    runs = _runs_by_key(out)
     sections = []
     for r in doc["requirements"]:
         unit = r.get("unit") or ""
@@ -284,8 +306,8 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
             "r": r, "unit": unit, "figures": figs, "notes": notes,
             "value": fmt(r.get("value"), unit), "margin": fmt(r.get("margin"), unit),
             "threshold": fmt(r.get("threshold"), unit),
-            "worst": _case(r.get("worst_case"), unit),
-            "counter": _case(r.get("counterexample"), unit),
+            "worst": _case(r.get("worst_case"), unit, runs),
+            "counter": _case(r.get("counterexample"), unit, runs),
             "space": scenario_space(_scenario_path(r.get("scenario"), r, out, sdir)),
             "evidence": ev[r["uid"]],
             "diagnostics": (r.get("diagnostics") or [])[:12],

@@ -41,6 +41,12 @@ class DesignRecord(Unit):
     m_active = Output(0.0, unit="kg", description="active interface mass (design record)")
     m_passive = Output(0.0, unit="kg", description="passive interface mass (design record)")
     m_lightweight = Output(0.0, unit="kg", description="lightweight mass (design record)")
+    # sensitivities of eq (2) by automatic differentiation (CasADi), at this design
+    dr_a_dR_o = Output(0.0, unit="m/m", description="d r_a / d R_o")
+    dr_a_dR_i = Output(0.0, unit="m/m", description="d r_a / d R_i")
+    dr_a_dH = Output(0.0, unit="m/m", description="d r_a / d H")
+    dr_a_dh = Output(0.0, unit="m/m", description="d r_a / d h")
+    dr_a_dbeta = Output(0.0, unit="m/rad", description="d r_a / d beta")
     feedthrough = {}
     state_attributes = ()
 
@@ -56,6 +62,10 @@ class DesignRecord(Unit):
         self.height = self.height_active
         self.m_active, self.m_passive = self.mass_active, self.mass_passive
         self.m_lightweight = self.mass_lightweight
+        from .casadi_model import sensitivities
+        sens = sensitivities(self._design)["r_a"]
+        self.dr_a_dR_o, self.dr_a_dR_i = sens["R_o"], sens["R_i"]
+        self.dr_a_dH, self.dr_a_dh, self.dr_a_dbeta = sens["H"], sens["h"], sens["beta"]
 
     def do_step(self, t, h):
         return True
