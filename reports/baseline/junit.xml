@@ -1,6 +1,6 @@
 <?xml version='1.0' encoding='utf-8'?>
-<testsuites name="oisi-verif" tests="21" failures="3" errors="0" time="56.329">
-  <testsuite name="oisi-verif requirements" tests="21" failures="3" errors="0" skipped="0" time="56.329" timestamp="2026-12-13T22:18:57+00:00">
+<testsuites name="oisi-verif" tests="21" failures="3" errors="0" time="56.915">
+  <testsuite name="oisi-verif requirements" tests="21" failures="3" errors="0" skipped="0" time="56.915" timestamp="2026-12-13T22:26:40+00:00">
     <properties>
       <property name="profile" value="ci" />
       <property name="seed" value="0" />
@@ -9,7 +9,7 @@
       <property name="workers" value="2" />
       <property name="runs_executed" value="279" />
     </properties>
-    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.018">
+    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.044">
       <properties>
         <property name="uid" value="OISI-001" />
         <property name="verdict" value="PASS" />
@@ -29,7 +29,7 @@
 value: r_a_mm &gt;= 27 mm: value 27.9037624841619 mm, margin 0.9037624841618985 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="2.111">
+    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="2.104">
       <properties>
         <property name="uid" value="OISI-002" />
         <property name="verdict" value="PASS" />
@@ -69,7 +69,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_passive.yml --json --s
 value: r_b_mm &gt;= 17 mm: value 17.5 mm, margin 0.5 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="1.227">
+    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="1.216">
       <properties>
         <property name="uid" value="OISI-004" />
         <property name="verdict" value="FAIL" />
@@ -91,7 +91,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json
 extent: inscribed_radius_mm &gt;= 17 mm: value 4.39453125 mm, margin -12.60546875 mm over 77 runs
 replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json --set offset_mm=4.5703125 --set offset_dir_deg=45.0 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="0.732">
+    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="0.737">
       <properties>
         <property name="uid" value="OISI-005" />
         <property name="verdict" value="PASS" />
@@ -111,7 +111,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json
 extent: yaw_tolerance_deg &gt;= 12 deg: value 24.78515625 deg, margin 12.78515625 deg over 23 runs
 replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --set yaw_deg=24.78515625 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="13.688">
+    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="13.881">
       <properties>
         <property name="uid" value="OISI-006" />
         <property name="verdict" value="PASS" />
@@ -132,7 +132,7 @@ paired_ratio: peak_fz_N &gt;= 20 %: value 73.40413275971099 %, margin 53.4041327
 replay: oisi-verif simulate scenarios/dock_compliant.yml --json --set x_error_mm=10.0 --set y_error_mm=0.0 --set yaw_error_deg=0.0 --set seed=468537337
 1 pair(s) with a zero reference metric left out (ratio undefined), e.g. {'x_error_mm': 0.0, 'y_error_mm': 0.0, 'yaw_error_deg': 0.0}</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.498">
+    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.476">
       <properties>
         <property name="uid" value="OISI-007" />
         <property name="verdict" value="PASS" />
@@ -292,7 +292,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: height_mm &lt;= 86 mm: value 86.0 mm, margin 0.0 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="5.993">
+    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="6.094">
       <properties>
         <property name="uid" value="OISI-015" />
         <property name="verdict" value="FAIL" />
@@ -368,7 +368,7 @@ replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed
 value: phase_margin_deg &gt;= 45 deg: value 54.589937906961666 deg, margin 9.589937906961666 deg over 1 runs
 replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="18.558">
+    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="18.736">
       <properties>
         <property name="uid" value="OISI-020" />
         <property name="verdict" value="PASS" />
@@ -388,7 +388,7 @@ replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed
 forall: reached &gt;= 1 1: value 1.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="4.281">
+    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="4.322">
       <properties>
         <property name="uid" value="OISI-021" />
         <property name="verdict" value="PASS" />
@@ -408,7 +408,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_
 forall: min_clearance_m &gt;= 0 m: value 0.037262557001845664 m, margin 0.037262557001845664 m over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 --set warehouse_yaw_deg=0.2804881925948179 --set warehouse_y_m=3.70534836800509 --set warehouse_x_m=5.82544320493682 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="4.473">
+    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="4.499">
       <properties>
         <property name="uid" value="OISI-022" />
         <property name="verdict" value="PASS" />
@@ -428,7 +428,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 
 forall: min_attached &gt;= 3 1: value 3.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="4.363">
+    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="4.417">
       <properties>
         <property name="uid" value="OISI-023" />
         <property name="verdict" value="PASS" />
