@@ -258,6 +258,31 @@ def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
     return figs, notes
 
 
+#: metrics named like a derivative (``dr_a_dR_o``, ``dr_a_dbeta_mm_per_deg``) are design
+#: sensitivities: plotted as bars beside the worst case that computed them
+_SENSITIVITY = __import__("re").compile(r"^d[A-Za-z0-9]+(?:_[A-Za-z0-9]+)*_d[A-Za-z]")
+
+
+def _sensitivity_figures(req: Mapping[str, Any], runs: Mapping[str, dict]) -> list[dict]:
+    import base64
+    run = runs.get((req.get("worst_case") or {}).get("run") or "") or {}
+    sens = {k: v for k, v in (run.get("metrics") or {}).items() if _SENSITIVITY.match(k)}
+    if not sens:
+        return []
+    units = run.get("metric_units") or {}
+    labelled = {f"{k} [{units.get(k, '') or '1'}]": v for k, v in sorted(sens.items())}
+    try:
+        png = plots.bars_figure(f"{req['uid']}: design sensitivities at the worst case",
+                                labelled, "", None)
+    except Exception as exc:  # a broken figure must not cost the report
+        log.warning("%s: sensitivity figure failed: %s", req.get("uid"), exc)
+        return []
+    if not png:
+        return []
+    return [{"png": base64.b64encode(png).decode(), "caption":
+             "Design sensitivities (automatic differentiation) at the worst case", "note": ""}]
+
+
 def _case(c: Mapping[str, Any] | None, unit: str,
           runs: Mapping[str, dict] | None = None) -> dict | None:
     if not c:
@@ -301,6 +326,7 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
     for r in doc["requirements"]:
         unit = r.get("unit") or ""
         figs, notes = _figures(r, doc, ev[r["uid"]], out)
+        figs += _sensitivity_figures(r, runs)
         r = {**REQUIREMENT_DEFAULTS, **{k: v for k, v in r.items() if v is not None}}
         sections.append({
             "r": r, "unit": unit, "figures": figs, "notes": notes,
