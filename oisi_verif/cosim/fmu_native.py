@@ -113,15 +113,9 @@ def _load(typingctx, addr, k):
     return types.int64(_t64, _t64), codegen
 
 
-# Called from Python through numba's dispatcher (three scalars: cheaper than a ctypes
-# call), holding the GIL like any C extension (pythonfmu FMUs re-enter it safely).
-@njit(types.int32(types.int64, types.float64, types.float64), cache=True)
-def step(p, t, h):
-    """Set the inputs, doStep from ``t`` [s] over ``h`` [s], get the outputs; see the codes."""
-    inst = _load(p, P_INSTANCE)
-    if inst == 0:
-        return NO_INSTANCE
-    fmi3 = _load(p, P_VERSION) == 3
+@njit(types.int32(types.int64, types.int64, types.boolean), cache=True)
+def _set_inputs(p, inst, fmi3):
+    """One Set call for all inputs; 0, or 100 + the FMI status of a failure."""
     n_in = _load(p, P_IN_N)
     if n_in > 0:
         if fmi3:
@@ -131,6 +125,36 @@ def step(p, t, h):
             st = _call4(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES))
         if st > 1:
             return 100 + st
+    return 0
+
+
+@njit(types.int32(types.int64, types.int64, types.boolean), cache=True)
+def _get_outputs(p, inst, fmi3):
+    """One Get call for all outputs; 0, or 300 + the FMI status of a failure."""
+    n_out = _load(p, P_OUT_N)
+    if n_out > 0:
+        if fmi3:
+            st = _call5(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES),
+                        _load(p, P_OUT_NVALUES))
+        else:
+            st = _call4(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES))
+        if st > 1:
+            return 300 + st
+    return 0
+
+
+# Called from Python through numba's dispatcher (three scalars: cheaper than a ctypes
+# call), holding the GIL like any C extension (pythonfmu FMUs re-enter it safely).
+@njit(types.int32(types.int64, types.float64, types.float64), cache=True)
+def step(p, t, h):
+    """Set the inputs, doStep from ``t`` [s] over ``h`` [s], get the outputs; see the codes."""
+    inst = _load(p, P_INSTANCE)
+    if inst == 0:
+        return NO_INSTANCE
+    fmi3 = _load(p, P_VERSION) == 3
+    code = _set_inputs(p, inst, fmi3)
+    if code:
+        return code
     if fmi3:
         flags = _load(p, P_FLAGS)
         st = _step3(_load(p, P_STEP), inst, t, h, _load(p, P_NO_PRIOR), flags, flags + 1,
@@ -147,16 +171,7 @@ def step(p, t, h):
             return DISCARDED
         if st > 1:
             return 200 + st
-    n_out = _load(p, P_OUT_N)
-    if n_out > 0:
-        if fmi3:
-            st = _call5(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES),
-                        _load(p, P_OUT_NVALUES))
-        else:
-            st = _call4(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES))
-        if st > 1:
-            return 300 + st
-    return 0
+    return _get_outputs(p, inst, fmi3)
 
 
 @njit(types.int32(types.int64), cache=True)
@@ -166,22 +181,7 @@ def refresh(p):
     if inst == 0:
         return NO_INSTANCE
     fmi3 = _load(p, P_VERSION) == 3
-    n_in = _load(p, P_IN_N)
-    if n_in > 0:
-        if fmi3:
-            st = _call5(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES),
-                        _load(p, P_IN_NVALUES))
-        else:
-            st = _call4(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES))
-        if st > 1:
-            return 100 + st
-    n_out = _load(p, P_OUT_N)
-    if n_out > 0:
-        if fmi3:
-            st = _call5(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES),
-                        _load(p, P_OUT_NVALUES))
-        else:
-            st = _call4(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES))
-        if st > 1:
-            return 300 + st
-    return 0
+    code = _set_inputs(p, inst, fmi3)
+    if code:
+        return code
+    return _get_outputs(p, inst, fmi3)
