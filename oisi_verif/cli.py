@@ -77,10 +77,10 @@ def cmd_simulate(args) -> int:
     else:
         scenario = str(path)
     overrides = parse_sets(args.set)
-    record = _metric_record(scenario)
     try:
         res = simulate(scenario, overrides=overrides, stop_time=args.stop_time,
-                       algorithm=args.algorithm, backend=args.backend, record=record)
+                       algorithm=args.algorithm, backend=args.backend,
+                       extra_record=_metric_signals(scenario))
     except SimulationError as exc:
         partial = getattr(exc, "result", None)
         if args.csv and partial is not None:
@@ -107,13 +107,13 @@ def cmd_simulate(args) -> int:
     return 0
 
 
-def _metric_record(scenario):
-    """The scenario's record list extended by the signals its metrics need (or None)."""
+def _metric_signals(scenario) -> list[str]:
+    """The signals the scenario's metrics read, if the verification layer is there."""
     try:
         mod = importlib.import_module("oisi_verif.verification.runner")
     except ModuleNotFoundError:
-        return None
-    return mod.record_list_with_metrics(scenario)
+        return []
+    return mod.metric_signals(scenario)
 
 
 def _metrics_for(scenario, res):

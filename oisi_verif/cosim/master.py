@@ -38,7 +38,7 @@ import logging
 import math
 import time as _time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Iterable, Sequence
 
 from ..errors import ConfigError, SimulationError
 from .events import EVENT_KINDS, Event, StopCondition
@@ -187,7 +187,7 @@ class Master:
             raise ConfigError(f"event kind must be one of {', '.join(EVENT_KINDS)}",
                               source=src, field=ev.field)
         if ev.tick < 0 or ev.tick > self.n_ticks:
-            raise ConfigError(f"event time is outside [start_time, stop_time]", source=src,
+            raise ConfigError("event time is outside [start_time, stop_time]", source=src,
                               field=ev.field)
         u, i = self.system.resolve(ev.target, field=ev.field)
         var = u.variables[i]
@@ -237,6 +237,7 @@ class Master:
                 ent.scaled.append((su.v, si, du.v, di, c.gain, off))
         self._connected = connected
         self._entries = [entries[n] for n in self._order]
+        self._by_name = entries
         multiples = sorted({e.k for e in self._entries})
         period = 1
         for k in multiples:
@@ -264,7 +265,7 @@ class Master:
         due = [e for e in self._entries if tick % e.k == 0]
         steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
         names = {e.name for e in due}
-        by = {e.name: e for e in self._entries}
+        by = self._by_name
         updates = [(by[n].unit.update_outputs, by[n].plain, by[n].scaled, n)
                    for n in self._update_units if n in names]
         return steps, updates, [e.unit for e in due], tuple(sorted({e.k for e in due}))
@@ -427,7 +428,6 @@ class Master:
             if not self._initialized:
                 self.initialize()
             stopped_by = self._check_stop()
-            H = self.step
             n_end = self.n_ticks
             observers = self.observers
             events = self._events

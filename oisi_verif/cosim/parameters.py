@@ -30,8 +30,6 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-import numpy as np
-
 from ..errors import ConfigError
 from ..quantities import factor, to_si
 from .registry import get_unit_class

@@ -235,8 +235,12 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
 def build_master(scn: Scenario, system: System, *, stop_time: float | None = None,
                  algorithm: str | None = None, record: list[str] | None = None,
                  record_every: int | None = None,
-                 observers: list[Observer] | None = None) -> tuple[Master, Recorder]:
-    """The master for a scenario's system, with its recorder as the first observer."""
+                 observers: list[Observer] | None = None,
+                 extra_record: list[str] = ()) -> tuple[Master, Recorder]:
+    """The master for a scenario's system, with its recorder as the first observer.
+
+    ``record`` replaces the scenario's record list; ``extra_record`` adds signals to
+    whichever list applies (the signals a metric needs, say)."""
     src = scn.source
     sysm = scn.system_spec
     step = float(sysm["step"])
@@ -250,6 +254,7 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
     events = _events(sysm.get("events") or [], step, t0, src)
     stops = _stops(sysm.get("stop_when"), src)
     names = record if record is not None else _record_list(sysm.get("record"), system, src)
+    names = list(names) + [n for n in dict.fromkeys(extra_record) if n not in names]
     every = record_every if record_every is not None else sysm.get("record_every", 1)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ConfigError(f"expected a positive integer, got {every!r}", source=src,
@@ -294,7 +299,7 @@ def _record_list(spec: Any, system: System, src: str) -> list[str]:
     for k, name in enumerate(spec):
         if name.endswith(".*"):  # every output of one unit
             un = name[:-2]
-            u, _ = (system.entries.get(un), None)
+            u = system.entries.get(un)
             if u is None:
                 raise ConfigError(f"unknown unit '{un}'", source=src, field=f"system.record[{k}]")
             out += [f"{un}.{v.name}" for v in u.unit.variables_of(Causality.OUTPUT)]

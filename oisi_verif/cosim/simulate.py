@@ -57,7 +57,8 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
             overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
             algorithm: str | None = None, record: list[str] | None = None,
             record_every: int | None = None, observers: list[Observer] | None = None,
-            backend: str = "native", strict: bool = True) -> tuple[Scenario, Master, Recorder]:
+            backend: str = "native", strict: bool = True,
+            extra_record: list[str] = ()) -> tuple[Scenario, Master, Recorder]:
     """Load, override, build and validate; return the scenario, master and recorder.
 
     ``overrides`` holds ``unit.param`` values (SI) and named scenario parameters
@@ -68,7 +69,8 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
     scn = apply_overrides(scn, resolve_overrides(scn, overrides or {}, strict=strict))
     system = build_system(scn, backend=backend)
     master, rec = build_master(scn, system, stop_time=stop_time, algorithm=algorithm,
-                               record=record, record_every=record_every, observers=observers)
+                               record=record, record_every=record_every, observers=observers,
+                               extra_record=extra_record)
     return scn, master, rec
 
 
@@ -101,11 +103,15 @@ def simulate(scenario: str | Path | Mapping | Scenario, *,
              overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
              algorithm: str | None = None, record: list[str] | None = None,
              record_every: int | None = None, observers: list[Observer] | None = None,
-             backend: str = "native", strict: bool = True) -> SimulationResult:
-    """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals."""
+             backend: str = "native", strict: bool = True,
+             extra_record: list[str] = ()) -> SimulationResult:
+    """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals.
+
+    ``record`` replaces the scenario's record list, ``extra_record`` adds to it."""
     scn, master, rec = prepare(scenario, overrides=overrides, stop_time=stop_time,
                                algorithm=algorithm, record=record, record_every=record_every,
-                               observers=observers, backend=backend, strict=strict)
+                               observers=observers, backend=backend, strict=strict,
+                               extra_record=extra_record)
     params = {f"{n}.{k}": v for n, e in master.system.entries.items()
               for k, v in e.parameters.items()}
     units = {}

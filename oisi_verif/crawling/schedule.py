@@ -47,7 +47,7 @@ class GaitSchedule:
     def __init__(self, spec: CrawlSpec, gait: Gait | None, start, model: CrawlerModel):
         self.spec = spec
         self.model = model
-        truss, timing = spec.truss, spec.timing
+        timing = spec.timing
         self._q = model.neutral()
         steps = gait.steps if gait is not None else ()
         # the centre before every step, to look ahead over each branch's stance

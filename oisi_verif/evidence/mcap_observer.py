@@ -53,7 +53,7 @@ from mcap.writer import CompressionType, Writer
 from ..cosim.observers import Observer
 from ..cosim.variables import Causality, VarType
 from ..errors import ConfigError
-from . import scene as _scene
+from ..cosim import scene as _scene
 from .schemas import (FRAME_TRANSFORM, SCENE_UPDATE, dumps, events_schema,
                       frame_transform_schema, scene_update_schema)
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 import json
 import logging
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -174,29 +174,21 @@ def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str
     return cases
 
 
-def _record_list(scenario: str) -> list[str]:
-    """The signals the scenario's metrics read: recorded as in the campaign's runner, so
-    a divergence check trips exactly where it tripped in the campaign."""
-    from ..verification.runner import prepared
-    _, _, metrics = prepared(scenario)
-    return sorted({s for m in metrics.values() for s in m.signals()})
-
-
 def log_case(case: Case, out_dir: str | Path, *, decimation: int = 1) -> dict[str, Any]:
     """Run one case with a ``McapObserver``; never raises for a failing run."""
     from ..cosim.simulate import simulate
     mdir = Path(out_dir) / MCAP_DIR
     path = mdir / case.file_name
     meta = dict(case.metadata)
-    from ..verification.runner import replay_command
-    meta["replay"] = replay_command(case.uid, case.scenario, case.point, case.seed,
+    from ..verification.runner import campaign_record, replay_command
+    meta["replay"] = replay_command(case.scenario, case.point, case.seed,
                                     case.overrides)
     obs = McapObserver(path, metadata=meta, attachments=case.attachments,
                        decimation=decimation)
     status, error = "ok", None
     try:
         simulate(case.scenario, overrides={**case.overrides, **case.point, "seed": case.seed},
-                 record=_record_list(case.scenario), observers=[obs], strict=False)
+                 record=campaign_record(case.scenario), observers=[obs], strict=False)
     except Exception as exc:  # the failure is evidence too: it is in the file
         status, error = "error", f"{type(exc).__name__}: {exc}"
         log.info("%s %s: run failed: %s", case.uid, case.kind, error)

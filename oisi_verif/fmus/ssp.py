@@ -20,7 +20,6 @@ resolved to unit parameters (``simulate``'s nominal run), in SI units.
 
 from __future__ import annotations
 
-import shutil
 import tempfile
 import xml.etree.ElementTree as ET
 import zipfile

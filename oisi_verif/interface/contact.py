@@ -469,7 +469,6 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
     n_done = 0
     h_nom = h
     while t_done < t_total - 1e-12 * t_total:
-        step = n_done
         h = min(h_nom, t_total - t_done)
         for i in range(3):
             for j in range(3):

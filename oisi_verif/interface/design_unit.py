@@ -9,8 +9,6 @@ inspection* (sizes and masses) through the same campaign machinery as a test.
 
 from __future__ import annotations
 
-import math
-
 from ..cosim.registry import register_unit
 from ..cosim.unit import Output, Parameter, Unit
 from .design import ACTIVE, LIGHTWEIGHT, PASSIVE, GuideRingDesign, TABLE_III

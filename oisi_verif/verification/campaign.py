@@ -29,7 +29,6 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import math
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -187,10 +186,6 @@ class Campaign:
 
     def task(self, scenario: str, point: Mapping[str, Any], seed: int,
              step_scale: float = 1.0) -> Task:
-        # a scenario without random inputs (no seed_to) ignores the seed: using 0 lets
-        # requirements on the same scenario share their runs
-        if not prepared(scenario)[1].seed_to:
-            seed = 0
         return Task(scenario, dict(point), seed, step_scale, self.overrides,
                     backend=self.backend, timeout_s=self.run_timeout_s)
 
@@ -345,7 +340,7 @@ class Campaign:
             shown = str(path)
         return {"parameters": dict(point), "value": value, "margin": margin, "seed": seed,
                 "run": key,
-                "replay": replay_command(req.uid, shown, point, seed, self.overrides)}
+                "replay": replay_command(shown, point, seed, self.overrides)}
 
     def _errors(self, runs) -> list[str]:
         return [f"run {r['key']} {r['point']}: {r['error']}" for r in runs if r["status"] != "ok"]
@@ -570,7 +565,7 @@ class Campaign:
     # extent ------------------------------------------------------------------
     def _verify_extent(self, req):
         path = self._primary(req)
-        _, space, metrics = prepared(path)
+        _, space, _ = prepared(path)
         c = req.criterion
         ext = c.extent
         b = self.budget(req)
@@ -634,12 +629,7 @@ class Campaign:
         boundary = [lo[i] for i in range(len(rays))]
         k = int(np.argmin(boundary))
         value = boundary[k] * to_req
-        errors = sum(1 for r in runs_all if r["status"] != "ok")
-        diag = self._errors(runs_all)
         censored = all(lo[i] >= r_max for i in range(len(rays)))
-        if censored:
-            diag.append(f"every ray succeeded up to the end of the searched range "
-                        f"({r_max:g} {rdim.unit}): the extent is at least this")
         wpt = point(rays[k], boundary[k])
         margin = c.margin(value)
         worst = self._case(req, req.scenario, wpt, self.run_seed(req, wpt), value, margin)
@@ -649,7 +639,6 @@ class Campaign:
                                 for (a, s), bnd in zip(rays, boundary)],
                    "angle_unit": adim.unit if adim else None,
                    "radius_unit": c.unit, "resolution": resolution * to_req, "rays": len(rays)}
-        n_runs = len(runs_all)
         counter = None
         # property search inside the required disk: every point there must succeed
         need_r = c.threshold / to_req
@@ -662,8 +651,7 @@ class Campaign:
                     return None
                 r_here = abs(pt[rdim.name]) * to_req
                 return (r_here, 1.0 if got[0] else -(c.threshold - r_here) - 1e-9)
-            found, extra = self._search(req, space, margin_of, start=None, restrict=restrict)
-            n_runs = len(runs_all)
+            found, _ = self._search(req, space, margin_of, start=None, restrict=restrict)
             if found is not None:
                 r_fail = abs(found["point"][rdim.name]) * to_req
                 counter = self._case(req, req.scenario, found["point"],
@@ -672,14 +660,19 @@ class Campaign:
                 if r_fail < value:
                     value, margin = r_fail, c.margin(r_fail)
                     worst = counter
+        # counted over the bisection and the search alike
         errors = sum(1 for r in runs_all if r["status"] != "ok")
+        diag = self._errors(runs_all)
+        if censored:
+            diag.append(f"every ray succeeded up to the end of the searched range "
+                        f"({r_max:g} {rdim.unit}): the extent is at least this")
         failed = not c.satisfied(margin)
         verdict = self._verdict(req, margin, errors, failed and errors == 0)
         if failed and counter is None:
             counter = self._case(req, req.scenario, fail_pt, self.run_seed(req, fail_pt),
                                  abs(fail_pt[rdim.name]) * to_req, margin)
-        return self._result(req, verdict, value, margin, n_runs, worst=worst, counter=counter,
-                            errors=errors, diagnostics=diag, details=details)
+        return self._result(req, verdict, value, margin, len(runs_all), worst=worst,
+                            counter=counter, errors=errors, diagnostics=diag, details=details)
 
     # convergence ---------------------------------------------------------------
     def _verify_convergence(self, req):

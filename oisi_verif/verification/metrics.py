@@ -20,7 +20,7 @@ holds no sample (``.inf`` makes "never valid" fail an upper bound).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
 import numpy as np

@@ -14,14 +14,14 @@ import logging
 import math
 import time
 import traceback
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Mapping
 
 from ..cosim.scenario import Scenario, load_scenario
 from ..errors import OisiError
-from .metrics import compute, parse_metrics
+from .metrics import parse_metrics
 from ..cosim.parameters import parse_parameters as parse_space
 
 log = logging.getLogger(__name__)
@@ -78,37 +78,18 @@ def prepared(path: str):
     return _prepared(str(p), p.stat().st_mtime)
 
 
-from ..cosim.parameters import split_overrides  # noqa: E402  (re-exported)
+def campaign_record(path: str) -> list[str]:
+    """What a campaign run records: the signals its metrics read, sorted. The evidence
+    layer re-runs cases with the same list, so a divergence check trips where it did."""
+    _, _, metrics = prepared(path)
+    return sorted({s for m in metrics.values() for s in m.signals()})
 
 
-def record_list_with_metrics(scenario) -> list[str] | None:
-    """The scenario's record list plus the signals its metrics read (for ``simulate``)."""
+def metric_signals(scenario) -> list[str]:
+    """The signals the scenario's metrics read (to record beside its own list)."""
     scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     metrics = parse_metrics(scn.raw.get("metrics"), scn.source)
-    if not metrics:
-        return None
-    rec = scn.system_spec.get("record")
-    base = list(rec) if isinstance(rec, list) else []
-    if rec is None:
-        return None if not metrics else _outputs_plus(scn, metrics)
-    for m in metrics.values():
-        for s in m.signals():
-            if s not in base:
-                base.append(s)
-    return base
-
-
-def _outputs_plus(scn, metrics):
-    from ..cosim.scenario import build_system
-    from ..cosim.variables import Causality
-    system = build_system(scn)
-    names = [f"{n}.{v.name}" for n, e in system.entries.items()
-             for v in e.unit.variables_of(Causality.OUTPUT)]
-    for m in metrics.values():
-        for s in m.signals():
-            if s not in names:
-                names.append(s)
-    return names
+    return list(dict.fromkeys(s for m in metrics.values() for s in m.signals()))
 
 
 def run_task(task: Task) -> dict:
@@ -141,7 +122,7 @@ def run_task(task: Task) -> dict:
                 if k > 1:
                     spec["step_multiple"] = max(1, int(round(k / task.step_scale)))
             scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
-        record = sorted({s for m in metrics.values() for s in m.signals()})
+        record = campaign_record(task.scenario)
         res = simulate(scn, overrides=values, record=record, strict=False,
                        backend=task.backend)
         from .metrics import compute_all
@@ -164,7 +145,7 @@ def run_task(task: Task) -> dict:
                 "wall_time_s": time.perf_counter() - t0}
 
 
-def replay_command(req_uid: str, scenario: str, point: Mapping[str, Any], seed: int,
+def replay_command(scenario: str, point: Mapping[str, Any], seed: int,
                    overrides: Mapping[str, Any] | None = None) -> str:
     """The shell command that re-runs one point of a campaign."""
     sets = {**(overrides or {}), **point}

@@ -175,5 +175,3 @@ class KinematicEndEffector(Unit):
         self.quat = R_to_quat(T[:3, :3], ref=self.quat)
         return True
 
-
-from . import pbvs as _pbvs  # noqa: E402,F401  (registers oisi.vision.pbvs)

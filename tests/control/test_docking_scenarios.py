@@ -73,9 +73,9 @@ def test_monitor_boxcar_average_and_contact_latch():
 def test_both_controllers_dock_at_the_papers_10_mm_x_error(path):
     from oisi_verif.cosim.simulate import simulate
     from oisi_verif.verification.metrics import evaluate_scenario_metrics
-    from oisi_verif.verification.runner import record_list_with_metrics
+    from oisi_verif.verification.runner import metric_signals
     scn = load_scenario(path)
-    res = simulate(scn, record=record_list_with_metrics(scn))
+    res = simulate(scn, extra_record=metric_signals(scn))
     m = evaluate_scenario_metrics(scn, res)
     assert m["docked"] == 1.0
     assert m["time_to_dock_s"] < 12.0
