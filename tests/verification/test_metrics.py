@@ -47,3 +47,23 @@ def test_a_unit_of_another_dimension_is_an_error():
 def test_all_of_with_an_unknown_metric_is_an_error():
     with pytest.raises(ConfigError, match="unknown metric"):
         run({"ok": {"fn": "all_of", "conditions": ["nope"]}})
+
+
+def test_simulate_records_the_scenarios_list_and_the_signals_its_metrics_need(tmp_path, capsys):
+    import json
+
+    import yaml
+
+    from oisi_verif.cli import main
+    spec = {"name": "m", "system": {"step": 0.01, "stop_time": 0.1, "record": "outputs",
+                                    "units": {"a": {"type": "oisi.lib.oscillator",
+                                                    "parameters": {"k": 4.0, "x0": 0.1}},
+                                              "mon": {"type": "oisi.lib.norm_monitor"}},
+                                    "connections": [{"from": "a.x", "to": "mon.u1"}]},
+            "metrics": {"x0_mm": {"fn": "initial", "signal": "a.x", "unit": "mm"}}}
+    p = tmp_path / "s.yml"
+    p.write_text(yaml.safe_dump(spec))
+    assert main(["simulate", str(p), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {"a.x", "a.xd", "a.f_c", "mon.norm", "mon.peak", "mon.ok"} <= set(out["final"])
+    assert out["metrics"]["x0_mm"] == pytest.approx(100.0)
