@@ -33,7 +33,7 @@ sys.path.insert(0, str(ROOT))
 from oisi_verif.cosim.scenario import load_scenario  # noqa: E402
 from oisi_verif.cosim.simulate import prepare, simulate  # noqa: E402
 from oisi_verif.verification.metrics import evaluate_scenario_metrics  # noqa: E402
-from oisi_verif.verification.runner import record_list_with_metrics  # noqa: E402
+from oisi_verif.verification.runner import metric_signals  # noqa: E402
 
 SCENARIOS = {c: ROOT / "scenarios" / f"dock_{c}.yml" for c in ("compliant", "impedance")}
 FIGS = ROOT / "docs" / "figures"
@@ -63,9 +63,9 @@ def run_case(ctrl: str, overrides: dict | None = None, step: float | None = None
     if step is not None or integrator is not None:
         raw = _with_step(scn.raw, step or float(scn.raw["system"]["step"]), integrator)
         scn = load_scenario(raw, source=str(SCENARIOS[ctrl]), base_dir=ROOT / "scenarios")
-    record = list(dict.fromkeys(record_list_with_metrics(scn) + list(record_extra)))
-    t0, c0 = time.perf_counter(), time.process_time()
-    res = simulate(scn, overrides=overrides, record=record)
+        t0, c0 = time.perf_counter(), time.process_time()
+    res = simulate(scn, overrides=overrides,
+                   extra_record=list(dict.fromkeys(metric_signals(scn) + list(record_extra))))
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     from oisi_verif.cosim.scenario import apply_overrides
     metrics = evaluate_scenario_metrics(apply_overrides(scn, overrides), res)

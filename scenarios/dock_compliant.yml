@@ -26,7 +26,7 @@ space:
 seed_to: [ft.seed]
 
 system:
-  step: 0.0005               # arm and contact; sensor, controller, monitor at 1 kHz
+  step: 0.001                # 1 kHz: the KUKA's control cycle; the contact substeps at 0.5 ms
   stop_time: 12.0
   algorithm: gauss-seidel
   # no rollback: only the contact unit may discard a step (on a floating-point error);
@@ -34,7 +34,9 @@ system:
   # state at every step (+70 % run time).
   rollback: false
   # contact first (takes the mount pose at the step start and moves it along its
-  # twist), then the arm (with the contact's new wrench), the sensor, the controller
+  # twist), then the arm (with the contact's new wrench, corrected within the step for
+  # the arm's own motion through the mount stiffness and damping: implicit coupling,
+  # docs/arm-and-control.md), the sensor, the controller
   order: [contact, arm, ft, ctrl, mon]
   units:
     arm: {type: oisi.arm.iiwa,
@@ -42,10 +44,10 @@ system:
                        integrator: euler, n_substeps: 1, compute_acc: false, q0.a1: 0.0,
                        q0.a2: 0.3979, q0.a3: 0.0, q0.a4: -1.426, q0.a5: 0.0, q0.a6: 1.3176,
                        q0.a7: 0.785398163}}
-    ft: {type: oisi.arm.ft_sensor, step_multiple: 2,
+    ft: {type: oisi.arm.ft_sensor, period: 0.001,
          parameters: {input_kind: transmitted, tare_delay: 0.15, tare_samples: 100, seed: 1,
                        noise_force: 0.05, noise_torque: 0.002, filter_order: 2, cutoff: 200.0}}
-    ctrl: {type: oisi.control.compliant, step_multiple: 2,
+    ctrl: {type: oisi.control.compliant, period: 0.001,
            parameters: {target.pos.x: 0.55, target.pos.y: 0.0, target.pos.z: 0.3, yaw: 0.785398163,
                        t_start: 0.3, T1: 0.5, d_standoff: 0.035, v_feed: 0.01, t_acc: 0.1, q0.a1: 0.0,
                        q0.a2: 0.3979, q0.a3: 0.0, q0.a4: -1.426, q0.a5: 0.0, q0.a6: 1.3176,
@@ -55,7 +57,7 @@ system:
                        counterpart.pos.y: 0.0, counterpart.pos.z: 0.3, gravity.z: -9.81, mu: 0.2,
                        substep: 0.0005, k_lat: 150000.0, k_ax: 1000000.0, k_tilt: 2000.0,
                        k_yaw: 100.0, c_lat: 232.0, c_ax: 600.0, c_tilt: 1.5, c_yaw: 0.2}}
-    mon: {type: oisi.control.docking_monitor, step_multiple: 2,
+    mon: {type: oisi.control.docking_monitor, period: 0.001,
           parameters: {window: 0.05}}
   connections:
     - {from: arm.q.a1, to: ctrl.q.a1}
@@ -91,6 +93,18 @@ system:
     - {from: contact.mount.wrench.tx, to: arm.wrench_ext.tx}
     - {from: contact.mount.wrench.ty, to: arm.wrench_ext.ty}
     - {from: contact.mount.wrench.tz, to: arm.wrench_ext.tz}
+    - {from: contact.mount.stiffness.fx, to: arm.wrench_ext.stiffness.fx}
+    - {from: contact.mount.stiffness.fy, to: arm.wrench_ext.stiffness.fy}
+    - {from: contact.mount.stiffness.fz, to: arm.wrench_ext.stiffness.fz}
+    - {from: contact.mount.stiffness.tx, to: arm.wrench_ext.stiffness.tx}
+    - {from: contact.mount.stiffness.ty, to: arm.wrench_ext.stiffness.ty}
+    - {from: contact.mount.stiffness.tz, to: arm.wrench_ext.stiffness.tz}
+    - {from: contact.mount.damping.fx, to: arm.wrench_ext.damping.fx}
+    - {from: contact.mount.damping.fy, to: arm.wrench_ext.damping.fy}
+    - {from: contact.mount.damping.fz, to: arm.wrench_ext.damping.fz}
+    - {from: contact.mount.damping.tx, to: arm.wrench_ext.damping.tx}
+    - {from: contact.mount.damping.ty, to: arm.wrench_ext.damping.ty}
+    - {from: contact.mount.damping.tz, to: arm.wrench_ext.damping.tz}
     - {from: contact.mount.wrench.fx, to: ft.wrench_c.fx}
     - {from: contact.mount.wrench.fy, to: ft.wrench_c.fy}
     - {from: contact.mount.wrench.fz, to: ft.wrench_c.fz}

@@ -5,12 +5,15 @@ Equation of motion (Featherstone's articulated-body algorithm, ``pinocchio.aba``
     M(q) ddq + C(q, dq) dq + g(q) = tau - b dq + J_tool(q)^T W_ext
 
 with ``b`` the viscous joint damping [N m s/rad] and ``W_ext`` the external wrench at the
-tool origin in world axes (``LOCAL_WORLD_ALIGNED``). The wrench is handed to ``aba`` as a
-force on joint 7, moved from the tool origin to the joint-7 origin and rotated into the
-joint-7 frame.
+tool origin in world axes (``LOCAL_WORLD_ALIGNED``).
 
 Integration, per substep of the co-simulation step (``n_substeps`` equal substeps):
 classical Runge-Kutta 4 (default) or semi-implicit Euler (``dq += h ddq; q += h dq``).
+RK4 evaluates ddq with ``pinocchio.aba``, the wrench handed over as a force on joint 7
+(moved from the tool origin to the joint-7 origin, rotated into the joint-7 frame).
+Semi-implicit Euler solves M ddq = tau - b dq - nle + J^T W_ext with ``pinocchio.crba``,
+``nonLinearEffects`` and the tool Jacobian, which also admits the wrench's stiffness and
+damping implicitly (interface-Jacobian coupling, :meth:`ArmDynamics.step_euler`).
 RK4 costs four ``aba`` per substep but its energy error is O(h^4): one 1-ms substep
 conserves the energy of the free arm to ~1e-6 over 2 s, where semi-implicit Euler (no
 secular drift, bounded O(h) error) needs 0.125-ms substeps for 0.05 %. Both are stable for
@@ -29,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .kernels import (euler_update, joint7_force, joint_stops, joint_torque, over_mask,
+from .kernels import (arm_unit_substep, euler_substep, joint7_force, joint_stops, joint_torque, over_mask,
                       rk4_combine, rk_stage)
 from .model import ArmModel
 
@@ -79,6 +82,18 @@ class StepReport:
     stop_mask: int = 0
     overspeed_mask: int = 0
 
+    def add(self, masks: int, n_substeps: int) -> None:
+        """Account for a step from the masks of ``ArmDynamics.step_euler`` (the count of
+        substeps is an upper bound: the masks are OR-ed over the substeps)."""
+        sat, stop, over = masks & 0xFF, (masks >> 8) & 0xFF, (masks >> 16) & 0xFF
+        if sat:
+            self.saturated += n_substeps
+            self.saturated_mask |= sat
+        if stop:
+            self.at_stop += n_substeps
+            self.stop_mask |= stop
+        self.overspeed_mask |= over
+
 
 class ArmDynamics:
     """Stateless stepper over one :class:`ArmModel` (owns a Pinocchio ``Data``).
@@ -121,6 +136,10 @@ class ArmDynamics:
         self._tau_s = np.zeros(n)
         self._tmp = tuple(np.zeros(n) for _ in range(4))
         self._f7buf = np.zeros(6)
+        self._js = np.zeros((6, n))
+        self._A = np.zeros((n, n))
+        self._e, self._u = np.zeros(6), np.zeros(6)
+        self.set_servo(None)
 
     def gravity_torque(self, q: np.ndarray) -> np.ndarray:
         """g(q) [N m] for this model's gravity."""
@@ -153,7 +172,7 @@ class ArmDynamics:
              wrench: np.ndarray, R_tool: np.ndarray, tau_cmd: np.ndarray | None = None,
              servo: JointServo | None = None, q_d: np.ndarray | None = None,
              report: StepReport | None = None, integrator: str = "rk4",
-             wrench_offset: float = 0.0
+             wrench_offset: float = 0.0, coupling: tuple[np.ndarray, np.ndarray] | None = None
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Advance (q, dq) by ``h`` [s]; returns (q, dq, ddq, tau applied), the last two at
         the start of the last substep.
@@ -165,9 +184,23 @@ class ArmDynamics:
         :meth:`tool_kinematics`). ``wrench_offset`` [m]: the wrench's reduction point is
         that far along the tool z from the tool origin (0: the tool origin).
         ``integrator``: ``"rk4"`` (classical Runge-Kutta) or ``"euler"`` (semi-implicit
-        Euler), per substep. The arithmetic between the Pinocchio calls runs in compiled
-        kernels (:mod:`oisi_verif.arm.kernels`).
+        Euler, through :meth:`step_euler`), per substep. The arithmetic between the
+        Pinocchio calls runs in compiled kernels (:mod:`oisi_verif.arm.kernels`).
+
+        ``coupling = (k, c)``: the wrench's stiffness [N/m, N m/rad] and damping
+        [N s/m, N m s/rad] with respect to the motion of its reduction point, diagonal in
+        the tool axes (fx, fy, fz, tx, ty, tz order). The wrench is then the value for the
+        end of the step assuming the reduction point moves on at its step-start twist,
+        corrected within the step for the arm's own departure from that motion, implicitly
+        (:func:`~oisi_verif.arm.kernels.euler_substep`; semi-implicit Euler only).
+        This is interface-Jacobian coupling: a stiff spring between the arm and a unit
+        stepped beside it stays stable at steps where the held wrench would not.
         """
+        if integrator == "euler":
+            return self._step_euler_report(q, dq, h, n_substeps, wrench, R_tool, tau_cmd,
+                                           servo, q_d, report, wrench_offset, coupling)
+        if coupling is not None:
+            raise ValueError("wrench coupling needs the semi-implicit Euler integrator")
         hs = h / n_substeps
         # The wrench is set once per step in the joint-7 frame: over one step (1 ms) that
         # frame turns by omega h < 1e-3 rad, an error far below the wrench's own accuracy.
@@ -181,22 +214,18 @@ class ArmDynamics:
         tmp = self._tmp
         ddq = None
         for _ in range(n_substeps):
-            if integrator == "rk4":
-                qs, v2, v3, v4 = tmp
-                a1 = acc(q, dq, tau_cmd, servo, q_d, report, tau).copy()
-                ddq = a1
-                rk_stage(q, dq, dq, a1, 0.5 * hs, qs, v2)
-                a2 = acc(qs, v2, tau_cmd, servo, q_d, report, self._tau_s).copy()
-                rk_stage(q, dq, v2, a2, 0.5 * hs, qs, v3)
-                a3 = acc(qs, v3, tau_cmd, servo, q_d, report, self._tau_s).copy()
-                rk_stage(q, dq, v3, a3, hs, qs, v4)
-                a4 = acc(qs, v4, tau_cmd, servo, q_d, report, self._tau_s)
-                qn, dqn = np.empty_like(q), np.empty_like(q)
-                rk4_combine(q, dq, v2, v3, v4, a1, a2, a3, a4, hs, qn, dqn)
-                q, dq = qn, dqn
-            else:
-                ddq = acc(q, dq, tau_cmd, servo, q_d, report, tau).copy()
-                euler_update(q, dq, ddq, hs)
+            qs, v2, v3, v4 = tmp
+            a1 = acc(q, dq, tau_cmd, servo, q_d, report, tau).copy()
+            ddq = a1
+            rk_stage(q, dq, dq, a1, 0.5 * hs, qs, v2)
+            a2 = acc(qs, v2, tau_cmd, servo, q_d, report, self._tau_s).copy()
+            rk_stage(q, dq, v2, a2, 0.5 * hs, qs, v3)
+            a3 = acc(qs, v3, tau_cmd, servo, q_d, report, self._tau_s).copy()
+            rk_stage(q, dq, v3, a3, hs, qs, v4)
+            a4 = acc(qs, v4, tau_cmd, servo, q_d, report, self._tau_s)
+            qn, dqn = np.empty_like(q), np.empty_like(q)
+            rk4_combine(q, dq, v2, v3, v4, a1, a2, a3, a4, hs, qn, dqn)
+            q, dq = qn, dqn
             mask = joint_stops(q, dq, self.q_min, self.q_max)
             if mask and report is not None:
                 report.at_stop += 1
@@ -204,6 +233,95 @@ class ArmDynamics:
         if report is not None:
             report.overspeed_mask |= over_mask(dq, self.dq_max)
         return q, dq, ddq, tau
+
+    def step_euler(self, q, dq, h, n_substeps, wrench, R_tool, cmd, servo, k_d, c_d,
+                   t_s, tau, ddq, J_tool=None) -> int:
+        """Semi-implicit Euler over ``h`` [s] in ``n_substeps``, in place on ``q``, ``dq``
+        (and ``tau``, ``ddq``: the applied torque and the acceleration of the last
+        substep). ``cmd``: q_d [rad] for the ``servo`` (position mode) or the joint torques
+        [N m] (``servo = None``). ``wrench`` about the point t_s [m] along the tool z,
+        world axes, with stiffness ``k_d`` and damping ``c_d`` (tool-axes diagonals;
+        zeros: held over the step). ``J_tool``: the tool Jacobian at ``q`` if the caller
+        has it. Per substep: Pinocchio's crba, nonLinearEffects, the tool Jacobian and
+        (servo with gravity feed-forward) the gravity torque, then one compiled kernel
+        (:func:`~oisi_verif.arm.kernels.euler_substep`, which states the equations).
+
+        Returns the OR of the kernel's masks: saturated | on a stop << 8 | over the
+        velocity limit (last substep) << 16."""
+        model, data = self.model, self.data
+        hs = h / n_substeps
+        position = servo is not None
+        gff = position and servo.gravity_ff
+        P = self._P_servo if position else self._P_torque
+        e, u = self._e, self._u
+        e[:] = 0.0
+        u[:] = 0.0
+        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        masks = 0
+        for k in range(n_substeps):
+            g = pin.computeGeneralizedGravity(model, data, q) if gff else self._zeros
+            Mu = pin.crba(model, data, q)
+            nle = pin.nonLinearEffects(model, data, q, dq)
+            Jt = (J_tool if k == 0 and J_tool is not None
+                  else pin.computeFrameJacobian(model, data, q, self._tool, lwa))
+            m = euler_substep(q, dq, Mu, nle, g, cmd, position, P, Jt, R_tool, t_s, wrench,
+                              k_d, c_d, hs, e, u, tau, ddq, self._js, self._A)
+            masks = (masks & 0xFFFF) | m
+        return masks
+
+    def step_unit_block(self, x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq,
+                        J_tool) -> int:
+        """``step_euler`` for the arm unit: ``x`` its input block (tau, q_d, wrench_ext and
+        the wrench's stiffness and damping, contiguous), everything else as there. Returns
+        the masks (1 << 24: the state is not finite)."""
+        model, data = self.model, self.data
+        hs = h / n_substeps
+        gff = position and self._gravity_ff
+        P = self._P_servo if position else self._P_torque
+        e, u = self._e, self._u
+        e[:] = 0.0
+        u[:] = 0.0
+        masks = 0
+        for k in range(n_substeps):
+            g = pin.computeGeneralizedGravity(model, data, q) if gff else self._zeros
+            Mu = pin.crba(model, data, q)
+            nle = pin.nonLinearEffects(model, data, q, dq)
+            Jt = (J_tool if k == 0 and J_tool is not None else
+                  pin.computeFrameJacobian(model, data, q, self._tool,
+                                           pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+            m = arm_unit_substep(x, position, q, dq, Mu, nle, g, P, Jt, R_tool, t_s, hs, e,
+                                 u, tau, ddq, self._js, self._A)
+            masks = (masks & 0x100FFFF) | m
+        return masks
+
+    def _step_euler_report(self, q, dq, h, n_substeps, wrench, R_tool, tau_cmd, servo, q_d,
+                           report, t_s, coupling):
+        """``step`` for the Euler integrator, through ``step_euler``."""
+        if servo is not None:
+            self.set_servo(servo)
+        q = np.array(q, dtype=float)
+        dq = np.array(dq, dtype=float)
+        n = q.shape[0]
+        k_d, c_d = coupling if coupling is not None else (np.zeros(6), np.zeros(6))
+        cmd = np.asarray(q_d if servo is not None else tau_cmd, dtype=float)
+        tau, ddq = np.empty(n), np.empty(n)
+        masks = self.step_euler(q, dq, h, n_substeps, np.asarray(wrench, dtype=float),
+                                R_tool, cmd, servo, np.asarray(k_d, dtype=float),
+                                np.asarray(c_d, dtype=float), t_s, tau, ddq)
+        if report is not None:
+            report.add(masks, n_substeps)
+        return q, dq, ddq, tau
+
+    def set_servo(self, servo: JointServo | None) -> None:
+        """Gains and limits of the compiled Euler step (see ``step_euler``)."""
+        n = self.arm.nq
+        lim = np.column_stack([self.tau_max, self.damping, self.q_min, self.q_max,
+                               self.dq_max])
+        z = np.zeros((n, n))
+        self._P_torque = np.ascontiguousarray(np.hstack([z, z, lim]))
+        self._P_servo = (np.ascontiguousarray(np.hstack([servo.kp, servo.kd, lim]))
+                         if servo is not None else None)
+        self._gravity_ff = servo is not None and servo.gravity_ff
 
     def tool_kinematics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray):
         """Tool pose and motion, world-aligned at the tool origin.
@@ -218,6 +336,14 @@ class ArmDynamics:
         twist = pin.getFrameVelocity(model, data, tool, ref).vector
         acc = pin.getFrameClassicalAcceleration(model, data, tool, ref).vector
         return oMf.translation, oMf.rotation, twist, acc
+
+    def tool_placement_jacobian(self, q: np.ndarray):
+        """(p [m], R, J) of the tool at q: J the 6 x n tool Jacobian, world-aligned at the
+        tool origin (twist = J dq)."""
+        model, data, tool = self.model, self.data, self._tool
+        J = pin.computeFrameJacobian(model, data, q, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        oMf = data.oMf[tool]          # placed by computeFrameJacobian
+        return oMf.translation, oMf.rotation, J
 
     def tool_kinematics_pos_vel(self, q: np.ndarray, dq: np.ndarray):
         """(p, R, twist) only: no acceleration pass."""

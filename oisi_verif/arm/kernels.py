@@ -224,6 +224,36 @@ def joint7_force(R, wrench, t_tool, t_s, out):
 
 
 @njit(cache=True)
+def pack_arm_outputs_jac(q, dq, tau, p, R, J, t_s, out):
+    """``pack_arm_outputs`` with the twist J dq from the tool Jacobian (no acceleration)."""
+    twist = np.zeros(6)
+    acc = np.zeros(6)
+    for a in range(6):
+        s = 0.0
+        for j in range(q.shape[0]):
+            s += J[a, j] * dq[j]
+        twist[a] = s
+    pack_arm_outputs(q, dq, tau, p, R, twist, acc, t_s, out)
+
+
+@njit(cache=True)
+def arm_unit_substep(x, position, q, dq, Mu, nle, g, P, Jt, R, t_s, hs, e, u, tau, ddq,
+                     Js, A):
+    """:func:`euler_substep` on the arm unit's input block ``x`` = tau (n), q_d (n),
+    wrench_ext (6), its stiffness (6) and damping (6). Returns the masks of
+    ``euler_substep``, plus 1 << 24 when the new state is not finite."""
+    n = q.shape[0]
+    cmd = x[n:2 * n] if position else x[0:n]
+    m = euler_substep(q, dq, Mu, nle, g, cmd, position, P, Jt, R, t_s, x[2 * n:2 * n + 6],
+                      x[2 * n + 6:2 * n + 12], x[2 * n + 12:2 * n + 18], hs, e, u, tau, ddq,
+                      Js, A)
+    for i in range(n):
+        if not (math.isfinite(q[i]) and math.isfinite(dq[i])):
+            m |= 1 << 24
+    return m
+
+
+@njit(cache=True)
 def pack_arm_outputs(q, dq, tau, p, R, twist, acc, t_s, out):
     """The arm unit's 53 contiguous outputs: q, dq, tau (7 each), tool position (3),
     quaternion w,x,y,z (4), twist (6), acceleration (6), sensor position (3), quaternion
@@ -255,3 +285,150 @@ def pack_arm_outputs(q, dq, tau, p, R, twist, acc, t_s, out):
     out[k + 29] = w0
     out[k + 30] = w1
     out[k + 31] = w2
+
+
+@njit(cache=True)
+def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs, e, u,
+                  tau, ddq, Js, A):
+    """One semi-implicit Euler substep of the arm, in place on q, dq, e, u, tau, ddq.
+
+    Joint torque: ``servo`` -> tau = K_p (q_d - q) - K_d dq + g with q_d = ``cmd``, else
+    tau = ``cmd``; clipped to +/- tau_max; net = tau - b dq (b viscous damping).
+    ``P`` = [K_p | K_d | tau_max, b, q_min, q_max, dq_max] (n x (2n + 5)).
+
+    External wrench W (force [N], moment [N m] about the point s = tool origin + t_s z_tool,
+    world axes) with interface-Jacobian coupling: W is a coupled unit's value for the end
+    of the step with s moving on at its step-start twist, corrected within the step for
+    the arm's departure from that motion with the wrench's stiffness K and damping C
+    (diagonals in the tool axes ``k_d``, ``c_d``; world: blockdiag(R diag R^T))::
+
+        W_{k+1} = W - K_w e_{k+1} - C_w u_{k+1},  u = J_s dq - nu_hat,  e_{k+1} = e_k + hs u_{k+1}
+
+    (u: twist departure, e: pose departure at s, world axes). Implicit in
+    dq_{k+1} = dq_k + hs ddq with G = C_w + hs K_w::
+
+        (M + hs J_s^T G J_s) ddq = net - nle + J_s^T (W - K_w e_k - G u_k)
+
+    M from ``Mu`` (upper triangle as ``pinocchio.crba`` leaves it), nle = C dq + g(q)
+    (``pinocchio.nonLinearEffects``), J_t the tool Jacobian (LOCAL_WORLD_ALIGNED), J_s =
+    [[I, -[r]x], [0, I]] J_t with r = t_s z_tool. With k_d = c_d = 0 this is the explicit
+    step M ddq = net - nle + J_s^T W. Then dq += hs ddq, q += hs dq, inelastic joint
+    stops. ``Js`` (6 x n), ``A`` (n x n): work buffers.
+
+    Returns the bit masks sat | stop << 8 | overspeed << 16 (clipped torques, joints on a
+    stop, joints above dq_max after the substep)."""
+    n = q.shape[0]
+    sat = 0
+    for i in range(n):
+        if servo:
+            s = g[i]
+            for j in range(n):
+                s += P[i, j] * (cmd[j] - q[j]) - P[i, n + j] * dq[j]
+        else:
+            s = cmd[i]
+        tm = P[i, 2 * n]
+        if s > tm:
+            s = tm
+            sat |= 1 << i
+        elif s < -tm:
+            s = -tm
+            sat |= 1 << i
+        tau[i] = s
+    r0, r1, r2 = t_s * R[0, 2], t_s * R[1, 2], t_s * R[2, 2]
+    for j in range(n):
+        wx, wy, wz = Jt[3, j], Jt[4, j], Jt[5, j]
+        Js[0, j] = Jt[0, j] + wy * r2 - wz * r1          # v_s = v + w x r
+        Js[1, j] = Jt[1, j] + wz * r0 - wx * r2
+        Js[2, j] = Jt[2, j] + wx * r1 - wy * r0
+        Js[3, j] = wx
+        Js[4, j] = wy
+        Js[5, j] = wz
+    coupled = False
+    for a in range(6):
+        if k_d[a] != 0.0 or c_d[a] != 0.0:
+            coupled = True
+    Wc = np.empty(6)
+    for a in range(6):
+        Wc[a] = W[a]
+    Gw = np.zeros((6, 6))
+    if coupled:
+        Kw = np.zeros((6, 6))
+        for b in range(2):
+            o = 3 * b
+            for i in range(3):
+                for j in range(3):
+                    kk = 0.0
+                    gg = 0.0
+                    for a in range(3):
+                        ra = R[i, a] * R[j, a]
+                        kk += ra * k_d[o + a]
+                        gg += ra * (c_d[o + a] + hs * k_d[o + a])
+                    Kw[o + i, o + j] = kk
+                    Gw[o + i, o + j] = gg
+        for i in range(6):
+            for j in range(6):
+                Wc[i] -= Kw[i, j] * e[j] + Gw[i, j] * u[j]
+    rhs = np.empty(n)
+    for i in range(n):
+        s = tau[i] - P[i, 2 * n + 1] * dq[i] - nle[i]
+        for a in range(6):
+            s += Js[a, i] * Wc[a]
+        rhs[i] = s
+        for j in range(i, n):
+            acc = 0.0
+            if coupled:
+                for a in range(6):
+                    ga = 0.0
+                    for b in range(6):
+                        ga += Gw[a, b] * Js[b, j]
+                    acc += Js[a, i] * ga
+            A[i, j] = Mu[i, j] + hs * acc
+            A[j, i] = A[i, j]
+    # Cholesky solve (M plus a positive semi-definite term)
+    for j in range(n):
+        s = A[j, j]
+        for k in range(j):
+            s -= A[j, k] * A[j, k]
+        A[j, j] = math.sqrt(s)
+        for i in range(j + 1, n):
+            s = A[i, j]
+            for k in range(j):
+                s -= A[i, k] * A[j, k]
+            A[i, j] = s / A[j, j]
+    for i in range(n):
+        s = rhs[i]
+        for k in range(i):
+            s -= A[i, k] * rhs[k]
+        rhs[i] = s / A[i, i]
+    for i in range(n - 1, -1, -1):
+        s = rhs[i]
+        for k in range(i + 1, n):
+            s -= A[k, i] * rhs[k]
+        rhs[i] = s / A[i, i]
+    stop = 0
+    over = 0
+    for i in range(n):
+        ddq[i] = rhs[i]
+        dq[i] += hs * rhs[i]
+        q[i] += hs * dq[i]
+    if coupled:
+        for a in range(6):
+            s = 0.0
+            for j in range(n):
+                s += Js[a, j] * hs * rhs[j]
+            u[a] += s
+            e[a] += hs * u[a]
+    for i in range(n):
+        if q[i] < P[i, 2 * n + 2]:
+            q[i] = P[i, 2 * n + 2]
+            if dq[i] < 0.0:
+                dq[i] = 0.0
+            stop |= 1 << i
+        elif q[i] > P[i, 2 * n + 3]:
+            q[i] = P[i, 2 * n + 3]
+            if dq[i] > 0.0:
+                dq[i] = 0.0
+            stop |= 1 << i
+        if abs(dq[i]) > P[i, 2 * n + 4]:
+            over |= 1 << i
+    return sat | (stop << 8) | (over << 16)

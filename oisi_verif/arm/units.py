@@ -23,7 +23,7 @@ from ..errors import ConfigError, SimulationError
 from .dynamics import ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams
 from .iiwa14_data import ArmSpec, Cylinder, ToolStack
-from .kernels import pack_arm_outputs
+from .kernels import pack_arm_outputs, pack_arm_outputs_jac
 from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
@@ -57,6 +57,12 @@ class IiwaArm(Unit):
     unconnected ``q_d`` holds its start value (zeros, the arm stretched upright).
 
     The external wrench ``wrench_ext`` acts on the tool, at the tool origin, world axes.
+    When the unit that computes it is a spring on the tool (a contact model's mount), its
+    stiffness and damping (``wrench_ext.stiffness``/``.damping``, diagonal in the tool
+    axes) make the coupling implicit: the wrench is then read as its value at the step end
+    for the tool moving on at its step-start twist, and corrected within the step for the
+    arm's own motion (:meth:`~oisi_verif.arm.dynamics.ArmDynamics.step`, ``coupling``).
+    This needs ``integrator = "euler"``.
     Integration: RK4 (default) or semi-implicit Euler on ``pinocchio.aba``, ``n_substeps``
     substeps per step (see :mod:`oisi_verif.arm.dynamics`).
     Joint stops and torque saturation are counted (``at_stop``, ``saturated``: number
@@ -66,7 +72,7 @@ class IiwaArm(Unit):
 
     type_name = "oisi.arm.iiwa"
     feedthrough = {}
-    state_attributes = ("_q", "_dq", "_ddq", "_tau", "_R", "_saturated", "_at_stop")
+    state_attributes = ("_q", "_dq", "_ddq", "_tau", "_R", "_J", "_saturated", "_at_stop")
 
     mode = Parameter("position", type="string", description="'position' or 'torque'")
     mass_set = Parameter("identified", type="string",
@@ -103,6 +109,13 @@ class IiwaArm(Unit):
                  description="joint position set-point (position mode)")
     wrench_ext = Vector(Causality.INPUT, "wrench_ext", WRENCH, 0.0, unit="N|N.m",
                         description="external wrench on the tool, at tool origin, world axes")
+    wrench_stiffness = Vector(Causality.INPUT, "wrench_ext.stiffness", WRENCH, 0.0,
+                              unit="N/m|N.m/rad", description="stiffness of wrench_ext "
+                              "against the motion of its point, diagonal in tool axes "
+                              "(interface-Jacobian coupling; 0: wrench held)")
+    wrench_damping = Vector(Causality.INPUT, "wrench_ext.damping", WRENCH, 0.0,
+                            unit="N.s/m|N.m.s/rad", description="damping of wrench_ext "
+                            "against the motion of its point, diagonal in tool axes")
 
     q = Vector(Causality.OUTPUT, "q", JOINTS, 0.0, unit="rad", description="joint positions")
     dq = Vector(Causality.OUTPUT, "dq", JOINTS, 0.0, unit="rad/s",
@@ -173,65 +186,100 @@ class IiwaArm(Unit):
         self._out = np.zeros(53)
         self._zero6 = np.zeros(6)
         self._i_q, self._i_w = IiwaArm.q.index, IiwaArm.wrench_ext.index
-        self._i_qd, self._i_tau = IiwaArm.q_d.index, IiwaArm.tau.index
+        self._i_cmd = IiwaArm.q_d.index if self._position else IiwaArm.tau.index
+        self._i_wk, self._i_wc = IiwaArm.wrench_stiffness.index, IiwaArm.wrench_damping.index
         self._i_sat, self._i_stop = IiwaArm.saturated.index, IiwaArm.at_stop.index
-        self._q = self.q0
-        self._dq = self.dq0
+        self._euler = self.integrator == "euler"
+        self._i_in = IiwaArm.tau.index
+        if IiwaArm.wrench_damping.index + 5 - self._i_in != 31:
+            raise AssertionError("arm unit: inputs are not declared contiguously")
+        self._off = self._t_s if self._w_at_sensor else 0.0
+        self.dyn.set_servo(self.servo)
+        self._q = np.array(self.q0, dtype=float)
+        self._dq = np.array(self.dq0, dtype=float)
         self._ddq = np.zeros(7)
         self._tau = np.zeros(7)
-        self._quat = np.zeros(4)
+        self._J = None
         self._saturated = 0
         self._at_stop = 0
         self._publish()
 
     def do_step(self, t, h):
-        rep = StepReport()
         v = self.v
-        iw = self._i_w
-        w = np.array(v[iw:iw + 6])
-        off = self._t_s if self._w_at_sensor else 0.0
-        if self._position:
-            iq = self._i_qd
-            q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
-                                            servo=self.servo, q_d=np.array(v[iq:iq + 7]),
-                                            report=rep, integrator=self.integrator,
-                                            wrench_offset=off)
+        if self._euler:
+            i = self._i_in
+            x = np.array(v[i:i + 32])
+            masks = self.dyn.step_unit_block(x, self._position, self._q, self._dq, h,
+                                             self.n_substeps, self._R, self._off, self._tau,
+                                             self._ddq, self._J)
+            if masks:
+                self._check(masks, t + h)
         else:
-            it = self._i_tau
+            self._step_rk4(t, h)
+        self._publish()
+        return True
+
+    def _check(self, masks: int, t: float) -> None:
+        if masks >> 24:
+            raise SimulationError("arm state is not finite (diverged)", unit=self.name,
+                                  time=t)
+        rep = StepReport()
+        rep.add(masks, self.n_substeps)
+        self._report(rep, t)
+
+    def _step_rk4(self, t, h):
+        v = self.v
+        iw, ik, ic, icmd = self._i_w, self._i_wk, self._i_wc, self._i_cmd
+        w = np.array(v[iw:iw + 6])
+        cmd = np.array(v[icmd:icmd + 7])
+        if any(v[ik:ik + 6]) or any(v[ic:ic + 6]):
+            raise SimulationError("wrench_ext.stiffness/damping are connected: the "
+                                  "implicit coupling needs integrator = 'euler'",
+                                  unit=self.name, time=t)
+        rep = StepReport()
+        if self._position:
             q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
-                                            tau_cmd=np.array(v[it:it + 7]), report=rep,
-                                            integrator=self.integrator, wrench_offset=off)
+                                            servo=self.servo, q_d=cmd, report=rep,
+                                            integrator=self.integrator, wrench_offset=self._off)
+        else:
+            q, dq, ddq, tau = self.dyn.step(self._q, self._dq, h, self.n_substeps, w, self._R,
+                                            tau_cmd=cmd, report=rep,
+                                            integrator=self.integrator, wrench_offset=self._off)
         if not math.isfinite(q @ q + dq @ dq):
             raise SimulationError("arm state is not finite (diverged)", unit=self.name,
                                   time=t + h)
         self._q, self._dq, self._ddq, self._tau = q, dq, ddq, tau
+        if rep.saturated or rep.at_stop or rep.overspeed_mask:
+            self._report(rep, t + h)
+
+    def _report(self, rep: StepReport, t: float) -> None:
         if rep.saturated:
             self._saturated += rep.saturated
             self._warn_once("sat", "joint torque saturated at the data-sheet limit on joints "
-                            f"{_joints(rep.saturated_mask)} (t = {t + h:.4f} s)")
+                            f"{_joints(rep.saturated_mask)} (t = {t:.4f} s)")
         if rep.at_stop:
             self._at_stop += rep.at_stop
             self._warn_once("stop", f"joint(s) {_joints(rep.stop_mask)} on their position "
-                            f"stop (t = {t + h:.4f} s)")
+                            f"stop (t = {t:.4f} s)")
         if rep.overspeed_mask:
             self._warn_once("speed", f"joint(s) {_joints(rep.overspeed_mask)} above the "
-                            f"data-sheet velocity limit (t = {t + h:.4f} s)")
-        self._publish()
-        return True
+                            f"data-sheet velocity limit (t = {t:.4f} s)")
 
     def _publish(self):
         q, dq = self._q, self._dq
+        out = self._out
         if self.compute_acc:
             p, R, twist, acc = self.dyn.tool_kinematics(q, dq, self._ddq)
+            self._J = None
+            pack_arm_outputs(q, dq, self._tau, p, R, twist, acc, self._t_s, out)
         else:
-            p, R, twist = self.dyn.tool_kinematics_pos_vel(q, dq)
-            acc = self._zero6
+            # the tool Jacobian at q gives the twist here and serves the next Euler step
+            p, R, self._J = self.dyn.tool_placement_jacobian(q)
+            pack_arm_outputs_jac(q, dq, self._tau, p, R, self._J, self._t_s, out)
         self._R = R
         # q, dq, tau_applied, tool.pos, tool.quat, tool.twist, tool.acc, sensor.pos,
         # sensor.quat, sensor.twist are declared in this order: one block of 53 values;
         # the sensor frame has the tool's axes, its origin t_s along the tool z
-        out = self._out
-        pack_arm_outputs(q, dq, self._tau, p, R, twist, acc, self._t_s, out)
         i = self._i_q
         v = self.v
         v[i:i + 53] = out.tolist()

@@ -236,6 +236,8 @@ class Master:
             else:
                 ent.scaled.append((su.v, si, du.v, di, c.gain, off))
         self._connected = connected
+        for ent in entries.values():
+            ent.plain = _runs(ent.plain)
         self._entries = [entries[n] for n in self._order]
         self._by_name = entries
         multiples = sorted({e.k for e in self._entries})
@@ -503,6 +505,30 @@ class Master:
             if sc.holds(float(v[i])):
                 return sc.describe()
         return None
+
+
+def _runs(plain: list) -> list:
+    """Plain copies (sv, si, dv, di) merged into slice copies where consecutive source
+    values go to consecutive destinations (vector connections): ``dv[di] = sv[si]``
+    works unchanged with ``slice`` indices, and one slice copy of n values costs about
+    as much as two scalar copies. Each destination is written by one connection, so the
+    order of the copies does not matter."""
+    groups: dict = {}
+    for sv, si, dv, di in plain:
+        groups.setdefault((id(sv), id(dv)), (sv, dv, []))[2].append((si, di))
+    out = []
+    for sv, dv, pairs in groups.values():
+        pairs.sort()
+        start = 0
+        for j in range(1, len(pairs) + 1):
+            if j < len(pairs) and pairs[j][0] == pairs[j - 1][0] + 1 \
+                    and pairs[j][1] == pairs[j - 1][1] + 1:
+                continue
+            (s0, d0), n = pairs[start], j - start
+            out.append((sv, s0, dv, d0) if n == 1 else
+                       (sv, slice(s0, s0 + n), dv, slice(d0, d0 + n)))
+            start = j
+    return out
 
 
 def _transfer(plain, scaled) -> None:

@@ -15,6 +15,8 @@ the verification layer and are kept in ``Scenario.raw``)::
       units:
         m1: {type: oisi.lib.oscillator, parameters: {m: 1.0}}
         m2: {fmu: relative/or/absolute/path.fmu, step_multiple: 2, parameters: {k: 10.0}}
+        ctrl: {type: ..., period: 0.001}   # a sampled-data unit at a design period [s]:
+                                           # step_multiple = period / step (an integer)
       connections:
         - {from: m1.x, to: m2.u}
         - {from: m2.y, to: m1.f, gain: -1.0}
@@ -47,7 +49,24 @@ from .variables import Causality
 SYSTEM_KEYS = {"step", "stop_time", "start_time", "algorithm", "rollback", "max_halvings",
                "units", "connections", "record", "record_every", "events", "stop_when",
                "order", "step_convention", "max_wall_time_s"}
-UNIT_KEYS = {"type", "fmu", "step_multiple", "parameters"}
+UNIT_KEYS = {"type", "fmu", "step_multiple", "period", "parameters"}
+
+
+def unit_step_multiple(spec: Mapping, step: float, src: str, fld: str) -> int:
+    """A unit's step multiple: ``step_multiple`` (default 1), or ``period`` [s] / base step,
+    which must be a whole number (a sampled-data unit keeps its period when the base step
+    changes, e.g. in a convergence check)."""
+    if "period" not in spec:
+        return spec.get("step_multiple", 1)
+    per = spec["period"]
+    if isinstance(per, bool) or not isinstance(per, (int, float)) or not per > 0:
+        raise ConfigError(f"period must be a positive number of seconds, got {per!r}",
+                          source=src, field=f"{fld}.period")
+    k = round(per / step)
+    if k < 1 or abs(k * step - per) > 1e-9 * per:
+        raise ConfigError(f"period {per!r} s is not a whole multiple of the base step "
+                          f"{step!r} s", source=src, field=f"{fld}.period")
+    return int(k)
 
 
 @dataclass
@@ -141,6 +160,11 @@ def load_scenario(path_or_mapping: str | Path | Mapping, *, source: str | None =
         if isinstance(sm, bool) or not isinstance(sm, int) or sm < 1:
             raise ConfigError(f"step_multiple must be a positive integer, got {sm!r}",
                               source=src, field=f"{fld}.step_multiple")
+        if "period" in spec:
+            if "step_multiple" in spec:
+                raise ConfigError("give 'period' or 'step_multiple', not both", source=src,
+                                  field=fld)
+            unit_step_multiple(spec, float(sysm["step"]), src, fld)
         if not isinstance(spec.get("parameters", {}) or {}, dict):
             raise ConfigError("expected a mapping name -> value", source=src,
                               field=f"{fld}.parameters")
@@ -210,7 +234,8 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
                 unit = fmu_unit_for(cls, uname)
             else:
                 unit = cls(uname)
-        system.add_unit(unit, step_multiple=spec.get("step_multiple", 1),
+        k = unit_step_multiple(spec, float(sysm["step"]), src, fld)
+        system.add_unit(unit, step_multiple=k,
                         parameters=spec.get("parameters") or {}, field=fld)
     conns = sysm.get("connections") or []
     if not isinstance(conns, list):

@@ -29,7 +29,7 @@ from typing import Any
 import yaml
 
 from ..cosim.registry import get_unit_class
-from ..cosim.scenario import apply_overrides, load_scenario
+from ..cosim.scenario import apply_overrides, load_scenario, unit_step_multiple
 from ..cosim.simulate import resolve_overrides
 from ..cosim.variables import Causality, VarType
 from ..errors import ConfigError
@@ -99,8 +99,9 @@ def export_ssp(scenario: str | Path, output: str | Path, *, fmu_dir: str | Path 
                 p = fmu_path_for(cls)
             member = f"resources/{ident}.fmu"
         fmus[member] = p
-        if spec.get("step_multiple", 1) != 1:
-            step_multiples[uname] = spec["step_multiple"]
+        k = unit_step_multiple(spec, float(sysm["step"]), src, fld)
+        if k != 1:
+            step_multiples[uname] = k
         comp = ET.SubElement(elements, _q("ssd", "Component"),
                              {"name": uname, "type": "application/x-fmu-sharedlibrary",
                               "source": member})

@@ -728,6 +728,58 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
 
 
 @njit(cache=True)
+def step_model(s, mvec, m_last, fl, p, ga, kind, gc, pts_a, pts_c, h, substep, sleep,
+               o, dep, nrm, cpt, cm):
+    """Advance the model by ``h`` [s] in substeps no longer than ``substep`` [s].
+
+    ``sleep`` = (sleep_time [s], sleep_v [m/s], sleep_w [rad/s]). A body at rest for
+    ``sleep_time`` under a static, unchanged mount is an equilibrium: the step is skipped
+    (``fl[1] = 1``). Returns 1 when asleep, 0 after a step, -1 when the state is not
+    finite (the caller discards the step)."""
+    static = True
+    for i in range(12, 18):
+        if mvec[i] != 0.0:
+            static = False
+    if sleep[0] > 0.0 and static and fl[0] >= sleep[0]:
+        same = True
+        for i in range(mvec.shape[0]):
+            if mvec[i] != m_last[i]:
+                same = False
+                break
+        if same:
+            fl[1] = 1.0
+            return 1
+    fl[1] = 0.0
+    for i in range(mvec.shape[0]):
+        m_last[i] = mvec[i]
+    n = max(1, int(math.ceil(h / substep - 1e-9)))
+    advance(s, mvec, p, ga, kind, gc, pts_a, pts_c, n, h / n, o, dep, nrm, cpt, cm)
+    for i in range(s.shape[0]):
+        if not math.isfinite(s[i]):
+            return -1
+    vv = s[12] * s[12] + s[13] * s[13] + s[14] * s[14]
+    ww = s[15] * s[15] + s[16] * s[16] + s[17] * s[17]
+    if static and vv < sleep[1] * sleep[1] and ww < sleep[2] * sleep[2]:
+        fl[0] += h
+    else:
+        fl[0] = 0.0
+    # the mount moves on with its twist during the step
+    for i in range(3):
+        mvec[i] += h * mvec[12 + i]
+    if mvec[15] != 0.0 or mvec[16] != 0.0 or mvec[17] != 0.0:
+        Ri = np.empty((3, 3))
+        _rodrigues(h * mvec[15], h * mvec[16], h * mvec[17], Ri)
+        Rn = np.empty(9)
+        for i in range(3):
+            for j in range(3):
+                Rn[3 * i + j] = (Ri[i, 0] * mvec[3 + j] + Ri[i, 1] * mvec[6 + j]
+                                 + Ri[i, 2] * mvec[9 + j])
+        for k in range(9):
+            mvec[3 + k] = Rn[k]
+    return 0
+
+
+@njit(cache=True)
 def summarize(s, o, com, sensor, seat_R, seat_p, hall_local, mag, moment, res):
     """All derived outputs of the unit in one pass (see ``ContactModel.summary``).
 
@@ -978,8 +1030,8 @@ class ContactModel:
         self.s = np.zeros(18)
         self.mvec = np.zeros(24)
         self._m_last = np.full(24, np.nan)
-        self._quiet = 0.0
-        self.sleeping = False
+        self._fl = np.zeros(2)               # time at rest [s], sleeping (1.0)
+        self._sleep = np.array([cp.sleep_time, cp.sleep_v, cp.sleep_w])
         self.out = np.zeros(16)
         self.set_pose(*self.seated_pose())
 
@@ -1003,7 +1055,25 @@ class ContactModel:
         self.s[3:12] = np.asarray(R, dtype=float).ravel()
         self.s[12:15] = v
         self.s[15:18] = w
-        self._quiet = 0.0
+        self._fl[0] = 0.0
+
+    @property
+    def sleeping(self) -> bool:
+        """The last step was skipped: the body is at rest under a static mount."""
+        return bool(self._fl[1])
+
+    @sleeping.setter
+    def sleeping(self, value: bool) -> None:
+        self._fl[1] = 1.0 if value else 0.0
+
+    @property
+    def _quiet(self) -> float:
+        """Time the body has been at rest [s]."""
+        return float(self._fl[0])
+
+    @_quiet.setter
+    def _quiet(self, value: float) -> None:
+        self._fl[0] = value
 
     @property
     def R(self) -> np.ndarray:
@@ -1037,34 +1107,19 @@ class ContactModel:
         self.mvec[18:24] = wrench
 
     def advance(self, h: float) -> None:
-        """Advance by ``h`` [s] in substeps no longer than ``contact.substep``.
+        """Advance by ``h`` [s] in substeps no longer than ``contact.substep``
+        (:func:`step_model`).
 
         Sleeping (as in rigid-body engines): once the body has been at rest
         (|v| < ``contact.sleep_v``, |w| < ``contact.sleep_w``) for ``contact.sleep_time``
         with a static, unchanged mount and applied wrench, the state is an equilibrium
         and the step is skipped; any change of the mount input wakes it.
         """
-        cp = self.contact
-        static = not np.any(self.mvec[12:18])
-        if (cp.sleep_time > 0.0 and static and self._quiet >= cp.sleep_time
-                and np.array_equal(self.mvec, self._m_last)):
-            self.sleeping = True
-            return
-        self.sleeping = False
-        self._m_last[:] = self.mvec
-        n = max(1, int(math.ceil(h / cp.substep - 1e-9)))
-        advance(self.s, self.mvec, self.p, self.ga, self.kind, self.gc, self.pts_a, self.pts_c,
-                n, h / n, self.out, self._dep, self._nrm, self._cpt, self._cm)
-        if not np.all(np.isfinite(self.s)):
+        code = step_model(self.s, self.mvec, self._m_last, self._fl, self.p, self.ga,
+                          self.kind, self.gc, self.pts_a, self.pts_c, h, self.contact.substep,
+                          self._sleep, self.out, self._dep, self._nrm, self._cpt, self._cm)
+        if code < 0:
             raise FloatingPointError("contact model diverged (non-finite state)")
-        at_rest = (static and float(np.dot(self.s[12:15], self.s[12:15])) < cp.sleep_v ** 2
-                   and float(np.dot(self.s[15:18], self.s[15:18])) < cp.sleep_w ** 2)
-        self._quiet = self._quiet + h if at_rest else 0.0
-        # the mount moves on with its twist during the step
-        self.mvec[0:3] += h * self.mvec[12:15]
-        if np.any(self.mvec[15:18]):
-            self.mvec[3:12] = (rotvec_to_rot(h * self.mvec[15:18])
-                               @ self.mvec[3:12].reshape(3, 3)).ravel()
 
     # ----------------------------------------------------------------- output
     @property

@@ -19,6 +19,8 @@ from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .contact import (BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot,
                       rot_to_quat, summarize)
+from .contact_step import (N_IN, N_OUT, OUT_COUNT, OUT_DOCKED, OUT_SLEEPING, unit_constants,
+                           unit_init, unit_step)
 from .design import GuideRingDesign
 from .locking import LockingUnit  # noqa: F401  (registers oisi.interface.locking)
 
@@ -69,6 +71,10 @@ class ContactUnit(Unit):
     - ``sensor.wrench``: the same moved to S (S axes) -- the quasi-static sensor reading;
     - ``mount.wrench``: wrench of the active on the mount, world axes about the mount point
       (what the flange feels; connect to the arm's external wrench);
+    - ``mount.stiffness``, ``mount.damping``: the mount's spring and damper, diagonal in the
+      mount frame -- the derivatives of ``mount.wrench`` with respect to the mount's pose
+      and twist (constant; connect to the arm's ``wrench_ext.stiffness``/``.damping`` for
+      an implicit coupling);
     - ``penetration`` [m] (deepest contact), ``contact.count`` (contacts carrying force);
     - ``rel.pos`` [m] (A from its seated pose, C axes), ``rel.yaw``, ``rel.tilt`` [rad],
       ``lateral_error`` [m], ``seat_depth`` [m] (= rel.pos.z, positive above the seat);
@@ -155,6 +161,13 @@ class ContactUnit(Unit):
                            description="contact wrench at the sensor frame S")
     mount_wrench = Vector(Causality.OUTPUT, "mount.wrench", WRENCH, 0.0, unit="N|N.m",
                           description="wrench of the active on the mount, world, mount point")
+    mount_stiffness = Vector(Causality.OUTPUT, "mount.stiffness", WRENCH, 0.0,
+                             unit="N/m|N.m/rad", description="mount stiffness, diagonal in "
+                             "the mount frame (d mount.wrench / d mount pose; for an "
+                             "implicit coupling)")
+    mount_damping = Vector(Causality.OUTPUT, "mount.damping", WRENCH, 0.0,
+                           unit="N.s/m|N.m.s/rad", description="mount damping, diagonal in "
+                           "the mount frame (d mount.wrench / d mount twist)")
     penetration = Output(0.0, unit="m", description="deepest contact penetration")
     contact_count = Output(0, name="contact.count", type="integer",
                            description="contacts carrying force")
@@ -218,73 +231,63 @@ class ContactUnit(Unit):
         R0, x0 = self.model.seated_pose(0.0, 0.0, self.docked_margin, 0.0)
         self._b_docked = self._hall(R0, x0)
         self._st = None
-        self._first = True
-        self._world = self.mount_frame == "world"
-        self._res = np.zeros(33)
         self._ix = {var.name: var.index for var in self.variables}
-        self._last_in = None
+        m = self.model
+        self._cu = unit_constants(
+            self.mount_frame == "world", self.start_at_mount, self._Rw, self._pw, self._seat_R,
+            self._seat_x, m.body.com, m.body.sensor, self._hall_local, self._mag,
+            self._moment, self._b_docked,
+            [self.k_lat, self.k_lat, self.k_ax, self.k_tilt, self.k_tilt, self.k_yaw],
+            [self.c_lat, self.c_lat, self.c_ax, self.c_tilt, self.c_tilt, self.c_yaw],
+            m.seat_R, m.seat_p)
+        self._us = np.array([1.0, 0.0])       # first step pending, last input valid
+        self._last_in = np.zeros(N_IN)
+        self._res = np.zeros(33)
+        self._out = np.zeros(N_OUT)
+        i0, i1 = self._ix["mount.pos.x"], self._ix["applied.wrench.tz"]
+        o0, o1 = self._ix["contact.wrench.fx"], self._ix["sleeping"]
+        if i1 - i0 + 1 != N_IN or o1 - o0 + 1 != N_OUT:
+            raise AssertionError("contact unit: inputs/outputs are not declared contiguously")
+        self._i_in, self._i_out = i0, o0
 
     def _hall(self, R: np.ndarray, x_A: np.ndarray) -> float:
         p = x_A + R @ self._hall_local
         return hall_field(p, -R[:, 2], self._mag, self._moment)
 
-    # mount input (world or seated-relative) -> sensor target in C
-    def _mount_in_c(self):
-        v = self.v
-        i = self.index_of("mount.pos.x")
-        pos = np.array(v[i:i + 3], dtype=float)
-        j = self.index_of("mount.quat.w")
-        Rq = quat_to_rot(*v[j:j + 4])
-        k = self.index_of("mount.twist.vx")
-        tw = np.array(v[k:k + 6], dtype=float)
-        if self.mount_frame == "seated":
-            Rm = Rq @ self._seat_R
-            xm = self._seat_x + pos
-            return Rm, xm, tw[:3], tw[3:]
-        Rw = self._Rw
-        Rm = Rw.T @ Rq
-        xm = Rw.T @ (pos - self._pw)
-        return Rm, xm, Rw.T @ tw[:3], Rw.T @ tw[3:]
+    def _inputs(self) -> np.ndarray:
+        i = self._i_in
+        return np.array(self.v[i:i + N_IN], dtype=float)
 
-    def _apply_inputs(self) -> None:
-        i, j = self._ix["mount.pos.x"], self._ix["applied.wrench.tz"]
-        cur = self.v[i:j + 1]
-        if cur == self._last_in:
-            # unchanged input (a source slower than this unit): the model keeps moving the
-            # mount along its twist; a static mount stays put, so a sleeping model sleeps on
-            return
-        self._last_in = list(cur)
-        Rm, xm, vm, wm = self._mount_in_c()
-        k = self.index_of("applied.wrench.fx")
-        aw = np.array(self.v[k:k + 6], dtype=float)
-        if self.mount_frame == "world":
-            aw = np.concatenate([self._Rw.T @ aw[:3], self._Rw.T @ aw[3:]])
-        self.model.set_mount(Rm, xm, vm, wm, aw)
-
-    def _place_at_mount(self) -> None:
-        Rm, xm, vm, wm = self._mount_in_c()
-        R, xA = self.model.ring_pose_of_sensor(Rm, xm)
-        # body twist = mount twist (moving with the mount, spring relaxed)
-        r_com = R @ (self.model.body.com - self.model.body.sensor)
-        self.model.set_pose(R, xA, vm + np.cross(wm, r_com), wm)
+    def _publish(self) -> None:
+        v, o = self.v, self._i_out
+        out = self._out
+        v[o:o + N_OUT] = out.tolist()
+        v[o + OUT_COUNT] = int(out[OUT_COUNT])
+        v[o + OUT_DOCKED] = bool(out[OUT_DOCKED])
+        v[o + OUT_SLEEPING] = bool(out[OUT_SLEEPING])
 
     def initialize(self, t0):
-        self._place_at_mount()
-        self._apply_inputs()
-        self._write_outputs()
+        m = self.model
+        self._us[:] = (1.0, 0.0)
+        if not unit_init(self._inputs(), self._cu, self._us, self._last_in, m.s, m.mvec,
+                         m._fl, m.out, self._res, self._out):
+            raise ValueError("zero quaternion on mount.quat")
+        self._publish()
 
     def do_step(self, t, h):
-        if self._first and self.start_at_mount:
-            self._place_at_mount()
-            self._last_in = None
-        self._first = False
-        self._apply_inputs()
-        try:
-            self.model.advance(h)
-        except FloatingPointError:
+        """Mount input into C, the model's step, every output: one compiled call
+        (:func:`~oisi_verif.interface.contact_step.unit_step`)."""
+        m = self.model
+        code = unit_step(self._inputs(), self._cu, self._us, self._last_in, m.s, m.mvec,
+                         m._m_last, m._fl, m.p, m.ga, m.kind, m.gc, m.pts_a, m.pts_c, h,
+                         m.contact.substep, m._sleep, m.out, m._dep, m._nrm, m._cpt, m._cm,
+                         self._res, self._out)
+        if code == 0:
+            self._publish()
+        elif code == -1:       # a non-finite state: discard the step
             return False
-        if not self.model.sleeping:
-            self._write_outputs()
+        elif code == -2:
+            raise ValueError("zero quaternion on mount.quat")
         return True
 
     # -------------------------------------------------------------- outputs
@@ -330,66 +333,23 @@ class ContactUnit(Unit):
             ]
         return self._scene
 
-    def _write_outputs(self) -> None:
-        m = self.model
-        v = self.v
-        res = self._res
-        summarize(m.s, m.out, m.body.com, m.body.sensor, m.seat_R, m.seat_p, self._hall_local,
-                  self._mag, self._moment, res)
-        r = res.tolist()
-        o = m.out.tolist()
-        ix = self._ix
-        v[ix["contact.wrench.fx"]:ix["contact.wrench.fx"] + 6] = r[0:6]
-        v[ix["sensor.wrench.fx"]:ix["sensor.wrench.fx"] + 6] = r[6:12]
-        if self._world:
-            Rw = self._Rw
-            mw = np.concatenate([Rw @ m.out[8:11], Rw @ m.out[11:14]]).tolist()
-        else:
-            mw = o[8:14]
-        v[ix["mount.wrench.fx"]:ix["mount.wrench.fx"] + 6] = mw
-        v[ix["penetration"]] = o[6]
-        v[ix["contact.count"]] = int(o[7])
-        v[ix["rel.pos.x"]:ix["rel.pos.x"] + 3] = r[12:15]
-        yaw = (r[15] + math.pi / 4.0) % (math.pi / 2.0) - math.pi / 4.0   # 90-degree symmetry
-        v[ix["rel.yaw"]] = yaw
-        v[ix["rel.tilt"]] = r[16]
-        v[ix["lateral_error"]] = math.hypot(r[12], r[13])
-        v[ix["seat_depth"]] = r[14]
-        R = res[20:29].reshape(3, 3)
-        if self._world:
-            Rw = self._Rw
-            xw = (Rw @ res[17:20] + self._pw).tolist()
-            Rworld = Rw @ R
-            tw = np.concatenate([Rw @ res[29:32], Rw @ m.s[15:18]]).tolist()
-        else:
-            xw = r[17:20]
-            Rworld = R
-            tw = r[29:32] + m.s[15:18].tolist()
-        v[ix["active.pos.x"]:ix["active.pos.x"] + 3] = xw
-        v[ix["active.quat.w"]:ix["active.quat.w"] + 4] = rot_to_quat(Rworld).tolist()
-        v[ix["active.twist.vx"]:ix["active.twist.vx"] + 6] = tw
-        v[ix["hall.b"]] = r[32]
-        v[ix["docked"]] = bool(r[32] >= self._b_docked)
-        v[ix["sleeping"]] = bool(m.sleeping)
-
     # ---------------------------------------------------------------- state
     def get_state(self):
         m = self.model
         return (list(self.v), (m.s.copy(), m.mvec.copy(), m.out.copy(), m._m_last.copy(),
-                               m._quiet, m.sleeping, self._first))
+                               m._fl.copy(), self._us[0]))
 
     def set_state(self, state):
-        values, (s, mv, out, ml, quiet, sleeping, first) = state
+        values, (s, mv, out, ml, fl, first) = state
         self.v[:] = values
-        self._last_in = None
         m = self.model
         m.s[:] = s
         m.mvec[:] = mv
         m.out[:] = out
         m._m_last[:] = ml
-        m._quiet = quiet
-        m.sleeping = sleeping
-        self._first = first
+        m._fl[:] = fl
+        self._us[0] = first
+        self._us[1] = 0.0         # re-read the mount input after a restore
 
 
 @register_unit
