@@ -279,8 +279,6 @@ class ArmDynamics:
         gff = position and self._gravity_ff
         P = self._P_servo if position else self._P_torque
         e, u = self._e, self._u
-        e[:] = 0.0
-        u[:] = 0.0
         masks = 0
         for k in range(n_substeps):
             g = pin.computeGeneralizedGravity(model, data, q) if gff else self._zeros
@@ -289,8 +287,8 @@ class ArmDynamics:
             Jt = (J_tool if k == 0 and J_tool is not None else
                   pin.computeFrameJacobian(model, data, q, self._tool,
                                            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
-            m = arm_unit_substep(x, position, q, dq, Mu, nle, g, P, Jt, R_tool, t_s, hs, e,
-                                 u, tau, ddq, self._js, self._A)
+            m = arm_unit_substep(x, position, k == 0, q, dq, Mu, nle, g, P, Jt, R_tool, t_s,
+                                 hs, e, u, tau, ddq, self._js, self._A)
             masks = (masks & 0x100FFFF) | m
         return masks
 

@@ -97,22 +97,54 @@ def dls_step(q, J, p, R, p_d, R_d, lam2, q_min, q_max, q_out, e):
     """One damped-least-squares IK step.
 
     e = (p_d - p, log(R_d R^T)); q_out = clip(q + J^T (J J^T + lam2 I)^-1 e). Writes the
-    error at q into ``e`` and returns (|e_pos| [m], |e_rot| [rad]).
+    error at q into ``e`` and returns (|e_pos| [m], |e_rot| [rad]). Explicit loops and a
+    6 x 6 Cholesky solve (no BLAS/LAPACK calls: this runs every control cycle).
     """
-    Rerr = R_d @ R.T
+    n = q.shape[0]
+    Rerr = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            Rerr[i, j] = R_d[i, 0] * R[j, 0] + R_d[i, 1] * R[j, 1] + R_d[i, 2] * R[j, 2]
     w = np.empty(3)
     log3(Rerr, w)
     for i in range(3):
         e[i] = p_d[i] - p[i]
         e[3 + i] = w[i]
-    A = J @ J.T
+    A = np.empty((6, 6))
+    for a in range(6):
+        for b in range(a + 1):
+            s = 0.0
+            for k in range(n):
+                s += J[a, k] * J[b, k]
+            A[a, b] = s
+        A[a, a] += lam2
+    # A = L L^T (lower triangle in place), then y = A^-1 e
+    for j in range(6):
+        s = A[j, j]
+        for k in range(j):
+            s -= A[j, k] * A[j, k]
+        A[j, j] = math.sqrt(s)
+        for i in range(j + 1, 6):
+            s = A[i, j]
+            for k in range(j):
+                s -= A[i, k] * A[j, k]
+            A[i, j] = s / A[j, j]
+    y = np.empty(6)
     for i in range(6):
-        A[i, i] += lam2
-    y = np.linalg.solve(A, e)
-    dq = J.T @ y
-    for i in range(q.shape[0]):
-        v = q[i] + dq[i]
-        q_out[i] = min(q_max[i], max(q_min[i], v))
+        s = e[i]
+        for k in range(i):
+            s -= A[i, k] * y[k]
+        y[i] = s / A[i, i]
+    for i in range(5, -1, -1):
+        s = y[i]
+        for k in range(i + 1, 6):
+            s -= A[k, i] * y[k]
+        y[i] = s / A[i, i]
+    for i in range(n):
+        s = q[i]
+        for a in range(6):
+            s += J[a, i] * y[a]
+        q_out[i] = min(q_max[i], max(q_min[i], s))
     return (math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]),
             math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))
 
@@ -237,12 +269,17 @@ def pack_arm_outputs_jac(q, dq, tau, p, R, J, t_s, out):
 
 
 @njit(cache=True)
-def arm_unit_substep(x, position, q, dq, Mu, nle, g, P, Jt, R, t_s, hs, e, u, tau, ddq,
-                     Js, A):
+def arm_unit_substep(x, position, first, q, dq, Mu, nle, g, P, Jt, R, t_s, hs, e, u, tau,
+                     ddq, Js, A):
     """:func:`euler_substep` on the arm unit's input block ``x`` = tau (n), q_d (n),
-    wrench_ext (6), its stiffness (6) and damping (6). Returns the masks of
-    ``euler_substep``, plus 1 << 24 when the new state is not finite."""
+    wrench_ext (6), its stiffness (6) and damping (6); ``first``: the first substep of a
+    step (the departures e, u start from zero). Returns the masks of ``euler_substep``,
+    plus 1 << 24 when the new state is not finite."""
     n = q.shape[0]
+    if first:
+        for a in range(6):
+            e[a] = 0.0
+            u[a] = 0.0
     cmd = x[n:2 * n] if position else x[0:n]
     m = euler_substep(q, dq, Mu, nle, g, cmd, position, P, Jt, R, t_s, x[2 * n:2 * n + 6],
                       x[2 * n + 6:2 * n + 12], x[2 * n + 12:2 * n + 18], hs, e, u, tau, ddq,

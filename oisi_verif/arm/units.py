@@ -16,6 +16,7 @@ import logging
 import math
 
 import numpy as np
+import pinocchio as pin
 
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
@@ -23,12 +24,15 @@ from ..errors import ConfigError, SimulationError
 from .dynamics import ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams
 from .iiwa14_data import ArmSpec, Cylinder, ToolStack
-from .kernels import pack_arm_outputs, pack_arm_outputs_jac
+from .kernels import arm_unit_substep, pack_arm_outputs, pack_arm_outputs_jac
 from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
 
 log = logging.getLogger(__name__)
+
+_gravity, _crba, _nle = pin.computeGeneralizedGravity, pin.crba, pin.nonLinearEffects
+_jacobian, _LWA = pin.computeFrameJacobian, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 JOINTS = ("a1", "a2", "a3", "a4", "a5", "a6", "a7")
 WRENCH = ("fx", "fy", "fz", "tx", "ty", "tz")
@@ -194,7 +198,12 @@ class IiwaArm(Unit):
         if IiwaArm.wrench_damping.index + 5 - self._i_in != 31:
             raise AssertionError("arm unit: inputs are not declared contiguously")
         self._off = self._t_s if self._w_at_sensor else 0.0
+        self._fast = (self._euler and self.n_substeps == 1 and not self.compute_acc
+                      and not self.compute_energy)
+        self._gff = self._position and self.servo.gravity_ff
+        self._tool_id = self.arm.tool_id
         self.dyn.set_servo(self.servo)
+        self._P = self.dyn._P_servo if self._position else self.dyn._P_torque
         self._q = np.array(self.q0, dtype=float)
         self._dq = np.array(self.dq0, dtype=float)
         self._ddq = np.zeros(7)
@@ -206,6 +215,8 @@ class IiwaArm(Unit):
 
     def do_step(self, t, h):
         v = self.v
+        if self._fast:
+            return self._step_fast(t, h, v)
         if self._euler:
             i = self._i_in
             x = np.array(v[i:i + 32])
@@ -217,6 +228,36 @@ class IiwaArm(Unit):
         else:
             self._step_rk4(t, h)
         self._publish()
+        return True
+
+    def _step_fast(self, t, h, v):
+        """The common case in one pass (semi-implicit Euler, one substep, no tool
+        acceleration): Pinocchio's gravity, crba and nonLinearEffects at q, the compiled
+        step (:func:`~oisi_verif.arm.kernels.arm_unit_substep`), the tool placement and
+        Jacobian at the new q (kept for the next step) and the packed outputs. Equal to
+        ``step_unit_block`` + ``_publish``."""
+        dyn = self.dyn
+        model, data, q, dq = dyn.model, dyn.data, self._q, self._dq
+        i = self._i_in
+        x = np.array(v[i:i + 32])
+        g = _gravity(model, data, q) if self._gff else dyn._zeros
+        masks = arm_unit_substep(x, self._position, True, q, dq, _crba(model, data, q),
+                                 _nle(model, data, q, dq), g, self._P, self._J, self._R,
+                                 self._off, h, dyn._e, dyn._u, self._tau, self._ddq, dyn._js,
+                                 dyn._A)
+        if masks:
+            self._check(masks, t + h)
+        J = _jacobian(model, data, q, self._tool_id, _LWA)
+        oMf = data.oMf[self._tool_id]
+        R = oMf.rotation
+        out = self._out
+        pack_arm_outputs_jac(q, dq, self._tau, oMf.translation, R, J, self._t_s, out)
+        self._J, self._R = J, R
+        i = self._i_q
+        v[i:i + 53] = out.tolist()
+        if masks:
+            v[self._i_sat] = self._saturated
+            v[self._i_stop] = self._at_stop
         return True
 
     def _check(self, masks: int, t: float) -> None:

@@ -10,9 +10,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ..arm.kernels import log3
+from ..arm.kernels import dls_step, log3, quat_wxyz_of
 
-__all__ = ["impedance_torque", "compliant_update", "exp3"]
+__all__ = ["impedance_torque", "impedance_feed", "compliant_cycle", "compliant_update", "exp3", "feed_state"]
 
 
 @njit(cache=True)
@@ -36,49 +36,200 @@ def exp3(w, out):
 
 
 @njit(cache=True)
+def _spd_inverse(A, out):
+    """Inverse of the symmetric positive definite matrix A (Cholesky; A is overwritten)."""
+    n = A.shape[0]
+    for j in range(n):
+        s = A[j, j]
+        for k in range(j):
+            s -= A[j, k] * A[j, k]
+        A[j, j] = math.sqrt(s)
+        for i in range(j + 1, n):
+            s = A[i, j]
+            for k in range(j):
+                s -= A[i, k] * A[j, k]
+            A[i, j] = s / A[j, j]
+    y = np.empty(n)
+    for c in range(n):
+        for i in range(n):
+            s = 1.0 if i == c else 0.0
+            for k in range(i):
+                s -= A[i, k] * y[k]
+            y[i] = s / A[i, i]
+        for i in range(n - 1, -1, -1):
+            s = y[i]
+            for k in range(i + 1, n):
+                s -= A[k, i] * y[k]
+            y[i] = s / A[i, i]
+        for i in range(n):
+            out[i, c] = y[i]
+
+
+@njit(cache=True)
 def impedance_torque(J, Minv, p, R, ref, q, dq, q_rest, K, zeta, k_null, d_null, g, tau,
                      D):
     """tau = J^T (K e + D (v_d - J dq)) + g + N (k_null (q_rest - q) - d_null dq).
 
     ``ref`` = p_d (3), R_d row-major (9), v_d (3), w_d (3); ``Minv`` the inverse inertia
-    (only its upper triangle is read, as Pinocchio fills it); D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda = (J M^-1 J^T)^-1;
-    N = I - J^T Jbar^T, Jbar = M^-1 J^T Lambda. Writes ``tau`` and ``D``.
+    (only its upper triangle is read, as Pinocchio fills it); e = (p_d - p,
+    log(R_d R^T)); D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda = (J M^-1 J^T)^-1;
+    N = I - J^T Jbar^T, Jbar = M^-1 J^T Lambda. Writes ``tau`` and ``D``. Explicit loops
+    (no temporaries from ``@``): this runs at every 1 ms control cycle.
     """
     n = q.shape[0]
-    Mi = np.empty((n, n))
-    for i in range(n):
-        for j in range(i, n):
-            Mi[i, j] = Minv[i, j]
-            Mi[j, i] = Minv[i, j]
-    Minv = Mi
-    JMinv = J @ Minv
-    Lam = np.linalg.inv(JMinv @ J.T)
+    JM = np.empty((6, n))                 # J M^-1
+    for a in range(6):
+        for j in range(n):
+            s = 0.0
+            for k in range(n):
+                mkj = Minv[k, j] if k <= j else Minv[j, k]
+                s += J[a, k] * mkj
+            JM[a, j] = s
+    A = np.empty((6, 6))
+    for a in range(6):
+        for b in range(a, 6):
+            s = 0.0
+            for k in range(n):
+                s += JM[a, k] * J[b, k]
+            A[a, b] = s
+            A[b, a] = s
+    Lam = np.empty((6, 6))
+    _spd_inverse(A, Lam)
     Rd = np.empty((3, 3))
+    Rerr = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
             Rd[i, j] = ref[3 + 3 * i + j]
-    w = np.empty(3)
-    log3(Rd @ R.T, w)
-    twist = J @ dq
-    F = np.empty(6)
-    for i in range(6):
-        D[i] = 2.0 * zeta * math.sqrt(K[i] * Lam[i, i])
     for i in range(3):
-        F[i] = K[i] * (ref[i] - p[i]) + D[i] * (ref[12 + i] - twist[i])
-        F[3 + i] = K[3 + i] * w[i] + D[3 + i] * (ref[15 + i] - twist[3 + i])
-    t = J.T @ F
+        for j in range(3):
+            Rerr[i, j] = Rd[i, 0] * R[j, 0] + Rd[i, 1] * R[j, 1] + Rd[i, 2] * R[j, 2]
+    w = np.empty(3)
+    log3(Rerr, w)
+    F = np.empty(6)
+    for a in range(6):
+        tw = 0.0
+        for k in range(n):
+            tw += J[a, k] * dq[k]
+        D[a] = 2.0 * zeta * math.sqrt(K[a] * Lam[a, a])
+        if a < 3:
+            F[a] = K[a] * (ref[a] - p[a]) + D[a] * (ref[12 + a] - tw)
+        else:
+            F[a] = K[a] * w[a - 3] + D[a] * (ref[12 + a] - tw)
     for i in range(n):
-        tau[i] = t[i] + g[i]
+        s = g[i]
+        for a in range(6):
+            s += J[a, i] * F[a]
+        tau[i] = s
     if k_null != 0.0 or d_null != 0.0:
-        Jbar = Minv @ J.T @ Lam          # n x 6
         u = np.empty(n)
         for i in range(n):
             u[i] = k_null * (q_rest[i] - q[i]) - d_null * dq[i]
-        # N u = u - J^T (Jbar^T u)
-        y = Jbar.T @ u
-        t2 = J.T @ y
+        # N u = u - J^T (Jbar^T u), Jbar^T u = Lambda (J M^-1 u)
+        z = np.empty(6)
+        for a in range(6):
+            s = 0.0
+            for k in range(n):
+                s += JM[a, k] * u[k]
+            z[a] = s
         for i in range(n):
-            tau[i] += u[i] - t2[i]
+            s = 0.0
+            for a in range(6):
+                ya = 0.0
+                for b in range(6):
+                    ya += Lam[a, b] * z[b]
+                s += J[a, i] * ya
+            tau[i] += u[i] - s
+
+
+@njit(cache=True)
+def feed_state(t, t_feed, v, ta, tend):
+    """(depth [m], speed [m/s]) of the trapezoidal feed at time t: 0 before t_feed,
+    ramp over ``ta``, cruise at ``v``, ramp down to rest at t_feed + ``tend`` (the exact
+    integral of the speed; :meth:`~.trajectory.ApproachPlan.feed_depth`)."""
+    tf = t - t_feed
+    if tf <= 0.0:
+        return 0.0, 0.0
+    if tf >= tend:
+        speed = 0.0
+    elif ta > 0.0 and tf < ta:
+        speed = v * tf / ta
+    elif ta > 0.0 and tf > tend - ta:
+        speed = v * (tend - tf) / ta
+    else:
+        speed = v
+    tf = min(tf, tend)
+    if ta == 0.0:
+        return v * tf, speed
+    d = 0.5 * v * min(tf, ta) ** 2 / ta
+    if tf > ta:
+        d += v * (min(tf, tend - ta) - ta)
+    if tf > tend - ta:
+        r = tend - tf
+        d += 0.5 * v * ta - 0.5 * v * r * r / ta
+    return d, speed
+
+
+@njit(cache=True)
+def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_null, g, tau,
+                   D, out):
+    """One impedance cycle in the feed phase of the approach plan.
+
+    ``x``: the controller's input block, q at 0 and dq at ``i_dq``; ``plan`` = t_feed,
+    v_feed, t_acc, feed duration, p_standoff (3), z_T (3), R_dock (9, row-major). The
+    reference is p_d = p_standoff - depth(t) z_T, R_d = R_dock, v_d = -speed(t) z_T,
+    w_d = 0 (:func:`feed_state`); then :func:`impedance_torque`. ``out`` = p_d (3), the
+    quaternion (w, x, y, z) of R_d (4)."""
+    n = tau.shape[0]
+    depth, speed = feed_state(t, plan[0], plan[1], plan[2], plan[3])
+    ref = np.zeros(18)
+    for i in range(3):
+        ref[i] = plan[4 + i] - depth * plan[7 + i]
+        ref[12 + i] = -speed * plan[7 + i]
+        out[i] = ref[i]
+    for k in range(9):
+        ref[3 + k] = plan[10 + k]
+    impedance_torque(J, Minv, p, R, ref, x[0:n], x[i_dq:i_dq + n], q_rest, K, zeta, k_null,
+                     d_null, g, tau, D)
+    Rd = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            Rd[i, j] = plan[10 + 3 * i + j]
+    qt = np.empty(4)
+    quat_wxyz_of(Rd, qt)
+    for i in range(4):
+        out[3 + i] = qt[i]
+
+
+@njit(cache=True)
+def compliant_cycle(F_r, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J, p, R, lam2, q_min,
+                    q_max, tol_pos, tol_rot, q_new, e, out):
+    """One cycle of the compliant controller in the docking phase: eqs 6-7
+    (:func:`compliant_update`) on the set-point (p_d, R_d), then one damped-least-squares
+    IK step from the previous joint set-point ``q`` (J, p, R: the tool Jacobian and pose
+    at q; :func:`~oisi_verif.arm.kernels.dls_step`).
+
+    Acceptance as in ``_JointSetpointController._solve``: an error at q within the
+    tolerances keeps q; one below 0.1 mm / 1 mrad takes the step (q <- q_new). Then
+    ``out`` = p_d (3), quaternion of R_d (4), phase (1.0), q (n) and 0 is returned;
+    otherwise 1 (more iterations needed from ``q_new``)."""
+    compliant_update(p_d, R_d, F_r, scale, K_f, K_c, K_c_rot, F_d)
+    ep, er = dls_step(q, J, p, R, p_d, R_d, lam2, q_min, q_max, q_new, e)
+    if not (ep <= tol_pos and er <= tol_rot):
+        if ep < 1e-4 and er < 1e-3:
+            for i in range(q.shape[0]):
+                q[i] = q_new[i]
+        else:
+            return 1
+    for i in range(3):
+        out[i] = p_d[i]
+    qt = np.empty(4)
+    quat_wxyz_of(R_d, qt)
+    for i in range(4):
+        out[3 + i] = qt[i]
+    out[7] = 1.0
+    for i in range(q.shape[0]):
+        out[8 + i] = q[i]
+    return 0
 
 
 @njit(cache=True)

@@ -128,9 +128,9 @@ class CartesianImpedance:
         :func:`oisi_verif.control.kernels.impedance_torque` (checked against
         :meth:`torque_reference`)."""
         model, data, tid = self.model, self.data, self.arm.tool_id
-        pin.computeJointJacobians(model, data, q)      # also the placements
-        oMf = pin.updateFramePlacement(model, data, tid)
-        J = pin.getFrameJacobian(model, data, tid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        J = pin.computeFrameJacobian(model, data, q, tid,
+                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        oMf = data.oMf[tid]                            # placed by computeFrameJacobian
         Minv = pin.computeMinverse(model, data, q)
         g = pin.computeGeneralizedGravity(model, data, q)
         ref = self._ref

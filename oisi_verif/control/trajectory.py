@@ -31,6 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .kernels import feed_state
+
 __all__ = ["min_jerk", "R_flip", "ApproachPlan", "PoseRef"]
 
 
@@ -132,34 +134,12 @@ class ApproachPlan:
 
     def feed_speed(self, t: float) -> float:
         """Feed speed [m/s] (>= 0, along -z_T) at time t; 0 before t_feed and after the feed."""
-        tf = t - self.t_feed
-        if tf <= 0.0:
-            return 0.0
-        v, ta, tend = self.v, self.t_acc, self.feed_duration
-        if tf >= tend:
-            return 0.0
-        if ta > 0.0 and tf < ta:
-            return v * tf / ta
-        if ta > 0.0 and tf > tend - ta:
-            return v * (tend - tf) / ta
-        return v
+        return feed_state(t, self.t_feed, self.v, self.t_acc, self.feed_duration)[1]
 
     def feed_depth(self, t: float) -> float:
-        """Distance fed along -z_T since t_feed [m] (exact integral of ``feed_speed``)."""
-        tf = t - self.t_feed
-        if tf <= 0.0:
-            return 0.0
-        v, ta, tend = self.v, self.t_acc, self.feed_duration
-        tf = min(tf, tend)
-        if ta == 0.0:
-            return v * tf
-        d = 0.5 * v * min(tf, ta) ** 2 / ta
-        if tf > ta:
-            d += v * (min(tf, tend - ta) - ta)
-        if tf > tend - ta:
-            r = tend - tf
-            d += 0.5 * v * ta - 0.5 * v * r * r / ta
-        return d
+        """Distance fed along -z_T since t_feed [m] (exact integral of ``feed_speed``;
+        :func:`~oisi_verif.control.kernels.feed_state`)."""
+        return feed_state(t, self.t_feed, self.v, self.t_acc, self.feed_duration)[0]
 
     def at(self, t: float) -> PoseRef:
         """Reference pose and velocity at time t [s]."""

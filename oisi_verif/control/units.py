@@ -42,7 +42,7 @@ from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .ik import DampedLeastSquaresIK, IKParams
-from .kernels import compliant_update
+from .kernels import compliant_cycle, impedance_feed
 from .loop_unit import LoopMarginsUnit  # noqa: F401  (registers oisi.control.loop_margins)
 from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
 from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
@@ -147,16 +147,17 @@ class _JointSetpointController(_DockingController):
         self._p_d, self._R_d = ref.p, ref.R
         self._publish(t0)
 
-    def _solve(self, t):
+    def _solve(self, t, q=None, done=0):
         """Joint set-point for the current x_d, warm-started from the previous one.
 
         x_d moves by about 10 um per cycle: one DLS step from there leaves a residual of a
         few percent of that, so the step is accepted once the error it started from is
         below 0.1 mm / 1 mrad; larger errors (a jump of x_d) iterate to the tolerance, and
-        a target that cannot be reached raises SimulationError."""
-        q = self._q_d
+        a target that cannot be reached raises SimulationError. ``q``, ``done``: continue
+        from that iterate after ``done`` iterations."""
+        q = self._q_d if q is None else q
         ik, p_d, R_d = self.ik, self._p_d, self._R_d
-        for _ in range(self.ik_max_iter):
+        for _ in range(self.ik_max_iter - done):
             q_new, ep, er = ik.step(q, p_d, R_d)
             if ep <= ik.p.tol_pos and er <= ik.p.tol_rot:
                 break
@@ -229,6 +230,11 @@ class CompliantController(_JointSetpointController):
     def initialize(self, t0):
         super().initialize(t0)
         self._plan_p = self._p_d
+        cls = type(self)
+        self._i_F, self._i_xd, self._i_phase = cls.F_r.index, cls.xd_pos.index, cls.phase.index
+        if cls.q_d.index - self._i_xd != 8:
+            raise AssertionError("compliant controller: x_d, phase, q_d not contiguous")
+        self._qn, self._e, self._out = np.empty(7), np.empty(6), np.empty(15)
 
     def setup(self, parameters):
         super().setup(parameters)
@@ -256,12 +262,38 @@ class CompliantController(_JointSetpointController):
             scale = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.t_feed) / pl.t_acc)
             if self._p_d is self._plan_p:      # own copies before updating in place
                 self._p_d, self._R_d = self._p_d.copy(), self._R_d.copy()
-            i = CompliantController.F_r.index
-            g = self.law.g
-            compliant_update(self._p_d, self._R_d, np.array(self.v[i:i + 6]), scale, g.K_f,
-                             g.K_c, g.K_c_rot, g.F_d)
+                self._q_d = self._q_d.copy()
+            return self._docking_step(tn, scale)
         self._solve(tn)
         self._publish(tn)
+        return True
+
+
+    def _docking_step(self, tn: float, scale: float) -> bool:
+        """Eqs 6-7, the IK step and the outputs in one compiled call
+        (:func:`~.kernels.compliant_cycle`) around Pinocchio's tool Jacobian; a set-point
+        the single step does not reach goes on iterating in ``_solve``."""
+        v = self.v
+        i = self._i_F
+        F = np.array(v[i:i + 6])
+        q = self._q_d
+        ik, g = self.ik, self.law.g
+        model, data, tid = ik.model, ik.data, self.arm.tool_id
+        J = pin.computeFrameJacobian(model, data, q, tid,
+                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        oMf = data.oMf[tid]
+        out = self._out
+        if compliant_cycle(F, scale, g.K_f, g.K_c, g.K_c_rot, g.F_d, self._p_d, self._R_d, q,
+                           J, oMf.translation, oMf.rotation, ik._lam2s, self.arm.q_min,
+                           self.arm.q_max, ik.p.tol_pos, ik.p.tol_rot, self._qn, self._e,
+                           out):
+            self._solve(tn, q=self._qn.copy(), done=1)
+            self.phase = 1
+            self._publish(tn)
+            return True
+        k = self._i_xd
+        v[k:k + 15] = out.tolist()
+        v[self._i_phase] = 1
         return True
 
 
@@ -311,6 +343,40 @@ class ImpedanceController(_DockingController):
             raise ConfigError(str(exc), field=self.name) from None
         g = self.g_world if self.gravity else np.zeros(3)
         self.law = CartesianImpedance(self.arm, gains, gravity=g, q_rest=self.q0)
+        pl = self.plan
+        self._plan_vec = np.concatenate([[pl.t_feed, pl.v, pl.t_acc, pl.feed_duration],
+                                         pl.p_standoff, pl.z_T, np.asarray(pl.R_dock).ravel()])
+        cls = type(self)
+        self._i_q, self._i_dq = cls.q.index, cls.dq.index
+        self._i_xd, self._i_tau = cls.xd_pos.index, cls.tau.index
+        self._i_phase = cls.phase.index
+        self._tau_buf, self._xd_buf = np.empty(7), np.empty(7)
+
+    def _feed_step(self, tn: float) -> bool:
+        """The feed phase in one compiled call (:func:`~.kernels.impedance_feed`) around
+        Pinocchio's Jacobian, inverse inertia and gravity torque at the measured q."""
+        v = self.v
+        i, j = self._i_q, self._i_dq
+        x = np.array(v[i:j + 7])
+        q = x[0:7]
+        law = self.law
+        model, data, tid = law.model, law.data, self.arm.tool_id
+        J = pin.computeFrameJacobian(model, data, q, tid,
+                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        oMf = data.oMf[tid]
+        Minv = pin.computeMinverse(model, data, q)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        gains = law.g
+        tau, xd = self._tau_buf, self._xd_buf
+        impedance_feed(J, Minv, oMf.translation, oMf.rotation, x, j - i, tn, self._plan_vec,
+                       law.q_rest, law.K, gains.zeta, gains.k_null, gains.d_null, g, tau,
+                       law.last_D, xd)
+        k = self._i_xd
+        v[k:k + 7] = xd.tolist()
+        v[self._i_phase] = 1
+        k = self._i_tau
+        v[k:k + 7] = tau.tolist()
+        return True
 
     def initialize(self, t0):
         self._check_reachable(t0)
@@ -321,6 +387,8 @@ class ImpedanceController(_DockingController):
     def do_step(self, t, h):
         # the torque for [t + h, t + 2h] from the state measured at t and the reference
         # at t + h (one cycle of latency, as for the position controllers)
+        if t + h >= self.plan.t_feed:
+            return self._feed_step(t + h)
         ref = self.plan.at(t + h)
         self.phase = 0 if t + h < self.plan.t_feed else 1
         self.tau = self.law.torque(self.q, self.dq, ref.p, ref.R, ref.v, ref.omega)

@@ -350,6 +350,32 @@ def _clear(kind, x, y, z, g):
 
 
 @njit(cache=True)
+def _envelope(kind, X, Y, Z, g, F):
+    """F[i] = 0 where the point (X, Y, Z)[i] is certainly outside the solid: the envelope
+    of :func:`_clear`, evaluated for all points without branches (selects) so that the
+    loop vectorises; F[i] = 1 where the exact query is needed."""
+    if kind == 0:
+        R_o, R_i, H, hh, tb, ta, zc, zout = g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7]
+        for i in range(X.shape[0]):
+            x, y, z = X[i], Y[i], Z[i]
+            r = math.sqrt(x * x + y * y)
+            ay = min(abs(y), abs(x))
+            lobe = min(H - tb * (R_o - r), 0.5 * (H + hh) + ta * (r * _P8 - ay))
+            groove = max(tb * (R_o - r), 0.5 * (H - hh) + ta * (r * _P8 - ay))
+            env = lobe if ay < r * 0.3826834323650898 else groove
+            env = zout if r > R_o else env
+            env = zc if r < R_i else env
+            F[i] = 1 if (z < env and z < H) else 0
+    else:
+        R_isl, R_s, D = g[0], g[1], g[2]
+        for i in range(X.shape[0]):
+            x, y, z = X[i], Y[i], Z[i]
+            r = math.sqrt(x * x + y * y)
+            in_slot = z >= -D and r > R_isl + 1e-9 and r < R_s - 1e-9
+            F[i] = 1 if (z < 0.0 and not in_slot) else 0
+
+
+@njit(cache=True)
 def _query(kind, x, y, z, g, dep, nrm, k, kmax, cd, cn, bn):
     if kind == 0:
         return ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bn)
@@ -363,7 +389,9 @@ def _query(kind, x, y, z, g, dep, nrm, k, kmax, cd, cn, bn):
 #   0 mass, 1:4 inertia diag (body), 4:7 r_com (A frame), 7:10 sensor point (A frame),
 #   10 K, 11 n, 12 c_hc, 13 mu, 14 v_eps,
 #   15 k_lat, 16 k_ax, 17 k_tilt, 18 k_yaw, 19 c_lat, 20 c_ax, 21 c_tilt, 22 c_yaw,
-#   23:26 gravity, 26 counterpart top z (cull), 27 active ring top z (cull)
+#   23:26 gravity, 26 counterpart top z (cull), 27 active ring top z (cull),
+#   28 radius of the active points about A's origin, 29:32 centre and 32 radius of the
+#   counterpart points' bounding sphere, 33 largest distance of an active point from the COM
 # out o: 0:6 contact wrench on the active (world axes, about the A origin), 6 max depth,
 #   7 contact count, 8:14 wrench of the active on the mount (world axes, about the mount
 #   point), 14 substeps done, 15 max |F_n| of one contact
@@ -422,6 +450,63 @@ def _solve_spd6(A, b, x):
 
 
 @njit(cache=True)
+def _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA, ZA, FA,
+            XC, YC, ZC, FC, dep, nrm, cpt, cm, cd, cn, bn, clr):
+    """Contacts at the pose (R, x_A): a broad phase over all points (coordinates in the
+    other side's frame, the envelope test of :func:`_clear`, branch-free so that it
+    vectorises), then the exact query of the points the envelope does not clear. Fills
+    dep/nrm (depth, normal), cm (normal on the active, world), cpt (contact point, world);
+    returns the count. ``clr[0]``: the smallest height of a point above the other side's
+    top (> 0: nothing can touch yet)."""
+    kmax = dep.shape[0]
+    na, nc_ = pts_a.shape[0], pts_c.shape[0]
+    for i in range(na):
+        q0, q1, q2 = pts_a[i, 0], pts_a[i, 1], pts_a[i, 2]
+        XA[i] = R[0, 0] * q0 + R[0, 1] * q1 + R[0, 2] * q2 + xa0
+        YA[i] = R[1, 0] * q0 + R[1, 1] * q1 + R[1, 2] * q2 + xa1
+        ZA[i] = R[2, 0] * q0 + R[2, 1] * q1 + R[2, 2] * q2 + xa2
+    for i in range(nc_):
+        d0 = pts_c[i, 0] - xa0
+        d1 = pts_c[i, 1] - xa1
+        d2 = pts_c[i, 2] - xa2
+        XC[i] = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2
+        YC[i] = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
+        ZC[i] = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
+    # smallest height of a point above the other side's top
+    clear_min = 1e30
+    for i in range(na):
+        clear_min = min(clear_min, ZA[i] - ztop_c)
+    for i in range(nc_):
+        clear_min = min(clear_min, ZC[i] - ztop_a)
+    clr[0] = clear_min
+    _envelope(kind, XA, YA, ZA, gc, FA)
+    _envelope(0, XC, YC, ZC, ga, FC)
+    k = 0
+    for i in range(na):
+        if FA[i] == 0:
+            continue
+        xw, yw, zw = XA[i], YA[i], ZA[i]
+        k0 = k
+        k = _query(kind, xw, yw, zw, gc, dep, nrm, k, kmax, cd, cn, bn)
+        for j in range(k0, k):
+            cm[j, 0], cm[j, 1], cm[j, 2] = nrm[j, 0], nrm[j, 1], nrm[j, 2]
+            cpt[j, 0], cpt[j, 1], cpt[j, 2] = xw, yw, zw
+    for i in range(nc_):
+        if FC[i] == 0:
+            continue
+        k0 = k
+        k = ring_query(XC[i], YC[i], ZC[i], ga, dep, nrm, k, kmax, cd, cn, bn)
+        for j in range(k0, k):
+            # force on the active is minus the active's outward normal (world)
+            n0, n1, n2 = nrm[j, 0], nrm[j, 1], nrm[j, 2]
+            cm[j, 0] = -(R[0, 0] * n0 + R[0, 1] * n1 + R[0, 2] * n2)
+            cm[j, 1] = -(R[1, 0] * n0 + R[1, 1] * n1 + R[1, 2] * n2)
+            cm[j, 2] = -(R[2, 0] * n0 + R[2, 1] * n1 + R[2, 2] * n2)
+            cpt[j, 0], cpt[j, 1], cpt[j, 2] = pts_c[i, 0], pts_c[i, 1], pts_c[i, 2]
+    return k
+
+
+@njit(cache=True)
 def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm):
     """Advance the active body by ``n_sub`` substeps of ``h`` [s]; results in ``o``."""
     kmax = dep.shape[0]
@@ -456,14 +541,11 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
     Kc, nexp, chc, mu, veps = p[10], p[11], p[12], p[13], p[14]
     ztop_c, ztop_a = p[26], p[27]
     # largest distance of a contact point from the centre of mass, for the speed bound
-    rmax = 0.0
-    for i in range(pts_a.shape[0]):
-        dx_ = pts_a[i, 0] - p[4]
-        dy_ = pts_a[i, 1] - p[5]
-        dz_ = pts_a[i, 2] - p[6]
-        rr_ = math.sqrt(dx_ * dx_ + dy_ * dy_ + dz_ * dz_)
-        if rr_ > rmax:
-            rmax = rr_
+    rmax = p[33]
+    na, nc_ = pts_a.shape[0], pts_c.shape[0]
+    XA, YA, ZA, FA = np.empty(na), np.empty(na), np.empty(na), np.empty(na, np.uint8)
+    XC, YC, ZC, FC = np.empty(nc_), np.empty(nc_), np.empty(nc_), np.empty(nc_, np.uint8)
+    clr = np.empty(1)
     t_done = 0.0
     t_total = n_sub * h
     n_done = 0
@@ -480,54 +562,26 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
         xa0 = c0 - (R[0, 0] * p[4] + R[0, 1] * p[5] + R[0, 2] * p[6])
         xa1 = c1 - (R[1, 0] * p[4] + R[1, 1] * p[5] + R[1, 2] * p[6])
         xa2 = c2 - (R[2, 0] * p[4] + R[2, 1] * p[5] + R[2, 2] * p[6])
-        # ---- contact detection
-        k = 0
-        clear_min = 1e30          # smallest height of a point above the other side's top
-        for i in range(pts_a.shape[0]):
-            q0, q1, q2 = pts_a[i, 0], pts_a[i, 1], pts_a[i, 2]
-            zw = R[2, 0] * q0 + R[2, 1] * q1 + R[2, 2] * q2 + xa2
-            if zw - ztop_c < clear_min:
-                clear_min = zw - ztop_c
-            if zw >= ztop_c:
-                continue
-            xw = R[0, 0] * q0 + R[0, 1] * q1 + R[0, 2] * q2 + xa0
-            yw = R[1, 0] * q0 + R[1, 1] * q1 + R[1, 2] * q2 + xa1
-            if _clear(kind, xw, yw, zw, gc):
-                continue
-            k0 = k
-            k = _query(kind, xw, yw, zw, gc, dep, nrm, k, kmax, cd, cn, bn)
-            for j in range(k0, k):
-                cm[j, 0], cm[j, 1], cm[j, 2] = nrm[j, 0], nrm[j, 1], nrm[j, 2]
-                cpt[j, 0], cpt[j, 1], cpt[j, 2] = xw, yw, zw
-        for i in range(pts_c.shape[0]):
-            d0 = pts_c[i, 0] - xa0
-            d1 = pts_c[i, 1] - xa1
-            d2 = pts_c[i, 2] - xa2
-            zl = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
-            if zl - ztop_a < clear_min:
-                clear_min = zl - ztop_a
-            if zl >= ztop_a:
-                continue
-            xl = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2
-            yl = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
-            if _clear(0, xl, yl, zl, ga):
-                continue
-            k0 = k
-            k = ring_query(xl, yl, zl, ga, dep, nrm, k, kmax, cd, cn, bn)
-            for j in range(k0, k):
-                # force on the active is minus the active's outward normal (world)
-                n0, n1, n2 = nrm[j, 0], nrm[j, 1], nrm[j, 2]
-                cm[j, 0] = -(R[0, 0] * n0 + R[0, 1] * n1 + R[0, 2] * n2)
-                cm[j, 1] = -(R[1, 0] * n0 + R[1, 1] * n1 + R[1, 2] * n2)
-                cm[j, 2] = -(R[2, 0] * n0 + R[2, 1] * n1 + R[2, 2] * n2)
-                cpt[j, 0], cpt[j, 1], cpt[j, 2] = pts_c[i, 0], pts_c[i, 1], pts_c[i, 2]
-        # free flight: when every point is above the other side's top by more than it can
-        # travel in the rest of the interval (twice the current speed bound), take the rest
-        # as one step -- only the soft mount acts then
-        if k == 0 and clear_min > 0.0:
-            vb = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2) + rmax * math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
-            rest = t_total - t_done
-            if 2.0 * vb * rest < clear_min and rest <= 0.02:
+        # ---- far apart: a bound on the clearance from the two point clouds' bounding
+        # spheres (active: radius p[28] about A's origin; counterpart: radius p[32] about
+        # p[29:32]). When the bound alone proves free flight for the rest of the interval
+        # (the test below), the point loops cannot change the outcome and are skipped.
+        rest = t_total - t_done
+        vb = (math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+              + rmax * math.sqrt(w0 * w0 + w1 * w1 + w2 * w2))
+        lb = min(xa2 - p[28] - ztop_c,
+                 R[0, 2] * (p[29] - xa0) + R[1, 2] * (p[30] - xa1) + R[2, 2] * (p[31] - xa2)
+                 - p[32] - ztop_a)
+        if lb > 0.0 and 2.0 * vb * rest < lb and rest <= 0.02:
+            k = 0
+            h = rest
+        else:
+            k = _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA,
+                        ZA, FA, XC, YC, ZC, FC, dep, nrm, cpt, cm, cd, cn, bn, clr)
+            # free flight: when every point is above the other side's top by more than it
+            # can travel in the rest of the interval (twice the current speed bound), take
+            # the rest as one step -- only the soft mount acts then
+            if k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= 0.02:
                 h = rest
         # ---- forces and their derivatives
         for i in range(6):
@@ -1011,7 +1065,7 @@ class ContactModel:
             self.seat_R, self.seat_p = self.plate.seated_transform()
             top_c = 0.0
         b, mp = self.body, self.mount
-        self.p = np.zeros(28)
+        self.p = np.zeros(34)
         self.p[0] = b.mass
         self.p[1:4] = b.inertia
         self.p[4:7] = b.com
@@ -1022,6 +1076,12 @@ class ContactModel:
         self.p[23:26] = self.gravity
         self.p[26] = top_c
         self.p[27] = d.H
+        # bounding spheres of the point clouds (far-apart test) and the speed bound radius
+        self.p[28] = float(np.max(np.linalg.norm(self.pts_a, axis=1)))
+        o_c = 0.5 * (self.pts_c.min(axis=0) + self.pts_c.max(axis=0))
+        self.p[29:32] = o_c
+        self.p[32] = float(np.max(np.linalg.norm(self.pts_c - o_c, axis=1)))
+        self.p[33] = float(np.max(np.linalg.norm(self.pts_a - b.com, axis=1)))
         n_max = 4 * (self.pts_a.shape[0] + self.pts_c.shape[0])
         self._dep = np.zeros(n_max)
         self._nrm = np.zeros((n_max, 3))
