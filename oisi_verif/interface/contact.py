@@ -365,14 +365,14 @@ def _envelope(kind, X, Y, Z, g, F):
             env = lobe if ay < r * 0.3826834323650898 else groove
             env = zout if r > R_o else env
             env = zc if r < R_i else env
-            F[i] = 1 if (z < env and z < H) else 0
+            F[i] = 1.0 if (z < env and z < H) else 0.0
     else:
         R_isl, R_s, D = g[0], g[1], g[2]
         for i in range(X.shape[0]):
             x, y, z = X[i], Y[i], Z[i]
             r = math.sqrt(x * x + y * y)
             in_slot = z >= -D and r > R_isl + 1e-9 and r < R_s - 1e-9
-            F[i] = 1 if (z < 0.0 and not in_slot) else 0
+            F[i] = 1.0 if (z < 0.0 and not in_slot) else 0.0
 
 
 @njit(cache=True)
@@ -390,8 +390,9 @@ def _query(kind, x, y, z, g, dep, nrm, k, kmax, cd, cn, bn):
 #   10 K, 11 n, 12 c_hc, 13 mu, 14 v_eps,
 #   15 k_lat, 16 k_ax, 17 k_tilt, 18 k_yaw, 19 c_lat, 20 c_ax, 21 c_tilt, 22 c_yaw,
 #   23:26 gravity, 26 counterpart top z (cull), 27 active ring top z (cull),
-#   28 radius of the active points about A's origin, 29:32 centre and 32 radius of the
-#   counterpart points' bounding sphere, 33 largest distance of an active point from the COM
+#   28:31 / 31:34 lower / upper corner of the active points' bounding box (A frame),
+#   34:37 / 37:40 the same of the counterpart points (C frame),
+#   40 largest distance of an active point from the COM
 # out o: 0:6 contact wrench on the active (world axes, about the A origin), 6 max depth,
 #   7 contact count, 8:14 wrench of the active on the mount (world axes, about the mount
 #   point), 14 substeps done, 15 max |F_n| of one contact
@@ -483,7 +484,7 @@ def _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA
     _envelope(0, XC, YC, ZC, ga, FC)
     k = 0
     for i in range(na):
-        if FA[i] == 0:
+        if FA[i] == 0.0:
             continue
         xw, yw, zw = XA[i], YA[i], ZA[i]
         k0 = k
@@ -492,7 +493,7 @@ def _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA
             cm[j, 0], cm[j, 1], cm[j, 2] = nrm[j, 0], nrm[j, 1], nrm[j, 2]
             cpt[j, 0], cpt[j, 1], cpt[j, 2] = xw, yw, zw
     for i in range(nc_):
-        if FC[i] == 0:
+        if FC[i] == 0.0:
             continue
         k0 = k
         k = ring_query(XC[i], YC[i], ZC[i], ga, dep, nrm, k, kmax, cd, cn, bn)
@@ -510,30 +511,27 @@ def _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA
 def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm):
     """Advance the active body by ``n_sub`` substeps of ``h`` [s]; results in ``o``."""
     kmax = dep.shape[0]
-    cd = np.empty(8)
-    cn = np.empty((8, 3))
-    bn = np.empty(8)
-    R = np.empty((3, 3))
-    Rm = np.empty((3, 3))
-    Rm0 = np.empty((3, 3))
-    Rinc = np.empty((3, 3))
-    tmp = np.empty((3, 3))
-    ev = np.empty(3)
-    A6 = np.empty((6, 6))
-    K6 = np.empty((6, 6))
-    D6 = np.empty((6, 6))
-    F6 = np.empty(6)
-    rhs = np.empty(6)
-    Iw = np.empty((3, 3))
-    fc = np.zeros(6)
-    fk = np.zeros(6)
-    Jn = np.empty(6)
-    dnu = np.empty(6)
-    Kt = np.empty((3, 3))
-    Dt = np.empty((3, 3))
-    Kr = np.empty((3, 3))
-    Dr = np.empty((3, 3))
-    S = np.empty((3, 3))
+    na, nc_ = pts_a.shape[0], pts_c.shape[0]
+    # one allocation for every temporary (views into it cost no allocation)
+    ws = np.empty(394 + 4 * (na + nc_))
+    cd, cn, bn = ws[0:8], ws[8:32].reshape(8, 3), ws[32:40]
+    R, Rm, Rm0 = ws[40:49].reshape(3, 3), ws[49:58].reshape(3, 3), ws[58:67].reshape(3, 3)
+    Rinc, tmp, ev = ws[67:76].reshape(3, 3), ws[76:85].reshape(3, 3), ws[85:88]
+    A6, K6 = ws[88:124].reshape(6, 6), ws[124:160].reshape(6, 6)
+    D6, F6, rhs = ws[160:196].reshape(6, 6), ws[196:202], ws[202:208]
+    Iw, fc, fk = ws[208:217].reshape(3, 3), ws[217:223], ws[223:229]
+    Jn, dnu = ws[229:235], ws[235:241]
+    Kt, Dt = ws[241:250].reshape(3, 3), ws[250:259].reshape(3, 3)
+    Kr, Dr = ws[259:268].reshape(3, 3), ws[268:277].reshape(3, 3)
+    S, clr = ws[277:286].reshape(3, 3), ws[286:287]
+    fc[:] = 0.0
+    fk[:] = 0.0
+    o0 = 394
+    XA, YA, ZA, FA = (ws[o0:o0 + na], ws[o0 + na:o0 + 2 * na], ws[o0 + 2 * na:o0 + 3 * na],
+                      ws[o0 + 3 * na:o0 + 4 * na])
+    o1 = o0 + 4 * na
+    XC, YC, ZC, FC = (ws[o1:o1 + nc_], ws[o1 + nc_:o1 + 2 * nc_],
+                      ws[o1 + 2 * nc_:o1 + 3 * nc_], ws[o1 + 3 * nc_:o1 + 4 * nc_])
     for i in range(3):
         for j in range(3):
             Rm0[i, j] = m[3 + 3 * i + j]
@@ -541,11 +539,7 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
     Kc, nexp, chc, mu, veps = p[10], p[11], p[12], p[13], p[14]
     ztop_c, ztop_a = p[26], p[27]
     # largest distance of a contact point from the centre of mass, for the speed bound
-    rmax = p[33]
-    na, nc_ = pts_a.shape[0], pts_c.shape[0]
-    XA, YA, ZA, FA = np.empty(na), np.empty(na), np.empty(na), np.empty(na, np.uint8)
-    XC, YC, ZC, FC = np.empty(nc_), np.empty(nc_), np.empty(nc_), np.empty(nc_, np.uint8)
-    clr = np.empty(1)
+    rmax = p[40]
     t_done = 0.0
     t_total = n_sub * h
     n_done = 0
@@ -562,16 +556,20 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
         xa0 = c0 - (R[0, 0] * p[4] + R[0, 1] * p[5] + R[0, 2] * p[6])
         xa1 = c1 - (R[1, 0] * p[4] + R[1, 1] * p[5] + R[1, 2] * p[6])
         xa2 = c2 - (R[2, 0] * p[4] + R[2, 1] * p[5] + R[2, 2] * p[6])
-        # ---- far apart: a bound on the clearance from the two point clouds' bounding
-        # spheres (active: radius p[28] about A's origin; counterpart: radius p[32] about
-        # p[29:32]). When the bound alone proves free flight for the rest of the interval
-        # (the test below), the point loops cannot change the outcome and are skipped.
+        # ---- far apart: a lower bound of the clearance from the point clouds' bounding
+        # boxes (active: p[28:34] in A; counterpart: p[34:40] in C), by interval
+        # arithmetic on the rotation. When the bound alone proves free flight for the rest
+        # of the interval (the test below), the point loops cannot change the outcome and
+        # are skipped.
         rest = t_total - t_done
         vb = (math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
               + rmax * math.sqrt(w0 * w0 + w1 * w1 + w2 * w2))
-        lb = min(xa2 - p[28] - ztop_c,
-                 R[0, 2] * (p[29] - xa0) + R[1, 2] * (p[30] - xa1) + R[2, 2] * (p[31] - xa2)
-                 - p[32] - ztop_a)
+        za = xa2       # lowest z (world) of an active point
+        zc = -(R[0, 2] * xa0 + R[1, 2] * xa1 + R[2, 2] * xa2)   # lowest z (A) of a C point
+        for j in range(3):
+            za += min(R[2, j] * p[28 + j], R[2, j] * p[31 + j])
+            zc += min(R[j, 2] * p[34 + j], R[j, 2] * p[37 + j])
+        lb = min(za - ztop_c, zc - ztop_a)
         if lb > 0.0 and 2.0 * vb * rest < lb and rest <= 0.02:
             k = 0
             h = rest
@@ -1065,7 +1063,7 @@ class ContactModel:
             self.seat_R, self.seat_p = self.plate.seated_transform()
             top_c = 0.0
         b, mp = self.body, self.mount
-        self.p = np.zeros(34)
+        self.p = np.zeros(41)
         self.p[0] = b.mass
         self.p[1:4] = b.inertia
         self.p[4:7] = b.com
@@ -1076,12 +1074,10 @@ class ContactModel:
         self.p[23:26] = self.gravity
         self.p[26] = top_c
         self.p[27] = d.H
-        # bounding spheres of the point clouds (far-apart test) and the speed bound radius
-        self.p[28] = float(np.max(np.linalg.norm(self.pts_a, axis=1)))
-        o_c = 0.5 * (self.pts_c.min(axis=0) + self.pts_c.max(axis=0))
-        self.p[29:32] = o_c
-        self.p[32] = float(np.max(np.linalg.norm(self.pts_c - o_c, axis=1)))
-        self.p[33] = float(np.max(np.linalg.norm(self.pts_a - b.com, axis=1)))
+        # bounding boxes of the point clouds (far-apart test), speed bound radius
+        self.p[28:31], self.p[31:34] = self.pts_a.min(axis=0), self.pts_a.max(axis=0)
+        self.p[34:37], self.p[37:40] = self.pts_c.min(axis=0), self.pts_c.max(axis=0)
+        self.p[40] = float(np.max(np.linalg.norm(self.pts_a - b.com, axis=1)))
         n_max = 4 * (self.pts_a.shape[0] + self.pts_c.shape[0])
         self._dep = np.zeros(n_max)
         self._nrm = np.zeros((n_max, 3))
