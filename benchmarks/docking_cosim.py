@@ -2,7 +2,7 @@
 convergence, and the compliant-vs-impedance comparison of the paper's Fig. 12.
 
     python benchmarks/docking_cosim.py bench                 # real-time factor (one core)
-    python benchmarks/docking_cosim.py convergence           # base-step / integrator study
+    python benchmarks/docking_cosim.py convergence           # base step, implicit vs held coupling
     python benchmarks/docking_cosim.py study [--jobs 2]      # grid of X, Y, yaw errors
     python benchmarks/docking_cosim.py fig12                 # Fig. 12-like plots, 10 mm X
 
@@ -39,31 +39,30 @@ SCENARIOS = {c: ROOT / "scenarios" / f"dock_{c}.yml" for c in ("compliant", "imp
 FIGS = ROOT / "docs" / "figures"
 
 
-def _with_step(raw: dict, step: float, integrator: str | None) -> dict:
+def _with_step(raw: dict, step: float, coupling: bool = True) -> dict:
     """A copy of a scenario mapping with another base step for the arm and the contact
-    (sensor, controller and monitor keep their 1 kHz through their step multiples)."""
+    (sensor, controller and monitor keep their 1 kHz through their ``period``);
+    ``coupling = False`` removes the mount stiffness/damping connections (the arm then
+    holds the contact's wrench over its step: explicit coupling)."""
     raw = copy.deepcopy(raw)
     sysm = raw["system"]
-    old = float(sysm["step"])
     sysm["step"] = step
-    for name, spec in sysm["units"].items():
-        k = int(spec.get("step_multiple", 1))
-        if k > 1:
-            spec["step_multiple"] = int(round(k * old / step))
-    if integrator:
-        sysm["units"]["arm"]["parameters"]["integrator"] = integrator
     sysm["units"]["contact"]["parameters"]["substep"] = min(step, 5e-4)
+    if not coupling:
+        sysm["connections"] = [c for c in sysm["connections"]
+                               if not c["to"].startswith(("arm.wrench_ext.stiffness",
+                                                          "arm.wrench_ext.damping"))]
     return raw
 
 
 def run_case(ctrl: str, overrides: dict | None = None, step: float | None = None,
-             integrator: str | None = None, record_extra=()) -> dict:
+             coupling: bool = True, record_extra=()) -> dict:
     """One run: metrics (the scenario's), run info and the time series for plots."""
     scn = load_scenario(SCENARIOS[ctrl])
-    if step is not None or integrator is not None:
-        raw = _with_step(scn.raw, step or float(scn.raw["system"]["step"]), integrator)
+    if step is not None or not coupling:
+        raw = _with_step(scn.raw, step or float(scn.raw["system"]["step"]), coupling)
         scn = load_scenario(raw, source=str(SCENARIOS[ctrl]), base_dir=ROOT / "scenarios")
-        t0, c0 = time.perf_counter(), time.process_time()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = simulate(scn, overrides=overrides,
                    extra_record=list(dict.fromkeys(metric_signals(scn) + list(record_extra))))
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
@@ -116,15 +115,16 @@ def bench(args) -> dict:
 
 # --------------------------------------------------------------- convergence
 def convergence(args) -> dict:
-    """Nominal 10 mm X case at base steps 1, 0.5, 0.25, 0.125 ms, RK4 and semi-implicit
-    Euler arm integration: does the answer depend on the step?"""
+    """Nominal 10 mm X case at base steps 1, 0.5, 0.25, 0.125 ms, with the arm coupled to
+    the contact mount implicitly (the scenarios) or holding the mount wrench over its
+    step (explicit): does the answer depend on the step, and what does the coupling do?"""
     out = []
     for step in (1e-3, 5e-4, 2.5e-4, 1.25e-4):
-        for integ in ("euler", "rk4"):
-            row = {"step_s": step, "integrator": integ}
+        for coupling in (True, False):
+            row = {"step_s": step, "coupling": "implicit" if coupling else "held"}
             for ctrl in SCENARIOS:
                 try:
-                    r = run_case(ctrl, step=step, integrator=integ)
+                    r = run_case(ctrl, step=step, coupling=coupling)
                     row[ctrl] = r["metrics"]
                     row[ctrl + "_cpu_s"] = r["cpu_s"]
                 except Exception as exc:  # an unstable coupling shows up as an error
@@ -141,7 +141,7 @@ def _print_conv(row):
         return (f"Fz {m['peak_fz_N']:6.2f} (imp {m['peak_fz_impact_N']:5.2f}, qs "
                 f"{m['peak_fz_quasi_static_N']:5.2f}) Fx {m['peak_fx_N']:5.2f} dock "
                 f"{m['time_to_dock_s']:.3f} s")
-    print(f"h = {row['step_s'] * 1e3:6.3f} ms {row['integrator']:5s} | compliant "
+    print(f"h = {row['step_s'] * 1e3:6.3f} ms {row['coupling']:8s} | compliant "
           f"{fmt(row['compliant'])} | impedance {fmt(row['impedance'])}")
 
 

@@ -104,3 +104,64 @@ def test_lightweight_plate_centres_within_eq_4_and_not_beyond():
     p = TrialParams(variant="lightweight")
     assert run_trial(TABLE_III, 0.012, 0.0, 0.0, p).success
     assert not run_trial(TABLE_III, 0.020, 0.0, 0.0, p).success
+
+
+def test_the_vectorised_envelope_flags_exactly_the_points_clear_does_not_clear():
+    """The broad phase (_envelope, branch-free over all points) and the scalar _clear
+    state the same envelope: no point the exact query could find is skipped."""
+    from oisi_verif.interface.contact import _clear, _envelope
+    rng = np.random.default_rng(7)
+    for counterpart in ("passive", "lightweight"):
+        m = ContactModel(counterpart=counterpart)
+        g = m.gc
+        P = rng.uniform([-0.06, -0.06, -0.01], [0.06, 0.06, 0.035], size=(20000, 3))
+        F = np.empty(len(P))
+        _envelope(m.kind, P[:, 0].copy(), P[:, 1].copy(), P[:, 2].copy(), g, F)
+        expect = np.array([not _clear(m.kind, *p, g) for p in P], dtype=float)
+        assert np.array_equal(F, expect)
+        assert 0.05 < F.mean() < 0.95            # both outcomes occur
+
+
+def test_the_unit_publishes_its_mount_stiffness_and_damping_in_the_mount_frame():
+    u = ContactUnit("c")
+    u.setup({"k_lat": 1.0e4, "k_ax": 2.0e4, "k_tilt": 30.0, "k_yaw": 4.0, "c_lat": 5.0,
+             "c_ax": 6.0, "c_tilt": 0.7, "c_yaw": 0.8})
+    u.initialize(0.0)
+    assert list(u.mount_stiffness) == [1.0e4, 1.0e4, 2.0e4, 30.0, 30.0, 4.0]
+    assert list(u.mount_damping) == [5.0, 5.0, 6.0, 0.7, 0.7, 0.8]
+    u.do_step(0.0, 1e-3)
+    assert list(u.mount_stiffness) == [1.0e4, 1.0e4, 2.0e4, 30.0, 30.0, 4.0]
+
+
+def test_compiled_unit_outputs_equal_the_model_accessors():
+    """ContactUnit.do_step is one compiled call; its outputs must be what the model's
+    Python accessors say of the same state (world mount frame, turned counterpart)."""
+    from oisi_verif.interface.contact import quat_to_rot, rot_to_quat
+    c, s = math.cos(0.3), math.sin(0.3)
+    u = ContactUnit("c")
+    u.setup({"mount_frame": "world", "counterpart.pos.x": 0.2, "counterpart.pos.z": 0.1,
+             "counterpart.quat.w": math.cos(0.15), "counterpart.quat.z": math.sin(0.15),
+             "gravity.z": -9.81})
+    m = u.model
+    R_seat, x_seat = m.sensor_pose_of(*m.seated_pose(0.004, -0.002, 0.012, 0.05))
+    Rw, pw = quat_to_rot(*u.counterpart_quat), np.array(u.counterpart_pos)
+    q = rot_to_quat(Rw @ R_seat)
+    u.mount_pos = Rw @ x_seat + pw
+    u.mount_quat = q
+    u.mount_twist = np.array([0.0, 0.0, -0.01, 0.0, 0.0, 0.02])
+    u.initialize(0.0)
+    for k in range(600):
+        u.do_step(k * 1e-3, 1e-3)
+    assert u.contact_count > 0
+    np.testing.assert_allclose(u.contact_wrench, m.contact_wrench_interface(), atol=1e-12)
+    np.testing.assert_allclose(u.sensor_wrench, m.contact_wrench_sensor(), atol=1e-12)
+    np.testing.assert_allclose(u.mount_wrench[:3], Rw @ m.mount_wrench[:3], atol=1e-12)
+    dp, _ = m.relative_pose()
+    np.testing.assert_allclose(u.rel_pos, dp, atol=1e-15)
+    yaw, tilt = m.relative_yaw_tilt()
+    assert u.rel_tilt == pytest.approx(tilt, abs=1e-15)
+    assert u.rel_yaw == pytest.approx((yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4,
+                                      abs=1e-15)
+    np.testing.assert_allclose(u.active_pos, Rw @ m.x_A + pw, atol=1e-15)
+    np.testing.assert_allclose(quat_to_rot(*u.active_quat), Rw @ m.R, atol=1e-12)
+    assert u.penetration == m.max_depth
