@@ -76,17 +76,15 @@ def run_case(ctrl: str, overrides: dict | None = None, step: float | None = None
 
 
 # ----------------------------------------------------------------- benchmark
-def bench(args) -> dict:
-    """Real-time factor of each docking scenario (CPU time of one process), with the
-    share of each unit; the first run of each scenario (numba JIT, caches) is discarded."""
-    out = {}
-    for ctrl, path in SCENARIOS.items():
-        simulate(path, stop_time=0.05)        # warm-up: compile/load the kernels
-        scn, master, _ = prepare(path)
-        acc, cnt = Counter(), Counter()
-        for name, e in master.system.entries.items():
-            f = e.unit.do_step
-
+def _timed_run(path, wrap=False):
+    """One run from a fresh master: (RunInfo, CPU s, per-unit time and step counts).
+    ``wrap``: time every unit's do_step (adds ~0.5 us per call)."""
+    scn, master, _ = prepare(path)
+    master.initialize()
+    acc, cnt = Counter(), Counter()
+    for name, e in master.system.entries.items():
+        f = e.unit.do_step
+        if wrap:
             def timed(t, h, f=f, name=name):
                 t0 = time.perf_counter()
                 r = f(t, h)
@@ -94,23 +92,56 @@ def bench(args) -> dict:
                 cnt[name] += 1
                 return r
             e.unit.do_step = timed
-        master._compile()
-        master.initialize()
-        t0, c0 = time.perf_counter(), time.process_time()
-        info = master.run()
-        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    master._compile()
+    c0 = time.process_time()
+    info = master.run()
+    return info, time.process_time() - c0, acc, cnt
+
+
+def bench(args) -> dict:
+    """Real-time factor of each docking scenario on one core: CPU time of the plain run
+    (median of ``--repeat``, after a warm-up run that compiles/loads the numba kernels),
+    then one run with every unit timed (the split), and the master alone (units as
+    no-ops, same number of ticks: transfers and recording)."""
+    out = {}
+    for ctrl, path in SCENARIOS.items():
+        simulate(path, stop_time=0.05)        # warm-up: compile/load the kernels
+        cpus = []
+        for _ in range(args.repeat):
+            info, cpu, _, _ = _timed_run(path)
+            cpus.append(cpu)
+        cpu = float(np.median(cpus))
+        _, _, acc, cnt = _timed_run(path, wrap=True)
+        _, cpu_master, _, _ = _timed_run_master(path, info.t_end)
         units = {n: {"s": round(v, 3), "us_per_step": round(1e6 * v / cnt[n], 1),
                      "steps": cnt[n]} for n, v in acc.most_common()}
-        out[ctrl] = {"sim_time_s": info.t_end, "wall_s": round(wall, 3),
-                     "cpu_s": round(cpu, 3), "real_time_factor": round(info.t_end / cpu, 2),
-                     "stopped_by": info.stopped_by, "units": units,
-                     "master_and_observers_s": round(wall - sum(acc.values()), 3)}
-        print(f"{ctrl:10s} simulated {info.t_end:.3f} s in {cpu:.2f} s CPU ({wall:.2f} s wall):"
-              f" {info.t_end / cpu:.2f} x real time; stopped by {info.stopped_by}")
+        n_ticks = max(cnt.values())
+        out[ctrl] = {"sim_time_s": info.t_end, "cpu_s": round(cpu, 3),
+                     "cpu_runs_s": [round(c, 3) for c in cpus],
+                     "real_time_factor": round(info.t_end / cpu, 2),
+                     "us_per_tick": round(1e6 * cpu / n_ticks, 1),
+                     "master_alone_us_per_tick": round(1e6 * cpu_master / n_ticks, 1),
+                     "stopped_by": info.stopped_by, "units": units}
+        print(f"{ctrl:10s} simulated {info.t_end:.3f} s in {cpu:.3f} s CPU (median of "
+              f"{args.repeat}: {', '.join(f'{c:.3f}' for c in cpus)}): "
+              f"{info.t_end / cpu:.2f} x real time, {1e6 * cpu / n_ticks:.1f} us per 1 ms "
+              f"tick; stopped by {info.stopped_by}")
         for n, u in units.items():
-            print(f"    {n:8s} {u['s']:7.3f} s  {u['us_per_step']:7.1f} us/step "
-                  f"({u['steps']} steps)")
+            print(f"    {n:8s} {u['us_per_step']:7.1f} us/step (timed run)")
+        print(f"    master alone (units as no-ops): {1e6 * cpu_master / n_ticks:.1f} us/tick")
     return out
+
+
+def _timed_run_master(path, t_end):
+    """The master alone over the same simulated time (the stop rule cannot fire)."""
+    scn, master, _ = prepare(path, stop_time=t_end)
+    master.initialize()
+    for e in master.system.entries.values():
+        e.unit.do_step = lambda t, h: True
+    master._compile()
+    c0 = time.process_time()
+    info = master.run()
+    return info, time.process_time() - c0, None, None
 
 
 # --------------------------------------------------------------- convergence
@@ -344,6 +375,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("what", choices=("bench", "convergence", "study", "fig12"))
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=3, help="bench: plain runs (median)")
     ap.add_argument("--no-plot", dest="plot", action="store_false")
     ap.add_argument("--out", default=None, help="write the numbers to this JSON file")
     a = ap.parse_args(argv)
