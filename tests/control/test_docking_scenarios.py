@@ -68,9 +68,9 @@ def test_monitor_boxcar_average_and_contact_latch():
     assert m.t_contact == pytest.approx(0.009)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("path", [COMP, IMP])
 def test_both_controllers_dock_at_the_papers_10_mm_x_error(path):
+    # about half a second each since the scenarios step at 1 ms (docs/arm-and-control.md)
     from oisi_verif.cosim.simulate import simulate
     from oisi_verif.verification.metrics import evaluate_scenario_metrics
     from oisi_verif.verification.runner import metric_signals
