@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..linalg import cholesky, cholesky_solve
+
 __all__ = ["quat_wxyz_of", "log3", "dls_step"]
 
 
@@ -118,28 +120,10 @@ def dls_step(q, J, p, R, p_d, R_d, lam2, q_min, q_max, q_out, e):
                 s += J[a, k] * J[b, k]
             A[a, b] = s
         A[a, a] += lam2
-    # A = L L^T (lower triangle in place), then y = A^-1 e
-    for j in range(6):
-        s = A[j, j]
-        for k in range(j):
-            s -= A[j, k] * A[j, k]
-        A[j, j] = math.sqrt(s)
-        for i in range(j + 1, 6):
-            s = A[i, j]
-            for k in range(j):
-                s -= A[i, k] * A[j, k]
-            A[i, j] = s / A[j, j]
+    # A = L L^T, then y = A^-1 e
+    cholesky(A)
     y = np.empty(6)
-    for i in range(6):
-        s = e[i]
-        for k in range(i):
-            s -= A[i, k] * y[k]
-        y[i] = s / A[i, i]
-    for i in range(5, -1, -1):
-        s = y[i]
-        for k in range(i + 1, 6):
-            s -= A[k, i] * y[k]
-        y[i] = s / A[i, i]
+    cholesky_solve(A, e, y)
     for i in range(n):
         s = q[i]
         for a in range(6):
@@ -422,26 +406,8 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
             A[i, j] = Mu[i, j] + hs * acc
             A[j, i] = A[i, j]
     # Cholesky solve (M plus a positive semi-definite term)
-    for j in range(n):
-        s = A[j, j]
-        for k in range(j):
-            s -= A[j, k] * A[j, k]
-        A[j, j] = math.sqrt(s)
-        for i in range(j + 1, n):
-            s = A[i, j]
-            for k in range(j):
-                s -= A[i, k] * A[j, k]
-            A[i, j] = s / A[j, j]
-    for i in range(n):
-        s = rhs[i]
-        for k in range(i):
-            s -= A[i, k] * rhs[k]
-        rhs[i] = s / A[i, i]
-    for i in range(n - 1, -1, -1):
-        s = rhs[i]
-        for k in range(i + 1, n):
-            s -= A[k, i] * rhs[k]
-        rhs[i] = s / A[i, i]
+    cholesky(A)
+    cholesky_solve(A, rhs, rhs)
     stop = 0
     over = 0
     for i in range(n):

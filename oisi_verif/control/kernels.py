@@ -11,6 +11,7 @@ import numpy as np
 from numba import njit
 
 from ..arm.kernels import dls_step, log3, quat_wxyz_of
+from ..linalg import cholesky, cholesky_solve
 
 __all__ = ["impedance_torque", "impedance_feed", "compliant_cycle", "compliant_update", "exp3", "feed_state"]
 
@@ -39,28 +40,13 @@ def exp3(w, out):
 def _spd_inverse(A, out):
     """Inverse of the symmetric positive definite matrix A (Cholesky; A is overwritten)."""
     n = A.shape[0]
-    for j in range(n):
-        s = A[j, j]
-        for k in range(j):
-            s -= A[j, k] * A[j, k]
-        A[j, j] = math.sqrt(s)
-        for i in range(j + 1, n):
-            s = A[i, j]
-            for k in range(j):
-                s -= A[i, k] * A[j, k]
-            A[i, j] = s / A[j, j]
+    cholesky(A)
+    col = np.empty(n)
     y = np.empty(n)
     for c in range(n):
         for i in range(n):
-            s = 1.0 if i == c else 0.0
-            for k in range(i):
-                s -= A[i, k] * y[k]
-            y[i] = s / A[i, i]
-        for i in range(n - 1, -1, -1):
-            s = y[i]
-            for k in range(i + 1, n):
-                s -= A[k, i] * y[k]
-            y[i] = s / A[i, i]
+            col[i] = 1.0 if i == c else 0.0
+        cholesky_solve(A, col, y)
         for i in range(n):
             out[i, c] = y[i]
 

@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from ..linalg import cholesky, cholesky_solve
 from .design import ACTIVE, TABLE_III, GuideRingDesign
 from .geometry import GuideRing, LightweightPlate
 
@@ -424,30 +425,8 @@ def _mount_block(Mt, Mr, S, T, W):
 @njit(cache=True)
 def _solve_spd6(A, b, x):
     """x = A^-1 b for a 6x6 symmetric positive definite A (Cholesky, A overwritten)."""
-    n = 6
-    for j in range(n):
-        acc = A[j, j]
-        for k in range(j):
-            acc -= A[j, k] * A[j, k]
-        if acc <= 0.0:
-            acc = 1e-300
-        ljj = math.sqrt(acc)
-        A[j, j] = ljj
-        for i in range(j + 1, n):
-            acc = A[i, j]
-            for k in range(j):
-                acc -= A[i, k] * A[j, k]
-            A[i, j] = acc / ljj
-    for i in range(n):
-        acc = b[i]
-        for k in range(i):
-            acc -= A[i, k] * x[k]
-        x[i] = acc / A[i, i]
-    for i in range(n - 1, -1, -1):
-        acc = x[i]
-        for k in range(i + 1, n):
-            acc -= A[k, i] * x[k]
-        x[i] = acc / A[i, i]
+    cholesky(A)
+    cholesky_solve(A, b, x)
 
 
 @njit(cache=True)
@@ -888,37 +867,66 @@ def summarize(s, o, com, sensor, seat_R, seat_p, hall_local, mag, moment, res):
     res[32] = -(bx * R[0, 2] + by * R[1, 2] + bz * R[2, 2])
 
 
-# --------------------------------------------------------------- Python side
-
-
-def quat_to_rot(qw, qx, qy, qz) -> np.ndarray:
-    """Rotation matrix of the (normalised) quaternion (w, x, y, z)."""
-    n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+@njit(cache=True)
+def quat_rot(q0, q1, q2, q3, R):
+    """Rotation matrix of the quaternion (w, x, y, z), normalised; False for zero."""
+    n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     if n == 0.0:
-        raise ValueError("zero quaternion")
-    w, x, y, z = qw / n, qx / n, qy / n, qz / n
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        return False
+    w, x, y, z = q0 / n, q1 / n, q2 / n, q3 / n
+    R[0, 0] = 1 - 2 * (y * y + z * z)
+    R[0, 1] = 2 * (x * y - z * w)
+    R[0, 2] = 2 * (x * z + y * w)
+    R[1, 0] = 2 * (x * y + z * w)
+    R[1, 1] = 1 - 2 * (x * x + z * z)
+    R[1, 2] = 2 * (y * z - x * w)
+    R[2, 0] = 2 * (x * z - y * w)
+    R[2, 1] = 2 * (y * z + x * w)
+    R[2, 2] = 1 - 2 * (x * x + y * y)
+    return True
 
 
-def rot_to_quat(R: np.ndarray) -> np.ndarray:
+@njit(cache=True)
+def quat_of(R, q):
     """Quaternion (w, x, y, z), w >= 0, of the rotation matrix R."""
     tr = R[0, 0] + R[1, 1] + R[2, 2]
     if tr > 0:
         S = math.sqrt(tr + 1.0) * 2
-        q = [0.25 * S, (R[2, 1] - R[1, 2]) / S, (R[0, 2] - R[2, 0]) / S, (R[1, 0] - R[0, 1]) / S]
+        q[0], q[1], q[2], q[3] = (0.25 * S, (R[2, 1] - R[1, 2]) / S, (R[0, 2] - R[2, 0]) / S,
+                                  (R[1, 0] - R[0, 1]) / S)
     elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
         S = math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2]) * 2
-        q = [(R[2, 1] - R[1, 2]) / S, 0.25 * S, (R[0, 1] + R[1, 0]) / S, (R[0, 2] + R[2, 0]) / S]
+        q[0], q[1], q[2], q[3] = ((R[2, 1] - R[1, 2]) / S, 0.25 * S, (R[0, 1] + R[1, 0]) / S,
+                                  (R[0, 2] + R[2, 0]) / S)
     elif R[1, 1] > R[2, 2]:
         S = math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2]) * 2
-        q = [(R[0, 2] - R[2, 0]) / S, (R[0, 1] + R[1, 0]) / S, 0.25 * S, (R[1, 2] + R[2, 1]) / S]
+        q[0], q[1], q[2], q[3] = ((R[0, 2] - R[2, 0]) / S, (R[0, 1] + R[1, 0]) / S, 0.25 * S,
+                                  (R[1, 2] + R[2, 1]) / S)
     else:
         S = math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2
-        q = [(R[1, 0] - R[0, 1]) / S, (R[0, 2] + R[2, 0]) / S, (R[1, 2] + R[2, 1]) / S, 0.25 * S]
-    q = np.array(q)
-    return -q if q[0] < 0 else q
+        q[0], q[1], q[2], q[3] = ((R[1, 0] - R[0, 1]) / S, (R[0, 2] + R[2, 0]) / S,
+                                  (R[1, 2] + R[2, 1]) / S, 0.25 * S)
+    if q[0] < 0:
+        for i in range(4):
+            q[i] = -q[i]
+
+
+# --------------------------------------------------------------- Python side
+
+
+def quat_to_rot(qw, qx, qy, qz) -> np.ndarray:
+    """Rotation matrix of the (normalised) quaternion (w, x, y, z) (:func:`quat_rot`)."""
+    R = np.empty((3, 3))
+    if not quat_rot(float(qw), float(qx), float(qy), float(qz), R):
+        raise ValueError("zero quaternion")
+    return R
+
+
+def rot_to_quat(R: np.ndarray) -> np.ndarray:
+    """Quaternion (w, x, y, z), w >= 0, of the rotation matrix R (:func:`quat_of`)."""
+    q = np.empty(4)
+    quat_of(np.ascontiguousarray(R, dtype=float), q)
+    return q
 
 
 def rotvec_to_rot(w) -> np.ndarray:

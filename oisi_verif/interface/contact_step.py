@@ -35,7 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .contact import step_model, summarize
+from .contact import quat_of, quat_rot, step_model, summarize
 
 __all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT",
            "OUT_COUNT", "OUT_DOCKED", "OUT_SLEEPING"]
@@ -75,29 +75,10 @@ def unit_constants(world, start_at_mount, R_w, p_w, R_seat, x_seat, com, sensor,
 
 
 @njit(cache=True)
-def _quat_rot(q0, q1, q2, q3, R):
-    """Rotation matrix of the quaternion (w, x, y, z), normalised; False for zero."""
-    n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    if n == 0.0:
-        return False
-    w, x, y, z = q0 / n, q1 / n, q2 / n, q3 / n
-    R[0, 0] = 1 - 2 * (y * y + z * z)
-    R[0, 1] = 2 * (x * y - z * w)
-    R[0, 2] = 2 * (x * z + y * w)
-    R[1, 0] = 2 * (x * y + z * w)
-    R[1, 1] = 1 - 2 * (x * x + z * z)
-    R[1, 2] = 2 * (y * z - x * w)
-    R[2, 0] = 2 * (x * z - y * w)
-    R[2, 1] = 2 * (y * z + x * w)
-    R[2, 2] = 1 - 2 * (x * x + y * y)
-    return True
-
-
-@njit(cache=True)
 def _mount_in_c(inp, cu, Rm, xm, vm, wm):
     """Mount pose and twist in C from the unit's input (world or seated-relative)."""
     Rq = np.empty((3, 3))
-    if not _quat_rot(inp[3], inp[4], inp[5], inp[6], Rq):
+    if not quat_rot(inp[3], inp[4], inp[5], inp[6], Rq):
         return False
     if cu[0] == 0.0:                                    # seated: Rm = Rq R_seat
         for i in range(3):
@@ -180,31 +161,6 @@ def _apply_inputs(inp, cu, us, last_in, mvec):
 
 
 @njit(cache=True)
-def _quat_of(R, q):
-    """Quaternion (w, x, y, z), w >= 0, of the rotation matrix R."""
-    tr = R[0, 0] + R[1, 1] + R[2, 2]
-    if tr > 0:
-        S = math.sqrt(tr + 1.0) * 2
-        q[0], q[1], q[2], q[3] = (0.25 * S, (R[2, 1] - R[1, 2]) / S, (R[0, 2] - R[2, 0]) / S,
-                                  (R[1, 0] - R[0, 1]) / S)
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        S = math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2]) * 2
-        q[0], q[1], q[2], q[3] = ((R[2, 1] - R[1, 2]) / S, 0.25 * S, (R[0, 1] + R[1, 0]) / S,
-                                  (R[0, 2] + R[2, 0]) / S)
-    elif R[1, 1] > R[2, 2]:
-        S = math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2]) * 2
-        q[0], q[1], q[2], q[3] = ((R[0, 2] - R[2, 0]) / S, (R[0, 1] + R[1, 0]) / S, 0.25 * S,
-                                  (R[1, 2] + R[2, 1]) / S)
-    else:
-        S = math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2
-        q[0], q[1], q[2], q[3] = ((R[1, 0] - R[0, 1]) / S, (R[0, 2] + R[2, 0]) / S,
-                                  (R[1, 2] + R[2, 1]) / S, 0.25 * S)
-    if q[0] < 0:
-        for i in range(4):
-            q[i] = -q[i]
-
-
-@njit(cache=True)
 def pack_outputs(s, o, fl, cu, res, out):
     """Every output of the contact unit, in its declared order (see ``N_OUT``)."""
     summarize(s, o, cu[26:29], cu[29:32], cu[54:63].reshape(3, 3), cu[63:66], cu[32:35],
@@ -249,7 +205,7 @@ def pack_outputs(s, o, fl, cu, res, out):
             out[39 + i] = res[17 + i]
             out[46 + i] = res[29 + i]
             out[49 + i] = s[15 + i]
-    _quat_of(Rw, q)
+    quat_of(Rw, q)
     for i in range(4):
         out[42 + i] = q[i]
     out[52] = res[32]
