@@ -7,3 +7,7 @@ Public entry points:
 """
 
 __version__ = "0.1.0"
+
+from ._kernel_cache import refresh as _refresh_kernel_cache
+
+_refresh_kernel_cache()

@@ -393,7 +393,8 @@ def _query(kind, x, y, z, g, dep, nrm, k, kmax, cd, cn, bn):
 #   23:26 gravity, 26 counterpart top z (cull), 27 active ring top z (cull),
 #   28:31 / 31:34 lower / upper corner of the active points' bounding box (A frame),
 #   34:37 / 37:40 the same of the counterpart points (C frame),
-#   40 largest distance of an active point from the COM
+#   40 largest distance of an active point from the COM,
+#   41 touch depth (event control; 0: off), 42 impact fraction, 43 shortest substep / substep
 # out o: 0:6 contact wrench on the active (world axes, about the A origin), 6 max depth,
 #   7 contact count, 8:14 wrench of the active on the mount (world axes, about the mount
 #   point), 14 substeps done, 15 max |F_n| of one contact
@@ -471,6 +472,8 @@ def _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA
         for j in range(k0, k):
             cm[j, 0], cm[j, 1], cm[j, 2] = nrm[j, 0], nrm[j, 1], nrm[j, 2]
             cpt[j, 0], cpt[j, 1], cpt[j, 2] = xw, yw, zw
+        if k > k0:
+            FA[i] = -1.0                     # touching now (not a candidate first touch)
     for i in range(nc_):
         if FC[i] == 0.0:
             continue
@@ -483,7 +486,72 @@ def _detect(kind, R, xa0, xa1, xa2, pts_a, pts_c, ga, gc, ztop_c, ztop_a, XA, YA
             cm[j, 1] = -(R[1, 0] * n0 + R[1, 1] * n1 + R[1, 2] * n2)
             cm[j, 2] = -(R[2, 0] * n0 + R[2, 1] * n1 + R[2, 2] * n2)
             cpt[j, 0], cpt[j, 1], cpt[j, 2] = pts_c[i, 0], pts_c[i, 1], pts_c[i, 2]
+        if k > k0:
+            FC[i] = -1.0
     return k
+
+
+@njit(cache=True)
+def _substep_limit(kind, R, c0, c1, c2, v0, v1, v2, w0, w1, w2, pts_c, ga, gc, XA, YA, ZA,
+                   FA, XC, YC, ZC, FC, dep, cm, cpt, k, h, d_touch, eta, h_min, sd, sn, cd,
+                   cn, bn):
+    """The longest substep <= h that keeps contact events resolved (event control).
+
+    (a) First touch: every point inside the envelope that does not touch now (F = 1) is
+    queried where it will be after h, moving with the body's twist (active points) or
+    relative to it (counterpart points). A predicted contact deeper than ``d_touch`` means
+    the substep would start that contact too deep, with a spurious force spike (a
+    Hertz impact lasts about a millisecond at the feed speeds here): the substep is cut
+    to the predicted time at which the depth is ``d_touch``,
+    h - (d_1 - d_touch) / v_n, with v_n the approach speed along the contact normal.
+    (b) Impact: for every contact with approach speed ddot > 0,
+    h ddot <= eta max(depth, d_touch): the depth may grow by at most a fraction ``eta`` per
+    substep, so an impact is resolved in several substeps.
+    The result is never below ``h_min``. ``sd``/``sn``: scratch arrays for the queries."""
+    hl = h
+    for j in range(k):
+        rx, ry, rz = cpt[j, 0] - c0, cpt[j, 1] - c1, cpt[j, 2] - c2
+        vpx = v0 + w1 * rz - w2 * ry
+        vpy = v1 + w2 * rx - w0 * rz
+        vpz = v2 + w0 * ry - w1 * rx
+        ddot = -(cm[j, 0] * vpx + cm[j, 1] * vpy + cm[j, 2] * vpz)
+        if ddot > 0.0:
+            hl = min(hl, eta * max(dep[j], d_touch) / ddot)
+    kmax = sd.shape[0]
+    for i in range(XA.shape[0]):
+        if FA[i] != 1.0:
+            continue
+        rx, ry, rz = XA[i] - c0, YA[i] - c1, ZA[i] - c2
+        vpx = v0 + w1 * rz - w2 * ry
+        vpy = v1 + w2 * rx - w0 * rz
+        vpz = v2 + w0 * ry - w1 * rx
+        n = _query(kind, XA[i] + h * vpx, YA[i] + h * vpy, ZA[i] + h * vpz, gc, sd, sn, 0,
+                   kmax, cd, cn, bn)
+        for j in range(n):
+            if sd[j] > d_touch:
+                vn = -(sn[j, 0] * vpx + sn[j, 1] * vpy + sn[j, 2] * vpz)
+                if vn > 0.0:
+                    hl = min(hl, h - (sd[j] - d_touch) / vn)
+    for i in range(XC.shape[0]):
+        if FC[i] != 1.0:
+            continue
+        # a counterpart point relative to the active: minus the velocity of the body
+        # point at its place, in A axes
+        rx, ry, rz = pts_c[i, 0] - c0, pts_c[i, 1] - c1, pts_c[i, 2] - c2
+        ux = -(v0 + w1 * rz - w2 * ry)
+        uy = -(v1 + w2 * rx - w0 * rz)
+        uz = -(v2 + w0 * ry - w1 * rx)
+        lx = R[0, 0] * ux + R[1, 0] * uy + R[2, 0] * uz
+        ly = R[0, 1] * ux + R[1, 1] * uy + R[2, 1] * uz
+        lz = R[0, 2] * ux + R[1, 2] * uy + R[2, 2] * uz
+        n = ring_query(XC[i] + h * lx, YC[i] + h * ly, ZC[i] + h * lz, ga, sd, sn, 0, kmax,
+                       cd, cn, bn)
+        for j in range(n):
+            if sd[j] > d_touch:
+                vn = -(sn[j, 0] * lx + sn[j, 1] * ly + sn[j, 2] * lz)
+                if vn > 0.0:
+                    hl = min(hl, h - (sd[j] - d_touch) / vn)
+    return max(hl, min(h, h_min))
 
 
 @njit(cache=True)
@@ -503,6 +571,7 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
     Kt, Dt = ws[241:250].reshape(3, 3), ws[250:259].reshape(3, 3)
     Kr, Dr = ws[259:268].reshape(3, 3), ws[268:277].reshape(3, 3)
     S, clr = ws[277:286].reshape(3, 3), ws[286:287]
+    sd, sn = ws[287:295], ws[295:319].reshape(8, 3)
     fc[:] = 0.0
     fk[:] = 0.0
     o0 = 394
@@ -560,6 +629,10 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
             # the rest as one step -- only the soft mount acts then
             if k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= 0.02:
                 h = rest
+            elif p[41] > 0.0:
+                h = _substep_limit(kind, R, c0, c1, c2, v0, v1, v2, w0, w1, w2, pts_c, ga, gc,
+                                   XA, YA, ZA, FA, XC, YC, ZC, FC, dep, cm, cpt, k, h, p[41],
+                                   p[42], p[43] * h_nom, sd, sn, cd, cn, bn)
         # ---- forces and their derivatives
         for i in range(6):
             F6[i] = 0.0
@@ -956,6 +1029,12 @@ class ContactParams:
     edge_radius [m]: fillet radius of the convex edges of the solids (assumption: 0.5 mm);
     it gives edge contacts a normal between the two faces instead of either face's.
     sleep_v [m/s], sleep_w [rad/s], sleep_time [s]: rest detection (0 disables sleeping).
+    touch_depth [m], impact_fraction [-], min_substep_fraction [-]: event control of the
+    substep (:func:`_substep_limit`): a new contact starts no deeper than ``touch_depth``
+    (0.25 um: 0.3 N of Hertz force), an existing one deepens by at most
+    ``impact_fraction`` of its depth per substep, and no substep is shorter than
+    ``min_substep_fraction`` of ``substep``; ``touch_depth = 0`` turns the control off
+    (fixed substeps).
     """
 
     K: float = 2.3e9
@@ -972,6 +1051,9 @@ class ContactParams:
     sleep_v: float = 2.0e-5
     sleep_w: float = 1.0e-3
     sleep_time: float = 0.02
+    touch_depth: float = 0.25e-6
+    impact_fraction: float = 0.5
+    min_substep_fraction: float = 1.0 / 32.0
 
 
 @dataclass(frozen=True)
@@ -1071,7 +1153,7 @@ class ContactModel:
             self.seat_R, self.seat_p = self.plate.seated_transform()
             top_c = 0.0
         b, mp = self.body, self.mount
-        self.p = np.zeros(41)
+        self.p = np.zeros(44)
         self.p[0] = b.mass
         self.p[1:4] = b.inertia
         self.p[4:7] = b.com
@@ -1086,6 +1168,7 @@ class ContactModel:
         self.p[28:31], self.p[31:34] = self.pts_a.min(axis=0), self.pts_a.max(axis=0)
         self.p[34:37], self.p[37:40] = self.pts_c.min(axis=0), self.pts_c.max(axis=0)
         self.p[40] = float(np.max(np.linalg.norm(self.pts_a - b.com, axis=1)))
+        self.p[41:44] = (cp.touch_depth, cp.impact_fraction, cp.min_substep_fraction)
         n_max = 4 * (self.pts_a.shape[0] + self.pts_c.shape[0])
         self._dep = np.zeros(n_max)
         self._nrm = np.zeros((n_max, 3))

@@ -111,7 +111,10 @@ class ContactUnit(Unit):
     c_hc = Parameter(10.0, unit="s/m", description="Hunt-Crossley dissipation")
     mu = Parameter(0.2, unit="1", description="Coulomb friction coefficient")
     v_eps = Parameter(1.0e-4, unit="m/s", description="friction regularisation velocity")
-    substep = Parameter(5.0e-4, unit="s", description="internal integration step")
+    substep = Parameter(5.0e-4, unit="s", description="internal integration step (longest)")
+    touch_depth = Parameter(0.25e-6, unit="m", description="event control: a new contact "
+                            "starts no deeper than this, impacts are resolved in several "
+                            "substeps (0: fixed substeps)")
     edge_spacing = Parameter(3.0e-3, unit="m", description="sample spacing on ridges/AT edges")
     rim_spacing = Parameter(6.0e-3, unit="m", description="sample spacing on the rims")
     at_clearance = Parameter(0.2e-3, unit="m", description="anti-torsional face set-back")
@@ -204,12 +207,13 @@ class ContactUnit(Unit):
         for name in ("K", "n", "substep", "edge_spacing", "rim_spacing", "mass"):
             if not getattr(self, name) > 0.0:
                 raise ConfigError(f"must be > 0, got {getattr(self, name)!r}", field=name)
-        if self.mu < 0.0:
-            raise ConfigError(f"must be >= 0, got {self.mu!r}", field="mu")
+        for name in ("mu", "touch_depth"):
+            if not getattr(self, name) >= 0.0:
+                raise ConfigError(f"must be >= 0, got {getattr(self, name)!r}", field=name)
         cp = ContactParams(K=self.K, n=self.n, c_hc=self.c_hc, mu=self.mu, v_eps=self.v_eps,
                            substep=self.substep, edge_spacing=self.edge_spacing,
                            rim_spacing=self.rim_spacing, at_clearance=self.at_clearance,
-                           edge_radius=self.edge_radius,
+                           edge_radius=self.edge_radius, touch_depth=self.touch_depth,
                            sleep_time=ContactParams.sleep_time if self.sleep else 0.0)
         mp = MountParams(self.k_lat, self.k_ax, self.k_tilt, self.k_yaw, self.c_lat, self.c_ax,
                          self.c_tilt, self.c_yaw)

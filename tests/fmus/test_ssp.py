@@ -53,7 +53,10 @@ def test_exported_ssp_runs_in_libcosim_like_the_engines_jacobi_run(dock_ssp):
     n = int(round(STOP / 0.005))
     _, sig, _ = run_ssp_in_libcosim(dock_ssp, reals, 0.005, n)
     fz = np.asarray(eng.signals["contact.contact.wrench.fz"])
-    assert np.abs(fz).max() > 10.0  # the 100 steps reach contact
+    # the 100 steps reach contact (the first touch is resolved by the contact's event
+    # control: a few newtons, not the spike of a substep that started it too deep)
+    assert np.asarray(eng.signals["contact.contact.count"]).max() > 0
+    assert np.abs(fz).max() > 1.0
     for k in reals:
         x = np.asarray(eng.signals[k], float)[1:n + 1]
         # relative to the signal's range; signals that stay at rounding noise (|x| < 1e-9
