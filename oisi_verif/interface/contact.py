@@ -525,8 +525,14 @@ def _substep_limit(kind, R, c0, c1, c2, v0, v1, v2, w0, w1, w2, pts_c, ga, gc, X
         vpx = v0 + w1 * rz - w2 * ry
         vpy = v1 + w2 * rx - w0 * rz
         vpz = v2 + w0 * ry - w1 * rx
-        n = _query(kind, XA[i] + h * vpx, YA[i] + h * vpy, ZA[i] + h * vpz, gc, sd, sn, 0,
-                   kmax, cd, cn, bn)
+        # cheap exact filters: a point that moves less than d_touch cannot start a contact
+        # deeper than that (depth is 1-Lipschitz); one the envelope clears cannot touch
+        if h * math.sqrt(vpx * vpx + vpy * vpy + vpz * vpz) <= d_touch:
+            continue
+        px, py, pz = XA[i] + h * vpx, YA[i] + h * vpy, ZA[i] + h * vpz
+        if _clear(kind, px, py, pz, gc):
+            continue
+        n = _query(kind, px, py, pz, gc, sd, sn, 0, kmax, cd, cn, bn)
         for j in range(n):
             if sd[j] > d_touch:
                 vn = -(sn[j, 0] * vpx + sn[j, 1] * vpy + sn[j, 2] * vpz)
@@ -544,8 +550,12 @@ def _substep_limit(kind, R, c0, c1, c2, v0, v1, v2, w0, w1, w2, pts_c, ga, gc, X
         lx = R[0, 0] * ux + R[1, 0] * uy + R[2, 0] * uz
         ly = R[0, 1] * ux + R[1, 1] * uy + R[2, 1] * uz
         lz = R[0, 2] * ux + R[1, 2] * uy + R[2, 2] * uz
-        n = ring_query(XC[i] + h * lx, YC[i] + h * ly, ZC[i] + h * lz, ga, sd, sn, 0, kmax,
-                       cd, cn, bn)
+        if h * math.sqrt(lx * lx + ly * ly + lz * lz) <= d_touch:
+            continue
+        px, py, pz = XC[i] + h * lx, YC[i] + h * ly, ZC[i] + h * lz
+        if _clear(0, px, py, pz, ga):
+            continue
+        n = ring_query(px, py, pz, ga, sd, sn, 0, kmax, cd, cn, bn)
         for j in range(n):
             if sd[j] > d_touch:
                 vn = -(sn[j, 0] * lx + sn[j, 1] * ly + sn[j, 2] * lz)
