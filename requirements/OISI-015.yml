@@ -14,7 +14,8 @@ rationale: >-
   A verdict resting on a step-dependent number is not evidence. Checked at each
   requirement's worst case (for an extent, the boundary along the worst ray). The units
   stepping at the base step (the continuous physics) get half the step; sampled-data
-  units with a step multiple (sensor, controllers, cameras) keep their design rate.
+  units (a period, or a step multiple: sensor, controllers, cameras) keep their design
+  rate.
 verification:
   method: analysis
   of: [OISI-002, OISI-004, OISI-005, OISI-006, OISI-007]
