@@ -157,29 +157,57 @@ def _filter(cd, cn, nc, dcut, dep, nrm, k, kmax):
     return k
 
 
+#: length of the face scratch array of the queries: three (depth, normal) entries
+BB_SIZE = 12
+
+
 @njit(cache=True)
 def _bb_reset(bb):
     bb[0] = 1e30
     bb[4] = 1e30
+    bb[8] = 1e30
 
 
 @njit(cache=True)
 def _bb_add(bb, d, nx, ny, nz):
-    """Keep the two faces of a piece the point is least deep behind: bb = [d1, n1, d2, n2]."""
+    """Keep the three faces of a piece the point is least deep behind:
+    bb = [d1, n1, d2, n2, d3, n3] (``BB_SIZE`` values), d1 <= d2 <= d3."""
     if d < bb[0]:
+        bb[8], bb[9], bb[10], bb[11] = bb[4], bb[5], bb[6], bb[7]
         bb[4], bb[5], bb[6], bb[7] = bb[0], bb[1], bb[2], bb[3]
         bb[0], bb[1], bb[2], bb[3] = d, nx, ny, nz
     elif d < bb[4]:
+        bb[8], bb[9], bb[10], bb[11] = bb[4], bb[5], bb[6], bb[7]
         bb[4], bb[5], bb[6], bb[7] = d, nx, ny, nz
+    elif d < bb[8]:
+        bb[8], bb[9], bb[10], bb[11] = d, nx, ny, nz
+
+
+@njit(cache=True)
+def _dot(bb, i, j):
+    """n_i . n_j of the faces i, j (0, 1, 2) kept in bb."""
+    return (bb[4 * i + 1] * bb[4 * j + 1] + bb[4 * i + 2] * bb[4 * j + 2]
+            + bb[4 * i + 3] * bb[4 * j + 3])
+
+
+@njit(cache=True)
+def _det3(a00, a01, a02, a10, a11, a12, a20, a21, a22):
+    return (a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20)
+            + a02 * (a10 * a21 - a11 * a20))
 
 
 @njit(cache=True)
 def _bb_contact(bb, rho, cd, cn, nc):
     """Contact of a point inside a convex piece whose edges are rounded with radius rho.
 
-    Nearest point of the rounded piece from the two nearest faces (depths d1, d2, outward
-    normals n1, n2): the piece eroded by rho, then dilated by rho. Pushes (depth, normal)
-    when the point is inside the rounded piece; returns the new candidate count.
+    The rounded piece is the piece eroded by rho, then dilated by rho. With the nearest
+    faces (depths d_i, outward normals n_i; e_i = rho - d_i is how far the point is outside
+    eroded face i), the nearest point of the eroded piece is found by the usual active-set
+    enumeration of the small projection problem min |u| s.t. n_i . u + e_i <= 0: a single
+    face, an edge of two faces, or the vertex of three (the third face matters near a
+    vertex of the piece, where two-face rounding gave depths discontinuous at the piece's
+    boundary). depth = rho - |u|; normal -u / |u|. Pushes (depth, normal) when the point is
+    inside the rounded piece; returns the new candidate count.
     """
     d1 = bb[0]
     if bb[4] > 1e29 or rho <= 0.0:
@@ -189,18 +217,62 @@ def _bb_contact(bb, rho, cd, cn, nc):
     e2 = rho - d2
     c = bb[1] * bb[5] + bb[2] * bb[6] + bb[3] * bb[7]
     s2 = 1.0 - c * c
-    if (e1 <= 0.0 and e2 <= 0.0) or s2 < 1e-9 or e2 <= e1 * c:
+    three = bb[8] < 1e29
+    e3 = (rho - bb[8]) if three else -1e30
+    c13 = _dot(bb, 0, 2) if three else 0.0
+    c23 = _dot(bb, 1, 2) if three else 0.0
+    if (e1 <= 0.0 and e2 <= 0.0 and e3 <= 0.0) or s2 < 1e-9:
         return _push(cd, cn, nc, d1, bb[1], bb[2], bb[3])
-    if e1 <= e2 * c:
+    # single faces (face 1 first, as before); face 3 must hold at the projection
+    if e2 <= e1 * c and e3 <= e1 * c13 + 1e-15:
+        return _push(cd, cn, nc, d1, bb[1], bb[2], bb[3])
+    if e1 <= e2 * c and e3 <= e2 * c23 + 1e-15:
         return _push(cd, cn, nc, d2, bb[5], bb[6], bb[7])
+    if e3 > 0.0 and e1 <= e3 * c13 and e2 <= e3 * c23:
+        return _push(cd, cn, nc, bb[8], bb[9], bb[10], bb[11])
+    # edge of faces 1 and 2 (the former formula, kept to the last bit)
     l1 = (e1 - c * e2) / s2
     l2 = (e2 - c * e1) / s2
-    dist = math.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c)
+    if (l1 >= 0.0 and l2 >= 0.0 and e3 <= l1 * c13 + l2 * c23 + 1e-15) or not three:
+        dist = math.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c)
+        if dist >= rho or dist <= 0.0:
+            return nc                                   # in the rounded-off corner: free
+        inv = 1.0 / dist
+        return _push(cd, cn, nc, rho - dist, (l1 * bb[1] + l2 * bb[5]) * inv,
+                     (l1 * bb[2] + l2 * bb[6]) * inv, (l1 * bb[3] + l2 * bb[7]) * inv)
+    # edges 1-3 and 2-3 (feasible for the remaining face), then the vertex
+    m1 = m2 = m3 = -1.0
+    s13 = 1.0 - c13 * c13
+    s23 = 1.0 - c23 * c23
+    if s13 >= 1e-9:
+        la = (e1 - c13 * e3) / s13
+        lb = (e3 - c13 * e1) / s13
+        if la >= 0.0 and lb >= 0.0 and e2 <= la * c + lb * c23 + 1e-15:
+            m1, m2, m3 = la, 0.0, lb
+    if m1 < 0.0 and s23 >= 1e-9:
+        la = (e2 - c23 * e3) / s23
+        lb = (e3 - c23 * e2) / s23
+        if la >= 0.0 and lb >= 0.0 and e1 <= la * c + lb * c13 + 1e-15:
+            m1, m2, m3 = 0.0, la, lb
+    if m1 < 0.0:
+        # vertex: G l = e, G the Gram matrix of the three normals, l >= 0 (Cramer)
+        det = _det3(1.0, c, c13, c, 1.0, c23, c13, c23, 1.0)
+        if abs(det) > 1e-12:
+            v1 = _det3(e1, c, c13, e2, 1.0, c23, e3, c23, 1.0) / det
+            v2 = _det3(1.0, e1, c13, c, e2, c23, c13, e3, 1.0) / det
+            v3 = _det3(1.0, c, e1, c, 1.0, e2, c13, c23, e3) / det
+            if v1 >= 0.0 and v2 >= 0.0 and v3 >= 0.0:
+                m1, m2, m3 = v1, v2, v3
+    if m1 < 0.0:                 # degenerate: the edge of faces 1 and 2
+        m1, m2, m3 = max(l1, 0.0), max(l2, 0.0), 0.0
+    wx = m1 * bb[1] + m2 * bb[5] + m3 * bb[9]
+    wy = m1 * bb[2] + m2 * bb[6] + m3 * bb[10]
+    wz = m1 * bb[3] + m2 * bb[7] + m3 * bb[11]
+    dist = math.sqrt(wx * wx + wy * wy + wz * wz)
     if dist >= rho or dist <= 0.0:
-        return nc                                       # in the rounded-off corner: free
+        return nc
     inv = 1.0 / dist
-    return _push(cd, cn, nc, rho - dist, (l1 * bb[1] + l2 * bb[5]) * inv,
-                 (l1 * bb[2] + l2 * bb[6]) * inv, (l1 * bb[3] + l2 * bb[7]) * inv)
+    return _push(cd, cn, nc, rho - dist, wx * inv, wy * inv, wz * inv)
 
 
 @njit(cache=True)
@@ -571,7 +643,7 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
     na, nc_ = pts_a.shape[0], pts_c.shape[0]
     # one allocation for every temporary (views into it cost no allocation)
     ws = np.empty(394 + 4 * (na + nc_))
-    cd, cn, bn = ws[0:8], ws[8:32].reshape(8, 3), ws[32:40]
+    cd, cn, bn = ws[0:8], ws[8:32].reshape(8, 3), ws[319:319 + BB_SIZE]
     R, Rm, Rm0 = ws[40:49].reshape(3, 3), ws[49:58].reshape(3, 3), ws[58:67].reshape(3, 3)
     Rinc, tmp, ev = ws[67:76].reshape(3, 3), ws[76:85].reshape(3, 3), ws[85:88]
     A6, K6 = ws[88:124].reshape(6, 6), ws[124:160].reshape(6, 6)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from oisi_verif.cosim.registry import get_unit_class
-from oisi_verif.interface.contact import ContactModel, ring_query
+from oisi_verif.interface.contact import BB_SIZE, ContactModel, ring_query
 from oisi_verif.interface.design import TABLE_III
 from oisi_verif.interface.tolerance import TrialParams, run_trial
 from oisi_verif.interface.units import ContactUnit, hall_field
@@ -14,7 +14,7 @@ from oisi_verif.interface.units import ContactUnit, hall_field
 
 def _query(model, p):
     dep = np.zeros(8); nrm = np.zeros((8, 3)); cd = np.zeros(8); cn = np.zeros((8, 3))
-    bb = np.zeros(8)
+    bb = np.zeros(BB_SIZE)
     k = ring_query(p[0], p[1], p[2], model.ga, dep, nrm, 0, 8, cd, cn, bb)
     return dep[:k], nrm[:k]
 
@@ -165,3 +165,36 @@ def test_compiled_unit_outputs_equal_the_model_accessors():
     np.testing.assert_allclose(u.active_pos, Rw @ m.x_A + pw, atol=1e-15)
     np.testing.assert_allclose(quat_to_rot(*u.active_quat), Rw @ m.R, atol=1e-12)
     assert u.penetration == m.max_depth
+
+
+def _rounded_depth(faces, rho):
+    """_bb_contact on faces given as (depth, normal) pairs."""
+    from oisi_verif.interface.contact import BB_SIZE, _bb_add, _bb_contact, _bb_reset
+    bb = np.zeros(BB_SIZE)
+    cd = np.zeros(8); cn = np.zeros((8, 3))
+    _bb_reset(bb)
+    for d, n in faces:
+        _bb_add(bb, d, *n)
+    k = _bb_contact(bb, rho, cd, cn, 0)
+    return (cd[0], cn[0].copy()) if k else (None, None)
+
+
+def test_rounding_at_a_three_face_vertex_uses_all_three_faces():
+    """A point at depth d below three orthogonal faces (a box corner rounded with rho):
+    the eroded corner is sqrt(3) (rho - d) away, so the depth is rho - sqrt(3) (rho - d)
+    along the diagonal -- not the two-face value rho - sqrt(2) (rho - d), which put
+    points near the vertices of the guide pieces up to 0.1 mm too deep."""
+    rho = 0.5e-3
+    ex, ey, ez = np.eye(3)
+    for d in (0.3e-3, 0.4e-3, 0.45e-3):
+        depth, n = _rounded_depth([(d, ex), (d, ey), (d, ez)], rho)
+        assert depth == pytest.approx(rho - math.sqrt(3.0) * (rho - d), rel=1e-12)
+        assert n == pytest.approx(np.ones(3) / math.sqrt(3.0), abs=1e-12)
+    # in the rounded-off corner: no contact although inside the sharp box
+    assert _rounded_depth([(0.1e-3, ex), (0.1e-3, ey), (0.1e-3, ez)], rho)[0] is None
+    # a far third face changes nothing: the two-face edge value
+    depth, _ = _rounded_depth([(0.4e-3, ex), (0.4e-3, ey), (0.9e-3, ez)], rho)
+    assert depth == pytest.approx(rho - math.sqrt(2.0) * (rho - 0.4e-3), rel=1e-12)
+    # nearest to one face of the three: that face's depth
+    depth, n = _rounded_depth([(0.05e-3, ex), (0.8e-3, ey), (0.9e-3, ez)], rho)
+    assert depth == pytest.approx(0.05e-3) and n == pytest.approx(ex)
