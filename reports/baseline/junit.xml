@@ -1,6 +1,6 @@
 <?xml version='1.0' encoding='utf-8'?>
-<testsuites name="oisi-verif" tests="21" failures="3" errors="0" time="42.497">
-  <testsuite name="oisi-verif requirements" tests="21" failures="3" errors="0" skipped="0" time="42.497" timestamp="2026-12-13T23:57:59+00:00">
+<testsuites name="oisi-verif" tests="21" failures="3" errors="0" time="42.292">
+  <testsuite name="oisi-verif requirements" tests="21" failures="3" errors="0" skipped="0" time="42.292" timestamp="2026-12-14T00:29:08+00:00">
     <properties>
       <property name="profile" value="ci" />
       <property name="seed" value="0" />
@@ -9,7 +9,7 @@
       <property name="workers" value="2" />
       <property name="runs_executed" value="279" />
     </properties>
-    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.045">
+    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.044">
       <properties>
         <property name="uid" value="OISI-001" />
         <property name="verdict" value="PASS" />
@@ -29,7 +29,7 @@
 value: r_a_mm &gt;= 27 mm: value 27.9037624841619 mm, margin 0.9037624841618985 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="2.079">
+    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="2.064">
       <properties>
         <property name="uid" value="OISI-002" />
         <property name="verdict" value="PASS" />
@@ -69,7 +69,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_passive.yml --json --s
 value: r_b_mm &gt;= 17 mm: value 17.5 mm, margin 0.5 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="0.762">
+    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="0.767">
       <properties>
         <property name="uid" value="OISI-004" />
         <property name="verdict" value="FAIL" />
@@ -91,7 +91,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json
 extent: inscribed_radius_mm &gt;= 17 mm: value 4.39453125 mm, margin -12.60546875 mm over 77 runs
 replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json --set offset_mm=4.5703125 --set offset_dir_deg=45.0 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="0.695">
+    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="0.635">
       <properties>
         <property name="uid" value="OISI-005" />
         <property name="verdict" value="PASS" />
@@ -111,12 +111,12 @@ replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json
 extent: yaw_tolerance_deg &gt;= 12 deg: value 24.78515625 deg, margin 12.78515625 deg over 23 runs
 replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --set yaw_deg=24.78515625 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="3.510">
+    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="3.548">
       <properties>
         <property name="uid" value="OISI-006" />
         <property name="verdict" value="PASS" />
-        <property name="margin" value="51.508708304159384" />
-        <property name="value" value="71.50870830415938" />
+        <property name="margin" value="51.45029185848706" />
+        <property name="value" value="71.45029185848706" />
         <property name="threshold" value="20.0" />
         <property name="comparator" value="&gt;=" />
         <property name="unit" value="%" />
@@ -128,11 +128,11 @@ replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --se
         <property name="evidence" value="mcap/OISI-006-worst.mcap; mcap/OISI-006-worst-baseline.mcap" />
       </properties>
       <system-out>Over the pose-error envelope (X and Y errors up to 10 mm, yaw up to 5 deg), compliant docking (eqs 6-7) shall lower the peak Z contact force by at least 20 % compared with Cartesian impedance control of the same arm, at every pose error.
-paired_ratio: peak_fz_N &gt;= 20 %: value 71.50870830415938 %, margin 51.508708304159384 % over 16 runs
-replay: oisi-verif simulate scenarios/dock_compliant.yml --json --set x_error_mm=10.0 --set y_error_mm=0.0 --set yaw_error_deg=0.0 --set seed=468537337
+paired_ratio: peak_fz_N &gt;= 20 %: value 71.45029185848706 %, margin 51.45029185848706 % over 16 runs
+replay: oisi-verif simulate scenarios/dock_compliant.yml --json --set x_error_mm=0.0 --set y_error_mm=10.0 --set yaw_error_deg=0.0 --set seed=843805826
 1 pair(s) with a zero reference metric left out (ratio undefined), e.g. {'x_error_mm': 0.0, 'y_error_mm': 0.0, 'yaw_error_deg': 0.0}</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.501">
+    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.498">
       <properties>
         <property name="uid" value="OISI-007" />
         <property name="verdict" value="PASS" />
@@ -152,7 +152,7 @@ replay: oisi-verif simulate scenarios/dock_compliant.yml --json --set x_error_mm
 forall: pos_error_mm &lt; 2 mm: value 0.20790078371859505 mm, margin 1.792099216281405 mm over 15 runs
 replay: oisi-verif simulate scenarios/vision_envelope.yml --json --set lateral_dir_deg=283.58571020160406 --set tilt_deg=25.280093899299562 --set distance_m=0.5 --set tilt_axis_deg=268.4398821583146 --set lateral_mm=21.91234183869781 --set seed=1744475759</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-008: Lock sequence completes" time="0.169">
+    <testcase classname="requirements.test" name="OISI-008: Lock sequence completes" time="0.170">
       <properties>
         <property name="uid" value="OISI-008" />
         <property name="verdict" value="PASS" />
@@ -292,12 +292,12 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: height_mm &lt;= 86 mm: value 86.0 mm, margin 0.0 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="2.491">
+    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="2.394">
       <properties>
         <property name="uid" value="OISI-015" />
         <property name="verdict" value="FAIL" />
-        <property name="margin" value="-0.9416916901573114" />
-        <property name="value" value="1.9416916901573114" />
+        <property name="margin" value="-1.7079580314859246" />
+        <property name="value" value="2.7079580314859246" />
         <property name="threshold" value="1.0" />
         <property name="comparator" value="&lt;" />
         <property name="unit" value="%" />
@@ -308,25 +308,25 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
         <property name="criterion" value="convergence: relative_change &lt; 1 %" />
         <property name="evidence" value="" />
       </properties>
-      <failure type="FAIL" message="margin -0.9416916901573114 % &lt; 0">convergence: relative_change &lt; 1 %: value 1.9416916901573114 %, margin -0.9416916901573114 % over 56 runs
+      <failure type="FAIL" message="margin -1.7079580314859246 % &lt; 0">convergence: relative_change &lt; 1 %: value 2.7079580314859246 %, margin -1.7079580314859246 % over 56 runs
 replay: oisi-verif verify --req OISI-006 --req OISI-015
 OISI-002: boundary along the worst ray 27.9025 mm at the step, 27.9025 mm at half the step
 OISI-004: boundary along the worst ray 4.5322 mm at the step, 4.5322 mm at half the step
 OISI-005: boundary along the worst ray 24.8387 deg at the step, 24.7701 deg at half the step
-OISI-006: peak_fz_N of dock_compliant.yml: 15.5274 at the step, 15.8211 at half the step
-OISI-006: peak_fz_N of dock_impedance.yml: 54.4989 at the step, 55.578 at half the step
-OISI-006: reduction 71.51 % at the step, 71.53 % at half the step</failure>
+OISI-006: peak_fz_N of dock_compliant.yml: 15.1278 at the step, 15.4925 at half the step
+OISI-006: peak_fz_N of dock_impedance.yml: 52.9876 at the step, 54.4625 at half the step
+OISI-006: reduction 71.45 % at the step, 71.55 % at half the step</failure>
       <system-out>Halving the co-simulation base step shall change each metric verified by simulation by less than 1 %, at the requirement's worst case.
-convergence: relative_change &lt; 1 %: value 1.9416916901573114 %, margin -0.9416916901573114 % over 56 runs
+convergence: relative_change &lt; 1 %: value 2.7079580314859246 %, margin -1.7079580314859246 % over 56 runs
 replay: oisi-verif verify --req OISI-006 --req OISI-015
 OISI-002: boundary along the worst ray 27.9025 mm at the step, 27.9025 mm at half the step
 OISI-004: boundary along the worst ray 4.5322 mm at the step, 4.5322 mm at half the step
 OISI-005: boundary along the worst ray 24.8387 deg at the step, 24.7701 deg at half the step
-OISI-006: peak_fz_N of dock_compliant.yml: 15.5274 at the step, 15.8211 at half the step
-OISI-006: peak_fz_N of dock_impedance.yml: 54.4989 at the step, 55.578 at half the step
-OISI-006: reduction 71.51 % at the step, 71.53 % at half the step</system-out>
+OISI-006: peak_fz_N of dock_compliant.yml: 15.1278 at the step, 15.4925 at half the step
+OISI-006: peak_fz_N of dock_impedance.yml: 52.9876 at the step, 54.4625 at half the step
+OISI-006: reduction 71.45 % at the step, 71.55 % at half the step</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-016: Compliant loop gain margin" time="0.211">
+    <testcase classname="requirements.analysis" name="OISI-016: Compliant loop gain margin" time="0.212">
       <properties>
         <property name="uid" value="OISI-016" />
         <property name="verdict" value="FAIL" />
@@ -368,7 +368,7 @@ replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed
 value: phase_margin_deg &gt;= 45 deg: value 54.589937906961666 deg, margin 9.589937906961666 deg over 1 runs
 replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="18.722">
+    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="18.738">
       <properties>
         <property name="uid" value="OISI-020" />
         <property name="verdict" value="PASS" />
@@ -388,7 +388,7 @@ replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed
 forall: reached &gt;= 1 1: value 1.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="4.342">
+    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="4.308">
       <properties>
         <property name="uid" value="OISI-021" />
         <property name="verdict" value="PASS" />
@@ -408,7 +408,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_
 forall: min_clearance_m &gt;= 0 m: value 0.037262557001845664 m, margin 0.037262557001845664 m over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 --set warehouse_yaw_deg=0.2804881925948179 --set warehouse_y_m=3.70534836800509 --set warehouse_x_m=5.82544320493682 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="4.527">
+    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="4.500">
       <properties>
         <property name="uid" value="OISI-022" />
         <property name="verdict" value="PASS" />
@@ -428,7 +428,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 
 forall: min_attached &gt;= 3 1: value 3.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="4.440">
+    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="4.415">
       <properties>
         <property name="uid" value="OISI-023" />
         <property name="verdict" value="PASS" />
