@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .kernels import (arm_unit_substep, euler_substep, joint7_force, joint_stops, joint_torque, over_mask,
+from .kernels import (arm_unit_substep, joint7_force, joint_stops, joint_torque, over_mask,
                       rk4_combine, rk_stage)
 from .model import ArmModel
 
@@ -244,30 +244,20 @@ class ArmDynamics:
         zeros: held over the step). ``J_tool``: the tool Jacobian at ``q`` if the caller
         has it. Per substep: Pinocchio's crba, nonLinearEffects, the tool Jacobian and
         (servo with gravity feed-forward) the gravity torque, then one compiled kernel
-        (:func:`~oisi_verif.arm.kernels.euler_substep`, which states the equations).
+        (:func:`~oisi_verif.arm.kernels.euler_substep`, which states the equations), through
+        :meth:`step_unit_block` (the servo's gains as set by :meth:`set_servo`).
 
         Returns the OR of the kernel's masks: saturated | on a stop << 8 | over the
         velocity limit (last substep) << 16."""
-        model, data = self.model, self.data
-        hs = h / n_substeps
+        n = q.shape[0]
         position = servo is not None
-        gff = position and servo.gravity_ff
-        P = self._P_servo if position else self._P_torque
-        e, u = self._e, self._u
-        e[:] = 0.0
-        u[:] = 0.0
-        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        masks = 0
-        for k in range(n_substeps):
-            g = pin.computeGeneralizedGravity(model, data, q) if gff else self._zeros
-            Mu = pin.crba(model, data, q)
-            nle = pin.nonLinearEffects(model, data, q, dq)
-            Jt = (J_tool if k == 0 and J_tool is not None
-                  else pin.computeFrameJacobian(model, data, q, self._tool, lwa))
-            m = euler_substep(q, dq, Mu, nle, g, cmd, position, P, Jt, R_tool, t_s, wrench,
-                              k_d, c_d, hs, e, u, tau, ddq, self._js, self._A)
-            masks = (masks & 0xFFFF) | m
-        return masks
+        x = np.zeros(2 * n + 18)
+        x[n if position else 0:(2 * n) if position else n] = cmd
+        x[2 * n:2 * n + 6] = wrench
+        x[2 * n + 6:2 * n + 12] = k_d
+        x[2 * n + 12:2 * n + 18] = c_d
+        return self.step_unit_block(x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq,
+                                    J_tool) & ~(1 << 24)
 
     def step_unit_block(self, x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq,
                         J_tool) -> int:

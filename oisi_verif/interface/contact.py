@@ -639,7 +639,6 @@ def _substep_limit(kind, R, c0, c1, c2, v0, v1, v2, w0, w1, w2, pts_c, ga, gc, X
 @njit(cache=True)
 def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm):
     """Advance the active body by ``n_sub`` substeps of ``h`` [s]; results in ``o``."""
-    kmax = dep.shape[0]
     na, nc_ = pts_a.shape[0], pts_c.shape[0]
     # one allocation for every temporary (views into it cost no allocation)
     ws = np.empty(394 + 4 * (na + nc_))

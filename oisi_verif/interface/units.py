@@ -17,8 +17,7 @@ import numpy as np
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
-from .contact import (BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot,
-                      rot_to_quat, summarize)
+from .contact import BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot
 from .contact_step import (N_IN, N_OUT, OUT_COUNT, OUT_DOCKED, OUT_SLEEPING, unit_constants,
                            unit_init, unit_step)
 from .design import GuideRingDesign

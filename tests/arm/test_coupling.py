@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from oisi_verif.arm.dynamics import ArmDynamics, JointServo
+from oisi_verif.arm.dynamics import ArmDynamics
 from oisi_verif.arm.model import load_arm
 from oisi_verif.arm.units import DEFAULT_Q0, IiwaArm
 from oisi_verif.cosim.scenario import load_scenario

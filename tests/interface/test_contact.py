@@ -137,7 +137,6 @@ def test_compiled_unit_outputs_equal_the_model_accessors():
     """ContactUnit.do_step is one compiled call; its outputs must be what the model's
     Python accessors say of the same state (world mount frame, turned counterpart)."""
     from oisi_verif.interface.contact import quat_to_rot, rot_to_quat
-    c, s = math.cos(0.3), math.sin(0.3)
     u = ContactUnit("c")
     u.setup({"mount_frame": "world", "counterpart.pos.x": 0.2, "counterpart.pos.z": 0.1,
              "counterpart.quat.w": math.cos(0.15), "counterpart.quat.z": math.sin(0.15),
