@@ -76,15 +76,19 @@ def run_case(ctrl: str, overrides: dict | None = None, step: float | None = None
 
 
 # ----------------------------------------------------------------- benchmark
-def _timed_run(path, wrap=False):
+def _timed_run(path, wrap=False, noop=False, stop_time=None):
     """One run from a fresh master: (RunInfo, CPU s, per-unit time and step counts).
-    ``wrap``: time every unit's do_step (adds ~0.5 us per call)."""
-    scn, master, _ = prepare(path)
+    ``wrap``: time every unit's do_step (adds ~0.5 us per call); ``noop``: every unit's
+    do_step a no-op (the master's own cost: transfers and recording; give ``stop_time``,
+    since the stop rule cannot fire)."""
+    scn, master, _ = prepare(path, stop_time=stop_time)
     master.initialize()
     acc, cnt = Counter(), Counter()
     for name, e in master.system.entries.items():
         f = e.unit.do_step
-        if wrap:
+        if noop:
+            e.unit.do_step = lambda t, h: True
+        elif wrap:
             def timed(t, h, f=f, name=name):
                 t0 = time.perf_counter()
                 r = f(t, h)
@@ -112,7 +116,7 @@ def bench(args) -> dict:
             cpus.append(cpu)
         cpu = float(np.median(cpus))
         _, _, acc, cnt = _timed_run(path, wrap=True)
-        _, cpu_master, _, _ = _timed_run_master(path, info.t_end)
+        _, cpu_master, _, _ = _timed_run(path, noop=True, stop_time=info.t_end)
         units = {n: {"s": round(v, 3), "us_per_step": round(1e6 * v / cnt[n], 1),
                      "steps": cnt[n]} for n, v in acc.most_common()}
         n_ticks = max(cnt.values())
@@ -130,18 +134,6 @@ def bench(args) -> dict:
             print(f"    {n:8s} {u['us_per_step']:7.1f} us/step (timed run)")
         print(f"    master alone (units as no-ops): {1e6 * cpu_master / n_ticks:.1f} us/tick")
     return out
-
-
-def _timed_run_master(path, t_end):
-    """The master alone over the same simulated time (the stop rule cannot fire)."""
-    scn, master, _ = prepare(path, stop_time=t_end)
-    master.initialize()
-    for e in master.system.entries.values():
-        e.unit.do_step = lambda t, h: True
-    master._compile()
-    c0 = time.process_time()
-    info = master.run()
-    return info, time.process_time() - c0, None, None
 
 
 # --------------------------------------------------------------- convergence

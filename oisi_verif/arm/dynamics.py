@@ -285,7 +285,7 @@ class ArmDynamics:
     def _step_euler_report(self, q, dq, h, n_substeps, wrench, R_tool, tau_cmd, servo, q_d,
                            report, t_s, coupling):
         """``step`` for the Euler integrator, through ``step_euler``."""
-        if servo is not None:
+        if servo is not None and servo is not self._servo:
             self.set_servo(servo)
         q = np.array(q, dtype=float)
         dq = np.array(dq, dtype=float)
@@ -310,6 +310,7 @@ class ArmDynamics:
         self._P_servo = (np.ascontiguousarray(np.hstack([servo.kp, servo.kd, lim]))
                          if servo is not None else None)
         self._gravity_ff = servo is not None and servo.gravity_ff
+        self._servo = servo
 
     def tool_kinematics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray):
         """Tool pose and motion, world-aligned at the tool origin.

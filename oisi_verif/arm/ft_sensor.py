@@ -29,13 +29,13 @@ swinging settle), taken in free space and at rest; until the tare is done F_r is
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from scipy.signal import butter, sosfilt_zi
 
+from ..rotations import quat_rot
 from .dynamics import cross
 
 __all__ = ["FTSensorParams", "FTSensorModel", "payload_gravity_wrench", "shift_wrench"]
@@ -93,17 +93,9 @@ def shift_wrench(w: np.ndarray, r: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def _rot_wxyz(q, R):
-    n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
-    w, x, y, z = q[0] / n, q[1] / n, q[2] / n, q[3] / n
-    R[0, 0] = 1 - 2 * (y * y + z * z)
-    R[0, 1] = 2 * (x * y - w * z)
-    R[0, 2] = 2 * (x * z + w * y)
-    R[1, 0] = 2 * (x * y + w * z)
-    R[1, 1] = 1 - 2 * (x * x + z * z)
-    R[1, 2] = 2 * (y * z - w * x)
-    R[2, 0] = 2 * (x * z - w * y)
-    R[2, 1] = 2 * (y * z + w * x)
-    R[2, 2] = 1 - 2 * (x * x + y * y)
+    """Rotation matrix of the quaternion q = (w, x, y, z) (normalised)."""
+    if not quat_rot(q[0], q[1], q[2], q[3], R):
+        raise ValueError("zero quaternion on tool.quat")
 
 
 @njit(cache=True)

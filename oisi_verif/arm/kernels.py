@@ -339,22 +339,9 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
     Returns the bit masks sat | stop << 8 | overspeed << 16 (clipped torques, joints on a
     stop, joints above dq_max after the substep)."""
     n = q.shape[0]
-    sat = 0
-    for i in range(n):
-        if servo:
-            s = g[i]
-            for j in range(n):
-                s += P[i, j] * (cmd[j] - q[j]) - P[i, n + j] * dq[j]
-        else:
-            s = cmd[i]
-        tm = P[i, 2 * n]
-        if s > tm:
-            s = tm
-            sat |= 1 << i
-        elif s < -tm:
-            s = -tm
-            sat |= 1 << i
-        tau[i] = s
+    net = np.empty(n)
+    sat = joint_torque(servo, P[:, 0:n], P[:, n:2 * n], cmd, q, dq, g, cmd, P[:, 2 * n],
+                       P[:, 2 * n + 1], tau, net)
     r0, r1, r2 = t_s * R[0, 2], t_s * R[1, 2], t_s * R[2, 2]
     for j in range(n):
         wx, wy, wz = Jt[3, j], Jt[4, j], Jt[5, j]
@@ -391,7 +378,7 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
                 Wc[i] -= Kw[i, j] * e[j] + Gw[i, j] * u[j]
     rhs = np.empty(n)
     for i in range(n):
-        s = tau[i] - P[i, 2 * n + 1] * dq[i] - nle[i]
+        s = net[i] - nle[i]
         for a in range(6):
             s += Js[a, i] * Wc[a]
         rhs[i] = s
@@ -408,8 +395,6 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
     # Cholesky solve (M plus a positive semi-definite term)
     cholesky(A)
     cholesky_solve(A, rhs, rhs)
-    stop = 0
-    over = 0
     for i in range(n):
         ddq[i] = rhs[i]
         dq[i] += hs * rhs[i]
@@ -421,17 +406,6 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
                 s += Js[a, j] * hs * rhs[j]
             u[a] += s
             e[a] += hs * u[a]
-    for i in range(n):
-        if q[i] < P[i, 2 * n + 2]:
-            q[i] = P[i, 2 * n + 2]
-            if dq[i] < 0.0:
-                dq[i] = 0.0
-            stop |= 1 << i
-        elif q[i] > P[i, 2 * n + 3]:
-            q[i] = P[i, 2 * n + 3]
-            if dq[i] > 0.0:
-                dq[i] = 0.0
-            stop |= 1 << i
-        if abs(dq[i]) > P[i, 2 * n + 4]:
-            over |= 1 << i
+    stop = joint_stops(q, dq, P[:, 2 * n + 2], P[:, 2 * n + 3])
+    over = over_mask(dq, P[:, 2 * n + 4])
     return sat | (stop << 8) | (over << 16)

@@ -119,6 +119,17 @@ class CartesianImpedance:
         self.last_D = np.zeros(6)
         self._ref = np.zeros(18)
 
+    def terms(self, q: np.ndarray):
+        """What the law needs from Pinocchio at q: the tool Jacobian (LOCAL_WORLD_ALIGNED),
+        the tool position and rotation, M^-1 (upper triangle filled) and g(q)."""
+        model, data, tid = self.model, self.data, self.arm.tool_id
+        J = pin.computeFrameJacobian(model, data, q, tid,
+                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        oMf = data.oMf[tid]                            # placed by computeFrameJacobian
+        Minv = pin.computeMinverse(model, data, q)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        return J, oMf.translation, oMf.rotation, Minv, g
+
     def torque(self, q: np.ndarray, dq: np.ndarray, p_d: np.ndarray, R_d: np.ndarray,
                v_d: np.ndarray, w_d: np.ndarray) -> np.ndarray:
         """Joint torques [N m] at (q [rad], dq [rad/s]) for the desired pose (p_d [m], R_d)
@@ -127,20 +138,15 @@ class CartesianImpedance:
         Pinocchio gives J, M^-1 and g(q); the arithmetic runs in
         :func:`oisi_verif.control.kernels.impedance_torque` (checked against
         :meth:`torque_reference`)."""
-        model, data, tid = self.model, self.data, self.arm.tool_id
-        J = pin.computeFrameJacobian(model, data, q, tid,
-                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        oMf = data.oMf[tid]                            # placed by computeFrameJacobian
-        Minv = pin.computeMinverse(model, data, q)
-        g = pin.computeGeneralizedGravity(model, data, q)
+        J, p, R, Minv, g = self.terms(q)
         ref = self._ref
         ref[0:3] = p_d
         ref[3:12] = R_d.ravel()
         ref[12:15] = v_d
         ref[15:18] = w_d
-        tau = np.empty(model.nv)
+        tau = np.empty(self.model.nv)
         use_null = self.q_rest is not None
-        impedance_torque(J, Minv, oMf.translation, oMf.rotation, ref, q, dq,
+        impedance_torque(J, Minv, p, R, ref, q, dq,
                          self.q_rest if use_null else q, self.K, self.g.zeta,
                          self.g.k_null if use_null else 0.0,
                          self.g.d_null if use_null else 0.0, g, tau, self.last_D)

@@ -360,15 +360,10 @@ class ImpedanceController(_DockingController):
         x = np.array(v[i:j + 7])
         q = x[0:7]
         law = self.law
-        model, data, tid = law.model, law.data, self.arm.tool_id
-        J = pin.computeFrameJacobian(model, data, q, tid,
-                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        oMf = data.oMf[tid]
-        Minv = pin.computeMinverse(model, data, q)
-        g = pin.computeGeneralizedGravity(model, data, q)
+        J, p, R, Minv, g = law.terms(q)
         gains = law.g
         tau, xd = self._tau_buf, self._xd_buf
-        impedance_feed(J, Minv, oMf.translation, oMf.rotation, x, j - i, tn, self._plan_vec,
+        impedance_feed(J, Minv, p, R, x, j - i, tn, self._plan_vec,
                        law.q_rest, law.K, gains.zeta, gains.k_null, gains.d_null, g, tau,
                        law.last_D, xd)
         k = self._i_xd

@@ -44,6 +44,7 @@ import numpy as np
 from numba import njit
 
 from ..linalg import cholesky, cholesky_solve
+from ..rotations import quat_of, quat_rot
 from .design import ACTIVE, TABLE_III, GuideRingDesign
 from .geometry import GuideRing, LightweightPlate
 
@@ -913,6 +914,15 @@ def advance(s, m, p, ga, kind, gc, pts_a, pts_c, n_sub, h, o, dep, nrm, cpt, cm)
 
 
 @njit(cache=True)
+def arrays_equal(a, b):
+    """Element-wise equality of two 1-d arrays of the same length (NaN equals nothing)."""
+    for i in range(a.shape[0]):
+        if a[i] != b[i]:
+            return False
+    return True
+
+
+@njit(cache=True)
 def step_model(s, mvec, m_last, fl, p, ga, kind, gc, pts_a, pts_c, h, substep, sleep,
                o, dep, nrm, cpt, cm):
     """Advance the model by ``h`` [s] in substeps no longer than ``substep`` [s].
@@ -925,15 +935,9 @@ def step_model(s, mvec, m_last, fl, p, ga, kind, gc, pts_a, pts_c, h, substep, s
     for i in range(12, 18):
         if mvec[i] != 0.0:
             static = False
-    if sleep[0] > 0.0 and static and fl[0] >= sleep[0]:
-        same = True
-        for i in range(mvec.shape[0]):
-            if mvec[i] != m_last[i]:
-                same = False
-                break
-        if same:
-            fl[1] = 1.0
-            return 1
+    if sleep[0] > 0.0 and static and fl[0] >= sleep[0] and arrays_equal(mvec, m_last):
+        fl[1] = 1.0
+        return 1
     fl[1] = 0.0
     for i in range(mvec.shape[0]):
         m_last[i] = mvec[i]
@@ -1019,50 +1023,6 @@ def summarize(s, o, com, sensor, seat_R, seat_p, hall_local, mag, moment, res):
     by = k * (3.0 * uy * mu_ - moment[1])
     bz = k * (3.0 * uz * mu_ - moment[2])
     res[32] = -(bx * R[0, 2] + by * R[1, 2] + bz * R[2, 2])
-
-
-@njit(cache=True)
-def quat_rot(q0, q1, q2, q3, R):
-    """Rotation matrix of the quaternion (w, x, y, z), normalised; False for zero."""
-    n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    if n == 0.0:
-        return False
-    w, x, y, z = q0 / n, q1 / n, q2 / n, q3 / n
-    R[0, 0] = 1 - 2 * (y * y + z * z)
-    R[0, 1] = 2 * (x * y - z * w)
-    R[0, 2] = 2 * (x * z + y * w)
-    R[1, 0] = 2 * (x * y + z * w)
-    R[1, 1] = 1 - 2 * (x * x + z * z)
-    R[1, 2] = 2 * (y * z - x * w)
-    R[2, 0] = 2 * (x * z - y * w)
-    R[2, 1] = 2 * (y * z + x * w)
-    R[2, 2] = 1 - 2 * (x * x + y * y)
-    return True
-
-
-@njit(cache=True)
-def quat_of(R, q):
-    """Quaternion (w, x, y, z), w >= 0, of the rotation matrix R."""
-    tr = R[0, 0] + R[1, 1] + R[2, 2]
-    if tr > 0:
-        S = math.sqrt(tr + 1.0) * 2
-        q[0], q[1], q[2], q[3] = (0.25 * S, (R[2, 1] - R[1, 2]) / S, (R[0, 2] - R[2, 0]) / S,
-                                  (R[1, 0] - R[0, 1]) / S)
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        S = math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2]) * 2
-        q[0], q[1], q[2], q[3] = ((R[2, 1] - R[1, 2]) / S, 0.25 * S, (R[0, 1] + R[1, 0]) / S,
-                                  (R[0, 2] + R[2, 0]) / S)
-    elif R[1, 1] > R[2, 2]:
-        S = math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2]) * 2
-        q[0], q[1], q[2], q[3] = ((R[0, 2] - R[2, 0]) / S, (R[0, 1] + R[1, 0]) / S, 0.25 * S,
-                                  (R[1, 2] + R[2, 1]) / S)
-    else:
-        S = math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1]) * 2
-        q[0], q[1], q[2], q[3] = ((R[1, 0] - R[0, 1]) / S, (R[0, 2] + R[2, 0]) / S,
-                                  (R[1, 2] + R[2, 1]) / S, 0.25 * S)
-    if q[0] < 0:
-        for i in range(4):
-            q[i] = -q[i]
 
 
 # --------------------------------------------------------------- Python side
@@ -1293,15 +1253,6 @@ class ContactModel:
     @sleeping.setter
     def sleeping(self, value: bool) -> None:
         self._fl[1] = 1.0 if value else 0.0
-
-    @property
-    def _quiet(self) -> float:
-        """Time the body has been at rest [s]."""
-        return float(self._fl[0])
-
-    @_quiet.setter
-    def _quiet(self, value: float) -> None:
-        self._fl[0] = value
 
     @property
     def R(self) -> np.ndarray:

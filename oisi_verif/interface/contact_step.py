@@ -35,7 +35,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .contact import quat_of, quat_rot, step_model, summarize
+from ..rotations import quat_of, quat_rot
+from .contact import arrays_equal, step_model, summarize
 
 __all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT",
            "OUT_COUNT", "OUT_DOCKED", "OUT_SLEEPING"]
@@ -129,14 +130,8 @@ def _place_at_mount(inp, cu, s, fl):
 def _apply_inputs(inp, cu, us, last_in, mvec):
     """Mount target and applied wrench from the input; an unchanged input (a slower
     source) leaves the model moving the mount on along its twist."""
-    if us[1] != 0.0:
-        same = True
-        for i in range(inp.shape[0]):
-            if inp[i] != last_in[i]:
-                same = False
-                break
-        if same:
-            return True
+    if us[1] != 0.0 and arrays_equal(inp, last_in):
+        return True
     for i in range(inp.shape[0]):
         last_in[i] = inp[i]
     us[1] = 1.0

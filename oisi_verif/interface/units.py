@@ -90,7 +90,6 @@ class ContactUnit(Unit):
     type_name = "oisi.interface.contact"
     may_discard = True  # a floating-point failure inside the contact step discards it
     feedthrough = {}
-    state_attributes = ("_st",)
 
     # --- design (Table III defaults)
     R_o = Parameter(47.5e-3, unit="m", description="outer radius of the guide ring")
@@ -233,7 +232,6 @@ class ContactUnit(Unit):
         self._moment = np.array([0.0, 0.0, self.magnet_moment])
         R0, x0 = self.model.seated_pose(0.0, 0.0, self.docked_margin, 0.0)
         self._b_docked = self._hall(R0, x0)
-        self._st = None
         self._ix = {var.name: var.index for var in self.variables}
         m = self.model
         self._cu = unit_constants(
