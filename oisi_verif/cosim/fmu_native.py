@@ -113,34 +113,34 @@ def _load(typingctx, addr, k):
     return types.int64(_t64, _t64), codegen
 
 
+@njit(cache=True)
+def _exchange(p, inst, fmi3, f_fn, f_n, f_vr, f_values, f_nvalues, fail):
+    """One Set (inputs) or Get (outputs) call for all the variables of a block, given
+    the block's fields in the parameter block; 0, or ``fail`` + the FMI status of a
+    failure."""
+    n = _load(p, f_n)
+    if n > 0:
+        if fmi3:
+            st = _call5(_load(p, f_fn), inst, _load(p, f_vr), n, _load(p, f_values),
+                        _load(p, f_nvalues))
+        else:
+            st = _call4(_load(p, f_fn), inst, _load(p, f_vr), n, _load(p, f_values))
+        if st > 1:
+            return fail + st
+    return 0
+
+
 @njit(types.int32(types.int64, types.int64, types.boolean), cache=True)
 def _set_inputs(p, inst, fmi3):
     """One Set call for all inputs; 0, or 100 + the FMI status of a failure."""
-    n_in = _load(p, P_IN_N)
-    if n_in > 0:
-        if fmi3:
-            st = _call5(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES),
-                        _load(p, P_IN_NVALUES))
-        else:
-            st = _call4(_load(p, P_SET), inst, _load(p, P_IN_VR), n_in, _load(p, P_IN_VALUES))
-        if st > 1:
-            return 100 + st
-    return 0
+    return _exchange(p, inst, fmi3, P_SET, P_IN_N, P_IN_VR, P_IN_VALUES, P_IN_NVALUES, 100)
 
 
 @njit(types.int32(types.int64, types.int64, types.boolean), cache=True)
 def _get_outputs(p, inst, fmi3):
     """One Get call for all outputs; 0, or 300 + the FMI status of a failure."""
-    n_out = _load(p, P_OUT_N)
-    if n_out > 0:
-        if fmi3:
-            st = _call5(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES),
-                        _load(p, P_OUT_NVALUES))
-        else:
-            st = _call4(_load(p, P_GET), inst, _load(p, P_OUT_VR), n_out, _load(p, P_OUT_VALUES))
-        if st > 1:
-            return 300 + st
-    return 0
+    return _exchange(p, inst, fmi3, P_GET, P_OUT_N, P_OUT_VR, P_OUT_VALUES, P_OUT_NVALUES,
+                     300)
 
 
 # Called from Python through numba's dispatcher (three scalars: cheaper than a ctypes
