@@ -286,26 +286,6 @@ def _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout):
 
 
 @njit(cache=True)
-def _flank(bb, g, z, r, cr, sr, a, gt, cd, cn, nc):
-    """The groove-flank piece at angle ``a`` [rad] from its lobe's axis (circumferential
-    slope ``gt``): below 0.5 (H - h) + tan(alpha) r (pi/8 - a), bounded by the ring walls.
-    Pushes its contact; returns the new candidate count."""
-    R_o, R_i, H, hh, ta = g[0], g[1], g[2], g[3], g[5]
-    zc, zout, rho = g[6], g[7], g[12]
-    flank = 0.5 * (H - hh) + ta * r * (_P8 - a)
-    if z < flank:
-        gr = ta * (_P8 - a)
-        inv = 1.0 / math.sqrt(gr * gr + gt * gt + 1.0)
-        etx, ety = -sr, cr
-        _bb_reset(bb)
-        _bb_add(bb, (flank - z) * inv, (-gr * cr - gt * etx) * inv,
-                (-gr * sr - gt * ety) * inv, inv)
-        _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
-        nc = _bb_contact(bb, rho, cd, cn, nc)
-    return nc
-
-
-@njit(cache=True)
 def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
     """Contacts of the point (x, y, z) (ring frame) with the guide-ring solid.
 
@@ -357,10 +337,28 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
                 _bb_add(bb, (floor - z) * cb, tb * cb * cr, tb * cb * sr, cb)
                 _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
                 nc = _bb_contact(bb, rho, cd, cn, nc)
-            # groove flank of this lobe
-            nc = _flank(bb, g, z, r, cr, sr, a, -ta * s, cd, cn, nc)
+            flank = 0.5 * (H - hh) + ta * r * (_P8 - a)  # groove flank of this lobe
+            if z < flank:
+                gr = ta * (_P8 - a)
+                gt = -ta * s
+                inv = 1.0 / math.sqrt(gr * gr + gt * gt + 1.0)
+                _bb_reset(bb)
+                _bb_add(bb, (flank - z) * inv, (-gr * cr - gt * etx) * inv,
+                        (-gr * sr - gt * ety) * inv, inv)
+                _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
+                nc = _bb_contact(bb, rho, cd, cn, nc)
         if a > _P4 - sa:                                # groove flank of the neighbour lobe
-            nc = _flank(bb, g, z, r, cr, sr, _P2 - a, ta * s, cd, cn, nc)
+            a2 = _P2 - a
+            flank = 0.5 * (H - hh) + ta * r * (_P8 - a2)
+            if z < flank:
+                gr = ta * (_P8 - a2)
+                gt = ta * s
+                inv = 1.0 / math.sqrt(gr * gr + gt * gt + 1.0)
+                _bb_reset(bb)
+                _bb_add(bb, (flank - z) * inv, (-gr * cr - gt * etx) * inv,
+                        (-gr * sr - gt * ety) * inv, inv)
+                _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
+                nc = _bb_contact(bb, rho, cd, cn, nc)
     return _filter(cd, cn, nc, dcut, dep, nrm, k, kmax)
 
 
