@@ -194,6 +194,29 @@ def _sample_kernel(flags, inp, noise, P, sos, zi, zi_unit, out):
 _NOISE_BLOCK = 256
 
 
+@njit(cache=True)
+def sensor_unit_kernel(t, h, x, i_in, i_out, rate, noisy, flags, noise, kn, P, sos, zi,
+                       zi_unit, out, zero6):
+    """One sample of the F/T sensor unit over its value array ``x`` (the compiled
+    execution, :mod:`oisi_verif.cosim.compiled`): :func:`_sample_kernel` on the input
+    block ``x[i_in:i_in + 19]``, outputs into ``x[i_out:i_out + 18]``. Returns 1 (the
+    Python step does it) during the tare, when the noise block is used up, or when ``h``
+    is not the sample period; else 0."""
+    if abs(h * rate - 1.0) > 1e-6 or flags[2]:
+        return 1
+    if noisy:
+        k = kn[0]
+        if k >= noise.shape[0]:
+            return 1
+        kn[0] = k + 1
+        _sample_kernel(flags, x[i_in:i_in + 19], noise[k], P, sos, zi, zi_unit, out)
+    else:
+        _sample_kernel(flags, x[i_in:i_in + 19], zero6, P, sos, zi, zi_unit, out)
+    flags[1] = False
+    x[i_out:i_out + 18] = out[:18]
+    return 0
+
+
 class FTSensorModel:
     """Sample-by-sample sensor + processing. Deep-copyable (the unit's rollback state).
 
@@ -233,8 +256,14 @@ class FTSensorModel:
                                   self._com_est, self._r_t, self._shift, self.shift_est])
         # transmitted, filter start, tare running
         self._flags = np.array([self.transmitted, True, p.tare_samples > 0])
-        self._k_noise = _NOISE_BLOCK
-        self._noise = np.zeros((0, 6))
+        # the noise block and the index of its next row (arrays: shared with the kernel)
+        self._kn = np.array([_NOISE_BLOCK], dtype=np.int64)
+        self._noise = np.zeros((_NOISE_BLOCK, 6))
+
+    def kernel_args(self) -> tuple:
+        """The model's arguments of :func:`sensor_unit_kernel` after ``rate``."""
+        return (self._noisy, self._flags, self._noise, self._kn, self._P, self._sos, self._zi,
+                self._zi_unit, self.out, self._zero6)
 
     @property
     def tare_done(self) -> bool:
@@ -247,11 +276,12 @@ class FTSensorModel:
         During the tare F_r is zero."""
         if self._noisy:
             # drawn in blocks (the same stream as one draw per sample, far cheaper)
-            if self._k_noise >= _NOISE_BLOCK:
-                self._noise = self._sigma * self.rng.standard_normal((_NOISE_BLOCK, 6))
-                self._k_noise = 0
-            noise = self._noise[self._k_noise]
-            self._k_noise += 1
+            kn = self._kn
+            if kn[0] >= _NOISE_BLOCK:
+                self._noise[:] = self._sigma * self.rng.standard_normal((_NOISE_BLOCK, 6))
+                kn[0] = 0
+            noise = self._noise[kn[0]]
+            kn[0] += 1
         else:
             noise = self._zero6
         f = self._flags

@@ -409,3 +409,27 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
     stop = joint_stops(q, dq, P[:, 2 * n + 2], P[:, 2 * n + 3])
     over = over_mask(dq, P[:, 2 * n + 4])
     return sat | (stop << 8) | (over << 16)
+
+
+@njit(cache=True)
+def arm_unit_kernel(t, h, x, i_in, position, q, dq, Mu, nle, g, P, Jt, R, t_s, e, u, tau,
+                    ddq, Js, A):
+    """One step of the arm unit over its value array ``x`` (the compiled execution,
+    :mod:`oisi_verif.cosim.compiled`): :func:`arm_unit_substep` on the input block
+    ``x[i_in:i_in + 32]``, with M (upper triangle), nle and g at the step's start computed
+    by Pinocchio beforehand. Returns the substep's masks shifted left by one (0: nothing
+    to report)."""
+    return arm_unit_substep(x[i_in:i_in + 32], position, True, q, dq, Mu, nle, g, P, Jt, R,
+                            t_s, h, e, u, tau, ddq, Js, A) << 1
+
+
+@njit(cache=True)
+def arm_unit_outputs(t, h, x, i_q, i_sat, i_stop, q, dq, tau, p, R, J, t_s, out, counts):
+    """The arm unit's outputs into its value array ``x`` after a step (the compiled
+    execution): :func:`pack_arm_outputs_jac` at the new state (tool placement p, R and
+    Jacobian J from Pinocchio), then the saturation and joint-stop counters."""
+    pack_arm_outputs_jac(q, dq, tau, p, R, J, t_s, out)
+    x[i_q:i_q + 53] = out
+    x[i_sat] = counts[0]
+    x[i_stop] = counts[1]
+    return 0

@@ -18,13 +18,15 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from ..cosim.compiled import KernelStep, stable_view
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
 from .dynamics import ArmDynamics, JointServo, StepReport
-from .ft_sensor import FTSensorModel, FTSensorParams
+from .ft_sensor import FTSensorModel, FTSensorParams, sensor_unit_kernel
 from .iiwa14_data import ArmSpec, Cylinder, ToolStack
-from .kernels import arm_unit_substep, pack_arm_outputs, pack_arm_outputs_jac
+from .kernels import (arm_unit_kernel, arm_unit_outputs, arm_unit_substep, pack_arm_outputs,
+                      pack_arm_outputs_jac)
 from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
@@ -260,6 +262,56 @@ class IiwaArm(Unit):
             v[self._i_stop] = self._at_stop
         return True
 
+    def kernel_step(self, x):
+        """The step of :meth:`_step_fast` over ``x`` (:func:`.kernels.arm_unit_kernel`),
+        for the configurations ``_step_fast`` serves (semi-implicit Euler, one substep, no
+        tool acceleration or energy).
+
+        Pinocchio's calls, through its Python bindings, are the hook after each step
+        (``finish``): the tool Jacobian at the new q, then gravity, crba and
+        nonLinearEffects at the new (q, dq) for the next step -- the calls ``_step_fast``
+        makes, in the same order on the same ``Data``. The kernels read Pinocchio's
+        results in place (``data.M``, ``data.nle``, ``data.g`` and the tool placement
+        ``data.oMf``, which keep their memory); the outputs are packed by the compiled
+        continuation :func:`.kernels.arm_unit_outputs`."""
+        if not self._fast:
+            return None
+        dyn = self.dyn
+        model, data, q, dq = dyn.model, dyn.data, self._q, self._dq
+        tid, gff = self._tool_id, self._gff
+        views = [stable_view(lambda: data.M), stable_view(lambda: data.nle),
+                 stable_view(lambda: data.g), stable_view(lambda: data.oMf[tid].translation),
+                 stable_view(lambda: data.oMf[tid].rotation)]
+        if any(v is None for v in views):
+            return None          # Pinocchio's Data fields are copies here: Python path
+        M, nle, g, p, R = views
+        Jb = np.array(self._J, dtype=float, order="C")
+        self._J, self._R = Jb, R
+        counts = np.array([self._saturated, self._at_stop], dtype=np.int64)
+
+        def terms():
+            if gff:
+                _gravity(model, data, q)
+            _crba(model, data, q)
+            _nle(model, data, q, dq)
+
+        def finish(t, h):
+            Jb[:] = _jacobian(model, data, q, tid, _LWA)
+            terms()
+
+        def on_code(code, t, h):
+            self._check(code >> 1, t + h)
+            counts[0], counts[1] = self._saturated, self._at_stop
+
+        terms()
+        return KernelStep(arm_unit_kernel, (
+            self._i_in, self._position, q, dq, M, nle, g if gff else dyn._zeros, self._P, Jb,
+            R, float(self._off), dyn._e, dyn._u, self._tau, self._ddq, dyn._js, dyn._A),
+            finish=finish, on_code=on_code,
+            post=arm_unit_outputs, post_args=(
+                self._i_q, self._i_sat, self._i_stop, q, dq, self._tau, p, R, Jb,
+                float(self._t_s), self._out, counts))
+
     def _check(self, masks: int, t: float) -> None:
         if masks >> 24:
             raise SimulationError("arm state is not finite (diverged)", unit=self.name,
@@ -454,3 +506,9 @@ class FTSensor(Unit):
         out = self._model.step(np.array(v[i:i + 19]))
         v[o:o + 18] = out.tolist()
         return True
+
+    def kernel_step(self, x):
+        """The sample of :meth:`do_step` over ``x`` (:func:`.ft_sensor.sensor_unit_kernel`;
+        the tare and each new noise block in Python)."""
+        return KernelStep(sensor_unit_kernel, (self._i_in, self._i_out, float(self.rate))
+                          + self._model.kernel_args())

@@ -13,7 +13,8 @@ from numba import njit
 from ..arm.kernels import dls_step, log3, quat_wxyz_of
 from ..linalg import cholesky, cholesky_solve
 
-__all__ = ["impedance_torque", "impedance_feed", "compliant_cycle", "compliant_update", "exp3", "feed_state"]
+__all__ = ["impedance_torque", "impedance_feed", "compliant_cycle", "compliant_update", "exp3",
+           "feed_state", "ik_cycle", "compliant_unit_kernel", "impedance_unit_kernel"]
 
 
 @njit(cache=True)
@@ -190,15 +191,23 @@ def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_n
 def compliant_cycle(F_r, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J, p, R, lam2, q_min,
                     q_max, tol_pos, tol_rot, q_new, e, out):
     """One cycle of the compliant controller in the docking phase: eqs 6-7
-    (:func:`compliant_update`) on the set-point (p_d, R_d), then one damped-least-squares
-    IK step from the previous joint set-point ``q`` (J, p, R: the tool Jacobian and pose
-    at q; :func:`~oisi_verif.arm.kernels.dls_step`).
-
-    Acceptance as in ``_JointSetpointController._solve``: an error at q within the
-    tolerances keeps q; one below 0.1 mm / 1 mrad takes the step (q <- q_new). Then
-    ``out`` = p_d (3), quaternion of R_d (4), phase (1.0), q (n) and 0 is returned;
-    otherwise 1 (more iterations needed from ``q_new``)."""
+    (:func:`compliant_update`) on the set-point (p_d, R_d), then :func:`ik_cycle` with
+    phase 1. Returns 0 (``out`` filled) or 1 (more IK iterations needed from ``q_new``)."""
     compliant_update(p_d, R_d, F_r, scale, K_f, K_c, K_c_rot, F_d)
+    return ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
+                    1.0, out)
+
+
+@njit(cache=True)
+def ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, phase,
+             out):
+    """One damped-least-squares IK step towards (p_d, R_d) from the previous joint
+    set-point ``q`` (J, p, R: the tool Jacobian and pose at q;
+    :func:`~oisi_verif.arm.kernels.dls_step`), accepted as in
+    ``_JointSetpointController._solve``: an error at q within the tolerances keeps q; one
+    below 0.1 mm / 1 mrad takes the step (q <- q_new). Then ``out`` = p_d (3), quaternion
+    of R_d (4), ``phase``, q (n) and 0 is returned; otherwise 1 (more iterations needed
+    from ``q_new``)."""
     ep, er = dls_step(q, J, p, R, p_d, R_d, lam2, q_min, q_max, q_new, e)
     if not (ep <= tol_pos and er <= tol_rot):
         if ep < 1e-4 and er < 1e-3:
@@ -212,7 +221,7 @@ def compliant_cycle(F_r, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J, p, R, la
     quat_wxyz_of(R_d, qt)
     for i in range(4):
         out[3 + i] = qt[i]
-    out[7] = 1.0
+    out[7] = phase
     for i in range(q.shape[0]):
         out[8 + i] = q[i]
     return 0
@@ -238,3 +247,59 @@ def compliant_update(p_d, R_d, F_r, scale, K_f, K_c, K_c_rot, F_d):
     for i in range(3):
         for j in range(3):
             R_d[i, j] = Rn[i, j]
+
+
+@njit(cache=True)
+def compliant_unit_kernel(t, h, x, i_F, i_xd, flag, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d,
+                          q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out):
+    """A cycle of the compliant controller over its value array ``x`` (the compiled
+    execution, :mod:`oisi_verif.cosim.compiled`), by ``flag[0]``: 1 docking phase,
+    :func:`compliant_cycle` on F_r = ``x[i_F:i_F + 6]``; 2 transfer, :func:`ik_cycle`
+    towards the plan's (p_d, R_d) set beforehand; 0 returns 1 (the Python step does it).
+    Outputs x_d, phase and q_d into ``x[i_xd:i_xd + 15]``. Returns 2 when the IK step
+    needs more iterations (they run in Python), else 0."""
+    mode = flag[0]
+    if mode == 0:
+        return 1
+    if mode == 1:
+        c = compliant_cycle(x[i_F:i_F + 6], scale[0], K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J,
+                            p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out)
+    else:
+        c = ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
+                     0.0, out)
+    if c:
+        return 2
+    x[i_xd:i_xd + 15] = out
+    return 0
+
+
+@njit(cache=True)
+def impedance_unit_kernel(t, h, x, i_xd, i_tau, i_phase, flag, xq, i_dq, J, Minv, p, R, plan,
+                          ref, R_ref, q_rest, K, zeta, k_null, d_null, g, tau, last_D, xd):
+    """A cycle of the impedance controller over its value array ``x`` (the compiled
+    execution, :mod:`oisi_verif.cosim.compiled`), from the measured (q, dq) ``xq`` and
+    Pinocchio's terms at q computed beforehand, by ``flag[0]``: 1 feed phase,
+    :func:`impedance_feed`; 2 transfer, :func:`impedance_torque` towards the plan's
+    reference ``ref`` (p_d, R_d row-major, v_d, w_d; R_d also as ``R_ref``); 0 returns 1
+    (the Python step does it). Outputs x_d, phase and tau into ``x``; returns 0."""
+    mode = flag[0]
+    if mode == 0:
+        return 1
+    n = tau.shape[0]
+    if mode == 1:
+        impedance_feed(J, Minv, p, R, xq, i_dq, t + h, plan, q_rest, K, zeta, k_null, d_null,
+                       g, tau, last_D, xd)
+        x[i_phase] = 1.0
+    else:
+        impedance_torque(J, Minv, p, R, ref, xq[0:n], xq[i_dq:i_dq + n], q_rest, K, zeta,
+                         k_null, d_null, g, tau, last_D)
+        for i in range(3):
+            xd[i] = ref[i]
+        qt = np.empty(4)
+        quat_wxyz_of(R_ref, qt)
+        for i in range(4):
+            xd[3 + i] = qt[i]
+        x[i_phase] = 0.0
+    x[i_xd:i_xd + 7] = xd
+    x[i_tau:i_tau + 7] = tau
+    return 0

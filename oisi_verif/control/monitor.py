@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from ..arm.units import WRENCH
+from ..cosim.compiled import KernelStep
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Input, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
@@ -38,7 +39,7 @@ class DockingMonitor(Unit):
 
     type_name = "oisi.control.docking_monitor"
     feedthrough = {}
-    state_attributes = ("_buf", "_sum", "_k", "_t_first")
+    state_attributes = ("_buf", "_sum", "_k", "_tf")
 
     window = Parameter(0.05, unit="s", description="averaging window of the quasi-static force")
     rate = Parameter(1000.0, unit="Hz", description="sampling rate (the unit's step is 1/rate)")
@@ -66,7 +67,7 @@ class DockingMonitor(Unit):
         self._sum = np.zeros(6)
         self._k = np.zeros(1, dtype=np.int64)     # samples taken (ring index = k mod n)
         self._out = np.zeros(6)
-        self._t_first = math.nan
+        self._tf = np.array([math.nan])        # time of the first contact [s]
         self.F_qs = np.zeros(6)
         self._i_in = DockingMonitor.F_r.index
         self._i_out = DockingMonitor.F_qs.index
@@ -78,12 +79,36 @@ class DockingMonitor(Unit):
         o = self._i_out
         v[o:o + 6] = self._out.tolist()
         tn = t + h
-        if math.isnan(self._t_first) and self.n_contacts > 0.5:
-            self._t_first = tn
-        if not math.isnan(self._t_first):
+        tf = self._tf
+        if math.isnan(tf[0]) and self.n_contacts > 0.5:
+            tf[0] = tn
+        if not math.isnan(tf[0]):
             self.in_contact = True
-            self.t_contact = tn - self._t_first
+            self.t_contact = tn - tf[0]
         return True
+
+    def kernel_step(self, x):
+        """The step of :meth:`do_step` over ``x`` (:func:`_monitor_kernel`)."""
+        cls = type(self)
+        return KernelStep(_monitor_kernel, (
+            self._i_in, self._i_out, cls.n_contacts.index, cls.in_contact.index,
+            cls.t_contact.index, self._buf, self._sum, self._k, self._out, self._tf))
+
+
+@njit(cache=True)
+def _monitor_kernel(t, h, x, i_in, i_out, i_n, i_in_contact, i_t_contact, buf, acc, k, out,
+                    tf):
+    """:meth:`DockingMonitor.do_step` over the unit's value array ``x`` (the compiled
+    execution, :mod:`oisi_verif.cosim.compiled`)."""
+    _boxcar(buf, acc, k, x[i_in:i_in + 6], out)
+    x[i_out:i_out + 6] = out
+    tn = t + h
+    if math.isnan(tf[0]) and x[i_n] > 0.5:
+        tf[0] = tn
+    if not math.isnan(tf[0]):
+        x[i_in_contact] = 1.0
+        x[i_t_contact] = tn - tf[0]
+    return 0
 
 
 @njit(cache=True)

@@ -38,11 +38,13 @@ from ..arm.iiwa14_data import ArmSpec
 from ..arm.kernels import quat_wxyz_of
 from ..arm.model import load_arm, rotation_from_quat_wxyz
 from ..arm.units import DEFAULT_Q0, JOINTS, QUAT, WRENCH, XYZ
+from ..cosim.compiled import KernelStep, ValueSync, stable_view
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .ik import DampedLeastSquaresIK, IKParams
-from .kernels import compliant_cycle, impedance_feed
+from .kernels import (compliant_cycle, compliant_unit_kernel, impedance_feed,
+                      impedance_unit_kernel)
 from .loop_unit import LoopMarginsUnit  # noqa: F401  (registers oisi.control.loop_margins)
 from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
 from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
@@ -297,6 +299,73 @@ class CompliantController(_JointSetpointController):
         return True
 
 
+    def kernel_step(self, x):
+        """The cycles of :meth:`do_step` over ``x`` (:func:`~.kernels.compliant_unit_kernel`):
+        the transfer's IK step towards the plan and the docking phase's eqs 6-7 and IK
+        step. Before them, at the start of the tick (it reads only this unit's state):
+        the plan's set-point in the transfer, and Pinocchio's tool Jacobian at the
+        previous joint set-point (the tool placement is read in place from the IK's
+        ``Data``). The first docking cycle and IK steps that need more iterations run in
+        Python. The set-point arrays become the kernel's buffers (copied in when the
+        Python code has replaced them)."""
+        ik, g, pl = self.ik, self.law.g, self.plan
+        model, data, tid = ik.model, ik.data, self.arm.tool_id
+        kp_t = stable_view(lambda: data.oMf[tid].translation)
+        kR_t = stable_view(lambda: data.oMf[tid].rotation)
+        if kp_t is None or kR_t is None:
+            return None
+        kq, kp, kR = np.array(self._q_d, dtype=float), np.zeros(3), np.eye(3)
+        kJ = np.zeros((6, 7))
+        flag, scale = np.zeros(1, dtype=np.int64), np.zeros(1)
+        LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        sync = ValueSync(self, x)
+        period = self.control_period
+
+        def prepare(t, h):
+            tn = t + h
+            if abs(h - period) > 1e-9:
+                flag[0] = 0                # the Python step reports it
+                return
+            if tn < pl.t_feed:             # transfer: the plan's set-point
+                ref = pl.at(tn)
+                kp[:] = ref.p
+                kR[:] = ref.R
+                self._p_d, self._R_d = kp, kR
+                self._plan_p = kp
+                mode = 2
+            elif self._p_d is self._plan_p:
+                flag[0] = 0                # first docking cycle: in Python (own copies)
+                return
+            else:
+                if self._p_d is not kp:
+                    kp[:] = self._p_d
+                    self._p_d = kp
+                    self._plan_p = None    # the set-point is this unit's own from here
+                if self._R_d is not kR:
+                    kR[:] = self._R_d
+                    self._R_d = kR
+                scale[0] = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.t_feed) / pl.t_acc)
+                mode = 1
+            if self._q_d is not kq:
+                kq[:] = self._q_d
+                self._q_d = kq
+            kJ[:] = pin.computeFrameJacobian(model, data, kq, tid, LWA)
+            flag[0] = mode
+
+        def on_code(code, t, h):           # 2: the IK step goes on iterating in Python
+            sync.to_values()
+            self._solve(t + h, q=self._qn.copy(), done=1)
+            self.phase = 1 if flag[0] == 1 else 0
+            self._publish(t + h)
+            sync.to_x()
+
+        return KernelStep(compliant_unit_kernel, (
+            self._i_F, self._i_xd, flag, scale, float(g.K_f), float(g.K_c), float(g.K_c_rot),
+            float(g.F_d), kp, kR, kq, kJ, kp_t, kR_t, float(ik._lam2s), self.arm.q_min,
+            self.arm.q_max, float(ik.p.tol_pos), float(ik.p.tol_rot), self._qn, self._e,
+            self._out), prepare=prepare, prepare_reads_inputs=False, on_code=on_code)
+
+
 @register_unit
 class ImpedanceController(_DockingController):
     """Cartesian impedance control in torque mode, tracking the approach plan.
@@ -372,6 +441,57 @@ class ImpedanceController(_DockingController):
         k = self._i_tau
         v[k:k + 7] = tau.tolist()
         return True
+
+    def kernel_step(self, x):
+        """The cycles of :meth:`do_step` over ``x`` (:func:`~.kernels.impedance_unit_kernel`):
+        the transfer's and the feed's. Just before them (they read the input q):
+        Pinocchio's terms at the measured q, the calls of
+        :meth:`~.laws.CartesianImpedance.terms` in its order (the Jacobian copied, the
+        tool placement, M^-1 and g read in place from the law's ``Data``), and in the
+        transfer the plan's reference."""
+        law = self.law
+        if law.q_rest is None:
+            return None
+        model, data, tid = law.model, law.data, law.arm.tool_id
+        views = [stable_view(lambda: data.oMf[tid].translation),
+                 stable_view(lambda: data.oMf[tid].rotation), stable_view(lambda: data.Minv),
+                 stable_view(lambda: data.g)]
+        if any(v is None for v in views):
+            return None
+        kp, kR, kMinv, kg = views
+        i, j = self._i_q, self._i_dq
+        xq = np.zeros(j + 7 - i)
+        q = xq[0:7]
+        kJ = np.zeros((6, 7))
+        ref, R_ref = np.zeros(18), np.eye(3)
+        flag = np.zeros(1, dtype=np.int64)
+        pl = self.plan
+        t_feed = pl.t_feed
+        LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+        def prepare(t, h):
+            tn = t + h
+            xq[:] = x[i:j + 7]
+            kJ[:] = pin.computeFrameJacobian(model, data, q, tid, LWA)
+            pin.computeMinverse(model, data, q)
+            pin.computeGeneralizedGravity(model, data, q)
+            if tn >= t_feed:
+                flag[0] = 1
+                return
+            r = pl.at(tn)
+            R_ref[:] = r.R
+            ref[0:3] = r.p
+            ref[3:12] = R_ref.ravel()
+            ref[12:15] = r.v
+            ref[15:18] = r.omega
+            flag[0] = 2
+
+        gains = law.g
+        return KernelStep(impedance_unit_kernel, (
+            self._i_xd, self._i_tau, self._i_phase, flag, xq, j - i, kJ, kMinv, kp, kR,
+            self._plan_vec, ref, R_ref, law.q_rest, law.K, float(gains.zeta),
+            float(gains.k_null), float(gains.d_null), kg, self._tau_buf, law.last_D,
+            self._xd_buf), prepare=prepare)
 
     def initialize(self, t0):
         self._check_reachable(t0)

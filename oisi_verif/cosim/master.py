@@ -37,10 +37,13 @@ from __future__ import annotations
 import logging
 import math
 import time as _time
+
+import numpy as np
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Sequence
 
 from ..errors import ConfigError, SimulationError
+from .compiled import EXECUTIONS, CompiledTick, values_to_x
 from .events import EVENT_KINDS, Event, StopCondition
 from .observers import Observer
 from .system import System
@@ -90,7 +93,7 @@ class Master:
                  observers: Iterable[Observer] = (), rollback: str | bool = "auto",
                  max_halvings: int = 10, source: str | None = None,
                  order: Sequence[str] | None = None, step_convention: str = "nominal",
-                 max_wall_time: float | None = None):
+                 max_wall_time: float | None = None, execution: str = "auto"):
         self.source = source or system.source
         src = self.source
         if isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step) \
@@ -133,6 +136,14 @@ class Master:
             raise ConfigError(f"max_wall_time_s must be a positive number, got {max_wall_time!r}",
                               source=src, field="system.max_wall_time_s")
         self.max_wall_time = max_wall_time
+        if execution not in EXECUTIONS:
+            raise ConfigError(f"execution must be one of {', '.join(EXECUTIONS)}, got "
+                              f"{execution!r}", source=src, field="system.execution")
+        self.execution = execution
+        #: the compiled tick in use (None: the reference Python execution); see run()
+        self.compiled: CompiledTick | None = None
+        #: why the compiled execution was not used ("" when it was, or was not asked for)
+        self.compiled_why = ""
         self.observers = list(observers)
         self.stop_conditions = list(stop_conditions)
         self.max_halvings = int(max_halvings)
@@ -421,6 +432,95 @@ class Master:
         self._step_with_rollback(steps, units, t, hk, a, half, depth + 1)
         self._step_with_rollback(steps, units, t, hk, a + half, half, depth + 1)
 
+    # ------------------------------------------------------- compiled execution
+    def _compiled_blocker(self) -> str:
+        """Why this run cannot use the compiled execution ("" if it can)."""
+        if self.algorithm != "gauss-seidel":
+            return "it needs the Gauss-Seidel algorithm"
+        if self.rollback:
+            return "rollback is on"
+        if self._events or self._forced or self._bias:
+            return "the scenario has events"
+        ft = [n for n, e in self.system.entries.items() if e.unit.has_feedthrough]
+        if ft:
+            return f"units with direct feed-through: {', '.join(ft)}"
+        return ""
+
+    def _setup_compiled(self) -> None:
+        """Build the compiled tick (:mod:`.compiled`) when ``execution`` asks for it and
+        every unit offers a kernel step; ``"compiled"`` makes a refusal an error."""
+        if self.execution == "python":
+            return
+        why = self._compiled_blocker()
+        members = []
+        if not why:
+            for name in self._order:
+                e = self.system.entries[name]
+                x = values_to_x(e.unit)
+                ks = e.unit.kernel_step(x)
+                if ks is None:
+                    why = f"unit '{name}' ({type(e.unit).__name__}) has no kernel step"
+                    break
+                members.append((name, e.unit, e.step_multiple, ks, x))
+        if not why:
+            sysm = self.system
+            conns = [(c.src_unit, sysm.entries[c.src_unit].unit.index_of(c.src_var),
+                      c.dst_unit, sysm.entries[c.dst_unit].unit.index_of(c.dst_var),
+                      c.gain, c.offset) for c in sysm.connections]
+            ks = {e.k for e in self._entries}
+            self.compiled = CompiledTick(members, conns, {k: self.step_of(k) for k in ks})
+            self.compiled.watch(self._watched())
+            self.compiled_why = ""
+            log.debug("compiled execution: %d blocks", sum(
+                1 for s in self.compiled.stages if s[0] == "block"))
+            return
+        self.compiled_why = why
+        if self.execution == "compiled":
+            raise ConfigError(f"the compiled execution cannot run this system: {why}",
+                              source=self.source, field="system.execution")
+        log.debug("reference execution: %s", why)
+
+    def _watched(self) -> dict[str, set[int]] | None:
+        """In the compiled execution: stop conditions and observers that can read the
+        units' arrays do so; returns ``{unit: indices}`` of the values the others read
+        (None: an observer reads any)."""
+        xs = {m.name: m.x for m in self.compiled.members}
+
+        def lookup(name):
+            u, i = self.system.resolve(name)
+            return xs[u.name], i
+        self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
+        names: list[str] = []
+        for ob in self.observers:
+            if ob.read_from(lookup):
+                continue
+            w = ob.watched()
+            if w is None:
+                return None
+            names += list(w)
+        out: dict[str, set[int]] = {}
+        for n in names:
+            u, i = self.system.resolve(n)
+            out.setdefault(u.name, set()).add(i)
+        return out
+
+    def _step_compiled(self, n: int, t: float) -> None:
+        ct = self.compiled
+        hk = None
+        if self.step_convention == "endpoint":
+            hk = [(self.start_ns + (n + k) * self.step_ns) / 1e9 - t for k in ct.ks_list]
+            hk = np.array(hk)
+        try:
+            bad = ct.step(n, t, hk)
+        except SimulationError:
+            raise
+        except Exception as exc:
+            raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}",
+                                  unit=ct.current, time=t) from exc
+        if bad is not None:
+            self.rejected_steps += 1
+            raise SimulationError("discarded the step and rollback is off", unit=bad, time=t)
+
     def run(self) -> RunInfo:
         """Initialize (if needed), run to ``stop_time`` or a stop condition, terminate."""
         wall0 = _time.perf_counter()
@@ -429,6 +529,9 @@ class Master:
         try:
             if not self._initialized:
                 self.initialize()
+            if self.compiled is None and self.tick == 0:
+                self._setup_compiled()
+            compiled = self.compiled
             stopped_by = self._check_stop()
             n_end = self.n_ticks
             observers = self.observers
@@ -453,7 +556,10 @@ class Master:
                     hk = {k: (t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks}
                 else:
                     hk = nominal
-                if rollback:
+                if compiled is not None:
+                    self._step_compiled(n, t)
+                    self.unit_steps += len(steps)
+                elif rollback:
                     self._step_with_rollback(steps, units, t, hk, 0.0, 1.0, 0)
                 else:
                     bad = self._advance(steps, t, hk, 0.0, 1.0)
@@ -467,7 +573,9 @@ class Master:
                 n += 1
                 self.tick = n
                 t = t_next
-                if updates:
+                if compiled is not None:
+                    compiled.to_values()
+                elif updates:
                     self._refresh(updates, t)
                 for ob in observers:
                     ob.observe(n, t)
@@ -480,6 +588,8 @@ class Master:
         except BaseException as exc:  # keep what was computed; report the error
             error = exc
         finally:
+            if self.compiled is not None:
+                self.compiled.sync_all()
             for name, e in self.system.entries.items():
                 try:
                     e.unit.terminate()

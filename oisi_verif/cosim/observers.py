@@ -32,6 +32,18 @@ class Observer:
     def observe(self, tick: int, t: float) -> None:
         pass
 
+    def watched(self) -> list[str] | None:
+        """The ``unit.variable`` names this observer reads, or None (any value): in the
+        compiled execution only watched values are copied into the units' value lists
+        after each tick."""
+        return None
+
+    def read_from(self, lookup) -> bool:
+        """In the compiled execution, read values where ``lookup(name)`` says they live
+        (a (container, index) pair) instead of the units' value lists; True if this
+        observer does (it then needs no copy into the value lists)."""
+        return False
+
     def finish(self, master: "Master", error: BaseException | None = None) -> None:
         pass
 
@@ -53,6 +65,13 @@ class Recorder(Observer):
         self.check_finite = check_finite
         self._data = array("d")
         self._time = array("d")
+
+    def watched(self) -> list[str]:
+        return list(self.names)
+
+    def read_from(self, lookup) -> bool:
+        self.observe = self._make_observe([lookup(n) for n in self.names])  # type: ignore
+        return True
 
     def start(self, master: "Master") -> None:
         from ..errors import ConfigError

@@ -12,6 +12,7 @@ the verification layer and are kept in ``Scenario.raw``)::
       rollback: auto             # auto | true | false
       step_convention: nominal   # or endpoint: h = t_next - t (libcosim's convention)
       max_wall_time_s: 600       # optional: a run still going after this is an error
+      execution: auto            # python | compiled | auto (compiled when every unit can)
       units:
         m1: {type: oisi.lib.oscillator, parameters: {m: 1.0}}
         m2: {fmu: relative/or/absolute/path.fmu, step_multiple: 2, parameters: {k: 10.0}}
@@ -48,7 +49,7 @@ from .variables import Causality
 
 SYSTEM_KEYS = {"step", "stop_time", "start_time", "algorithm", "rollback", "max_halvings",
                "units", "connections", "record", "record_every", "events", "stop_when",
-               "order", "step_convention", "max_wall_time_s"}
+               "order", "step_convention", "max_wall_time_s", "execution"}
 UNIT_KEYS = {"type", "fmu", "step_multiple", "period", "parameters"}
 
 
@@ -261,11 +262,13 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
                  algorithm: str | None = None, record: list[str] | None = None,
                  record_every: int | None = None,
                  observers: list[Observer] | None = None,
-                 extra_record: list[str] = ()) -> tuple[Master, Recorder]:
+                 extra_record: list[str] = (),
+                 execution: str | None = None) -> tuple[Master, Recorder]:
     """The master for a scenario's system, with its recorder as the first observer.
 
     ``record`` replaces the scenario's record list; ``extra_record`` adds signals to
-    whichever list applies (the signals a metric needs, say)."""
+    whichever list applies (the signals a metric needs, say); ``execution`` replaces
+    the scenario's ``system.execution``."""
     src = scn.source
     sysm = scn.system_spec
     step = float(sysm["step"])
@@ -298,7 +301,8 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
                     events=events, stop_conditions=stops, observers=[rec] + list(observers or []),
                     rollback=rollback, max_halvings=sysm.get("max_halvings", 10), source=src,
                     order=order, step_convention=sysm.get("step_convention", "nominal"),
-                    max_wall_time=sysm.get("max_wall_time_s"))
+                    max_wall_time=sysm.get("max_wall_time_s"),
+                    execution=execution or sysm.get("execution", "auto"))
     return master, rec
 
 

@@ -58,7 +58,8 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
             algorithm: str | None = None, record: list[str] | None = None,
             record_every: int | None = None, observers: list[Observer] | None = None,
             backend: str = "native", strict: bool = True,
-            extra_record: list[str] = ()) -> tuple[Scenario, Master, Recorder]:
+            extra_record: list[str] = (),
+            execution: str | None = None) -> tuple[Scenario, Master, Recorder]:
     """Load, override, build and validate; return the scenario, master and recorder.
 
     ``overrides`` holds ``unit.param`` values (SI) and named scenario parameters
@@ -70,7 +71,7 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
     system = build_system(scn, backend=backend)
     master, rec = build_master(scn, system, stop_time=stop_time, algorithm=algorithm,
                                record=record, record_every=record_every, observers=observers,
-                               extra_record=extra_record)
+                               extra_record=extra_record, execution=execution)
     return scn, master, rec
 
 
@@ -104,14 +105,15 @@ def simulate(scenario: str | Path | Mapping | Scenario, *,
              algorithm: str | None = None, record: list[str] | None = None,
              record_every: int | None = None, observers: list[Observer] | None = None,
              backend: str = "native", strict: bool = True,
-             extra_record: list[str] = ()) -> SimulationResult:
+             extra_record: list[str] = (), execution: str | None = None) -> SimulationResult:
     """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals.
 
-    ``record`` replaces the scenario's record list, ``extra_record`` adds to it."""
+    ``record`` replaces the scenario's record list, ``extra_record`` adds to it;
+    ``execution`` (python, compiled, auto) replaces the scenario's."""
     scn, master, rec = prepare(scenario, overrides=overrides, stop_time=stop_time,
                                algorithm=algorithm, record=record, record_every=record_every,
                                observers=observers, backend=backend, strict=strict,
-                               extra_record=extra_record)
+                               extra_record=extra_record, execution=execution)
     params = {f"{n}.{k}": v for n, e in master.system.entries.items()
               for k, v in e.parameters.items()}
     units = {}

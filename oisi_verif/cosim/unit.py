@@ -309,6 +309,14 @@ class Unit:
     def terminate(self) -> None:
         """Release resources. Called once, also after a failed run."""
 
+    def kernel_step(self, x) -> Any:
+        """This unit's ``do_step`` as a compiled kernel over the value array ``x``
+        (a :class:`~oisi_verif.cosim.compiled.KernelStep`), or None (the default: the unit
+        steps in Python only). Called after ``initialize``, when the master is asked for the
+        compiled execution; the unit then steps through the kernel and its hooks, with the
+        same results as ``do_step``."""
+        return None
+
     # ------------------------------------------------------------------ state
     def get_state(self) -> Any:
         """An opaque copy of the complete state (values and internal state)."""

@@ -239,3 +239,21 @@ def unit_step(inp, cu, us, last_in, s, mvec, m_last, fl, p, ga, kind, gc, pts_a,
     if code == 0:
         pack_outputs(s, o, fl, cu, res, out)
     return code
+
+
+@njit(cache=True)
+def unit_kernel(t, h, x, i_in, i_out, cu, us, last_in, s, mvec, m_last, fl, p, ga, kind, gc,
+                pts_a, pts_c, substep, sleep, o, dep, nrm, cpt, cm, res, out):
+    """:func:`unit_step` over the unit's value array ``x`` (the compiled execution,
+    :mod:`oisi_verif.cosim.compiled`): inputs from ``x[i_in:]``, outputs into
+    ``x[i_out:]``. Returns 0 (stepped, or asleep), 2 (non-finite state: discard) or 3
+    (zero mount quaternion)."""
+    code = unit_step(x[i_in:i_in + N_IN], cu, us, last_in, s, mvec, m_last, fl, p, ga, kind,
+                     gc, pts_a, pts_c, h, substep, sleep, o, dep, nrm, cpt, cm, res, out)
+    if code == 0:
+        x[i_out:i_out + N_OUT] = out
+    elif code == -1:
+        return 2
+    elif code == -2:
+        return 3
+    return 0

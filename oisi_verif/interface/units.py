@@ -14,12 +14,13 @@ import math
 
 import numpy as np
 
+from ..cosim.compiled import KernelStep
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .contact import BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot
 from .contact_step import (N_IN, N_OUT, OUT_COUNT, OUT_DOCKED, OUT_SLEEPING, unit_constants,
-                           unit_init, unit_step)
+                           unit_init, unit_kernel, unit_step)
 from .design import GuideRingDesign
 from .locking import LockingUnit  # noqa: F401  (registers oisi.interface.locking)
 
@@ -290,6 +291,20 @@ class ContactUnit(Unit):
         elif code == -2:
             raise ValueError("zero quaternion on mount.quat")
         return True
+
+    def kernel_step(self, x):
+        """The step of :meth:`do_step` over ``x`` (:func:`.contact_step.unit_kernel`)."""
+        m = self.model
+
+        def on_code(code, t, h):
+            if code == 2:           # a non-finite state: discard the step
+                return False
+            raise ValueError("zero quaternion on mount.quat")
+        return KernelStep(unit_kernel, (
+            self._i_in, self._i_out, self._cu, self._us, self._last_in, m.s, m.mvec,
+            m._m_last, m._fl, m.p, m.ga, m.kind, m.gc, m.pts_a, m.pts_c,
+            float(m.contact.substep), m._sleep, m.out, m._dep, m._nrm, m._cpt, m._cm,
+            self._res, self._out), on_code=on_code)
 
     # -------------------------------------------------------------- outputs
     def scene_entities(self, t: float) -> list[dict]:

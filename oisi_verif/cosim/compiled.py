@@ -1,0 +1,502 @@
+"""Compiled execution: the units' steps of one tick fused into few compiled calls.
+
+The reference execution (:mod:`.master`) calls every unit's ``do_step`` from Python and
+moves values between the units' value lists. A unit that can do its step as compiled
+code offers a :class:`KernelStep` (``Unit.kernel_step``); when every unit of a system does,
+the master (``execution = "compiled"``) runs each tick as a few generated compiled
+functions (*blocks*) instead:
+
+- every unit's values live in a float64 array ``x`` (same indices as ``unit.v``;
+  booleans and integers as 0/1 and whole numbers, strings as NaN). A kernel reads its
+  inputs from ``x`` and writes its outputs there;
+- a block runs, in the stepping order, for each of its units the connection copies into
+  ``x`` and the unit's kernel. Units whose step needs Python (Pinocchio's algorithms are
+  called through their Python bindings) end a block with their ``finish`` hook or start
+  one with their ``prepare`` hook; a ``prepare`` that reads only the unit's own state
+  (``prepare_reads_inputs = False``) is run at the start of the tick and splits nothing;
+- a kernel that cannot do a step (a phase of the unit that only the Python code has)
+  returns :data:`FALLBACK` without changing anything: the unit's own ``do_step`` then runs
+  on its value list, synchronised both ways, and the block goes on with the next unit;
+  any other non-zero code goes to the unit's ``on_code`` hook (warnings, errors);
+- after the tick, the values of every unit go back into its value list (``unit.v``), so
+  that observers, stop conditions and the units' Python code see the same values as in
+  the reference execution.
+
+The arguments of a block are the addresses and shapes of all the arrays its kernels use
+(:func:`numba.carray` rebuilds them inside), two vectors of scalars and the tick, time
+and step lengths: one call costs about 0.4 us whatever the number of arrays, where
+passing 60 arrays through numba's dispatcher would cost about 6 us. Arrays are used in
+place: a unit must keep the arrays it gave in ``args`` (copy into them, never rebind).
+
+The source of the blocks depends on the system's structure only (units' kernels, the
+types of their arguments, connections, step multiples), not on parameter values: it is
+written to a cache directory under a hash of itself and of the package's kernel sources
+and compiled by numba once per machine (``cache=True``).
+
+Scope: Gauss-Seidel, no rollback, no events, no direct feed-through. Outside that scope,
+or when a unit has no kernel, the master runs the reference execution (``"auto"``) or
+reports why it cannot (``"compiled"``). The same inputs give bit-identical results in
+both executions (tested on the docking scenarios).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+from numba import types
+from numba.extending import intrinsic
+
+from .variables import Causality, VarType
+
+__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "ValueSync", "cache_dir",
+           "stable_view",
+           "values_to_x", "x_to_values"]
+
+#: ``execution`` settings of a master: the reference Python loop, compiled blocks (an
+#: error if the system cannot be compiled), or compiled when possible.
+EXECUTIONS = ("python", "compiled", "auto")
+
+#: Kernel return code: this step was not done; run the unit's Python ``do_step``.
+FALLBACK = 1
+
+
+@dataclass
+class KernelStep:
+    """A unit's ``do_step`` as a compiled kernel over its value array ``x``.
+
+    ``kernel(t, h, x, *args) -> int``: a numba ``njit`` function; ``t`` [s] the step's
+    start, ``h`` [s] its length. Returns 0 when it did the step, :data:`FALLBACK` when it
+    did nothing (the master runs ``do_step``), another code for ``on_code``.
+
+    ``args``: numpy arrays (contiguous float64, int64 or bool, used in place: the unit
+    never rebinds them while it runs, and their memory stays put), Python floats, ints
+    and bools.
+
+    Hooks (Python, optional): ``prepare(t, h)`` before the kernel, ``finish(t, h)`` after
+    every step of the unit (kernel or fallback), ``on_code(code, t, h)`` for a code other
+    than 0 and FALLBACK (it may raise; returning False discards the step, as a
+    ``do_step`` returning False). Hooks work on ``x``. ``post(t, h, x, *post_args)``: a
+    compiled continuation after ``finish`` (it starts the next block; its non-zero codes
+    go to ``on_code``), e.g. packing outputs from what ``finish`` computed.
+    """
+
+    kernel: Callable
+    args: Sequence[Any] = ()
+    prepare: Callable[[float, float], None] | None = None
+    prepare_reads_inputs: bool = True
+    finish: Callable[[float, float], None] | None = None
+    on_code: Callable[[int, float, float], Any] | None = None
+    post: Callable | None = None
+    post_args: Sequence[Any] = ()
+
+
+# ------------------------------------------------------------ pointer intrinsics
+def _ptr_intrinsic(dtype):
+    @intrinsic
+    def ptr(typingctx, addr):
+        sig = types.CPointer(dtype)(types.int64)
+
+        def codegen(context, builder, signature, args):
+            return builder.inttoptr(args[0], context.get_value_type(types.CPointer(dtype)))
+        return sig, codegen
+    return ptr
+
+
+#: address (int64) -> typed pointer, for numba.carray in the generated blocks
+f64p = _ptr_intrinsic(types.float64)
+i64p = _ptr_intrinsic(types.int64)
+b1p = _ptr_intrinsic(types.boolean)
+_PTR = {np.dtype(np.float64): ("f64p", "float64"), np.dtype(np.int64): ("i64p", "int64"),
+        np.dtype(np.bool_): ("b1p", "boolean")}
+
+
+# ------------------------------------------------------------------ value sync
+def _runs_of(keep: list[bool]) -> list[tuple[int, int]]:
+    """Contiguous index ranges [a, b) where ``keep`` is true."""
+    runs, start = [], None
+    for k, ok in enumerate(list(keep) + [False]):
+        if ok and start is None:
+            start = k
+        elif not ok and start is not None:
+            runs.append((start, k))
+            start = None
+    return runs
+
+
+_SYNCED = (Causality.INPUT, Causality.OUTPUT, Causality.LOCAL)
+
+
+class ValueSync:
+    """Copies between a unit's value list ``v`` and its array ``x``: inputs, outputs and
+    locals (parameters are constant during a run and strings stay in ``v``), or only the
+    variables whose indices are in ``only``."""
+
+    def __init__(self, unit, x, only=None):
+        self.v, self.x = unit.v, x
+        keep = [var.causality in _SYNCED and var.type is not VarType.STRING
+                and (only is None or var.index in only) for var in unit.variables]
+        self.runs = _runs_of(keep)
+        self.ints = [var.index for var in unit.variables
+                     if keep[var.index] and var.type is VarType.INTEGER]
+        self.bools = [var.index for var in unit.variables
+                      if keep[var.index] and var.type is VarType.BOOLEAN]
+
+    def to_values(self) -> None:
+        v, x = self.v, self.x
+        for a, b in self.runs:
+            v[a:b] = x[a:b].tolist()
+        for i in self.ints:
+            v[i] = int(v[i])
+        for i in self.bools:
+            v[i] = bool(v[i])
+
+    def to_x(self) -> None:
+        v, x = self.v, self.x
+        for a, b in self.runs:
+            x[a:b] = v[a:b]
+
+
+def stable_view(get: Callable[[], np.ndarray]) -> np.ndarray | None:
+    """``get()`` when it returns a view whose memory stays put (two calls, same address),
+    such as a Pinocchio ``Data`` field; None when it returns fresh copies."""
+    a, b = get(), get()
+    if isinstance(a, np.ndarray) and isinstance(b, np.ndarray) \
+            and a.ctypes.data == b.ctypes.data:
+        return a
+    return None
+
+
+def values_to_x(unit) -> np.ndarray:
+    """The unit's values as a float64 array (strings as NaN)."""
+    x = np.full(len(unit.v), np.nan)
+    for k, var in enumerate(unit.variables):
+        if var.type is not VarType.STRING:
+            x[k] = float(unit.v[k])
+    return x
+
+
+def x_to_values(unit, x) -> None:
+    """Write ``x`` back into ``unit.v`` (inputs, outputs and locals)."""
+    ValueSync(unit, x).to_values()
+
+
+# ----------------------------------------------------------------- cache place
+def cache_dir() -> Path:
+    """Where generated blocks are written: ``$OISI_VERIF_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/oisi-verif`` (``~/.cache/oisi-verif``), else a temporary directory."""
+    env = os.environ.get("OISI_VERIF_CACHE_DIR")
+    if env:
+        base = Path(env)
+    else:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "oisi-verif"
+    d = base / "compiled"
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        probe = d / ".probe"
+        probe.write_text("")
+        probe.unlink()
+    except OSError:
+        d = Path(tempfile.gettempdir()) / "oisi-verif-compiled"
+        d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+_DIGEST: list[str] = []
+
+
+def _kernels_digest() -> str:
+    if not _DIGEST:
+        from .._kernel_cache import sources_digest
+        _DIGEST.append(sources_digest())
+    return _DIGEST[0]
+
+
+def _load_module(source: str):
+    tag = hashlib.sha256((_kernels_digest() + source).encode()).hexdigest()[:20]
+    name = f"oisi_compiled_{tag}"
+    if name in sys.modules:
+        return sys.modules[name]
+    path = cache_dir() / f"{name}.py"
+    if not path.exists() or path.read_text() != source:
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(source)
+        tmp.replace(path)
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+# ------------------------------------------------------------- the tick plan
+class _Args:
+    """Collects a block's arguments: array addresses and shapes, scalars."""
+
+    def __init__(self):
+        self.ptrs: list[int] = []
+        self.shapes: list[int] = []
+        self.floats: list[float] = []
+        self.ints: list[int] = []
+        self.keep: list[np.ndarray] = []
+        self._seen: dict[int, str] = {}
+
+    def array(self, a: np.ndarray, what: str) -> str:
+        """The expression that rebuilds ``a`` in a block: C-contiguous arrays as they
+        are, Fortran-contiguous ones (views into Eigen matrices, such as Pinocchio's
+        ``data.M``) as the transpose of their C-ordered reverse."""
+        if not isinstance(a, np.ndarray) or a.dtype not in _PTR or a.size == 0 or not (
+                a.flags.c_contiguous or a.flags.f_contiguous):
+            raise TypeError(f"{what}: expected a contiguous, non-empty float64, int64 or "
+                            f"bool array, got {type(a).__name__} "
+                            f"{getattr(a, 'dtype', '')}{getattr(a, 'shape', '')}")
+        known = self._seen.get(id(a))
+        if known is not None:
+            return known
+        fn, dt = _PTR[a.dtype]
+        j = len(self.ptrs)
+        self.ptrs.append(a.ctypes.data)
+        self.keep.append(a)
+        fortran = a.ndim > 1 and not a.flags.c_contiguous
+        dims = []
+        for n in (a.shape[::-1] if fortran else a.shape):
+            dims.append(f"S[{len(self.shapes)}]")
+            self.shapes.append(int(n))
+        shape = "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
+        expr = f"carray({fn}(P[{j}]), {shape}, {dt})" + (".T" if fortran else "")
+        self._seen[id(a)] = expr
+        return expr
+
+    def scalar(self, s, what: str) -> str:
+        if isinstance(s, (bool, np.bool_)):
+            self.ints.append(int(bool(s)))
+            return f"(SI[{len(self.ints) - 1}] != 0)"
+        if isinstance(s, (int, np.integer)):
+            self.ints.append(int(s))
+            return f"SI[{len(self.ints) - 1}]"
+        if isinstance(s, (float, np.floating)):
+            self.floats.append(float(s))
+            return f"SF[{len(self.floats) - 1}]"
+        raise TypeError(f"{what}: a kernel argument must be an array, a float, an int or a "
+                        f"bool, got {type(s).__name__}")
+
+    def value(self, s, what: str) -> str:
+        return self.array(s, what) if isinstance(s, np.ndarray) else self.scalar(s, what)
+
+    def vectors(self):
+        return (np.array(self.ptrs, dtype=np.int64), np.array(self.shapes, dtype=np.int64),
+                np.array(self.floats + [0.0], dtype=float),
+                np.array(self.ints + [0], dtype=np.int64))
+
+
+@dataclass
+class _Member:
+    name: str
+    unit: Any
+    k: int
+    ks: KernelStep
+    x: np.ndarray
+    sync: ValueSync
+    copies: list          # (src x, si, dst x, di, gain, offset)
+    py_copies: list = None
+
+
+class CompiledTick:
+    """One tick of a system as compiled blocks and Python hooks (see the module docstring).
+
+    ``members``: (name, unit, step multiple, KernelStep, x) in the stepping order;
+    ``connections``: (src name, src index, dst name, dst index, gain, offset).
+    """
+
+    def __init__(self, members, connections, step_lengths: dict[int, float]):
+        self.members = []
+        xs = {}
+        for name, unit, k, ks, x in members:
+            xs[name] = x
+            self.members.append(_Member(name, unit, k, ks, x, ValueSync(unit, x), []))
+        by = {m.name: m for m in self.members}
+        for src, si, dst, di, g, o in connections:
+            by[dst].copies.append((xs[src], si, xs[dst], di, float(g), float(o)))
+        for m in self.members:
+            m.py_copies = _merged(m.copies)
+        self.ks_list = sorted(step_lengths)
+        self.hk = np.array([step_lengths[k] for k in self.ks_list], dtype=float)
+        self.status = np.zeros(1, dtype=np.int64)
+        self.current = ""
+        self._tick_sync = [m.sync for m in self.members]
+        self._build()
+
+    # ------------------------------------------------------------- generation
+    def _build(self) -> None:
+        # stages: ("block", [(member, "step" | "post")]) | ("prepare", m) | ("finish", m)
+        stages: list = []
+        cur: list = []
+        self.hoisted = [m for m in self.members
+                        if m.ks.prepare is not None and not m.ks.prepare_reads_inputs]
+        for m in self.members:
+            if m.ks.prepare is not None and m.ks.prepare_reads_inputs:
+                if cur:
+                    stages.append(("block", cur))
+                    cur = []
+                stages.append(("prepare", m))
+            cur.append((m, "step"))
+            if m.ks.finish is not None:
+                stages.append(("block", cur))
+                stages.append(("finish", m))
+                cur = [(m, "post")] if m.ks.post is not None else []
+        if cur:
+            stages.append(("block", cur))
+        imports: dict[str, str] = {}
+        bodies, blocks = [], {}
+        for s, (kind, entries) in enumerate(stages):
+            if kind != "block":
+                continue
+            args = _Args()
+            lines = ["@njit(cache=True)",
+                     f"def block{s}(start, tick, t, hk, P, S, SF, SI, ST):"]
+            for pos, (m, what) in enumerate(entries):
+                kern = m.ks.kernel if what == "step" else m.ks.post
+                py = getattr(kern, "py_func", kern)
+                key = f"{py.__module__}:{py.__qualname__}"
+                alias = imports.setdefault(key, f"k{len(imports)}")
+                h = f"hk[{self.ks_list.index(m.k)}]"
+                lines.append(f"    # {m.name} ({what}): {key}")
+                cond = f"start <= {pos}"
+                if m.k > 1:
+                    cond += f" and tick % {m.k} == 0"
+                lines.append(f"    if {cond}:")
+                lines.append(f"        x = {args.array(m.x, f'{m.name}: x')}")
+                in_python = m.ks.prepare is not None and m.ks.prepare_reads_inputs
+                if what == "step" and not in_python:
+                    for src, si, dst, di, g, o in m.py_copies:
+                        sx = args.array(src, f"{m.name}: connection source")
+                        if isinstance(si, slice):
+                            rhs = f"{sx}[{si.start}:{si.stop}]"
+                            lhs = f"x[{di.start}:{di.stop}]"
+                        else:
+                            rhs, lhs = f"{sx}[{si}]", f"x[{di}]"
+                        if g != 1.0 or o != 0.0:
+                            rhs = f"{rhs} * {args.scalar(g, 'gain')} + {args.scalar(o, 'offset')}"
+                        lines.append(f"        {lhs} = {rhs}")
+                kargs = m.ks.args if what == "step" else m.ks.post_args
+                vals = [args.value(a, f"{m.name}: {what} argument {j}")
+                        for j, a in enumerate(kargs)]
+                lines.append(f"        c = {alias}({', '.join(['t', h, 'x'] + vals)})")
+                lines.append("        if c != 0:")
+                lines.append("            ST[0] = c")
+                lines.append(f"            return {pos}")
+            lines.append("    return -1")
+            bodies.append("\n".join(lines))
+            blocks[s] = args
+        head = ["# generated by oisi_verif.cosim.compiled: one tick's compiled blocks",
+                "from numba import njit, carray, float64, int64, boolean",
+                "from oisi_verif.cosim.compiled import f64p, i64p, b1p"]
+        for key, alias in imports.items():
+            mod, qual = key.split(":")
+            head.append(f"from {mod} import {qual} as {alias}")
+        self.source = "\n".join(head) + "\n\n\n" + "\n\n\n".join(bodies) + "\n"
+        mod = _load_module(self.source)
+        self.stages = []
+        for s, (kind, obj) in enumerate(stages):
+            if kind == "block":
+                args = blocks[s]
+                P, S, SF, SI = args.vectors()
+                self.stages.append(("block", getattr(mod, f"block{s}"), obj,
+                                    (P, S, SF, SI, self.status), args.keep))
+            else:
+                self.stages.append((kind, obj))
+
+    # ---------------------------------------------------------------- running
+    def step(self, tick: int, t: float, hk: np.ndarray | None = None) -> str | None:
+        """Step every due unit from ``t``; returns the name of a unit that discarded."""
+        hk = self.hk if hk is None else hk
+        ks = self.ks_list
+        for m in self.hoisted:
+            if tick % m.k == 0:
+                self.current = m.name
+                m.ks.prepare(t, hk[ks.index(m.k)])
+        for st in self.stages:
+            kind = st[0]
+            if kind == "block":
+                _, fn, entries, (P, S, SF, SI, ST), _ = st
+                start, n_entries = 0, len(entries)
+                while start < n_entries:
+                    self.current = entries[start][0].name
+                    pos = fn(start, tick, t, hk, P, S, SF, SI, ST)
+                    if pos < 0:
+                        break
+                    m, what = entries[pos]
+                    self.current = m.name
+                    code = int(ST[0])
+                    h = hk[ks.index(m.k)]
+                    if what == "post" or code != FALLBACK:
+                        if m.ks.on_code is None:
+                            raise RuntimeError(f"kernel returned code {code} and the unit "
+                                               "has no on_code")
+                        if m.ks.on_code(code, t, h) is False:
+                            return m.name
+                    elif self._fallback(m, t, h) is False:
+                        return m.name
+                    start = pos + 1
+            else:
+                m = st[1]
+                if tick % m.k:
+                    continue
+                self.current = m.name
+                h = hk[ks.index(m.k)]
+                if kind == "prepare":
+                    for sv, si, dv, di, g, o in m.py_copies:
+                        if g == 1.0 and o == 0.0:
+                            dv[di] = sv[si]
+                        else:
+                            dv[di] = sv[si] * g + o
+                    m.ks.prepare(t, h)
+                else:
+                    m.ks.finish(t, h)
+        return None
+
+    @staticmethod
+    def _fallback(m: _Member, t: float, h: float):
+        m.sync.to_values()
+        ok = m.unit.do_step(t, h)
+        m.sync.to_x()
+        return ok
+
+    def watch(self, indices: dict[str, set[int]] | None) -> None:
+        """Copy only these variables (``{unit name: indices}``) into the value lists
+        after each tick (:meth:`to_values`): those observers and stop conditions read.
+        None: all of them."""
+        self._tick_sync = [m.sync for m in self.members] if indices is None else [
+            ValueSync(m.unit, m.x, indices[m.name]) for m in self.members
+            if indices.get(m.name)]
+
+    def to_values(self) -> None:
+        """The watched values (:meth:`watch`) of every unit into its value list."""
+        for sync in self._tick_sync:
+            sync.to_values()
+
+    def sync_all(self) -> None:
+        """Every unit's ``x`` into its value list (at the end of a run)."""
+        for m in self.members:
+            m.sync.to_values()
+
+    def to_x(self) -> None:
+        for m in self.members:
+            m.sync.to_x()
+
+
+def _merged(copies):
+    """Scalar copies merged into slices where consecutive (``master._runs``); scaled
+    copies stay scalar."""
+    from .master import _runs
+    plain = [(s, si, d, di) for s, si, d, di, g, o in copies if g == 1.0 and o == 0.0]
+    out = [(s, si, d, di, 1.0, 0.0) for s, si, d, di in _runs(plain)]
+    out += [c for c in copies if not (c[4] == 1.0 and c[5] == 0.0)]
+    return out
