@@ -50,13 +50,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+import math
+
 import numpy as np
 from numba import types
 from numba.extending import intrinsic
 
 from .variables import Causality, VarType
 
-__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "ValueSync", "cache_dir",
+__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "ValueSync",
+           "RecordSink",
+           "cache_dir",
            "stable_view",
            "values_to_x", "x_to_values"]
 
@@ -132,6 +136,47 @@ def _runs_of(keep: list[bool]) -> list[tuple[int, int]]:
 
 
 _SYNCED = (Causality.INPUT, Causality.OUTPUT, Causality.LOCAL)
+
+
+class RecordSink:
+    """Values recorded by the compiled execution itself: after tick n -> n + 1, when
+    n + 1 is a multiple of ``decimation``, the time t_{n+1} = (t0_ns + (n + 1) h_ns) / 1e9
+    [s] (as the master computes it) and the values at the (array, index) pairs
+    ``sources``, into buffers that grow by doubling. ``names`` name the sources (for the
+    divergence error)."""
+
+    def __init__(self, sources, names, decimation: int, t0_ns: int, h_ns: int,
+                 check_finite: bool = True, rows: int = 4096):
+        self.sources = [(x, int(i)) for x, i in sources]
+        self.names = list(names)
+        self.decimation = int(decimation)
+        self.t0_ns, self.h_ns = int(t0_ns), int(h_ns)
+        self.check_finite = bool(check_finite)
+        self.buf = np.zeros((rows, len(self.sources)))
+        self.tbuf = np.zeros(rows)
+        self.k = np.zeros(1, dtype=np.int64)
+        self.slots = ()
+
+    def grow(self) -> None:
+        k = int(self.k[0])
+        if k < self.tbuf.shape[0]:
+            return
+        buf, tbuf = np.zeros((2 * k, self.buf.shape[1])), np.zeros(2 * k)
+        buf[:k] = self.buf[:k]
+        tbuf[:k] = self.tbuf[:k]
+        self.buf, self.tbuf = buf, tbuf
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times [s], values: one row per time) recorded so far."""
+        k = int(self.k[0])
+        return self.tbuf[:k], self.buf[:k]
+
+    def diverged(self) -> None:
+        from ..errors import SimulationError
+        t, rows = self.rows()
+        bad = [n for n, v in zip(self.names, rows[-1]) if not math.isfinite(v)]
+        raise SimulationError(f"diverged: non-finite value in {', '.join(bad)}",
+                              time=float(t[-1]))
 
 
 class ValueSync:
@@ -247,6 +292,8 @@ class _Args:
         self.ints: list[int] = []
         self.keep: list[np.ndarray] = []
         self._seen: dict[int, str] = {}
+        #: id(array) -> (its index in the addresses, the index of its first dimension)
+        self.where: dict[int, tuple[int, int]] = {}
 
     def array(self, a: np.ndarray, what: str) -> str:
         """The expression that rebuilds ``a`` in a block: C-contiguous arrays as they
@@ -266,6 +313,7 @@ class _Args:
         self.keep.append(a)
         fortran = a.ndim > 1 and not a.flags.c_contiguous
         dims = []
+        self.where[id(a)] = (j, len(self.shapes))
         for n in (a.shape[::-1] if fortran else a.shape):
             dims.append(f"S[{len(self.shapes)}]")
             self.shapes.append(int(n))
@@ -315,7 +363,8 @@ class CompiledTick:
     ``connections``: (src name, src index, dst name, dst index, gain, offset).
     """
 
-    def __init__(self, members, connections, step_lengths: dict[int, float]):
+    def __init__(self, members, connections, step_lengths: dict[int, float],
+                 sinks: Sequence["RecordSink"] = ()):
         self.members = []
         xs = {}
         for name, unit, k, ks, x in members:
@@ -327,10 +376,12 @@ class CompiledTick:
         for m in self.members:
             m.py_copies = _merged(m.copies)
         self.ks_list = sorted(step_lengths)
-        self.hk = np.array([step_lengths[k] for k in self.ks_list], dtype=float)
+        self.hk_list = [float(step_lengths[k]) for k in self.ks_list]
+        self.hk = np.array(self.hk_list, dtype=float)
         self.status = np.zeros(1, dtype=np.int64)
         self.current = ""
         self._tick_sync = [m.sync for m in self.members]
+        self.sinks = list(sinks)
         self._build()
 
     # ------------------------------------------------------------- generation
@@ -351,8 +402,9 @@ class CompiledTick:
                 stages.append(("block", cur))
                 stages.append(("finish", m))
                 cur = [(m, "post")] if m.ks.post is not None else []
-        if cur:
+        if cur or (self.sinks and (not stages or stages[-1][0] != "block")):
             stages.append(("block", cur))
+        last = max((k for k, st in enumerate(stages) if st[0] == "block"), default=-1)
         imports: dict[str, str] = {}
         bodies, blocks = [], {}
         for s, (kind, entries) in enumerate(stages):
@@ -392,6 +444,8 @@ class CompiledTick:
                 lines.append("        if c != 0:")
                 lines.append("            ST[0] = c")
                 lines.append(f"            return {pos}")
+            if s == last and self.sinks:
+                lines += self._sink_tail(args, len(entries))
             lines.append("    return -1")
             bodies.append("\n".join(lines))
             blocks[s] = args
@@ -412,54 +466,113 @@ class CompiledTick:
                                     (P, S, SF, SI, self.status), args.keep))
             else:
                 self.stages.append((kind, obj))
+        self._plan()
+
+    def _sink_tail(self, args: "_Args", n_entries: int) -> list[str]:
+        """Code at the end of the tick's last block: each sink's row at t_{n+1}."""
+        lines = ["    tn = tick + 1"]
+        for j, sk in enumerate(self.sinks):
+            buf, tb = args.array(sk.buf, "sink"), args.array(sk.tbuf, "sink time")
+            rk = args.array(sk.k, "sink count")
+            sk.slots = (args.where[id(sk.buf)], args.where[id(sk.tbuf)])
+            lines += [f"    if start <= {n_entries + j} and tn % {sk.decimation} == 0:",
+                      f"            k = {rk}[0]",
+                      f"            if k >= {tb}.shape[0]:",
+                      "                ST[0] = 0",
+                      f"                return {n_entries + j}",
+                      f"            row = {buf}[k]",
+                      f"            {tb}[k] = ({sk.t0_ns} + tn * {sk.h_ns}) / 1e9"]
+            for c, (x, i) in enumerate(sk.sources):
+                lines.append(f"            row[{c}] = {args.array(x, 'sink source')}[{i}]")
+            lines.append(f"            {rk}[0] = k + 1")
+            if sk.check_finite:
+                lines += ["            s = 0.0",
+                          f"            for c in range({len(sk.sources)}):",
+                          "                s += row[c]",
+                          "            if s - s != 0.0:",
+                          "                ST[0] = 1",
+                          f"                return {n_entries + j}"]
+        return lines
+
+    def _sink_event(self, j: int, code: int, vecs) -> None:
+        """Sink ``j``'s buffer is full (code 0: grow it and point the block at the new one)
+        or its last row has a value that is not finite (1: the run diverged)."""
+        sk = self.sinks[j]
+        if code:
+            sk.diverged()
+        sk.grow()
+        P, S = vecs[0], vecs[1]
+        for arr, (j, d) in zip((sk.buf, sk.tbuf), sk.slots):
+            P[j] = arr.ctypes.data
+            S[d] = arr.shape[0]
+
+    def _plan(self) -> None:
+        """The stages as flat tuples for :meth:`step`: (0, block, vectors, entries) with
+        entries (member, "step" | "post", step-length index, names of the block's units
+        from it on), (1, member, prepare, index), (2, member, finish, index)."""
+        j = self.ks_list.index
+        self.hoisted_plan = [(m, m.ks.prepare, j(m.k)) for m in self.hoisted]
+        self.plan = []
+        for st in self.stages:
+            if st[0] == "block":
+                _, fn, entries, vecs, _ = st
+                names = [m.name for m, _ in entries]
+                flat = [(m, what, j(m.k), ", ".join(dict.fromkeys(names[i:])))
+                        for i, (m, what) in enumerate(entries)]
+                self.plan.append((0, fn, vecs, flat))
+            elif st[0] == "prepare":
+                self.plan.append((1, st[1], st[1].ks.prepare, j(st[1].k)))
+            else:
+                self.plan.append((2, st[1], st[1].ks.finish, j(st[1].k)))
 
     # ---------------------------------------------------------------- running
-    def step(self, tick: int, t: float, hk: np.ndarray | None = None) -> str | None:
-        """Step every due unit from ``t``; returns the name of a unit that discarded."""
-        hk = self.hk if hk is None else hk
-        ks = self.ks_list
-        for m in self.hoisted:
+    def step(self, tick: int, t: float, hk: list[float] | None = None) -> str | None:
+        """Step every due unit from ``t`` [s]; ``hk``: the step lengths [s] of the step
+        multiples ``ks_list`` (default the nominal ones). Returns the name of a unit that
+        discarded, else None."""
+        if hk is None:
+            hk, hv = self.hk_list, self.hk
+        else:
+            hv = np.array(hk, dtype=float)
+        for m, prepare, j in self.hoisted_plan:
             if tick % m.k == 0:
                 self.current = m.name
-                m.ks.prepare(t, hk[ks.index(m.k)])
-        for st in self.stages:
-            kind = st[0]
-            if kind == "block":
-                _, fn, entries, (P, S, SF, SI, ST), _ = st
+                prepare(t, hk[j])
+        for kind, a, b, c in self.plan:
+            if kind == 0:                       # a compiled block
+                fn, (P, S, SF, SI, ST), entries = a, b, c
                 start, n_entries = 0, len(entries)
-                while start < n_entries:
-                    self.current = entries[start][0].name
-                    pos = fn(start, tick, t, hk, P, S, SF, SI, ST)
+                while True:
+                    if start < n_entries:
+                        self.current = entries[start][3]
+                    pos = fn(start, tick, t, hv, P, S, SF, SI, ST)
                     if pos < 0:
                         break
-                    m, what = entries[pos]
+                    if pos >= n_entries:            # a sink of the last block
+                        self._sink_event(pos - n_entries, int(ST[0]), b)
+                        start = pos
+                        continue
+                    m, what, j, _ = entries[pos]
                     self.current = m.name
                     code = int(ST[0])
-                    h = hk[ks.index(m.k)]
                     if what == "post" or code != FALLBACK:
                         if m.ks.on_code is None:
                             raise RuntimeError(f"kernel returned code {code} and the unit "
                                                "has no on_code")
-                        if m.ks.on_code(code, t, h) is False:
+                        if m.ks.on_code(code, t, hk[j]) is False:
                             return m.name
-                    elif self._fallback(m, t, h) is False:
+                    elif self._fallback(m, t, hk[j]) is False:
                         return m.name
                     start = pos + 1
-            else:
-                m = st[1]
-                if tick % m.k:
-                    continue
-                self.current = m.name
-                h = hk[ks.index(m.k)]
-                if kind == "prepare":
-                    for sv, si, dv, di, g, o in m.py_copies:
+            elif tick % a.k == 0:               # a hook: 1 prepare, 2 finish
+                self.current = a.name
+                if kind == 1:
+                    for sv, si, dv, di, g, o in a.py_copies:
                         if g == 1.0 and o == 0.0:
                             dv[di] = sv[si]
                         else:
                             dv[di] = sv[si] * g + o
-                    m.ks.prepare(t, h)
-                else:
-                    m.ks.finish(t, h)
+                b(t, hk[c])
         return None
 
     @staticmethod

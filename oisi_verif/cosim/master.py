@@ -467,9 +467,33 @@ class Master:
             conns = [(c.src_unit, sysm.entries[c.src_unit].unit.index_of(c.src_var),
                       c.dst_unit, sysm.entries[c.dst_unit].unit.index_of(c.dst_var),
                       c.gain, c.offset) for c in sysm.connections]
+            xs = {name: x for name, _, _, _, x in members}
+
+            def lookup(name):
+                u, i = sysm.resolve(name)
+                return xs[u.name], i
+            # stop conditions read the arrays; observers sample in compiled code when
+            # they can (a sink), else their values are copied into the value lists
+            self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
+            sinks, watched, self._tick_observers = [], [], []
+            for ob in self.observers:
+                sk = ob.compiled_sink(lookup, self.start_ns, self.step_ns)
+                if sk is not None:
+                    sinks.append(sk)
+                    continue
+                self._tick_observers.append(ob)
+                w = ob.watched()
+                watched = None if w is None or watched is None else watched + list(w)
             ks = {e.k for e in self._entries}
-            self.compiled = CompiledTick(members, conns, {k: self.step_of(k) for k in ks})
-            self.compiled.watch(self._watched())
+            self.compiled = CompiledTick(members, conns, {k: self.step_of(k) for k in ks},
+                                         sinks)
+            indices: dict[str, set[int]] | None = None
+            if watched is not None:
+                indices = {}
+                for n in watched:
+                    u, i = sysm.resolve(n)
+                    indices.setdefault(u.name, set()).add(i)
+            self.compiled.watch(indices)
             self.compiled_why = ""
             log.debug("compiled execution: %d blocks", sum(
                 1 for s in self.compiled.stages if s[0] == "block"))
@@ -480,46 +504,50 @@ class Master:
                               source=self.source, field="system.execution")
         log.debug("reference execution: %s", why)
 
-    def _watched(self) -> dict[str, set[int]] | None:
-        """In the compiled execution: stop conditions and observers that can read the
-        units' arrays do so; returns ``{unit: indices}`` of the values the others read
-        (None: an observer reads any)."""
-        xs = {m.name: m.x for m in self.compiled.members}
-
-        def lookup(name):
-            u, i = self.system.resolve(name)
-            return xs[u.name], i
-        self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
-        names: list[str] = []
-        for ob in self.observers:
-            if ob.read_from(lookup):
-                continue
-            w = ob.watched()
-            if w is None:
-                return None
-            names += list(w)
-        out: dict[str, set[int]] = {}
-        for n in names:
-            u, i = self.system.resolve(n)
-            out.setdefault(u.name, set()).add(i)
-        return out
-
-    def _step_compiled(self, n: int, t: float) -> None:
+    def _run_compiled(self, n: int, n_end: int, observers, deadline) -> str | None:
+        """The tick loop of the compiled execution (as in :meth:`run`, no events: the
+        compiled execution is not used with events). Returns why it stopped, or None."""
         ct = self.compiled
+        step, sync = ct.step, ct.to_values
+        t0_ns, h_ns = self.start_ns, self.step_ns
+        endpoint = self.step_convention == "endpoint"
+        entries = self._entries
+        per_tick = len(entries) if all(e.k == 1 for e in entries) else None
+        stop_sources = self._stop_sources
+        ks = ct.ks_list
         hk = None
-        if self.step_convention == "endpoint":
-            hk = [(self.start_ns + (n + k) * self.step_ns) / 1e9 - t for k in ct.ks_list]
-            hk = np.array(hk)
-        try:
-            bad = ct.step(n, t, hk)
-        except SimulationError:
-            raise
-        except Exception as exc:
-            raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}",
-                                  unit=ct.current, time=t) from exc
-        if bad is not None:
-            self.rejected_steps += 1
-            raise SimulationError("discarded the step and rollback is off", unit=bad, time=t)
+        while n < n_end:
+            t = (t0_ns + n * h_ns) / 1e9
+            if endpoint:
+                hk = [(t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks]
+            try:
+                bad = step(n, t, hk)
+            except SimulationError:
+                raise
+            except Exception as exc:
+                raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}",
+                                      unit=ct.current, time=t) from exc
+            if bad is not None:
+                self.rejected_steps += 1
+                raise SimulationError("discarded the step and rollback is off", unit=bad,
+                                      time=t)
+            self.unit_steps += per_tick if per_tick is not None else sum(
+                1 for e in entries if n % e.k == 0)
+            n += 1
+            self.tick = n
+            t = (t0_ns + n * h_ns) / 1e9
+            sync()
+            for ob in observers:
+                ob.observe(n, t)
+            if stop_sources:
+                stopped_by = self._check_stop()
+                if stopped_by is not None:
+                    return stopped_by
+            if deadline is not None and not n & 1023 and _time.perf_counter() > deadline:
+                raise SimulationError(
+                    f"wall-clock limit of {self.max_wall_time:g} s exceeded at tick {n} "
+                    f"(a hung or far too slow run)", time=t)
+        return None
 
     def run(self) -> RunInfo:
         """Initialize (if needed), run to ``stop_time`` or a stop condition, terminate."""
@@ -544,6 +572,9 @@ class Master:
             nominal = {k: self.step_of(k) for k in {e.k for e in self._entries}}
             deadline = (wall0 + self.max_wall_time) if self.max_wall_time else None
             n = self.tick
+            if compiled is not None and stopped_by is None:
+                stopped_by = self._run_compiled(n, n_end, self._tick_observers, deadline)
+                n = n_end
             while stopped_by is None and n < n_end:
                 if n in events:
                     self._apply_events(events[n])
@@ -556,10 +587,7 @@ class Master:
                     hk = {k: (t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks}
                 else:
                     hk = nominal
-                if compiled is not None:
-                    self._step_compiled(n, t)
-                    self.unit_steps += len(steps)
-                elif rollback:
+                if rollback:
                     self._step_with_rollback(steps, units, t, hk, 0.0, 1.0, 0)
                 else:
                     bad = self._advance(steps, t, hk, 0.0, 1.0)
@@ -573,9 +601,7 @@ class Master:
                 n += 1
                 self.tick = n
                 t = t_next
-                if compiled is not None:
-                    compiled.to_values()
-                elif updates:
+                if updates:
                     self._refresh(updates, t)
                 for ob in observers:
                     ob.observe(n, t)

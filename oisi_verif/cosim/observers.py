@@ -38,11 +38,12 @@ class Observer:
         after each tick."""
         return None
 
-    def read_from(self, lookup) -> bool:
-        """In the compiled execution, read values where ``lookup(name)`` says they live
-        (a (container, index) pair) instead of the units' value lists; True if this
-        observer does (it then needs no copy into the value lists)."""
-        return False
+    def compiled_sink(self, lookup, t0_ns: int, h_ns: int):
+        """In the compiled execution: a :class:`~oisi_verif.cosim.compiled.RecordSink`
+        that samples for this observer in compiled code (``lookup(name)`` gives the
+        (array, index) of a value; times are (t0_ns + n h_ns) / 1e9), or None (the
+        default: ``observe`` is called after each tick)."""
+        return None
 
     def finish(self, master: "Master", error: BaseException | None = None) -> None:
         pass
@@ -69,9 +70,22 @@ class Recorder(Observer):
     def watched(self) -> list[str]:
         return list(self.names)
 
-    def read_from(self, lookup) -> bool:
-        self.observe = self._make_observe([lookup(n) for n in self.names])  # type: ignore
-        return True
+    def compiled_sink(self, lookup, t0_ns: int, h_ns: int):
+        """In the compiled execution the samples are taken by the compiled code itself
+        (:class:`~oisi_verif.cosim.compiled.RecordSink`); they join the recorded data
+        when the run ends (:meth:`finish`)."""
+        from .compiled import RecordSink
+        self._sink = RecordSink([lookup(n) for n in self.names], self.names,
+                                self.decimation, t0_ns, h_ns, self.check_finite)
+        return self._sink
+
+    def finish(self, master: "Master", error: BaseException | None = None) -> None:
+        sink = getattr(self, "_sink", None)
+        if sink is not None:
+            t, rows = sink.rows()
+            self._time.extend(t.tolist())
+            self._data.extend(rows.ravel().tolist())
+            self._sink = None
 
     def start(self, master: "Master") -> None:
         from ..errors import ConfigError
