@@ -264,8 +264,18 @@ def _kernels_digest() -> str:
     return _DIGEST[0]
 
 
-def _load_module(source: str):
-    tag = hashlib.sha256((_kernels_digest() + source).encode()).hexdigest()[:20]
+def _load_module(source: str, files: Sequence[str] = ()):
+    """Import the generated ``source`` from the cache directory. Its name hashes the
+    source, the package's kernel sources and the ``files`` that define the kernels it
+    calls: numba's cache of the blocks holds the kernels' machine code, so that editing
+    a kernel must give new blocks."""
+    h = hashlib.sha256((_kernels_digest() + source).encode())
+    for f in sorted(set(files)):
+        try:
+            h.update(Path(f).read_bytes())
+        except OSError:
+            h.update(f.encode())
+    tag = h.hexdigest()[:20]
     name = f"oisi_compiled_{tag}"
     if name in sys.modules:
         return sys.modules[name]
@@ -406,7 +416,7 @@ class CompiledTick:
             stages.append(("block", cur))
         last = max((k for k, st in enumerate(stages) if st[0] == "block"), default=-1)
         imports: dict[str, str] = {}
-        bodies, blocks = [], {}
+        bodies, blocks, files = [], {}, []
         for s, (kind, entries) in enumerate(stages):
             if kind != "block":
                 continue
@@ -417,6 +427,7 @@ class CompiledTick:
                 kern = m.ks.kernel if what == "step" else m.ks.post
                 py = getattr(kern, "py_func", kern)
                 key = f"{py.__module__}:{py.__qualname__}"
+                files.append(py.__code__.co_filename)
                 alias = imports.setdefault(key, f"k{len(imports)}")
                 h = f"hk[{self.ks_list.index(m.k)}]"
                 lines.append(f"    # {m.name} ({what}): {key}")
@@ -456,7 +467,7 @@ class CompiledTick:
             mod, qual = key.split(":")
             head.append(f"from {mod} import {qual} as {alias}")
         self.source = "\n".join(head) + "\n\n\n" + "\n\n\n".join(bodies) + "\n"
-        mod = _load_module(self.source)
+        mod = _load_module(self.source, files)
         self.stages = []
         for s, (kind, obj) in enumerate(stages):
             if kind == "block":

@@ -1,0 +1,183 @@
+"""The compiled execution (oisi_verif.cosim.compiled): the same results as the Python
+execution, bit for bit, whatever the units' kernels, hooks, fallbacks, step multiples,
+gains and step convention; refusals and errors that say why."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+import tests.cosim.kernel_units_for_tests  # noqa: F401  (registers test.kernel.*)
+from oisi_verif.cosim.compiled import RecordSink, values_to_x
+from oisi_verif.cosim.observers import Observer
+from oisi_verif.cosim.scenario import load_scenario
+from oisi_verif.cosim.simulate import prepare, simulate
+from oisi_verif.errors import ConfigError, SimulationError
+
+SYSTEM = {"name": "kernels",
+          "system": {"step": 0.001, "stop_time": 0.3,
+                     "units": {"src": {"type": "test.kernel.integrator",
+                                       "parameters": {"b": 1.0}},
+                               "mid": {"type": "test.kernel.hooked"},
+                               "slow": {"type": "test.kernel.integrator", "period": 0.003,
+                                        "parameters": {"a": -2.0, "fallback_every": 7}},
+                               "end": {"type": "test.kernel.integrator",
+                                       "parameters": {"a": 0.5, "fallback_every": 5}}},
+                     "connections": [{"from": "src.y", "to": "mid.u"},
+                                     {"from": "mid.z", "to": "slow.u", "gain": 3.0,
+                                      "offset": -0.25},
+                                     {"from": "slow.y", "to": "end.u"}],
+                     "record": ["src.y", "mid.y", "mid.z", "slow.y", "slow.n", "end.y",
+                                "end.n", "end.u"]}}
+
+
+def _scn(**system):
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"].update(system)
+    return load_scenario(raw, source="kernels.yml")
+
+
+def _both(scn, **kw):
+    return [simulate(scn, execution=ex, **kw) for ex in ("python", "compiled")]
+
+
+def _same(a, b):
+    assert np.array_equal(a.time, b.time)
+    assert a.signals.keys() == b.signals.keys()
+    for k in a.signals:
+        assert np.array_equal(a.signals[k], b.signals[k], equal_nan=True), k
+
+
+@pytest.mark.parametrize("convention", ["nominal", "endpoint"])
+def test_compiled_equals_python_bit_for_bit(convention):
+    """Hooks, a post kernel, fallbacks, a step multiple of 3 and a scaled connection."""
+    scn = _scn(step_convention=convention)
+    py, co = _both(scn)
+    _same(py, co)
+    assert co.signals["end.n"][-1] == 300 and co.signals["slow.n"][-1] == 100
+
+
+def test_the_compiled_execution_runs_the_kernels_and_falls_back_where_asked():
+    _, master, _ = prepare(_scn(), execution="compiled")
+    master.run()
+    assert master.compiled is not None and master.compiled_why == ""
+    units = {n: e.unit for n, e in master.system.entries.items()}
+    assert units["src"].python_steps == 0          # all its steps compiled
+    assert units["end"].python_steps == 300 // 5   # every 5th step in Python
+    # after the run the value lists hold the arrays' values, with their declared types
+    assert isinstance(units["end"].n, int) and units["end"].n == 300
+    assert units["end"].y == master.compiled.members[3].x[type(units["end"]).y.index]
+
+
+def test_recording_grows_its_buffer_and_decimates():
+    scn = _scn(stop_time=10.0, record_every=3)   # 3333 rows, and 10000 > 4096 below
+    py, co = _both(scn)
+    _same(py, co)
+    py, co = _both(_scn(stop_time=10.0))
+    _same(py, co)
+    assert len(co.time) == 10001
+
+
+def test_an_observer_reading_any_value_sees_the_same_values():
+    class Everything(Observer):
+        def start(self, master):
+            self.units = [e.unit for e in master.system.entries.values()]
+            self.rows = []
+
+        def observe(self, tick, t):
+            self.rows.append([list(u.v) for u in self.units])
+
+    obs = [Everything(), Everything()]
+    for ob, ex in zip(obs, ("python", "compiled")):
+        simulate(_scn(stop_time=0.05), execution=ex, observers=[ob])
+    assert obs[0].rows == obs[1].rows
+    assert type(obs[1].rows[-1][3][-1]) is int     # end.n keeps its type
+
+
+def test_auto_uses_python_and_says_why():
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"]["events"] = [{"at": 0.1, "set": {"src.u": 1.0}}]
+    _, master, _ = prepare(load_scenario(raw, source="kernels.yml"))
+    master.run()
+    assert master.compiled is None and "events" in master.compiled_why
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"]["units"]["end"] = {"type": "test.kernel.python_only"}
+    raw["system"]["record"] = ["end.y"]
+    _, master, _ = prepare(load_scenario(raw, source="kernels.yml"))
+    master.run()
+    assert master.compiled is None and "'end'" in master.compiled_why
+
+
+def test_compiled_refuses_a_system_it_cannot_run_naming_the_field():
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"]["units"]["end"] = {"type": "test.kernel.python_only"}
+    raw["system"]["record"] = ["end.y"]
+    raw["system"]["execution"] = "compiled"
+    _, master, _ = prepare(load_scenario(raw, source="kernels.yml"))
+    with pytest.raises(ConfigError) as err:
+        master.run()
+    assert err.value.field == "system.execution" and "'end'" in str(err.value)
+    assert "kernels.yml" in str(err.value)
+
+
+def test_a_bad_execution_value_names_the_field():
+    with pytest.raises(ConfigError) as err:
+        prepare(_scn(execution="fast"))
+    assert err.value.field == "system.execution" and "python, compiled, auto" in str(err.value)
+
+
+@pytest.mark.parametrize("ex", ["python", "compiled"])
+def test_a_failing_kernel_names_the_unit_and_keeps_what_was_computed(ex):
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"]["units"]["end"]["parameters"]["fail_at"] = 0.1
+    with pytest.raises(SimulationError) as err:
+        simulate(load_scenario(raw, source="kernels.yml"), execution=ex)
+    assert "end" in str(err.value) and "failing on purpose" in str(err.value)
+    assert err.value.time == pytest.approx(0.1)
+    res = err.value.result
+    assert len(res.time) == 101 and res.signals["end.n"][-1] == 100
+
+
+@pytest.mark.parametrize("ex", ["python", "compiled"])
+def test_a_non_finite_recorded_value_is_a_divergence(ex):
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"]["units"]["src"]["parameters"]["nan_at"] = 0.05
+    with pytest.raises(SimulationError) as err:
+        simulate(load_scenario(raw, source="kernels.yml"), execution=ex)
+    assert "diverged" in str(err.value) and "src.y" in str(err.value)
+    assert err.value.time == pytest.approx(0.051)
+
+
+def test_values_to_x_keeps_numbers_and_marks_strings():
+    _, master, _ = prepare("scenarios/dock_compliant.yml", stop_time=0.01)
+    master.initialize()
+    arm = master.system.entries["arm"].unit
+    x = values_to_x(arm)
+    i = arm.index_of("mode")
+    assert math.isnan(x[i]) and x[arm.index_of("n_substeps")] == 1.0
+
+
+def test_record_sink_times_are_the_masters():
+    x = np.arange(3.0)
+    sk = RecordSink([(x, 2)], ["u.y"], 1, 0, 1_000_000, rows=2)
+    assert sk.rows()[0].shape == (0,)
+    sk.k[0] = 2
+    sk.grow()
+    assert sk.buf.shape == (4, 1) and sk.tbuf.shape == (4,)
+
+
+def test_editing_a_kernel_file_gives_new_blocks(tmp_path, monkeypatch):
+    """numba caches the blocks with the kernels' machine code: a kernel file that changes
+    must change the generated module's name (a fresh compile), not reuse stale code."""
+    from oisi_verif.cosim import compiled
+    monkeypatch.setenv("OISI_VERIF_CACHE_DIR", str(tmp_path / "cache"))
+    f = tmp_path / "k.py"
+    f.write_text("a = 1\n")
+    src = "X = 1\n"
+    m1 = compiled._load_module(src, [str(f)])
+    assert compiled._load_module(src, [str(f)]) is m1
+    f.write_text("a = 2\n")
+    m2 = compiled._load_module(src, [str(f)])
+    assert m2 is not m1 and m2.__name__ != m1.__name__ and m2.X == 1
+    assert (tmp_path / "cache" / "compiled" / f"{m2.__name__}.py").read_text() == src
