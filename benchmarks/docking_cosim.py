@@ -76,12 +76,12 @@ def run_case(ctrl: str, overrides: dict | None = None, step: float | None = None
 
 
 # ----------------------------------------------------------------- benchmark
-def _timed_run(path, wrap=False, noop=False, stop_time=None):
+def _timed_run(path, wrap=False, noop=False, stop_time=None, execution="python"):
     """One run from a fresh master: (RunInfo, CPU s, per-unit time and step counts).
-    ``wrap``: time every unit's do_step (adds ~0.5 us per call); ``noop``: every unit's
-    do_step a no-op (the master's own cost: transfers and recording; give ``stop_time``,
-    since the stop rule cannot fire)."""
-    scn, master, _ = prepare(path, stop_time=stop_time)
+    ``wrap``: time every unit's do_step (adds ~0.5 us per call; Python execution);
+    ``noop``: every unit's do_step a no-op (the master's own cost: transfers and
+    recording; give ``stop_time``, since the stop rule cannot fire)."""
+    scn, master, _ = prepare(path, stop_time=stop_time, execution=execution)
     master.initialize()
     acc, cnt = Counter(), Counter()
     for name, e in master.system.entries.items():
@@ -102,37 +102,96 @@ def _timed_run(path, wrap=False, noop=False, stop_time=None):
     return info, time.process_time() - c0, acc, cnt
 
 
+def _compiled_split(path) -> tuple[dict, float, int]:
+    """One compiled run with every stage of the tick timed (blocks, Python hooks, the
+    step's fallbacks to Python); returns ({stage: us per tick}, total us per tick, ticks).
+    The timers add about 0.2 us per stage."""
+    scn, master, _ = prepare(path, execution="compiled")
+    master.initialize()
+    master._setup_compiled()
+    ct = master.compiled
+    acc = Counter()
+    pc = time.perf_counter
+
+    def timed(f, key):
+        def g(*a):
+            t0 = pc()
+            r = f(*a)
+            acc[key] += pc() - t0
+            return r
+        return g
+    plan = []
+    for kind, a, b, c in ct.plan:
+        if kind == 0:
+            plan.append((0, timed(a, "block [" + c[0][3] + "]"), b, c))
+        else:
+            plan.append((kind, a, timed(b, f"{a.name}.{'prepare' if kind == 1 else 'finish'}"
+                                        " (Python)"), c))
+    ct.plan = plan
+    ct.hoisted_plan = [(m, timed(p, f"{m.name}.prepare (Python, tick start)"), j)
+                       for m, p, j in ct.hoisted_plan]
+    ct._fallback = timed(ct._fallback, "fallbacks to do_step (Python)")
+    t0 = pc()
+    info = master.run()
+    total = pc() - t0
+    n = info.ticks
+    return ({k: round(1e6 * v / n, 2) for k, v in acc.most_common()},
+            round(1e6 * total / n, 1), n)
+
+
 def bench(args) -> dict:
-    """Real-time factor of each docking scenario on one core: CPU time of the plain run
-    (median of ``--repeat``, after a warm-up run that compiles/loads the numba kernels),
-    then one run with every unit timed (the split), and the master alone (units as
-    no-ops, same number of ticks: transfers and recording)."""
+    """Real-time factor of each docking scenario on one core, in the Python and the
+    compiled execution side by side (the same scenarios, bit-identical results): CPU time
+    of the plain run (median of ``--repeat``, runs alternating between the executions,
+    after a warm-up run of each that compiles/loads the numba kernels and the compiled
+    blocks); then, for the Python execution, one run with every unit timed and the master
+    alone (units as no-ops: transfers and recording), and for the compiled execution one
+    run with every stage of the tick timed."""
     out = {}
     for ctrl, path in SCENARIOS.items():
-        simulate(path, stop_time=0.05)        # warm-up: compile/load the kernels
-        cpus = []
+        for ex in ("python", "compiled"):
+            simulate(path, stop_time=0.05, execution=ex)   # warm-up: compile/load
+        cpus = {"python": [], "compiled": []}
         for _ in range(args.repeat):
-            info, cpu, _, _ = _timed_run(path)
-            cpus.append(cpu)
-        cpu = float(np.median(cpus))
+            for ex in cpus:
+                info, cpu, _, _ = _timed_run(path, execution=ex)
+                cpus[ex].append(cpu)
+        res = {}
+        for ex, runs in cpus.items():
+            cpu = float(np.median(runs))
+            res[ex] = {"cpu_s": round(cpu, 3), "cpu_runs_s": [round(c, 3) for c in runs],
+                       "real_time_factor": round(info.t_end / cpu, 2),
+                       "us_per_tick": round(1e6 * cpu / info.ticks, 1)}
         _, _, acc, cnt = _timed_run(path, wrap=True)
         _, cpu_master, _, _ = _timed_run(path, noop=True, stop_time=info.t_end)
-        units = {n: {"s": round(v, 3), "us_per_step": round(1e6 * v / cnt[n], 1),
-                     "steps": cnt[n]} for n, v in acc.most_common()}
         n_ticks = max(cnt.values())
-        out[ctrl] = {"sim_time_s": info.t_end, "cpu_s": round(cpu, 3),
-                     "cpu_runs_s": [round(c, 3) for c in cpus],
-                     "real_time_factor": round(info.t_end / cpu, 2),
-                     "us_per_tick": round(1e6 * cpu / n_ticks, 1),
-                     "master_alone_us_per_tick": round(1e6 * cpu_master / n_ticks, 1),
-                     "stopped_by": info.stopped_by, "units": units}
-        print(f"{ctrl:10s} simulated {info.t_end:.3f} s in {cpu:.3f} s CPU (median of "
-              f"{args.repeat}: {', '.join(f'{c:.3f}' for c in cpus)}): "
-              f"{info.t_end / cpu:.2f} x real time, {1e6 * cpu / n_ticks:.1f} us per 1 ms "
-              f"tick; stopped by {info.stopped_by}")
-        for n, u in units.items():
-            print(f"    {n:8s} {u['us_per_step']:7.1f} us/step (timed run)")
-        print(f"    master alone (units as no-ops): {1e6 * cpu_master / n_ticks:.1f} us/tick")
+        res["python"]["units"] = {n: {"s": round(v, 3), "us_per_step": round(1e6 * v / cnt[n], 1),
+                                      "steps": cnt[n]} for n, v in acc.most_common()}
+        res["python"]["master_alone_us_per_tick"] = round(1e6 * cpu_master / n_ticks, 1)
+        split, total, _ = _compiled_split(path)
+        res["compiled"]["stages_us_per_tick"] = split
+        res["compiled"]["timed_run_us_per_tick"] = total
+        out[ctrl] = {"sim_time_s": info.t_end, "ticks": info.ticks,
+                     "stopped_by": info.stopped_by, **res,
+                     "speed_up": round(res["python"]["cpu_s"] / res["compiled"]["cpu_s"], 2)}
+        print(f"{ctrl}: simulated {info.t_end:.3f} s ({info.ticks} ticks of 1 ms), stopped "
+              f"by {info.stopped_by}")
+        for ex in ("python", "compiled"):
+            r = res[ex]
+            print(f"  {ex:9s} {r['cpu_s']:.3f} s CPU (median of {args.repeat}: "
+                  f"{', '.join(f'{c:.3f}' for c in r['cpu_runs_s'])}): "
+                  f"{r['real_time_factor']:.2f} x real time, {r['us_per_tick']:.1f} us per tick")
+        print(f"  compiled / python: {out[ctrl]['speed_up']:.2f} x faster")
+        print("  python execution, per unit (timed run):")
+        for n, u in res["python"]["units"].items():
+            print(f"    {n:8s} {u['us_per_step']:7.1f} us/step")
+        print(f"    master alone (units as no-ops): {res['python']['master_alone_us_per_tick']:.1f}"
+              " us/tick")
+        print(f"  compiled execution, per stage (timed run, {total:.1f} us/tick):")
+        for k, v in split.items():
+            print(f"    {k:44s} {v:6.2f} us/tick")
+        print(f"    {'the rest (master loop, recording, stop rule)':44s} "
+              f"{total - sum(split.values()):6.2f} us/tick")
     return out
 
 

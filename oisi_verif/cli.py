@@ -80,7 +80,7 @@ def cmd_simulate(args) -> int:
     try:
         res = simulate(scenario, overrides=overrides, stop_time=args.stop_time,
                        algorithm=args.algorithm, backend=args.backend,
-                       extra_record=_metric_signals(scenario))
+                       extra_record=_metric_signals(scenario), execution=args.execution)
     except SimulationError as exc:
         partial = getattr(exc, "result", None)
         if args.csv and partial is not None:
@@ -92,13 +92,16 @@ def cmd_simulate(args) -> int:
     if args.json:
         out = {"scenario": res.scenario, "sim_time_s": res.sim_time_s,
                "wall_time_s": res.wall_time_s, "steps": res.steps,
-               "stopped_by": res.info.stopped_by, "final": res.final}
+               "stopped_by": res.info.stopped_by, "execution": res.info.execution,
+               "final": res.final}
+        if res.info.execution_note:
+            out["execution_note"] = res.info.execution_note
         if metrics is not None:
             out["metrics"] = metrics
         print_json(out)
     else:
         print(f"{res.scenario}: {res.steps} steps to t = {res.sim_time_s:.6g} s in "
-              f"{res.wall_time_s:.3f} s wall"
+              f"{res.wall_time_s:.3f} s wall ({res.info.execution} execution)"
               + (f" (stopped: {res.info.stopped_by})" if res.info.stopped_by else ""))
         for k, v in res.final.items():
             print(f"  {k:40s} {v: .9g}")
@@ -190,6 +193,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--algorithm", choices=["jacobi", "gauss-seidel"])
     s.add_argument("--backend", choices=["native", "fmu"], default="native",
                    help="run the native units, or each as its FMU")
+    s.add_argument("--execution", choices=["python", "compiled", "auto"],
+                   help="replace the scenario's system.execution (default auto: compiled "
+                   "when every unit has a kernel step)")
     s.add_argument("--csv", metavar="FILE", help="write the recorded signals")
     s.add_argument("--json", action="store_true", help="print a JSON summary")
     s.set_defaults(func=cmd_simulate)

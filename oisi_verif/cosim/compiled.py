@@ -44,8 +44,10 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import os
+import shutil
 import sys
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -264,6 +266,23 @@ def _kernels_digest() -> str:
     return _DIGEST[0]
 
 
+def _digest_dir() -> Path:
+    """``cache_dir()/<kernel sources digest>``; directories of other digests (older
+    package sources) are removed once they have not been used for a day."""
+    base = cache_dir()
+    d = base / _kernels_digest()[:16]
+    if not d.exists():
+        d.mkdir(parents=True, exist_ok=True)
+        for old in base.iterdir():
+            try:
+                if old.is_dir() and old != d and old.name != "__pycache__" \
+                        and time.time() - old.stat().st_mtime > 86400.0:
+                    shutil.rmtree(old, ignore_errors=True)
+            except OSError:
+                pass
+    return d
+
+
 def _load_module(source: str, files: Sequence[str] = ()):
     """Import the generated ``source`` from the cache directory. Its name hashes the
     source, the package's kernel sources and the ``files`` that define the kernels it
@@ -279,7 +298,7 @@ def _load_module(source: str, files: Sequence[str] = ()):
     name = f"oisi_compiled_{tag}"
     if name in sys.modules:
         return sys.modules[name]
-    path = cache_dir() / f"{name}.py"
+    path = _digest_dir() / f"{name}.py"
     if not path.exists() or path.read_text() != source:
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(source)
@@ -292,6 +311,10 @@ def _load_module(source: str, files: Sequence[str] = ()):
 
 
 # ------------------------------------------------------------- the tick plan
+#: block(start, tick, t, hk, P, S, SF, SI, ST) -> position of the entry that returned a
+#: code, or -1
+_BLOCK_SIGNATURE = ("int64(int64, int64, float64, float64[::1], int64[::1], int64[::1], "
+                    "float64[::1], int64[::1], int64[::1])")
 class _Args:
     """Collects a block's arguments: array addresses and shapes, scalars."""
 
@@ -473,8 +496,10 @@ class CompiledTick:
             if kind == "block":
                 args = blocks[s]
                 P, S, SF, SI = args.vectors()
-                self.stages.append(("block", getattr(mod, f"block{s}"), obj,
-                                    (P, S, SF, SI, self.status), args.keep))
+                fn = getattr(mod, f"block{s}")
+                fn.compile(_BLOCK_SIGNATURE)      # now (or from numba's cache), not mid-run
+                self.stages.append(("block", fn, obj, (P, S, SF, SI, self.status),
+                                    args.keep))
             else:
                 self.stages.append((kind, obj))
         self._plan()

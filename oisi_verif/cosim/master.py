@@ -71,6 +71,9 @@ class RunInfo:
     rejected_steps: int = 0
     error: BaseException | None = None
     stop_tick: int | None = None
+    #: which execution ran ("python" or "compiled") and, for "python" under "auto", why
+    execution: str = "python"
+    execution_note: str = ""
 
 
 @dataclass
@@ -474,19 +477,32 @@ class Master:
                 return xs[u.name], i
             # stop conditions read the arrays; observers sample in compiled code when
             # they can (a sink), else their values are copied into the value lists
-            self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
-            sinks, watched, self._tick_observers = [], [], []
+            sinks, watched, tick_observers, sinking = [], [], [], []
             for ob in self.observers:
                 sk = ob.compiled_sink(lookup, self.start_ns, self.step_ns)
                 if sk is not None:
                     sinks.append(sk)
+                    sinking.append(ob)
                     continue
-                self._tick_observers.append(ob)
+                tick_observers.append(ob)
                 w = ob.watched()
                 watched = None if w is None or watched is None else watched + list(w)
             ks = {e.k for e in self._entries}
-            self.compiled = CompiledTick(members, conns, {k: self.step_of(k) for k in ks},
-                                         sinks)
+            try:
+                self.compiled = CompiledTick(members, conns,
+                                             {k: self.step_of(k) for k in ks}, sinks)
+            except Exception as exc:  # a kernel numba cannot compile with these arguments
+                for ob in sinking:
+                    ob.release_sink()
+                why = f"compiling the units' kernels failed: {type(exc).__name__}: {exc}"
+                if self.execution == "compiled":
+                    raise ConfigError(f"the compiled execution cannot run this system: {why}",
+                                      source=self.source, field="system.execution") from exc
+                log.warning("%s; running the Python execution", why)
+                self.compiled_why = why
+                return
+            self._tick_observers = tick_observers
+            self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
             indices: dict[str, set[int]] | None = None
             if watched is not None:
                 indices = {}
@@ -628,7 +644,9 @@ class Master:
                     log.warning("observer %r: finish failed: %s", ob, exc)
         info = RunInfo(self.tick, self.time_of(self.tick), stopped_by,
                        _time.perf_counter() - wall0, self.unit_steps, self.rejected_steps,
-                       error, self.tick if stopped_by else None)
+                       error, self.tick if stopped_by else None,
+                       "compiled" if self.compiled is not None else "python",
+                       self.compiled_why)
         if error is not None:
             if isinstance(error, KeyboardInterrupt):
                 raise error

@@ -45,6 +45,10 @@ class Observer:
         default: ``observe`` is called after each tick)."""
         return None
 
+    def release_sink(self) -> None:
+        """The sink given by :meth:`compiled_sink` will not be used after all (the run
+        goes on in the Python execution): observe as usual."""
+
     def finish(self, master: "Master", error: BaseException | None = None) -> None:
         pass
 
@@ -78,6 +82,9 @@ class Recorder(Observer):
         self._sink = RecordSink([lookup(n) for n in self.names], self.names,
                                 self.decimation, t0_ns, h_ns, self.check_finite)
         return self._sink
+
+    def release_sink(self) -> None:
+        self._sink = None
 
     def finish(self, master: "Master", error: BaseException | None = None) -> None:
         sink = getattr(self, "_sink", None)

@@ -314,7 +314,9 @@ class Unit:
         (a :class:`~oisi_verif.cosim.compiled.KernelStep`), or None (the default: the unit
         steps in Python only). Called after ``initialize``, when the master is asked for the
         compiled execution; the unit then steps through the kernel and its hooks, with the
-        same results as ``do_step``."""
+        same results as ``do_step``. Building it must not change what ``do_step`` would
+        do: the master may still run the Python execution (another unit has no kernel,
+        or the kernels do not compile)."""
         return None
 
     # ------------------------------------------------------------------ state

@@ -130,3 +130,25 @@ class PythonOnly(Unit):
 
     def do_step(self, t, h):
         self.y = self.u
+
+
+@njit(cache=False)
+def _broken(t, h, x, i_y):
+    x[i_y] = len(object())            # numba cannot type this
+    return 0
+
+
+@register_unit
+class Broken(Unit):
+    """A kernel numba cannot compile."""
+
+    type_name = "test.kernel.broken"
+    feedthrough = {}
+    u = Input(0.0)
+    y = Output(0.0)
+
+    def do_step(self, t, h):
+        self.y = self.u
+
+    def kernel_step(self, x):
+        return KernelStep(_broken, (type(self).y.index,))

@@ -180,4 +180,23 @@ def test_editing_a_kernel_file_gives_new_blocks(tmp_path, monkeypatch):
     f.write_text("a = 2\n")
     m2 = compiled._load_module(src, [str(f)])
     assert m2 is not m1 and m2.__name__ != m1.__name__ and m2.X == 1
-    assert (tmp_path / "cache" / "compiled" / f"{m2.__name__}.py").read_text() == src
+    assert (compiled._digest_dir() / f"{m2.__name__}.py").read_text() == src
+    assert compiled._digest_dir().parent == tmp_path / "cache" / "compiled"
+
+
+def test_kernels_that_do_not_compile_fall_back_or_are_refused(caplog):
+    raw = copy.deepcopy(SYSTEM)
+    raw["system"]["units"]["end"] = {"type": "test.kernel.broken"}
+    raw["system"]["record"] = ["src.y", "end.y"]
+    scn = load_scenario(raw, source="kernels.yml")
+    ref = simulate(scn, execution="python")
+    _, master, rec = prepare(scn)
+    with caplog.at_level("WARNING"):
+        master.run()
+    assert master.compiled is None and "compiling" in master.compiled_why
+    assert "running the Python execution" in caplog.text
+    assert np.array_equal(rec.signals["end.y"], ref.signals["end.y"])
+    _, master, _ = prepare(scn, execution="compiled")
+    with pytest.raises(ConfigError) as err:
+        master.run()
+    assert err.value.field == "system.execution" and "compiling" in str(err.value)
