@@ -18,9 +18,10 @@ functions (*blocks*) instead:
   returns :data:`FALLBACK` without changing anything: the unit's own ``do_step`` then runs
   on its value list, synchronised both ways, and the block goes on with the next unit;
   any other non-zero code goes to the unit's ``on_code`` hook (warnings, errors);
-- after the tick, the values of every unit go back into its value list (``unit.v``), so
-  that observers, stop conditions and the units' Python code see the same values as in
-  the reference execution.
+- recorders sample in the tick's last block (:class:`RecordSink`), stop conditions read
+  the arrays; the values other observers read go back into the units' value lists
+  (``unit.v``) after each tick, all of them at the end of the run, so that observers and
+  the units' Python code see the same values as in the reference execution.
 
 The arguments of a block are the addresses and shapes of all the arrays its kernels use
 (:func:`numba.carray` rebuilds them inside), two vectors of scalars and the tick, time
@@ -30,19 +31,22 @@ place: a unit must keep the arrays it gave in ``args`` (copy into them, never re
 
 The source of the blocks depends on the system's structure only (units' kernels, the
 types of their arguments, connections, step multiples), not on parameter values: it is
-written to a cache directory under a hash of itself and of the package's kernel sources
-and compiled by numba once per machine (``cache=True``).
+written to a cache directory under a hash of itself, of the package's kernel sources and
+of the files that define the kernels, and compiled by numba once per machine
+(``cache=True``; the first run of a docking scenario compiles for 6-9 s).
 
 Scope: Gauss-Seidel, no rollback, no events, no direct feed-through. Outside that scope,
 or when a unit has no kernel, the master runs the reference execution (``"auto"``) or
-reports why it cannot (``"compiled"``). The same inputs give bit-identical results in
-both executions (tested on the docking scenarios).
+reports why it cannot (``"compiled"``); so it does when the kernels do not compile. The
+same inputs give bit-identical results in both executions (tests/cosim/test_compiled.py,
+tests/control/test_compiled_docking.py).
 """
 
 from __future__ import annotations
 
 import hashlib
 import importlib.util
+import math
 import os
 import shutil
 import sys
@@ -52,19 +56,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-import math
-
 import numpy as np
 from numba import types
 from numba.extending import intrinsic
 
 from .variables import Causality, VarType
 
-__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "ValueSync",
-           "RecordSink",
-           "cache_dir",
-           "stable_view",
-           "values_to_x", "x_to_values"]
+__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "ValueSync", "RecordSink",
+           "cache_dir", "stable_view", "values_to_x", "x_to_values"]
 
 #: ``execution`` settings of a master: the reference Python loop, compiled blocks (an
 #: error if the system cannot be compiled), or compiled when possible.

@@ -37,8 +37,6 @@ from __future__ import annotations
 import logging
 import math
 import time as _time
-
-import numpy as np
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Sequence
 
