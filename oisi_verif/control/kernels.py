@@ -157,6 +157,17 @@ def feed_state(t, t_feed, v, ta, tend):
 
 
 @njit(cache=True)
+def pose_out(p, R, out):
+    """out[0:3] = p [m], out[3:7] = the quaternion (w, x, y, z) of R: a pose output."""
+    for i in range(3):
+        out[i] = p[i]
+    qt = np.empty(4)
+    quat_wxyz_of(R, qt)
+    for i in range(4):
+        out[3 + i] = qt[i]
+
+
+@njit(cache=True)
 def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_null, g, tau,
                    D, out):
     """One impedance cycle in the feed phase of the approach plan.
@@ -172,7 +183,6 @@ def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_n
     for i in range(3):
         ref[i] = plan[4 + i] - depth * plan[7 + i]
         ref[12 + i] = -speed * plan[7 + i]
-        out[i] = ref[i]
     for k in range(9):
         ref[3 + k] = plan[10 + k]
     impedance_torque(J, Minv, p, R, ref, x[0:n], x[i_dq:i_dq + n], q_rest, K, zeta, k_null,
@@ -181,10 +191,7 @@ def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_n
     for i in range(3):
         for j in range(3):
             Rd[i, j] = plan[10 + 3 * i + j]
-    qt = np.empty(4)
-    quat_wxyz_of(Rd, qt)
-    for i in range(4):
-        out[3 + i] = qt[i]
+    pose_out(ref, Rd, out)
 
 
 @njit(cache=True)
@@ -215,12 +222,7 @@ def ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, 
                 q[i] = q_new[i]
         else:
             return 1
-    for i in range(3):
-        out[i] = p_d[i]
-    qt = np.empty(4)
-    quat_wxyz_of(R_d, qt)
-    for i in range(4):
-        out[3 + i] = qt[i]
+    pose_out(p_d, R_d, out)
     out[7] = phase
     for i in range(q.shape[0]):
         out[8 + i] = q[i]
@@ -293,12 +295,7 @@ def impedance_unit_kernel(t, h, x, i_xd, i_tau, i_phase, flag, xq, i_dq, J, Minv
     else:
         impedance_torque(J, Minv, p, R, ref, xq[0:n], xq[i_dq:i_dq + n], q_rest, K, zeta,
                          k_null, d_null, g, tau, last_D)
-        for i in range(3):
-            xd[i] = ref[i]
-        qt = np.empty(4)
-        quat_wxyz_of(R_ref, qt)
-        for i in range(4):
-            xd[3 + i] = qt[i]
+        pose_out(ref, R_ref, xd)
         x[i_phase] = 0.0
     x[i_xd:i_xd + 7] = xd
     x[i_tau:i_tau + 7] = tau

@@ -38,7 +38,7 @@ from ..arm.iiwa14_data import ArmSpec
 from ..arm.kernels import quat_wxyz_of
 from ..arm.model import load_arm, rotation_from_quat_wxyz
 from ..arm.units import DEFAULT_Q0, JOINTS, QUAT, WRENCH, XYZ
-from ..cosim.compiled import KernelStep, ValueSync, stable_view
+from ..cosim.compiled import KernelStep, stable_view
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
@@ -318,7 +318,6 @@ class CompliantController(_JointSetpointController):
         kJ = np.zeros((6, 7))
         flag, scale = np.zeros(1, dtype=np.int64), np.zeros(1)
         LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        sync = ValueSync(self, x)
         period = self.control_period
 
         def prepare(t, h):
@@ -353,11 +352,9 @@ class CompliantController(_JointSetpointController):
             flag[0] = mode
 
         def on_code(code, t, h):           # 2: the IK step goes on iterating in Python
-            sync.to_values()
             self._solve(t + h, q=self._qn.copy(), done=1)
             self.phase = 1 if flag[0] == 1 else 0
             self._publish(t + h)
-            sync.to_x()
 
         return KernelStep(compliant_unit_kernel, (
             self._i_F, self._i_xd, flag, scale, float(g.K_f), float(g.K_c), float(g.K_c_rot),

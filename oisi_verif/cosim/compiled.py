@@ -17,7 +17,8 @@ functions (*blocks*) instead:
 - a kernel that cannot do a step (a phase of the unit that only the Python code has)
   returns :data:`FALLBACK` without changing anything: the unit's own ``do_step`` then runs
   on its value list, synchronised both ways, and the block goes on with the next unit;
-  any other non-zero code goes to the unit's ``on_code`` hook (warnings, errors);
+  any other non-zero code goes to the unit's ``on_code`` hook (warnings, errors, a
+  Python continuation of the step), synchronised the same way;
 - recorders sample in the tick's last block (:class:`RecordSink`), stop conditions read
   the arrays; the values other observers read go back into the units' value lists
   (``unit.v``) after each tick, all of them at the end of the run, so that observers and
@@ -62,8 +63,8 @@ from numba.extending import intrinsic
 
 from .variables import Causality, VarType
 
-__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "ValueSync", "RecordSink",
-           "cache_dir", "stable_view", "values_to_x", "x_to_values"]
+__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "RecordSink", "cache_dir",
+           "stable_view", "values_to_x"]
 
 #: ``execution`` settings of a master: the reference Python loop, compiled blocks (an
 #: error if the system cannot be compiled), or compiled when possible.
@@ -85,10 +86,12 @@ class KernelStep:
     never rebinds them while it runs, and their memory stays put), Python floats, ints
     and bools.
 
-    Hooks (Python, optional): ``prepare(t, h)`` before the kernel, ``finish(t, h)`` after
-    every step of the unit (kernel or fallback), ``on_code(code, t, h)`` for a code other
-    than 0 and FALLBACK (it may raise; returning False discards the step, as a
-    ``do_step`` returning False). Hooks work on ``x``. ``post(t, h, x, *post_args)``: a
+    Hooks (Python, optional): ``prepare(t, h)`` before the kernel and ``finish(t, h)``
+    after every step of the unit (kernel or fallback), both working on ``x``;
+    ``on_code(code, t, h)`` for a code other than 0 and FALLBACK, run like a fallback on
+    the unit's value list synchronised both ways, so that it may go on with the unit's
+    Python code (it may raise; returning False discards the step, as a ``do_step``
+    returning False). ``post(t, h, x, *post_args)``: a
     compiled continuation after ``finish`` (it starts the next block; its non-zero codes
     go to ``on_code``), e.g. packing outputs from what ``finish`` computed.
     """
@@ -182,13 +185,12 @@ class RecordSink:
 
 class ValueSync:
     """Copies between a unit's value list ``v`` and its array ``x``: inputs, outputs and
-    locals (parameters are constant during a run and strings stay in ``v``), or only the
-    variables whose indices are in ``only``."""
+    locals (parameters are constant during a run and strings stay in ``v``)."""
 
-    def __init__(self, unit, x, only=None):
+    def __init__(self, unit, x):
         self.v, self.x = unit.v, x
         keep = [var.causality in _SYNCED and var.type is not VarType.STRING
-                and (only is None or var.index in only) for var in unit.variables]
+                for var in unit.variables]
         self.runs = _runs_of(keep)
         self.ints = [var.index for var in unit.variables
                      if keep[var.index] and var.type is VarType.INTEGER]
@@ -227,11 +229,6 @@ def values_to_x(unit) -> np.ndarray:
         if var.type is not VarType.STRING:
             x[k] = float(unit.v[k])
     return x
-
-
-def x_to_values(unit, x) -> None:
-    """Write ``x`` back into ``unit.v`` (inputs, outputs and locals)."""
-    ValueSync(unit, x).to_values()
 
 
 # ----------------------------------------------------------------- cache place
@@ -384,8 +381,7 @@ class _Member:
     ks: KernelStep
     x: np.ndarray
     sync: ValueSync
-    copies: list          # (src x, si, dst x, di, gain, offset)
-    py_copies: list = None
+    copies: list          # (src x, si, dst x, di, gain, offset), slices where consecutive
 
 
 class CompiledTick:
@@ -406,13 +402,12 @@ class CompiledTick:
         for src, si, dst, di, g, o in connections:
             by[dst].copies.append((xs[src], si, xs[dst], di, float(g), float(o)))
         for m in self.members:
-            m.py_copies = _merged(m.copies)
+            m.copies = _merged(m.copies)
         self.ks_list = sorted(step_lengths)
         self.hk_list = [float(step_lengths[k]) for k in self.ks_list]
         self.hk = np.array(self.hk_list, dtype=float)
         self.status = np.zeros(1, dtype=np.int64)
         self.current = ""
-        self._tick_sync = [m.sync for m in self.members]
         self.sinks = list(sinks)
         self._build()
 
@@ -460,7 +455,7 @@ class CompiledTick:
                 lines.append(f"        x = {args.array(m.x, f'{m.name}: x')}")
                 in_python = m.ks.prepare is not None and m.ks.prepare_reads_inputs
                 if what == "step" and not in_python:
-                    for src, si, dst, di, g, o in m.py_copies:
+                    for src, si, dst, di, g, o in m.copies:
                         sx = args.array(src, f"{m.name}: connection source")
                         if isinstance(si, slice):
                             rhs = f"{sx}[{si.start}:{si.stop}]"
@@ -594,7 +589,7 @@ class CompiledTick:
                         if m.ks.on_code is None:
                             raise RuntimeError(f"kernel returned code {code} and the unit "
                                                "has no on_code")
-                        if m.ks.on_code(code, t, hk[j]) is False:
+                        if self._on_code(m, code, t, hk[j]) is False:
                             return m.name
                     elif self._fallback(m, t, hk[j]) is False:
                         return m.name
@@ -602,7 +597,7 @@ class CompiledTick:
             elif tick % a.k == 0:               # a hook: 1 prepare, 2 finish
                 self.current = a.name
                 if kind == 1:
-                    for sv, si, dv, di, g, o in a.py_copies:
+                    for sv, si, dv, di, g, o in a.copies:
                         if g == 1.0 and o == 0.0:
                             dv[di] = sv[si]
                         else:
@@ -617,27 +612,18 @@ class CompiledTick:
         m.sync.to_x()
         return ok
 
-    def watch(self, indices: dict[str, set[int]] | None) -> None:
-        """Copy only these variables (``{unit name: indices}``) into the value lists
-        after each tick (:meth:`to_values`): those observers and stop conditions read.
-        None: all of them."""
-        self._tick_sync = [m.sync for m in self.members] if indices is None else [
-            ValueSync(m.unit, m.x, indices[m.name]) for m in self.members
-            if indices.get(m.name)]
+    @staticmethod
+    def _on_code(m: _Member, code: int, t: float, h: float):
+        m.sync.to_values()
+        ok = m.ks.on_code(code, t, h)
+        m.sync.to_x()
+        return ok
 
     def to_values(self) -> None:
-        """The watched values (:meth:`watch`) of every unit into its value list."""
-        for sync in self._tick_sync:
-            sync.to_values()
-
-    def sync_all(self) -> None:
-        """Every unit's ``x`` into its value list (at the end of a run)."""
+        """Every unit's ``x`` into its value list (after each tick when some observer
+        reads the value lists, and at the end of a run)."""
         for m in self.members:
             m.sync.to_values()
-
-    def to_x(self) -> None:
-        for m in self.members:
-            m.sync.to_x()
 
 
 def _merged(copies):

@@ -474,17 +474,15 @@ class Master:
                 u, i = sysm.resolve(name)
                 return xs[u.name], i
             # stop conditions read the arrays; observers sample in compiled code when
-            # they can (a sink), else their values are copied into the value lists
-            sinks, watched, tick_observers, sinking = [], [], [], []
+            # they can (a sink), else the values are copied into the value lists
+            sinks, tick_observers, sinking = [], [], []
             for ob in self.observers:
                 sk = ob.compiled_sink(lookup, self.start_ns, self.step_ns)
                 if sk is not None:
                     sinks.append(sk)
                     sinking.append(ob)
-                    continue
-                tick_observers.append(ob)
-                w = ob.watched()
-                watched = None if w is None or watched is None else watched + list(w)
+                else:
+                    tick_observers.append(ob)
             ks = {e.k for e in self._entries}
             try:
                 self.compiled = CompiledTick(members, conns,
@@ -501,13 +499,6 @@ class Master:
                 return
             self._tick_observers = tick_observers
             self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
-            indices: dict[str, set[int]] | None = None
-            if watched is not None:
-                indices = {}
-                for n in watched:
-                    u, i = sysm.resolve(n)
-                    indices.setdefault(u.name, set()).add(i)
-            self.compiled.watch(indices)
             self.compiled_why = ""
             log.debug("compiled execution: %d blocks", sum(
                 1 for s in self.compiled.stages if s[0] == "block"))
@@ -522,7 +513,8 @@ class Master:
         """The tick loop of the compiled execution (as in :meth:`run`, no events: the
         compiled execution is not used with events). Returns why it stopped, or None."""
         ct = self.compiled
-        step, sync = ct.step, ct.to_values
+        step = ct.step
+        sync = ct.to_values if observers else None
         t0_ns, h_ns = self.start_ns, self.step_ns
         endpoint = self.step_convention == "endpoint"
         entries = self._entries
@@ -550,7 +542,8 @@ class Master:
             n += 1
             self.tick = n
             t = (t0_ns + n * h_ns) / 1e9
-            sync()
+            if sync is not None:
+                sync()
             for ob in observers:
                 ob.observe(n, t)
             if stop_sources:
@@ -629,7 +622,7 @@ class Master:
             error = exc
         finally:
             if self.compiled is not None:
-                self.compiled.sync_all()
+                self.compiled.to_values()
             for name, e in self.system.entries.items():
                 try:
                     e.unit.terminate()

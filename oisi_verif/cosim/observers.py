@@ -32,17 +32,12 @@ class Observer:
     def observe(self, tick: int, t: float) -> None:
         pass
 
-    def watched(self) -> list[str] | None:
-        """The ``unit.variable`` names this observer reads, or None (any value): in the
-        compiled execution only watched values are copied into the units' value lists
-        after each tick."""
-        return None
-
     def compiled_sink(self, lookup, t0_ns: int, h_ns: int):
         """In the compiled execution: a :class:`~oisi_verif.cosim.compiled.RecordSink`
         that samples for this observer in compiled code (``lookup(name)`` gives the
         (array, index) of a value; times are (t0_ns + n h_ns) / 1e9), or None (the
-        default: ``observe`` is called after each tick)."""
+        default: ``observe`` is called after each tick, with every unit's values copied
+        into its value list first)."""
         return None
 
     def release_sink(self) -> None:
@@ -70,9 +65,6 @@ class Recorder(Observer):
         self.check_finite = check_finite
         self._data = array("d")
         self._time = array("d")
-
-    def watched(self) -> list[str]:
-        return list(self.names)
 
     def compiled_sink(self, lookup, t0_ns: int, h_ns: int):
         """In the compiled execution the samples are taken by the compiled code itself

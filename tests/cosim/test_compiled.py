@@ -158,13 +158,17 @@ def test_values_to_x_keeps_numbers_and_marks_strings():
     assert math.isnan(x[i]) and x[arm.index_of("n_substeps")] == 1.0
 
 
-def test_record_sink_times_are_the_masters():
+def test_record_sink_grows_by_doubling_and_keeps_its_rows():
     x = np.arange(3.0)
     sk = RecordSink([(x, 2)], ["u.y"], 1, 0, 1_000_000, rows=2)
     assert sk.rows()[0].shape == (0,)
+    sk.buf[:, 0] = (5.0, 6.0)
+    sk.tbuf[:] = (0.001, 0.002)
     sk.k[0] = 2
     sk.grow()
     assert sk.buf.shape == (4, 1) and sk.tbuf.shape == (4,)
+    t, rows = sk.rows()
+    assert t.tolist() == [0.001, 0.002] and rows[:, 0].tolist() == [5.0, 6.0]
 
 
 def test_editing_a_kernel_file_gives_new_blocks(tmp_path, monkeypatch):
