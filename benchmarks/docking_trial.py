@@ -6,7 +6,8 @@ beside the simplified lumped-mount model, measured side by side in one run.
 Trials: Table III passive interface, 20 mm lateral misalignment along x.
 - rig (``TrialParams(model="rig")``, what ``oisi-verif tolerance`` and OISI-002/004/005
   run): the co-simulation of ``scenarios/rig_docking_trial.yml`` through ``simulate()``
-  (scenario loading and system building included) -- the iiwa with elastic joints in
+  (system building included; the scenario file is parsed once per process, as in a
+  tolerance study) -- the iiwa with elastic joints in
   position mode, the F/T sensor, the position controller, the contact unit with the
   passive on the moving chassis, the docking monitor; 1 ms step; stopped when seated
   (about 1.3 s simulated);
@@ -14,7 +15,7 @@ Trials: Table III passive interface, 20 mm lateral misalignment along x.
   communication step, no early stop.
 Reported: the first call (kernels loaded from the on-disk cache or compiled, compiled
 blocks built), then the median and min over ``--repeat`` calls alternating the two
-models, with the rig's substep counts.
+models, and the ratio of their CPU medians.
 """
 
 from __future__ import annotations

@@ -22,8 +22,11 @@ the joint servo (omega h = 0.13 at 1 ms, inside RK4's |lambda h| < 2.8).
 Elastic joints (``joint_model = "elastic"``, :mod:`oisi_verif.arm.joints`): the motor
 angles theta and velocities dtheta are states beside (q, dq); only the linearly implicit
 Euler step (:meth:`ArmDynamics.step_unit_block_elastic`,
-:func:`~oisi_verif.arm.kernels.elastic_substep`) integrates them, since the joint springs
-reach ~2000 rad/s on A7 (RK4 at 1 ms is stable to |lambda h| < 2.8 only).
+:func:`~oisi_verif.arm.kernels.elastic_substep`) integrates them: the stiffest joint-spring
+mode (A7) is at ~2000 rad/s with the nominal drive data (lambda h = 2.0 at 1 ms: inside
+RK4's stability limit |lambda h| < 2.8 on the imaginary axis, with little margin) and at
+~2800 rad/s at the stiff end of the stiffness ranges (lambda h = 2.8: at the limit); the
+linearly implicit step is stable for the linear springs at any step.
 
 Joint stops: a joint that crosses a position limit is put back on the limit and its
 velocity towards the limit is cancelled (an inelastic stop). Torque saturation: commanded
@@ -43,7 +46,13 @@ from .kernels import (arm_elastic_substep, arm_unit_substep, joint7_force, joint
                       joint_torque, over_mask, rk4_combine, rk_stage)
 from .model import ArmModel
 
-__all__ = ["JointServo", "ArmDynamics", "StepReport", "cross"]
+__all__ = ["JointServo", "ArmDynamics", "StepReport", "cross", "SERVO_OMEGA"]
+
+#: Default natural frequency of the rigid-joint servo (:class:`JointServo`), 2 pi 20 Hz
+#: [rad/s], critically damped by default (servo_zeta = 1): chosen, not measured -- KUKA
+#: publishes no servo gains (``docs/arm-and-control.md`` section 2; the elastic joints
+#: derive the arm's stiffness from physical parts instead).
+SERVO_OMEGA = 2 * np.pi * 20.0
 
 
 @dataclass(frozen=True)

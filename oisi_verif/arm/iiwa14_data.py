@@ -195,8 +195,13 @@ GEAR_RATIO: tuple[float, ...] = (160.0,) * 7
 #: 1.16, 1.16 kg m^2.
 ROTOR_INERTIA: tuple[float, ...] = (1.737e-4, 1.737e-4, 1.0e-4, 1.0e-4, 4.54e-5, 4.54e-5,
                                     4.54e-5)
-#: Range of ROTOR_INERTIA [kg m^2] per joint (assumed: from the smaller public estimate
-#: to the larger, widened where the joint's motor size is a guess).
+#: Range of ROTOR_INERTIA [kg m^2] per joint (*assumed*; e_s = 4.54e-5, e_l = 1.737e-4 the
+#: two estimates above, each a single value for all seven joints). A3-A4: [e_s, e_l]
+#: (rounded to 0.45e-4, 1.74e-4), the nominal 1.0e-4 between. A1-A2: [e_s, 1.44 e_l],
+#: widened above the larger estimate since these joints carry 320 N m, the largest torque
+#: of the iiwa family, and their motors may be larger than either estimate. A5-A7:
+#: [0.22 e_s, 1.32 e_s], widened below the smaller estimate (a factor 4.5) since their
+#: 110 N m and 40 N m are 1/3 and 1/8 of the shoulders' torque, and not reaching e_l.
 ROTOR_INERTIA_RANGE: tuple[tuple[float, float], ...] = (
     (0.45e-4, 2.5e-4), (0.45e-4, 2.5e-4), (0.45e-4, 1.74e-4), (0.45e-4, 1.74e-4),
     (0.1e-4, 0.6e-4), (0.1e-4, 0.6e-4), (0.1e-4, 0.6e-4))

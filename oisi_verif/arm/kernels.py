@@ -385,6 +385,37 @@ def _assemble(Mu, Js, Gw, coupled, hs, A):
 
 
 @njit(cache=True)
+def _wrench_terms(Mu, Jt, R, t_s, W, k_d, c_d, hs, e, u, rhs, Js, A):
+    """The wrench terms of :func:`euler_substep` and :func:`elastic_substep`: J_s into
+    ``Js``, rhs += J_s^T (W - K_w e - G_w u) and A = M + hs J_s^T G_w J_s
+    (:func:`_coupled_wrench`, :func:`_assemble`). Returns whether the wrench is coupled."""
+    n = rhs.shape[0]
+    _sensor_jacobian(Jt, R, t_s, Js)
+    Wc = np.empty(6)
+    Gw = np.zeros((6, 6))
+    coupled = _coupled_wrench(R, W, k_d, c_d, hs, e, u, Gw, Wc)
+    for i in range(n):
+        s = rhs[i]
+        for a in range(6):
+            s += Js[a, i] * Wc[a]
+        rhs[i] = s
+    _assemble(Mu, Js, Gw, coupled, hs, A)
+    return coupled
+
+
+@njit(cache=True)
+def _substep_end(coupled, Js, ddq, hs, e, u, q, dq, q_min, q_max, dq_max):
+    """The end of :func:`euler_substep` and :func:`elastic_substep` after the state
+    update: the coupling's departures advanced, inelastic joint stops on q, the joints
+    above dq_max. Returns stop << 8 | overspeed << 16."""
+    if coupled:
+        _coupling_advance(Js, ddq, hs, e, u)
+    stop = joint_stops(q, dq, q_min, q_max)
+    over = over_mask(dq, dq_max)
+    return (stop << 8) | (over << 16)
+
+
+@njit(cache=True)
 def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs, e, u,
                   tau, ddq, Js, A):
     """One semi-implicit Euler substep of the arm, in place on q, dq, e, u, tau, ddq.
@@ -418,17 +449,10 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
     net = np.empty(n)
     sat = joint_torque(servo, P[:, 0:n], P[:, n:2 * n], cmd, q, dq, g, cmd, P[:, 2 * n],
                        P[:, 2 * n + 1], tau, net)
-    _sensor_jacobian(Jt, R, t_s, Js)
-    Wc = np.empty(6)
-    Gw = np.zeros((6, 6))
-    coupled = _coupled_wrench(R, W, k_d, c_d, hs, e, u, Gw, Wc)
     rhs = np.empty(n)
     for i in range(n):
-        s = net[i] - nle[i]
-        for a in range(6):
-            s += Js[a, i] * Wc[a]
-        rhs[i] = s
-    _assemble(Mu, Js, Gw, coupled, hs, A)
+        rhs[i] = net[i] - nle[i]
+    coupled = _wrench_terms(Mu, Jt, R, t_s, W, k_d, c_d, hs, e, u, rhs, Js, A)
     # Cholesky solve (M plus a positive semi-definite term)
     cholesky(A)
     cholesky_solve(A, rhs, rhs)
@@ -436,11 +460,8 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
         ddq[i] = rhs[i]
         dq[i] += hs * rhs[i]
         q[i] += hs * dq[i]
-    if coupled:
-        _coupling_advance(Js, rhs, hs, e, u)
-    stop = joint_stops(q, dq, P[:, 2 * n + 2], P[:, 2 * n + 3])
-    over = over_mask(dq, P[:, 2 * n + 4])
-    return sat | (stop << 8) | (over << 16)
+    return sat | _substep_end(coupled, Js, rhs, hs, e, u, q, dq, P[:, 2 * n + 2],
+                              P[:, 2 * n + 3], P[:, 2 * n + 4])
 
 
 @njit(cache=True)
@@ -506,16 +527,7 @@ def elastic_substep(q, dq, th, dth, Mu, nle, g, cmd, position, E, Jt, R, t_s, W,
         rm[i] = tm0[i] - tj0
         S[i] = B + P[i] + C[i]
         rhs[i] = -E[i, 6] * dq[i] - nle[i] + tj0 + C[i] * rm[i] / S[i]
-    _sensor_jacobian(Jt, R, t_s, Js)
-    Wc = np.empty(6)
-    Gw = np.zeros((6, 6))
-    coupled = _coupled_wrench(R, W, k_d, c_d, hs, e, u, Gw, Wc)
-    for i in range(n):
-        s = rhs[i]
-        for a in range(6):
-            s += Js[a, i] * Wc[a]
-        rhs[i] = s
-    _assemble(Mu, Js, Gw, coupled, hs, A)
+    coupled = _wrench_terms(Mu, Jt, R, t_s, W, k_d, c_d, hs, e, u, rhs, Js, A)
     for i in range(n):
         A[i, i] += C[i] * (E[i, 2] + P[i]) / S[i]
     cholesky(A)
@@ -528,13 +540,10 @@ def elastic_substep(q, dq, th, dth, Mu, nle, g, cmd, position, E, Jt, R, t_s, W,
         q[i] += hs * dq[i]
         dth[i] += hs * ddth
         th[i] += hs * dth[i]
-    if coupled:
-        _coupling_advance(Js, rhs, hs, e, u)
-    stop = joint_stops(q, dq, E[:, 7], E[:, 8])
+    m = sat | _substep_end(coupled, Js, rhs, hs, e, u, q, dq, E[:, 7], E[:, 8], E[:, 9])
     for i in range(n):
         tau_J[i] = E[i, 0] * (th[i] - q[i]) + E[i, 1] * (dth[i] - dq[i])
-    over = over_mask(dq, E[:, 9])
-    return sat | (stop << 8) | (over << 16)
+    return m
 
 
 @njit(cache=True)

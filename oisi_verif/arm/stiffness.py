@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .dynamics import JointServo
+from .dynamics import SERVO_OMEGA, JointServo
 from .iiwa14_data import DEFAULT_DRIVES, JointDriveSpec
 from .joints import ElasticJoints
 from .model import ArmModel, load_arm
@@ -67,7 +67,7 @@ class ToolStiffness:
 
 
 def joint_compliance(joint_model: str, arm: ArmModel, q_ref, *, drives: JointDriveSpec =
-                     DEFAULT_DRIVES, servo_omega: float = 2 * np.pi * 20.0,
+                     DEFAULT_DRIVES, servo_omega: float = SERVO_OMEGA,
                      servo_zeta: float = 1.0, motor_stiff: bool = False) -> np.ndarray:
     """C_q [rad/(N m)], 7 x 7: ``"elastic"`` diag(1/K_j + 1/K_pm) (``motor_stiff``: the
     motor loop with integral action, 1/K_pm -> 0); ``"rigid"`` K_p^-1 with the servo gains
@@ -84,7 +84,7 @@ def joint_compliance(joint_model: str, arm: ArmModel, q_ref, *, drives: JointDri
 
 def tool_stiffness(q, joint_model: str = "elastic", *, arm: ArmModel | None = None,
                    drives: JointDriveSpec = DEFAULT_DRIVES, servo_omega: float =
-                   2 * np.pi * 20.0, servo_zeta: float = 1.0, motor_stiff: bool = False
+                   SERVO_OMEGA, servo_zeta: float = 1.0, motor_stiff: bool = False
                    ) -> ToolStiffness:
     """K_x = (J C_q J^T)^-1 at joint positions ``q`` [rad] (the servo's reference pose
     too), tool axes at the tool origin; see :func:`joint_compliance` for C_q."""
@@ -104,7 +104,7 @@ def tool_stiffness(q, joint_model: str = "elastic", *, arm: ArmModel | None = No
 
 def natural_frequencies(q, joint_model: str = "elastic", *, arm: ArmModel | None = None,
                         drives: JointDriveSpec = DEFAULT_DRIVES, servo_omega: float =
-                        2 * np.pi * 20.0, gravity=(0.0, 0.0, -9.81)) -> np.ndarray:
+                        SERVO_OMEGA, gravity=(0.0, 0.0, -9.81)) -> np.ndarray:
     """Undamped natural frequencies [rad/s], ascending, of the position-controlled arm
     linearised at rest at ``q`` = q_d [rad].
 

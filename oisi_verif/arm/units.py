@@ -22,9 +22,12 @@ from ..cosim.compiled import KernelStep, stable_view
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
-from .dynamics import ArmDynamics, JointServo, StepReport
+from .dynamics import SERVO_OMEGA, ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams, sensor_unit_kernel
-from .iiwa14_data import (DEFAULT_DRIVES, ArmSpec, Cylinder, JointDriveSpec, ToolStack)
+from .iiwa14_data import (DEFAULT_DRIVES, HD_SIZE, JOINT_ZETA_RANGE, MOTOR_OMEGA_RANGE,
+                          MOTOR_ZETA_RANGE, ROTOR_INERTIA, ROTOR_INERTIA_RANGE,
+                          SENSOR_DEFLECTION, SENSOR_DEFLECTION_RANGE, ArmSpec, Cylinder,
+                          JointDriveSpec, ToolStack)
 from .joints import ElasticJoints, JointParameterError
 from .kernels import (arm_elastic_kernel, arm_elastic_substep, arm_unit_kernel,
                       arm_unit_outputs, arm_unit_substep, pack_arm_outputs,
@@ -49,6 +52,24 @@ QUAT = ("w", "x", "y", "z")
 #: (0.55, 0, 0.40) m with the tool x axis along world -x -- above a docking target on the floor in front of the robot, away
 #: from singularities and joint limits.
 DEFAULT_Q0 = (0.0, 0.3979, 0.0, -1.426, 0.0, 1.3176, 0.0)
+
+
+def _rotor_inertia_ranges() -> str:
+    """ROTOR_INERTIA_RANGE for the parameter description, joints of equal range grouped:
+    'a1-a2 [0.45e-4, 2.5e-4], ...'."""
+    r, parts, i = ROTOR_INERTIA_RANGE, [], 0
+    while i < len(r):
+        j = i
+        while j + 1 < len(r) and r[j + 1] == r[i]:
+            j += 1
+        name = JOINTS[i] if j == i else f"{JOINTS[i]}-{JOINTS[j]}"
+        parts.append(f"{name} [{r[i][0] * 1e4:g}e-4, {r[i][1] * 1e4:g}e-4]")
+        i = j + 1
+    return ", ".join(parts)
+
+
+def _hz(omega: float) -> str:
+    return f"{omega / (2.0 * math.pi):g}"
 
 
 @register_unit
@@ -103,7 +124,7 @@ class IiwaArm(Unit):
     n_substeps = Parameter(1, type="integer", description="integration substeps per step")
     integrator = Parameter("rk4", type="string", description="'rk4' or 'euler' "
                            "(semi-implicit), per substep")
-    servo_omega = Parameter(2 * np.pi * 20.0, unit="rad/s",
+    servo_omega = Parameter(SERVO_OMEGA, unit="rad/s",
                             description="joint servo natural frequency (position mode)")
     servo_zeta = Parameter(1.0, unit="1", description="joint servo damping ratio")
     servo_gravity_ff = Parameter(True, type="boolean",
@@ -119,29 +140,37 @@ class IiwaArm(Unit):
     rotor_inertia = Vector(Causality.PARAMETER, "rotor_inertia", JOINTS,
                            DEFAULT_DRIVES.rotor_inertia, unit="kg.m2",
                            description="motor rotor inertia J_m, motor side (elastic); "
-                           "assumed from Drake's iiwa 14 / iiwa 7 estimates 4.54e-5 and "
-                           "1.74e-4 kg m2, ranges a1-a2 [0.45e-4, 2.5e-4], a3-a4 "
-                           "[0.45e-4, 1.74e-4], a5-a7 [0.1e-4, 0.6e-4]")
+                           "assumed from Drake's iiwa 14 / iiwa 7 estimates "
+                           f"{min(ROTOR_INERTIA) * 1e5:g}e-5 and "
+                           f"{max(ROTOR_INERTIA) * 1e4:.3g}e-4 kg m2, ranges "
+                           f"{_rotor_inertia_ranges()}")
     gear_stiffness = Vector(Causality.PARAMETER, "gear_stiffness", JOINTS,
                             DEFAULT_DRIVES.gear_stiffness, unit="N.m/rad",
                             description="Harmonic Drive torsional stiffness (elastic): "
-                            "catalogue K1/K2 of the assumed CSG sizes 32, 32, 25, 25, 20, "
-                            "17, 17 at the docking-pose load; range [K1, K3] of the size")
+                            "catalogue K1/K2 of the assumed CSG sizes "
+                            f"{', '.join(str(z) for z in HD_SIZE)} at the docking-pose "
+                            "load; range [K1, K3] of the size")
     sensor_stiffness = Vector(Causality.PARAMETER, "sensor_stiffness", JOINTS,
                               DEFAULT_DRIVES.sensor_stiffness, unit="N.m/rad",
                               description="joint torque sensor stiffness (elastic), in "
-                              "series with the gear; assumed: 0.1 deg twist at the "
-                              "data-sheet torque limit, range [0.03, 0.3] deg")
+                              "series with the gear; assumed: "
+                              f"{math.degrees(SENSOR_DEFLECTION):g} deg twist at the "
+                              "data-sheet torque limit, range "
+                              f"[{math.degrees(SENSOR_DEFLECTION_RANGE[0]):g}, "
+                              f"{math.degrees(SENSOR_DEFLECTION_RANGE[1]):g}] deg")
     joint_zeta = Parameter(DEFAULT_DRIVES.joint_zeta, unit="1", description="damping ratio "
                            "of the joint springs about their two-inertia modes (elastic); "
-                           "assumed, range [0.02, 0.2] (light structural damping)")
+                           f"assumed, range [{JOINT_ZETA_RANGE[0]:g}, "
+                           f"{JOINT_ZETA_RANGE[1]:g}] (light structural damping)")
     motor_omega = Parameter(DEFAULT_DRIVES.motor_omega, unit="rad/s", description="motor "
                             "position-loop natural frequency (elastic), K_pm = w^2 B; "
-                            "assumed 2 pi 30 Hz, range 2 pi [10, 60] Hz (cascaded drive "
-                            "loops); KUKA does not publish it")
+                            f"assumed 2 pi {_hz(DEFAULT_DRIVES.motor_omega)} Hz, range "
+                            f"2 pi [{_hz(MOTOR_OMEGA_RANGE[0])}, {_hz(MOTOR_OMEGA_RANGE[1])}] "
+                            "Hz (cascaded drive loops); KUKA does not publish it")
     motor_zeta = Parameter(DEFAULT_DRIVES.motor_zeta, unit="1", description="motor "
                            "position-loop damping ratio (elastic), K_dm = 2 zeta w B; "
-                           "assumed, range [0.7, 1.6]")
+                           f"assumed, range [{MOTOR_ZETA_RANGE[0]:g}, "
+                           f"{MOTOR_ZETA_RANGE[1]:g}]")
     payload_in_model = Parameter(True, type="boolean", description="the active interface's "
                                  "1 kg is part of link 7 (false: a contact model carries it "
                                  "as its own body on the sensor)")
@@ -205,7 +234,7 @@ class IiwaArm(Unit):
         mode = self.mode
         if mode not in ("position", "torque"):
             raise ConfigError(f"mode '{mode}': expected 'position' or 'torque'",
-                              field=f"{self.name}.mode")
+                              field="mode")
         try:
             spec = ArmSpec(mass_set=self.mass_set)
             if not self.payload_in_model:
@@ -214,24 +243,26 @@ class IiwaArm(Unit):
                     sensor=tool.sensor, interface=Cylinder(0.0, tool.interface.radius,
                                                            tool.interface.height)))
         except ValueError as exc:
-            raise ConfigError(str(exc), field=f"{self.name}.mass_set") from None
+            raise ConfigError(str(exc), field="mass_set") from None
         if self.integrator not in ("rk4", "euler"):
             raise ConfigError(f"integrator '{self.integrator}': expected 'rk4' or 'euler'",
-                              field=f"{self.name}.integrator")
+                              field="integrator")
         if self.wrench_point not in ("tool", "sensor"):
             raise ConfigError(f"wrench_point '{self.wrench_point}': expected 'tool' or "
-                              "'sensor'", field=f"{self.name}.wrench_point")
+                              "'sensor'", field="wrench_point")
         if self.n_substeps < 1:
             raise ConfigError(f"n_substeps = {self.n_substeps}: expected >= 1",
-                              field=f"{self.name}.n_substeps")
+                              field="n_substeps")
         if self.joint_model not in ("rigid", "elastic"):
             raise ConfigError(f"joint_model '{self.joint_model}': expected 'rigid' or "
-                              "'elastic'", field=f"{self.name}.joint_model")
+                              "'elastic'", field="joint_model")
         self._elastic = self.joint_model == "elastic"
         if self._elastic and self.integrator != "euler":
             raise ConfigError(f"integrator '{self.integrator}' with joint_model 'elastic': "
-                              "expected 'euler' (the joint springs, up to ~2000 rad/s, are "
-                              "integrated implicitly)", field=f"{self.name}.integrator")
+                              "expected 'euler' (the joint springs, ~2000 rad/s nominal and "
+                              "~2800 rad/s at the stiff end of their ranges, up to RK4's "
+                              "stability limit at 1 ms, are integrated implicitly)",
+                              field="integrator")
         self.arm = load_arm(spec)
         g = self.g_world if self.gravity else np.zeros(3)
         self.dyn = ArmDynamics(self.arm, gravity=g, damping=self.damping)
@@ -239,7 +270,7 @@ class IiwaArm(Unit):
         if np.any(q0 < self.arm.q_min) or np.any(q0 > self.arm.q_max):
             raise ConfigError(f"q0 = {np.round(q0, 4).tolist()} rad is outside the joint "
                               f"limits +/-{np.round(self.arm.q_max, 4).tolist()} rad",
-                              field=f"{self.name}.q0")
+                              field="q0")
         self.servo = (JointServo.from_bandwidth(self.arm, q0, self.servo_omega,
                                                 self.servo_zeta, self.servo_gravity_ff)
                       if mode == "position" and not self._elastic else None)
@@ -255,7 +286,7 @@ class IiwaArm(Unit):
                 self.joints = ElasticJoints.from_spec(self.arm, q0, drives,
                                                       bool(self.servo_gravity_ff))
             except JointParameterError as exc:
-                raise ConfigError(str(exc), field=f"{self.name}.{exc.field}") from None
+                raise ConfigError(str(exc), field=exc.field) from None
         self._position = mode == "position"
         self._w_at_sensor = self.wrench_point == "sensor"
         # sensor origin from the tool origin, along the tool's z [m] (negative: behind)
@@ -397,17 +428,19 @@ class IiwaArm(Unit):
         return True
 
     def kernel_step(self, x):
-        """The step of :meth:`_step_fast` over ``x`` (:func:`.kernels.arm_unit_kernel`),
-        for the configurations ``_step_fast`` serves (semi-implicit Euler, one substep, no
+        """The step of :meth:`_step_fast` (:func:`.kernels.arm_unit_kernel`) or, for
+        elastic joints, of :meth:`_step_fast_elastic` (:func:`.kernels.arm_elastic_kernel`)
+        over ``x``, for the configurations they serve (semi-implicit Euler, one substep, no
         tool acceleration or energy).
 
         Pinocchio's calls, through its Python bindings, are the hook after each step
         (``finish``): the tool Jacobian at the new q, then gravity, crba and
         nonLinearEffects at the new (q, dq) for the next step -- the calls ``_step_fast``
-        makes, in the same order on the same ``Data``. The kernels read Pinocchio's
-        results in place (``data.M``, ``data.nle``, ``data.g`` and the tool placement
-        ``data.oMf``, which keep their memory); the outputs are packed by the compiled
-        continuation :func:`.kernels.arm_unit_outputs`."""
+        and ``_step_fast_elastic`` make, in the same order on the same ``Data``. The
+        kernels read Pinocchio's results in place (``data.M``, ``data.nle``, ``data.g`` and
+        the tool placement ``data.oMf``, which keep their memory); the outputs (with theta
+        and tau_J) are packed by the compiled continuation
+        :func:`.kernels.arm_unit_outputs`."""
         if not self._fast:
             return None
         dyn = self.dyn
@@ -523,15 +556,12 @@ class IiwaArm(Unit):
         v[self._i_sat] = self._saturated
         v[self._i_stop] = self._at_stop
         i = self._i_th
-        if self._elastic:
-            v[i:i + 7] = self._theta.tolist()
-            v[i + 7:i + 14] = self._tau_J.tolist()
-        else:
-            v[i:i + 7] = q.tolist()
-            v[i + 7:i + 14] = self._tau.tolist()
+        th, tj = (self._theta, self._tau_J) if self._elastic else (q, self._tau)
+        v[i:i + 7] = th.tolist()
+        v[i + 7:i + 14] = tj.tolist()
         if self.compute_energy:
-            ke, pe = (self.dyn.energy(q, dq, self._theta, self._dtheta) if self._elastic
-                      else self.dyn.energy(q, dq))
+            # rigid joints: theta, dtheta are None, the springs' and motors' terms left out
+            ke, pe = self.dyn.energy(q, dq, self._theta, self._dtheta)
             self.energy_kinetic = ke
             self.energy_potential = pe
 
@@ -636,7 +666,7 @@ class FTSensor(Unit):
         self._params = params
         if self.input_kind not in ("contact", "transmitted"):
             raise ConfigError(f"input_kind '{self.input_kind}': expected 'contact' or "
-                              "'transmitted'", field=f"{self.name}.input_kind")
+                              "'transmitted'", field="input_kind")
 
     def initialize(self, t0):
         self._model = FTSensorModel(self._params, np.random.default_rng(self.seed),

@@ -148,7 +148,7 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
 
     grid = [lo] + [lo + (hi - lo) / 2.0 ** k for k in range(levels, -1, -1)]
     rs = [ratio(x) for x in grid]
-    crossings: list[tuple[float, int, float]] = []  # (x, direction, |r - target|)
+    crossings: list[tuple[float, int]] = []  # (x, direction)
     for (a, ra), (b, rb) in zip(zip(grid, rs), zip(grid[1:], rs[1:])):
         fa, fb = ra - target, rb - target
         if not (math.isfinite(fa) and math.isfinite(fb)) or fa * fb > 0.0 or fa == fb:
@@ -156,7 +156,7 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
         a, fa, b, fb = _bisect(lambda x: ratio(x) - target, a, fa, b, fb, x_tol)
         x = a if abs(fa) <= abs(fb) else b
         if not any(c[0] == x for c in crossings):
-            crossings.append((x, 1 if rb > ra else -1, abs(ratio(x) - target)))
+            crossings.append((x, 1 if rb > ra else -1))
     preferred = [c for c in crossings if c[1] == prefer]
     if crossings:
         value = max(c[0] for c in (preferred or crossings))
@@ -194,5 +194,5 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
         (b_lo, c_lo), (b_hi, c_hi) = (value, False), (value, False)
     return Calibration(parameter, float(value), ratio(value), float(target), float(tolerance),
                        float(lo), float(hi), x_tol,
-                       tuple((float(x), d) for x, d, _ in sorted(crossings)),
+                       tuple((float(x), d) for x, d in sorted(crossings)),
                        (float(b_lo), float(b_hi)), (bool(c_lo), bool(c_hi)), tuple(order))

@@ -58,10 +58,10 @@ class LoopMarginsUnit(Unit):
     def setup(self, parameters):
         super().setup(parameters)
         if self.axis not in (0, 1, 2):
-            raise ConfigError(f"axis = {self.axis}: expected 0, 1 or 2", field=f"{self.name}.axis")
+            raise ConfigError(f"axis = {self.axis}: expected 0, 1 or 2", field="axis")
         if not 0 < self.k_c_min < self.k_c_max or self.n_points < 2:
             raise ConfigError("expected 0 < k_c_min < k_c_max and n_points >= 2",
-                              field=f"{self.name}.k_c_min")
+                              field="k_c_min")
 
     def initialize(self, t0):
         lm = model_from_arm(self.K, axis=self.axis, omega_s=self.omega_s, zeta_s=self.zeta_s,

@@ -86,12 +86,12 @@ class DockingMonitor(Unit):
         n = int(round(self.window * self.rate))
         if n < 1:
             raise ConfigError(f"window = {self.window} s is shorter than one sample at "
-                              f"{self.rate} Hz", field=f"{self.name}.window")
+                              f"{self.rate} Hz", field="window")
         self._n = n
         for name in ("seat_tol", "lateral_tol", "settle_time"):
             if not getattr(self, name) >= 0.0:
                 raise ConfigError(f"expected a non-negative number, got {getattr(self, name)}",
-                                  field=f"{self.name}.{name}")
+                                  field=name)
         # the settle time in samples; a zero settle time still needs the one sample that
         # meets the tolerances
         self._n_settle = max(1, int(round(self.settle_time * self.rate)))

@@ -36,7 +36,7 @@ import pinocchio as pin
 
 from ..arm.iiwa14_data import ArmSpec
 from ..arm.kernels import quat_wxyz_of
-from ..arm.model import load_arm, rotation_from_quat_wxyz
+from ..arm.model import load_arm, orientation_error, rotation_from_quat_wxyz
 from ..arm.units import DEFAULT_Q0, JOINTS, QUAT, WRENCH, XYZ
 from ..cosim.compiled import KernelStep, stable_view
 from ..cosim.registry import register_unit
@@ -54,6 +54,15 @@ __all__ = ["PositionController", "CompliantController", "ImpedanceController",
            "DockingMonitor", "LoopMarginsUnit"]
 
 log = logging.getLogger(__name__)
+
+#: With T1 = 0 (no transfer) the tool must start this close to the plan's stand-off pose,
+#: [m] and [rad]. Far looser than the IK's tolerance (1e-7 m, 1e-6 rad, ``setup``): q0
+#: needs to be that pose's IK solution only to a few decimals (q0 rounded to 1e-4 rad
+#: moves the rig's tool by < 0.1 mm), while a q0 of another pose fails; 1 mm is half the
+#: rig's 2 mm stand-off clearance above the counterpart (``RIG_CLEARANCE`` of
+#: :mod:`oisi_verif.interface.tolerance`), so an accepted start stays clear of it.
+_START_TOL_POS = 1e-3
+_START_TOL_ROT = 1e-3
 
 
 class _DockingController(Unit):
@@ -98,7 +107,7 @@ class _DockingController(Unit):
         try:
             self.arm = load_arm(ArmSpec(mass_set=self.mass_set))
         except ValueError as exc:
-            raise ConfigError(str(exc), field=f"{self.name}.mass_set") from None
+            raise ConfigError(str(exc), field="mass_set") from None
         self.ik = DampedLeastSquaresIK(self.arm, IKParams(damping=self.ik_damping,
                                                           tol_pos=1e-7, tol_rot=1e-6))
         self._quat = np.zeros(4)
@@ -121,8 +130,8 @@ class _DockingController(Unit):
             # no transfer: the plan starts at the stand-off pose, so the arm must start there
             pl = self.plan
             dp = float(np.linalg.norm(oMf.translation - pl.p_standoff))
-            dr = float(np.linalg.norm(pin.log3(pl.R_dock @ oMf.rotation.T)))
-            if dp > 1e-3 or dr > 1e-3:
+            dr = float(np.linalg.norm(orientation_error(pl.R_dock, oMf.rotation)))
+            if dp > _START_TOL_POS or dr > _START_TOL_ROT:
                 raise ConfigError(
                     f"T1 = 0 (no transfer) but q0 puts the tool {dp * 1e3:.2f} mm and "
                     f"{math.degrees(dr):.2f} deg from the plan's stand-off pose: give T1 > 0, "

@@ -40,8 +40,9 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 import yaml
 
@@ -139,17 +140,18 @@ def _merged(base: Any, child: Any) -> Any:
     return out
 
 
-def scenario_files(path: str | Path) -> list[Path]:
-    """The scenario file and the files it extends, in order (resolved paths)."""
-    chain: list[Path] = []
+def _walk_extends(path: str | Path, parse: Callable[[Path], Any]) -> list[tuple[Path, Any]]:
+    """The scenario file and the files it extends, in order: (resolved path, content as
+    ``parse`` returns it), each file parsed once."""
+    chain: list[tuple[Path, Any]] = []
     p = Path(path).resolve()
     while True:
-        if p in chain:
+        if any(p == c for c, _ in chain):
             raise ConfigError("'extends' makes a cycle: "
-                              + " -> ".join(str(c) for c in chain + [p]), source=str(path),
-                              field="extends")
-        chain.append(p)
-        raw = load_yaml(p)
+                              + " -> ".join(str(c) for c, _ in chain) + f" -> {p}",
+                              source=str(path), field="extends")
+        raw = parse(p)
+        chain.append((p, raw))
         ext = raw.get("extends") if isinstance(raw, dict) else None
         if ext is None:
             return chain
@@ -159,18 +161,36 @@ def scenario_files(path: str | Path) -> list[Path]:
         p = (p.parent / ext).resolve()
         if not p.exists():
             raise ConfigError(f"'{ext}': no such scenario file (relative to the file)",
-                              source=str(chain[-1]), field="extends")
+                              source=str(chain[-1][0]), field="extends")
+
+
+@lru_cache(maxsize=256)
+def _extends_of(path: Path, mtime_ns: int, size: int) -> dict:
+    """``{"extends": value}`` of one version of a file (parsed once per version)."""
+    raw = load_yaml(path)
+    return {"extends": raw.get("extends")} if isinstance(raw, dict) else {}
+
+
+def scenario_files(path: str | Path) -> list[Path]:
+    """The scenario file and the files it extends, in order (resolved paths). Each file
+    version is parsed once per process (keyed by its modification time and size): the
+    chain is looked up for every campaign task's digest."""
+    def extends(p: Path) -> Any:
+        try:
+            st = p.stat()
+        except OSError:
+            return load_yaml(p)            # its error names the file
+        return _extends_of(p, st.st_mtime_ns, st.st_size)
+    return [p for p, _ in _walk_extends(path, extends)]
 
 
 def _load_raw(p: Path) -> Any:
-    """A file's content with its ``extends`` chain merged in."""
-    raw = load_yaml(p)
-    if not isinstance(raw, dict) or raw.get("extends") is None:
-        return raw
-    files = scenario_files(p)
+    """A file's content with its ``extends`` chain merged in (each file parsed once)."""
+    chain = _walk_extends(p, load_yaml)
+    if len(chain) == 1:
+        return chain[0][1]
     merged: Any = {}
-    for f in reversed(files):
-        data = load_yaml(f)
+    for f, data in reversed(chain):
         if not isinstance(data, dict):
             raise ConfigError("expected a mapping at the top level", source=str(f))
         data = {k: v for k, v in data.items() if k != "extends"}

@@ -99,24 +99,20 @@ def _check_plot_path(path: str) -> None:
 def rig_description(p) -> dict[str, Any]:
     """The rig's parameters a tolerance result rests on: the scenario file, the arm's joint
     model, the approach, the mount (F/T sensor) and the chassis (values after overrides)."""
-    from ..cosim.scenario import load_scenario
-    from .tolerance import rig_scenario_path
+    from .tolerance import rig_scenario, rig_scenario_path
 
     path = rig_scenario_path(p)
-    units = load_scenario(path).raw["system"]["units"]
+    units = rig_scenario(p).raw["system"]["units"]
     par = {n: dict(u.get("parameters") or {}) for n, u in units.items()}
     for k, v in p.rig.items():
         u, _, name = k.partition(".")
         par.setdefault(u, {})[name] = v
     for k, v in p.contact.items():
         par.setdefault("contact", {})[k] = v
-    from .chassis import ChassisParams
     from .units import ContactUnit
     cu = ContactUnit("contact")
     cu.setup({"counterpart": p.variant, **par.get("contact", {})})
-    ch = ChassisParams(mass=cu.chassis_mass, inertia=cu.chassis_inertia, size=cu.chassis_size,
-                       lever=cu.chassis_lever, mu_s=cu.chassis_mu_s, mu_k=cu.chassis_mu_k,
-                       rolling_resistance=cu.chassis_rr, g=cu.chassis_g)
+    ch = cu.model.chassis or cu.chassis_params()
     arm, ctrl = par.get("arm", {}), par.get("ctrl", {})
     return {
         "scenario": str(path),
@@ -282,10 +278,9 @@ def cmd_tolerance(args) -> int:
 
     rig_units = None
     if args.model == "rig":
-        from ..cosim.scenario import load_scenario
-        from .tolerance import TrialParams, rig_scenario_path
-        path = rig_scenario_path(TrialParams(rig_scenario=args.scenario))
-        rig_units = set(load_scenario(path).raw["system"]["units"])
+        from .tolerance import TrialParams, rig_scenario
+        rig_units = set(rig_scenario(TrialParams(rig_scenario=args.scenario))
+                        .raw["system"]["units"])
     design_mm, contact, rig = _split_sets(args.set, rig_units)
     if args.plot:
         _check_plot_path(args.plot)

@@ -4,8 +4,10 @@ Physics (all SI):
 
 - **bodies**: the active interface is one rigid body (6 DoF; mass, inertia and centre of
   mass from :class:`BodyParams`); the counterpart (passive ring or lightweight plate) is
-  fixed and its frame is the world frame. The active ring frame ``A`` is the ring frame
-  of :mod:`.geometry` (origin at the ring base centre, z out of the face).
+  either fixed, its frame C then being the model's world W0 (the rig frame), or rides on
+  a planar chassis (:mod:`.chassis`: 3 DoF, floor friction, stick or slip) and C moves
+  in W0. The active ring frame ``A`` is the ring frame of :mod:`.geometry` (origin at the
+  ring base centre, z out of the face).
 - **contacts from the geometry, both directions**: sample points on the convex features of
   each side (guide-surface vertices, lobe ridges, anti-torsional top edges, rims;
   :meth:`GuideRing.crest_edges`) are tested against the *solid* of the other side. A solid
@@ -23,16 +25,18 @@ Physics (all SI):
 - **mount**: a 6-DoF spring-damper between the mount pose (the arm flange) and the
   sensor frame of the active interface, stiffness/damping diagonal in the mount frame
   (lateral, axial, tilt, yaw), plus an optional applied wrench.
-- **integration**: linearly implicit Euler on the Newton-Euler equations with the contact
-  stiffness, contact damping, friction (as a velocity-dependent damper with lagged
-  coefficient) and mount stiffness in the implicit matrix, ``substep`` [s] internal step;
+- **integration**: a linearly implicit theta-method on the Newton-Euler equations with the
+  contact stiffness (taken at ``theta`` of the substep), contact damping, friction (as a
+  velocity-dependent damper with lagged coefficient) and the mount stiffness (fully
+  implicit) in the implicit matrix (:func:`~.contact_dynamics._implicit_step`);
+  ``substep`` [s] is the longest internal step, which the event control shortens;
   rotation by the exponential map. The mount pose moves within a step with its twist.
   A cheap envelope test (no atan2) skips points that cannot touch; in free flight the
   rest of a step is taken at once; a body at rest under a static mount sleeps.
 
-Profiling (``benchmarks/docking_trial.py``) showed the contact queries and the 6x6
-assembly dominate (some 4000 substeps x 380 sample points per 2 s trial), so the kernels
-are compiled with numba (``cache=True``, compiled once per machine into ``__pycache__``).
+Profiling (``benchmarks/docking_trial.py``) showed the contact queries and the implicit
+matrix assembly (6 x 6; 9 x 9 with the chassis) dominate (some 4000 substeps x 380
+sample points per 2 s trial), so the kernels are compiled with numba (``cache=True``, compiled once per machine into ``__pycache__``).
 """
 
 from __future__ import annotations
@@ -42,16 +46,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..rotations import quat_of, quat_rot, rot_rotvec, rotvec_rot
+from ..rotations import quat_of, quat_rot
 from .chassis import ChassisParams
 from . import contact_queries as cq
 from .contact_dynamics import step_model
-from .contact_layout import LAW, O, P, Q, S
+from .contact_layout import LAW, M, O, P, Q, S
 from .design import ACTIVE, TABLE_III, GuideRingDesign
-from .geometry import GuideRing, LightweightPlate
+from .geometry import GuideRing, LightweightPlate, rot_z
 
 __all__ = ["ContactParams", "BodyParams", "MountParams", "ContactModel", "quat_to_rot",
-           "rot_to_quat", "rotvec_to_rot", "rot_to_rotvec"]
+           "rot_to_quat"]
 
 
 def quat_to_rot(qw, qx, qy, qz) -> np.ndarray:
@@ -67,18 +71,6 @@ def rot_to_quat(R: np.ndarray) -> np.ndarray:
     q = np.empty(4)
     quat_of(np.ascontiguousarray(R, dtype=float), q)
     return q
-
-
-def rotvec_to_rot(w) -> np.ndarray:
-    out = np.empty((3, 3))
-    rotvec_rot(float(w[0]), float(w[1]), float(w[2]), out)
-    return out
-
-
-def rot_to_rotvec(R: np.ndarray) -> np.ndarray:
-    out = np.empty(3)
-    rot_rotvec(np.ascontiguousarray(R, dtype=float), out)
-    return out
 
 
 @dataclass(frozen=True)
@@ -111,16 +103,50 @@ class ContactParams:
 
     **Time.** substep [s]: longest internal step. sleep_v [m/s], sleep_w [rad/s],
     sleep_time [s]: rest detection (0 disables sleeping). Event control
-    (:func:`~.contact_dynamics._substep_limit`): touch_force [N] -- a new contact starts
-    with at most this force (0.3 N; 0 turns the first-touch and compression control off);
-    impact_fraction [-] -- a contact deepens by at most this fraction of its depth per
-    substep; resolve [-] -- omega h of every contact in an impact (normal speed above
-    v_impact [m/s]) stays below this (0.05: implicit Euler then takes < 8 % of an impact's
-    energy; 0 turns it off); growth [-] -- a substep is at most this many times the last
-    one the control asked for (0: no limit); min_substep_fraction [-] -- no substep is
-    shorter than this fraction of ``substep``. theta [-]: the stiffness forces of the
-    implicit step are taken at x + theta (x_new - x) (1: linearly implicit Euler; 1/2
-    halves its numerical damping and stays L-stable, :func:`~.contact_dynamics._implicit_step`).
+    (:func:`~.contact_dynamics._touch_limit`, :func:`~.contact_dynamics._contact_limit`);
+    its parameters are assumed (numerical-method parameters), each with a range and the
+    reason for its value:
+
+    touch_force [N] -- a new contact starts with at most this force (0 turns the
+    first-touch and compression control off). 0.3 N, range 0.1-1 N: small against the
+    forces the trials resolve (first-touch impact peaks of 7-12 N, docs/arm-and-control.md;
+    seat forces of hundreds of N), about 4 % of the smallest; a lower one cuts more
+    substeps (the whole control costs some 45 % of a 2 s trial's time,
+    benchmarks/RESULTS.md). The touch depth is then 0.26 um for a vertex, 13 nm for a
+    3 mm edge sample. A contact that starts deep gains energy: a flat drop at a 1 ms step whose contacts started 15 um deep (points the
+    prediction missed) rebounded with e = 1.47 (docs/interface-geometry.md).
+
+    impact_fraction [-] -- a contact deepens by at most this fraction of max(depth, touch
+    depth) per substep. 0.5, range 0.25-1: the force K d^n then grows by at most
+    1.5^1.5 = 1.8 (vertex) or 1.5 (line law) per substep, so an impact's force rise spans
+    several substeps; lower costs substeps on every contact that closes.
+
+    resolve [-] -- omega h of every contact in an impact stays below this (0 turns it off).
+    0.05: the step keeps about exp(-pi theta omega h / 2) of an impact's rebound speed,
+    3.9 % low at the default theta = 1/2 (7.5 % of the rebound energy), 7.6 % low at
+    theta = 1 (14.5 % of the energy).
+
+    v_impact [m/s] -- normal speed above which a contact is in an impact (rule of
+    ``resolve``). 1e-3 m/s, range 1e-4 - 1e-2: 1/30 of the 30 mm/s approach, so the trials'
+    impacts are resolved; below it the Hunt-Crossley damping c_hc d' is under 1 % of the
+    force, so the integrator's damping barely matters, and resting or slowly sliding
+    contacts (one edge sample of the line law on the 1 kg body: omega of about 5e3 rad/s)
+    do not hold the substep near 10 us.
+
+    growth [-] -- a substep is at most this many times the last one the control asked for
+    (0: no limit). 2, range 1.5-5 (the usual growth cap of step-size controllers): the
+    predictions use the current twist and acceleration, valid over a step of about the
+    last one's length; doubling brings the substep back from its floor to nominal in 6
+    substeps.
+
+    min_substep_fraction [-] -- no substep is shorter than this fraction of ``substep``.
+    1/64, range 1/128-1/16: 7.8 us at the default 0.5 ms, below the ~10 us one edge
+    sample's impact asks for, and a floor on the cost (at most 64 substeps per nominal
+    one) where several stiff contacts would ask for less.
+
+    theta [-]: the stiffness forces of the implicit step are taken at x + theta
+    (x_new - x) (1: linearly implicit Euler; 1/2 halves its numerical damping and stays
+    L-stable, :func:`~.contact_dynamics._implicit_step`).
     """
 
     K: float = 2.3e9
@@ -203,7 +229,8 @@ class ContactModel:
     """State and parameters of one active interface against one counterpart.
 
     ``counterpart`` is ``"passive"`` (guide ring) or ``"lightweight"`` (plate). The model's
-    world is the rig frame W0: the counterpart frame at its initial pose. ``chassis``: the
+    world is the rig frame W0: the counterpart frame at its nominal placement (chassis pose
+    (0, 0, 0), :meth:`set_chassis_pose`). ``chassis``: the
     counterpart rides on a moving chassis (:mod:`.chassis`), C then moves in W0; None: it
     is fixed (C = W0). Poses are of the active *ring frame* A unless named ``sensor``;
     the seated pose and ``relative_pose`` are in C.
@@ -246,11 +273,10 @@ class ContactModel:
             self.gc = cq.plate_vector(self.plate, cp.d_cut, cp.edge_radius)
             self.pts_c = np.ascontiguousarray(self.plate.contact_points(cp.edge_spacing,
                                                                         cp.rim_spacing))
+            self.len_c = np.asarray(self.plate.crest_lengths(cp.edge_spacing, cp.rim_spacing),
+                                    dtype=float)
             self.seat_R, self.seat_p = self.plate.seated_transform()
             top_c = 0.0
-        if self.counterpart != "passive":
-            self.len_c = _plate_lengths(self.plate, self.pts_c, cp.edge_spacing,
-                                        cp.rim_spacing)
         self.law_a = self._laws(self.len_a)
         self.law_c = self._laws(self.len_c)
         b, mp = self.body, self.mount
@@ -290,8 +316,8 @@ class ContactModel:
         self.s = np.zeros(S.SIZE)
         self.q = np.zeros(Q.SIZE)
         self.q[Q.STUCK] = 1.0
-        self.mvec = np.zeros(24)
-        self._m_last = np.full(24, np.nan)
+        self.mvec = np.zeros(M.SIZE)
+        self._m_last = np.full(M.SIZE, np.nan)
         self._fl = np.zeros(5)               # time at rest [s], sleeping, last force
         self._sleep = np.array([cp.sleep_time, cp.sleep_v, cp.sleep_w])
         self.out = np.zeros(O.SIZE)
@@ -348,9 +374,6 @@ class ContactModel:
         """Sensor-frame pose for a ring-frame pose (same axes, point offset)."""
         return R, x_A + R @ self.body.sensor
 
-    def ring_pose_of_sensor(self, R: np.ndarray, x_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return R, x_s - R @ self.body.sensor
-
     def set_pose(self, R: np.ndarray, x_A: np.ndarray, v=(0.0, 0.0, 0.0), w=(0.0, 0.0, 0.0)) -> None:
         """Place the active ring frame at (R, x_A) with COM velocity v and angular velocity w."""
         self.s[S.COM:S.COM + 3] = x_A + R @ self.body.com
@@ -382,8 +405,7 @@ class ContactModel:
         """(dp, dR): ring-frame displacement from the seated pose and rotation
         ``dR = R R_seat^T``, both in the counterpart's current frame C."""
         tc, yaw = self.counterpart_pose()
-        c, s = math.cos(yaw), math.sin(yaw)
-        Rc = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        Rc = rot_z(yaw)
         R = Rc.T @ self.R
         return Rc.T @ (self.x_A - tc) - self.seat_p, R @ self.seat_R.T
 
@@ -398,11 +420,11 @@ class ContactModel:
     def set_mount(self, R_m: np.ndarray, x_m: np.ndarray, v_m=(0.0, 0.0, 0.0),
                   w_m=(0.0, 0.0, 0.0), wrench=(0.0,) * 6) -> None:
         """Mount (flange) pose = target pose of the sensor frame, its twist, applied wrench."""
-        self.mvec[0:3] = x_m
-        self.mvec[3:12] = np.asarray(R_m, dtype=float).ravel()
-        self.mvec[12:15] = v_m
-        self.mvec[15:18] = w_m
-        self.mvec[18:24] = wrench
+        self.mvec[M.X:M.X + 3] = x_m
+        self.mvec[M.R:M.R + 9] = np.asarray(R_m, dtype=float).ravel()
+        self.mvec[M.V:M.V + 3] = v_m
+        self.mvec[M.W:M.W + 3] = w_m
+        self.mvec[M.WRENCH:M.WRENCH + 6] = wrench
 
     def advance(self, h: float) -> None:
         """Advance by ``h`` [s] in substeps no longer than ``contact.substep``
@@ -451,18 +473,3 @@ class ContactModel:
         """Wrench of the active interface on the mount (world axes, about the mount point)."""
         return self.out[O.MOUNT_WRENCH:O.MOUNT_WRENCH + 6].copy()
 
-
-def _plate_lengths(plate: LightweightPlate, pts: np.ndarray, spacing: float,
-                   rim_spacing: float) -> np.ndarray:
-    """Edge length per plate sample [m]: from the plate's own ``crest_lengths`` when it
-    has one, else every crest entry taken as a closed loop (circular rims)."""
-    if hasattr(plate, "crest_lengths"):
-        return np.asarray(plate.crest_lengths(spacing, rim_spacing), dtype=float)
-    out = []
-    for loop in plate.crest_edges(spacing, rim_spacing).values():
-        seg = np.linalg.norm(np.roll(loop, -1, axis=0) - loop, axis=1)
-        out.append(0.5 * (seg + np.roll(seg, 1)))
-    w = np.concatenate(out)
-    if len(w) != len(pts):
-        raise AssertionError("plate crest samples and lengths disagree")
-    return w

@@ -24,8 +24,9 @@ moves in W0 with the chassis when there is one):
 5. **chassis floor friction** (:mod:`.chassis`): stick (chassis fixed, 6 unknowns; the
    holding wrench checked against the static limit surface) or slip (9 unknowns, the
    kinetic friction wrench opposing the sliding twist);
-6. **linearly implicit step** (:func:`_implicit_step`): (M - h D - theta h^2 K) dnu =
-   h (F + theta h (K nu + f_m)), then x += h nu (exponential map for rotations).
+6. **linearly implicit step** (:func:`_implicit_step`): (M - h D - h^2 (theta K + K_m))
+   dnu = h (F + h (theta K nu + K_m nu + f_k)) with the mount K_m fully implicit, then
+   x += h nu (exponential map for rotations).
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from ..linalg import cholesky, cholesky_solve
 from ..rotations import rot_rotvec as _log_so3
 from ..rotations import rotvec_rot as _rodrigues
 from .chassis import breakaway_wrench, friction_wrench, inside, limit_axes
-from .contact_layout import LAW, RES, O, P, Q, S
+from .contact_layout import LAW, RES, M, O, P, Q, S
 from .contact_queries import BB_SIZE, _clear, _envelope, _query, ring_query
 
 __all__ = ["advance", "step_model", "summarize", "arrays_equal"]
@@ -48,8 +49,13 @@ __all__ = ["advance", "step_model", "summarize", "arrays_equal"]
 NDOF = 9
 #: scratch of :func:`advance` besides the 4 (na + nc) point arrays: K, D, A, Km (9 x 9),
 #: F, fk, rhs, dnu, nu, Jn (9), Jv (3 x 9), W (7 x 3 x 3), R, Rc, Rrel, Iw (3 x 3), the
-#: query scratch (8 + 24 + 8 + 24 + BB_SIZE) and 72 scalars (tc .. wec)
-WS_FIXED = 4 * NDOF * NDOF + 6 * NDOF + 3 * NDOF + 63 + 36 + 64 + BB_SIZE + 72
+#: query scratch (8 + 24 + 8 + 24 + BB_SIZE) and 70 scalars (tc .. wec)
+WS_FIXED = 4 * NDOF * NDOF + 6 * NDOF + 3 * NDOF + 63 + 36 + 64 + BB_SIZE + 70
+#: free flight: the rest of an interval is taken as one step only when it is at most this
+#: long [s] (assumed: 40 nominal substeps; the speed bound ``vb`` of the broad phase holds
+#: the twist and the last acceleration, which a changing mount force outdates over longer
+#: intervals, so a longer free flight is still taken in substeps)
+FREE_FLIGHT_MAX = 0.02
 
 
 # ------------------------------------------------------------------ small pieces
@@ -208,7 +214,7 @@ def _contact_limit(k, dep, cm, cpt, claw, c, v, w, ve, we, R, p, h):
     normal at the point, 1 / m_n = 1/m + (r x n)^T I^-1 (r x n). The implicit step keeps
     a fraction (1 + theta (omega h)^2)^(-1/2) of an oscillation's amplitude per step, so
     over an impact's half period about exp(-pi theta omega h / 2) of its rebound speed
-    (theta = 1/2, omega h = 0.05: 2 % low); resolving the contact's own period makes the
+    (theta = 1/2, omega h = 0.05: 3.9 % low); resolving the contact's own period makes the
     restitution of an impact the Hunt-Crossley law's, not the integrator's."""
     eta, resolve, v_imp, chc = p[P.IMPACT_FRACTION], p[P.RESOLVE], p[P.V_IMPACT], p[P.C_HC]
     touch = p[P.TOUCH_FORCE] > 0.0
@@ -307,7 +313,7 @@ def _touch_limit(kind, R, c, ve, we, pts_c, law_a, law_c, ga, gc, XA, YA, ZA, FA
 
 
 @njit(cache=True)
-def _expected_twist(s, s_q, p, F, Iw, Rc, hc, vrel, wrel, vw, ww, ve, we, vec, wec):
+def _expected_twist(p, F, Iw, Rc, hc, vrel, wrel, vw, ww, ve, we, vec, wec):
     """The relative twist in W0 (``vw``, ``ww``) and its mean over a substep ``hc`` expected
     from the current acceleration M^-1 F (explicit, the chassis' acceleration neglected)
     in W0 (``ve``, ``we``) and in C (``vec``, ``wec``)."""
@@ -461,12 +467,14 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
     wrench on the active (force and torque about the sensor point, W0) to ``mw``.
     ``W``, ``ev``: scratch (7 3 x 3 blocks, 3)."""
     Rinc, Rm, Kt, Dt, Kr, Dr, Sx = W[0], W[1], W[2], W[3], W[4], W[5], W[6]
-    _rodrigues(m[15] * tau, m[16] * tau, m[17] * tau, Rinc)
+    _rodrigues(m[M.W] * tau, m[M.W + 1] * tau, m[M.W + 2] * tau, Rinc)
     for i in range(3):
         for j in range(3):
-            Rm[i, j] = (Rinc[i, 0] * m[3 + j] + Rinc[i, 1] * m[6 + j]
-                        + Rinc[i, 2] * m[9 + j])
-    xm0, xm1, xm2 = m[0] + m[12] * tau, m[1] + m[13] * tau, m[2] + m[14] * tau
+            Rm[i, j] = (Rinc[i, 0] * m[M.R + j] + Rinc[i, 1] * m[M.R + 3 + j]
+                        + Rinc[i, 2] * m[M.R + 6 + j])
+    xm0 = m[M.X] + m[M.V] * tau
+    xm1 = m[M.X + 1] + m[M.V + 1] * tau
+    xm2 = m[M.X + 2] + m[M.V + 2] * tau
     sl0 = p[P.SENSOR] - p[P.COM]
     sl1 = p[P.SENSOR + 1] - p[P.COM + 1]
     sl2 = p[P.SENSOR + 2] - p[P.COM + 2]
@@ -481,7 +489,7 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
     e0 = xm0 - (s[S.COM] + rs0)
     e1 = xm1 - (s[S.COM + 1] + rs1)
     e2 = xm2 - (s[S.COM + 2] + rs2)
-    de0, de1, de2 = m[12] - vs0, m[13] - vs1, m[14] - vs2
+    de0, de1, de2 = m[M.V] - vs0, m[M.V + 1] - vs1, m[M.V + 2] - vs2
     kl, ka, kt, ky = p[P.K_LAT], p[P.K_AX], p[P.K_TILT], p[P.K_YAW]
     cl, ca, ct, cy = p[P.C_LAT], p[P.C_AX], p[P.C_TILT], p[P.C_YAW]
     for i in range(3):
@@ -501,30 +509,30 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
         for j in range(3):
             tmp[i, j] = Rm[i, 0] * R[j, 0] + Rm[i, 1] * R[j, 1] + Rm[i, 2] * R[j, 2]
     _log_so3(tmp, ev)
-    dw0, dw1, dw2 = m[15] - w0, m[16] - w1, m[17] - w2
+    dw0, dw1, dw2 = m[M.W] - w0, m[M.W + 1] - w1, m[M.W + 2] - w2
     tm0 = Kr[0, 0] * ev[0] + Kr[0, 1] * ev[1] + Kr[0, 2] * ev[2] + Dr[0, 0] * dw0 + Dr[0, 1] * dw1 + Dr[0, 2] * dw2
     tm1 = Kr[1, 0] * ev[0] + Kr[1, 1] * ev[1] + Kr[1, 2] * ev[2] + Dr[1, 0] * dw0 + Dr[1, 1] * dw1 + Dr[1, 2] * dw2
     tm2 = Kr[2, 0] * ev[0] + Kr[2, 1] * ev[1] + Kr[2, 2] * ev[2] + Dr[2, 0] * dw0 + Dr[2, 1] * dw1 + Dr[2, 2] * dw2
     mw[0], mw[1], mw[2], mw[3], mw[4], mw[5] = fm0, fm1, fm2, tm0, tm1, tm2
     mass = p[P.MASS]
-    fa0, fa1, fa2 = m[18], m[19], m[20]
+    fa0, fa1, fa2 = m[M.WRENCH], m[M.WRENCH + 1], m[M.WRENCH + 2]
     F[0] += fm0 + fa0 + mass * p[P.GRAVITY]
     F[1] += fm1 + fa1 + mass * p[P.GRAVITY + 1]
     F[2] += fm2 + fa2 + mass * p[P.GRAVITY + 2]
     gx, gy, gz = fm0 + fa0, fm1 + fa1, fm2 + fa2
-    F[3] += tm0 + m[21] + rs1 * gz - rs2 * gy
-    F[4] += tm1 + m[22] + rs2 * gx - rs0 * gz
-    F[5] += tm2 + m[23] + rs0 * gy - rs1 * gx
+    F[3] += tm0 + m[M.WRENCH + 3] + rs1 * gz - rs2 * gy
+    F[4] += tm1 + m[M.WRENCH + 4] + rs2 * gx - rs0 * gz
+    F[5] += tm2 + m[M.WRENCH + 5] + rs0 * gy - rs1 * gx
     Sx[0, 0], Sx[0, 1], Sx[0, 2] = 0.0, -rs2, rs1
     Sx[1, 0], Sx[1, 1], Sx[1, 2] = rs2, 0.0, -rs0
     Sx[2, 0], Sx[2, 1], Sx[2, 2] = -rs1, rs0, 0.0
     _mount_block(Kt, Kr, Sx, Km, Rinc)
     _mount_block(Dt, Dr, Sx, D, Rinc)
     for i in range(3):
-        fk[i] = Kt[i, 0] * m[12] + Kt[i, 1] * m[13] + Kt[i, 2] * m[14]
+        fk[i] = Kt[i, 0] * m[M.V] + Kt[i, 1] * m[M.V + 1] + Kt[i, 2] * m[M.V + 2]
     for i in range(3):
         fk[3 + i] = (Sx[i, 0] * fk[0] + Sx[i, 1] * fk[1] + Sx[i, 2] * fk[2]
-                     + Kr[i, 0] * m[15] + Kr[i, 1] * m[16] + Kr[i, 2] * m[17])
+                     + Kr[i, 0] * m[M.W] + Kr[i, 1] * m[M.W + 1] + Kr[i, 2] * m[M.W + 2])
 
 
 @njit(cache=True)
@@ -591,7 +599,7 @@ def _implicit_step(nd, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu):
 
 
 @njit(cache=True)
-def _holding_wrench(s_q, h, nu, dnu, F, K, D, out):
+def _holding_wrench(h, nu, dnu, F, K, D, out):
     """Planar wrench the contacts apply to a stuck chassis at the end of the substep
     (W0 axes, chassis COM): F_c + h K_cA nu_A,new + D_cA dnu_A (the chassis rows of the
     linearised contact force, the active's motion over the substep)."""
@@ -608,9 +616,10 @@ def _holding_wrench(s_q, h, nu, dnu, F, K, D, out):
 
 @njit(cache=True)
 def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, axs, axk, fr,
-                     hw, c2):
+                     hw, cp, sp):
     """Stick or slip of the chassis over one substep (:mod:`.chassis`), and the implicit
-    solve. Stuck: solve with the chassis fixed (6 unknowns), then check the holding wrench
+    solve; ``cp``, ``sp``: cos and sin of the chassis yaw (those of :func:`_chassis_frame`).
+    Stuck: solve with the chassis fixed (6 unknowns), then check the holding wrench
     against the static limit surface; inside, the floor supplies it and the chassis stays;
     outside, it breaks away: the kinetic friction opposing the break-away twist joins
     ``F`` and the 9 unknowns are solved. Sliding: the kinetic friction of the current
@@ -619,8 +628,7 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
     Returns the number of unknowns solved (6: the chassis did not move)."""
     limit_axes(p, load, True, axs)
     limit_axes(p, load, False, axk)
-    psi = s_q[Q.PSI]
-    cp, sp = math.cos(psi), math.sin(psi)
+    a0, a1, a2 = axk[0] * axk[0], axk[1] * axk[1], axk[2] * axk[2]
     stuck = s_q[Q.STUCK] != 0.0
     t0x = t0y = t0z = 0.0
     if not stuck:
@@ -630,7 +638,7 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
         stuck = not friction_wrench(axk, t0x, t0y, t0z, fr)
     if stuck:
         _implicit_step(6, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
-        _holding_wrench(s_q, h, nu, dnu, F, K, D, hw)
+        _holding_wrench(h, nu, dnu, F, K, D, hw)
         hx, hy = cp * hw[0] + sp * hw[1], -sp * hw[0] + cp * hw[1]
         if inside(axs, hx, hy, hw[2]):
             s_q[Q.STUCK] = 1.0
@@ -639,20 +647,20 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
             return 6
         breakaway_wrench(axs, axk, hx, hy, hw[2], fr)
         # the break-away twist is the one the friction opposes: t0 ~ -A fr
-        t0x = -fr[0] / (axk[0] * axk[0]) if axk[0] > 0.0 else 0.0
-        t0y = -fr[1] / (axk[1] * axk[1]) if axk[1] > 0.0 else 0.0
-        t0z = -fr[2] / (axk[2] * axk[2]) if axk[2] > 0.0 else 0.0
+        t0x = -fr[0] / a0 if axk[0] > 0.0 else 0.0
+        t0y = -fr[1] / a1 if axk[1] > 0.0 else 0.0
+        t0z = -fr[2] / a2 if axk[2] > 0.0 else 0.0
     s_q[Q.STUCK] = 0.0
-    F[6] += cp * fr[0] - sp * fr[1]
-    F[7] += sp * fr[0] + cp * fr[1]
+    frx, fry = cp * fr[0] - sp * fr[1], sp * fr[0] + cp * fr[1]     # chassis -> W0 axes
+    F[6] += frx
+    F[7] += fry
     F[8] += fr[2]
-    s_q[Q.FRICTION] = cp * fr[0] - sp * fr[1]
-    s_q[Q.FRICTION + 1] = sp * fr[0] + cp * fr[1]
+    s_q[Q.FRICTION] = frx
+    s_q[Q.FRICTION + 1] = fry
     s_q[Q.FRICTION + 2] = fr[2]
     _implicit_step(NDOF, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
     vx, vy = nu[6] + dnu[6], nu[7] + dnu[7]
     t1x, t1y, t1z = cp * vx + sp * vy, -sp * vx + cp * vy, nu[8] + dnu[8]
-    a0, a1, a2 = axk[0] * axk[0], axk[1] * axk[1], axk[2] * axk[2]
     if a0 * t0x * t1x + a1 * t0y * t1y + a2 * t0z * t1z <= 0.0:
         dnu[6], dnu[7], dnu[8] = -nu[6], -nu[7], -nu[8]
         s_q[Q.STUCK] = 1.0
@@ -720,15 +728,14 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
     axk = ws[o_ + 40:o_ + 43]
     fr = ws[o_ + 43:o_ + 46]
     hw = ws[o_ + 46:o_ + 49]
-    c2 = ws[o_ + 49:o_ + 51]
-    ev = ws[o_ + 51:o_ + 54]
-    ve = ws[o_ + 54:o_ + 57]
-    we = ws[o_ + 57:o_ + 60]
-    vw = ws[o_ + 60:o_ + 63]
-    ww = ws[o_ + 63:o_ + 66]
-    vec = ws[o_ + 66:o_ + 69]
-    wec = ws[o_ + 69:o_ + 72]
-    if o_ + 72 != ws.shape[0]:
+    ev = ws[o_ + 49:o_ + 52]
+    ve = ws[o_ + 52:o_ + 55]
+    we = ws[o_ + 55:o_ + 58]
+    vw = ws[o_ + 58:o_ + 61]
+    ww = ws[o_ + 61:o_ + 64]
+    vec = ws[o_ + 64:o_ + 67]
+    wec = ws[o_ + 67:o_ + 70]
+    if o_ + 70 != ws.shape[0]:
         raise AssertionError("contact scratch layout")
     for i in range(6):
         fc[i] = 0.0
@@ -778,7 +785,7 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
             zc += min(Rrel[j, 2] * p[P.BOX_C_LO + j], Rrel[j, 2] * p[P.BOX_C_HI + j])
         lb = min(za - ztop_c, zc - ztop_a)
         free = False
-        if lb > 0.0 and 2.0 * vb * rest < lb and rest <= 0.02:
+        if lb > 0.0 and 2.0 * vb * rest < lb and rest <= FREE_FLIGHT_MAX:
             k = 0
             h = rest
             free = True
@@ -788,7 +795,7 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
                         cm, claw, cd, cn, bn, clr, hc * vb)
             # free flight: every point above the other side's top by more than it can
             # travel in the rest of the interval: take the rest as one step
-            if k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= 0.02:
+            if k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= FREE_FLIGHT_MAX:
                 h = rest
                 free = True
         if chassis and k > 0:
@@ -817,7 +824,7 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
         if free:
             s_q[Q.H_LAST] = 0.0
         else:
-            _expected_twist(s, s_q, p, F, Iw, Rc, hc, vrel, wrel, vw, ww, ve, we, vec, wec)
+            _expected_twist(p, F, Iw, Rc, hc, vrel, wrel, vw, ww, ve, we, vec, wec)
             cw = s[S.COM:S.COM + 3]
             hl = min(_contact_limit(k, dep, cm, cpt, claw, cw, vw, ww, ve, we, R, p, hc),
                      _touch_limit(kind, Rrel, crel, vec, wec, pts_c, law_a, law_c, ga, gc,
@@ -832,8 +839,9 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
         if chassis:
             load = p[P.CH_MASS] * p[P.CH_G] + stats[3]
             s_q[Q.LOAD] = load
+            # Rc from _chassis_frame at the same yaw: (cos, sin) = (Rc[0, 0], Rc[1, 0])
             nd = _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load,
-                                  axs, axk, fr, hw, c2)
+                                  axs, axk, fr, hw, Rc[0, 0], Rc[1, 0])
         else:
             _implicit_step(6, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
         # ---- integration (positions with the new velocities)
@@ -903,8 +911,8 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
     force [N]. Returns 1 when asleep, 0 after a step, -1 when the state is not finite (the
     caller discards the step)."""
     static = True
-    for i in range(12, 18):
-        if mvec[i] != 0.0:
+    for i in range(6):                              # the mount twist (v, w)
+        if mvec[M.V + i] != 0.0:
             static = False
     resting = p[P.CHASSIS] == 0.0 or s_q[Q.STUCK] != 0.0
     if sleep[0] > 0.0 and static and resting and fl[0] >= sleep[0] \
@@ -940,17 +948,17 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
         fl[0] = 0.0
     # the mount moves on with its twist during the step
     for i in range(3):
-        mvec[i] += h * mvec[12 + i]
-    if mvec[15] != 0.0 or mvec[16] != 0.0 or mvec[17] != 0.0:
+        mvec[M.X + i] += h * mvec[M.V + i]
+    if mvec[M.W] != 0.0 or mvec[M.W + 1] != 0.0 or mvec[M.W + 2] != 0.0:
         Ri = np.empty((3, 3))
-        _rodrigues(h * mvec[15], h * mvec[16], h * mvec[17], Ri)
+        _rodrigues(h * mvec[M.W], h * mvec[M.W + 1], h * mvec[M.W + 2], Ri)
         Rn = np.empty(9)
         for i in range(3):
             for j in range(3):
-                Rn[3 * i + j] = (Ri[i, 0] * mvec[3 + j] + Ri[i, 1] * mvec[6 + j]
-                                 + Ri[i, 2] * mvec[9 + j])
+                Rn[3 * i + j] = (Ri[i, 0] * mvec[M.R + j] + Ri[i, 1] * mvec[M.R + 3 + j]
+                                 + Ri[i, 2] * mvec[M.R + 6 + j])
         for k in range(9):
-            mvec[3 + k] = Rn[k]
+            mvec[M.R + k] = Rn[k]
     return 0
 
 

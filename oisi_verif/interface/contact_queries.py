@@ -24,17 +24,15 @@ __all__ = ["BB_SIZE", "ring_query", "plate_query", "plate_vector", "PL_R_ISLAND"
 _P8 = math.pi / 8.0
 _P4 = math.pi / 4.0
 _P2 = math.pi / 2.0
+#: sin(pi/8) (the same double as math.sin(math.pi / 8)): a point of the folded octant is
+#: in the lobe sector when its angle from the lobe axis is below pi/8, ay < r sin(pi/8)
+_SIN_P8 = 0.3826834323650898
 
 # ring parameter vector g (ContactModel.ga / .gc for the passive ring):
 #   0 R_o, 1 R_i, 2 H, 3 h, 4 tan(beta), 5 tan(alpha), 6 z_c, 7 z_out, 8 cos(beta), 9 ext,
 #   10 d_cut, 11 anti-torsional set-back, 12 edge (fillet) radius, 13 outer radius of the
 #   housing face (RG_R_HOUSING; R_o: no housing, the active's body is 2 R_o wide, Table II)
 RG_R_HOUSING = 13        #: outer radius of the housing face outside R_o [m]
-RG_SIZE = 14
-
-# ring parameter vector g:
-#   0 R_o, 1 R_i, 2 H, 3 h, 4 tan(beta), 5 tan(alpha), 6 z_c, 7 z_out, 8 cos(beta), 9 ext,
-#   10 d_cut, 11 anti-torsional set-back, 12 edge (fillet) radius
 
 # Plate parameter vector g (geometry.LightweightPlate; plate frame, bridges and land at
 # z = 0): the annular V-slot between the island rim R_i and the outer rim R_2 = 2 R_o - R_i,
@@ -470,7 +468,7 @@ def _clear(kind, x, y, z, g):
         if ay > ax:
             ay = ax
         ta = g[5]
-        if ay < r * 0.3826834323650898:                  # lobe sector (sin(pi/8))
+        if ay < r * _SIN_P8:                             # lobe sector
             env = min(g[2] - g[4] * (g[0] - r), 0.5 * (g[2] + g[3]) + ta * (r * _P8 - ay))
         else:
             env = max(g[4] * (g[0] - r), 0.5 * (g[2] - g[3]) + ta * (r * _P8 - ay))
@@ -495,7 +493,7 @@ def _envelope(kind, X, Y, Z, g, F, margin):
             ay = min(abs(y), abs(x))
             lobe = min(H - tb * (R_o - r), 0.5 * (H + hh) + ta * (r * _P8 - ay))
             groove = max(tb * (R_o - r), 0.5 * (H - hh) + ta * (r * _P8 - ay))
-            env = lobe if ay < r * 0.3826834323650898 else groove
+            env = lobe if ay < r * _SIN_P8 else groove
             env = zout if r > R_o else env
             env = -1e30 if r >= R_h else env
             env = zc if r < R_i else env

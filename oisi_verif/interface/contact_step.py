@@ -1,11 +1,10 @@
 """Compiled step of the contact model and of its co-simulation unit, one call each.
 
 :func:`unit_step` is the whole ``do_step`` of :class:`~oisi_verif.interface.units.ContactUnit`:
-the mount input (world or seated-relative) into the counterpart frame C, the placement
-of the body at the mount on the first step, the model's step
-(:func:`.contact.step_model`: rest detection, substeps, finite check, mount motion), and
-every output of the
-unit in its declared order (:func:`pack_outputs`).
+the mount input (world or seated-relative) into the rig frame W0, the placement of the
+body at the mount on the first step, the model's step (:func:`.contact_dynamics.step_model`:
+rest detection, substeps, finite check, mount motion), and every output of the unit in its
+declared order (:func:`pack_outputs`).
 
 Why a compiled unit step: profiling the docking co-simulation showed the numpy glue
 around the kernels (small matrix products, quaternion conversions, list slicing) at
@@ -19,8 +18,8 @@ the chassis).
 Unit constants ``cu`` (float64), filled by :func:`unit_constants`::
 
     0 world (1: inputs in world, 0: relative to the seated pose), 1 start_at_mount,
-    2:11 R_w (C -> world, row-major), 11:14 p_w (C origin in world),
-    14:23 R_seat (sensor frame seated, row-major), 23:26 x_seat (sensor point seated),
+    2:11 R_w (W0 -> world, row-major), 11:14 p_w (W0 origin in world),
+    14:23 R_seat (sensor frame seated, W0, row-major), 23:26 x_seat (sensor point seated, W0),
     26:29 r_com, 29:32 r_sensor (A frame), 32:35 Hall sensor (A frame),
     35:38 magnet (C), 38:41 magnet moment, 41 docked threshold [T],
     42:48 mount stiffness, 48:54 mount damping (mount frame diagonals),
@@ -34,15 +33,14 @@ mount input seen. Model flags ``fl``: 0 time at rest [s], 1 sleeping. Model arra
 from __future__ import annotations
 
 import math
+from enum import IntEnum
 
 import numpy as np
 from numba import njit
 
-from enum import IntEnum
-
 from ..rotations import quat_of, quat_rot
 from .contact_dynamics import arrays_equal, step_model, summarize
-from .contact_layout import O, P, Q, RES, S
+from .contact_layout import RES, M, O, P, Q, S
 
 __all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT", "OUT"]
 
@@ -108,8 +106,9 @@ def unit_constants(world, start_at_mount, R_w, p_w, R_seat, x_seat, com, sensor,
 
 
 @njit(cache=True)
-def _mount_in_c(inp, cu, Rm, xm, vm, wm):
-    """Mount pose and twist in C from the unit's input (world or seated-relative)."""
+def _mount_in_w0(inp, cu, Rm, xm, vm, wm):
+    """Mount pose and twist in the rig frame W0 (the model's world) from the unit's input
+    (world, or relative to the seated pose in W0)."""
     Rq = np.empty((3, 3))
     if not quat_rot(inp[3], inp[4], inp[5], inp[6], Rq):
         return False
@@ -138,7 +137,7 @@ def _place_at_mount(inp, cu, s, fl):
     """Body at the mount, spring relaxed, moving with the mount's twist."""
     Rm = np.empty((3, 3))
     xm, vm, wm = np.empty(3), np.empty(3), np.empty(3)
-    if not _mount_in_c(inp, cu, Rm, xm, vm, wm):
+    if not _mount_in_w0(inp, cu, Rm, xm, vm, wm):
         return False
     for i in range(3):
         # ring origin x_A = x_m - R r_sensor; COM = x_A + R r_com
@@ -169,21 +168,22 @@ def _apply_inputs(inp, cu, us, last_in, mvec):
     us[1] = 1.0
     Rm = np.empty((3, 3))
     xm, vm, wm = np.empty(3), np.empty(3), np.empty(3)
-    if not _mount_in_c(inp, cu, Rm, xm, vm, wm):
+    if not _mount_in_w0(inp, cu, Rm, xm, vm, wm):
         return False
     for i in range(3):
-        mvec[i] = xm[i]
+        mvec[M.X + i] = xm[i]
         for j in range(3):
-            mvec[3 + 3 * i + j] = Rm[i, j]
-        mvec[12 + i] = vm[i]
-        mvec[15 + i] = wm[i]
+            mvec[M.R + 3 * i + j] = Rm[i, j]
+        mvec[M.V + i] = vm[i]
+        mvec[M.W + i] = wm[i]
     for b in range(2):
         for i in range(3):
             if cu[0] != 0.0:
-                mvec[18 + 3 * b + i] = (cu[2 + i] * inp[13 + 3 * b] + cu[5 + i] * inp[14 + 3 * b]
-                                        + cu[8 + i] * inp[15 + 3 * b])
+                mvec[M.WRENCH + 3 * b + i] = (cu[2 + i] * inp[13 + 3 * b]
+                                              + cu[5 + i] * inp[14 + 3 * b]
+                                              + cu[8 + i] * inp[15 + 3 * b])
             else:
-                mvec[18 + 3 * b + i] = inp[13 + 3 * b + i]
+                mvec[M.WRENCH + 3 * b + i] = inp[13 + 3 * b + i]
     return True
 
 

@@ -255,20 +255,12 @@ def plate_variant(**overrides):
 
 
 def _trial_unit(design, dx: float, dy: float, p, t_end: float):
-    """The contact unit of a docking trial (:func:`.tolerance.run_trial`'s loop) after
-    ``t_end`` [s], to look at its contacts."""
-    from .tolerance import _MOUNT, design_parameters
-    from .units import ApproachUnit, ContactUnit
+    """The contact unit of a lumped-mount docking trial (:func:`.tolerance.run_trial`'s
+    loop, without its stops) after ``t_end`` [s], to look at its contacts."""
+    from .tolerance import mount_trial_units
 
-    u, a = ContactUnit("contact"), ApproachUnit("approach")
-    u.setup({**design_parameters(design), "counterpart": p.variant, **dict(p.contact)})
-    a.setup({"dx": dx, "dy": dy, "yaw": 0.0, "z0": design.H + 2.0e-3, "speed": p.speed,
-             "overtravel": p.overtravel})
-    a.initialize(0.0)
-    pairs = [(a.index_of(n), u.index_of(n)) for n in _MOUNT]
-    for i, j in pairs:
-        u.v[j] = a.v[i]
-    u.initialize(0.0)
+    u, a, ia, iu = mount_trial_units(design, dx, dy, 0.0, p)
+    pairs = list(zip(ia, iu))
     for k in range(int(round(t_end / p.step))):
         for i, j in pairs:
             u.v[j] = a.v[i]
@@ -333,7 +325,7 @@ def plot_trap_forces(ax=None, mu: float = 0.3, offset: float = 10.0e-3, t: float
     ax = ax or plt.gca()
     p = TrialParams(variant="lightweight", model="mount", contact={"mu": mu})
     c = offset / math.sqrt(2.0)
-    for relief, colour, dy in ((0.0, "C3", 0.0), (None, "C0", 0.0)):
+    for relief, colour in ((0.0, "C3"), (None, "C0")):
         kw = {} if relief is None else {"island_relief": relief}
         with plate_variant(**kw):
             u = _trial_unit(TABLE_III, c, c, p, t)
@@ -344,8 +336,8 @@ def plot_trap_forces(ax=None, mu: float = 0.3, offset: float = 10.0e-3, t: float
                         xytext=(w[0] * 1e3, w[1] * 1e3),
                         arrowprops={"arrowstyle": "->", "color": colour, "lw": 1.2})
             ax.plot(w[0] * 1e3, w[1] * 1e3, "o", color=colour, ms=3)
-        x = u.get_value("rel.pos.x") * 1e3
-        ax.plot([], [], "-", color=colour, label=f"{label}: active at ({x:.2f}, {x:.2f}) mm, "
+        x, y = u.get_value("rel.pos.x") * 1e3, u.get_value("rel.pos.y") * 1e3
+        ax.plot([], [], "-", color=colour, label=f"{label}: active at ({x:.2f}, {y:.2f}) mm, "
                 f"{u.get_value('rel.pos.z') * 1e3:.2f} mm above the seat")
     cc = np.linspace(0, 2 * math.pi, 300)
     for rad in (TABLE_III.R_i, TABLE_III.R_o, 2 * TABLE_III.R_o - TABLE_III.R_i):
@@ -393,7 +385,7 @@ def plot_centring_study(study, ax=None):
         k[2] for k in study if k[0] == names[0] and k[1] == mounts[0])]
     ax.plot(sorted(k[2] for k in study if k[0] == names[0] and k[1] == mounts[0]), axis, "k^-",
             ms=4, label="lobe axis (every variant and mount)")
-    ax.axhline(TABLE_III.r_b * 1e3, color="C3", lw=0.8, label="eq 4: 17.5 mm")
+    ax.axhline(TABLE_III.r_b * 1e3, color="C3", lw=0.8, label=f"eq 4: {TABLE_III.r_b * 1e3:.1f} mm")
     ax.set_xlabel("mu")
     ax.set_ylabel("simulated boundary [mm]")
     ax.legend(fontsize=7)

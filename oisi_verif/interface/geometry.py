@@ -81,6 +81,27 @@ def fold_angle(theta):
     return np.mod(np.asarray(theta, dtype=float) + math.pi / 4.0, math.pi / 2.0) - math.pi / 4.0
 
 
+def _trapezoid_weights(seg: np.ndarray) -> np.ndarray:
+    """Weights [m] of the points of an open polyline with segment lengths ``seg`` [m] in a
+    line integral by the trapezoidal rule: half of each adjacent segment."""
+    w = np.zeros(len(seg) + 1)
+    w[:-1] += 0.5 * seg
+    w[1:] += 0.5 * seg
+    return w
+
+
+def _lower_surface(ring: "GuideRing", R: np.ndarray, p: np.ndarray, x, y):
+    """Height [m] of the lower surface of ``ring`` placed at ``(R, p)`` (ring frame ->
+    here, the ring turned over so its solid lies above), at (x, y) here [m]: the ring-frame
+    point under (x, y) is the planar part of R^T (x - p), and a ring point of height f is
+    at z = p_z - f."""
+    qx = np.asarray(x, dtype=float) - p[0]
+    qy = np.asarray(y, dtype=float) - p[1]
+    xm = R[0, 0] * qx + R[1, 0] * qy
+    ym = R[0, 1] * qx + R[1, 1] * qy
+    return p[2] - ring.height_xy(xm, ym)
+
+
 @dataclass(frozen=True)
 class GuideRing:
     """The guide ring of ``design`` with ``clearance`` [m] to the housing faces.
@@ -252,10 +273,7 @@ class GuideRing:
 
         def open_line(pts: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
             full = pts if start is None else np.vstack([start, pts])
-            seg = np.linalg.norm(np.diff(full, axis=0), axis=1)
-            w = np.zeros(len(full))
-            w[:-1] += 0.5 * seg
-            w[1:] += 0.5 * seg
+            w = _trapezoid_weights(np.linalg.norm(np.diff(full, axis=0), axis=1))
             return w if start is None else w[1:]
 
         def closed_loop(pts: np.ndarray) -> np.ndarray:
@@ -291,12 +309,7 @@ class GuideRing:
 
         The mate's solid lies above it. At zero offset it equals :meth:`height_xy` (androgyny).
         """
-        R, p = self.mate_transform(dx, dy, 0.0, yaw)
-        q = (np.stack([np.asarray(x) - p[0], np.asarray(y) - p[1]], axis=-1))
-        # planar part of R^T (R maps mate -> here; the flip negates the mate's y)
-        xm = R[0, 0] * q[..., 0] + R[1, 0] * q[..., 1]
-        ym = R[0, 1] * q[..., 0] + R[1, 1] * q[..., 1]
-        return p[2] - self.height_xy(xm, ym)
+        return _lower_surface(self, *self.mate_transform(dx, dy, 0.0, yaw), x, y)
 
 
 #: Young's modulus of aluminium [Pa] (REFERENCES.md, contact mechanics: E = 70 GPa).
@@ -390,11 +403,6 @@ class LightweightPlate:
         """Island rim, where the island flat ends and the inner wall (or its relief) starts,
         ``R_i`` [m]."""
         return self.design.R_i
-
-    @property
-    def vertex_radius(self) -> float:
-        """Radius of the V bottom, where the seated vertices sit, ``R_o`` [m]."""
-        return self.design.R_o
 
     @property
     def slot_outer_radius(self) -> float:
@@ -570,12 +578,7 @@ class LightweightPlate:
         out = []
         for name, pts in self.crest_edges(spacing, rim_spacing).items():
             if name == "bridge_edges":
-                r = self._bridge_radii(spacing)
-                seg = np.diff(r)
-                w = np.zeros(r.size)
-                w[:-1] += 0.5 * seg
-                w[1:] += 0.5 * seg
-                out.append(np.tile(w, 8))
+                out.append(np.tile(_trapezoid_weights(np.diff(self._bridge_radii(spacing))), 8))
             else:
                 half = self.bridge_half_width if name == "bridge_steps" else self.theta_s
                 radius = float(np.hypot(pts[0, 0], pts[0, 1]))
@@ -606,13 +609,7 @@ class LightweightPlate:
         """Lower surface [m] of the active ``ring`` (default: the design's guide ring) at
         plate-frame (x, y), displaced from seated by (dx, dy, dz, yaw); its solid is above."""
         ring = GuideRing(self.design) if ring is None else ring
-        R, p = self.mate_transform(dx, dy, dz, yaw)
-        qx = np.asarray(x, dtype=float) - p[0]
-        qy = np.asarray(y, dtype=float) - p[1]
-        # R^T (x - p) in the ring frame; z of a ring point q is p_z + R[2] . q = p_z - q_z
-        xm = R[0, 0] * qx + R[1, 0] * qy
-        ym = R[0, 1] * qx + R[1, 1] * qy
-        return p[2] - ring.height_xy(xm, ym)
+        return _lower_surface(ring, *self.mate_transform(dx, dy, dz, yaw), x, y)
 
     @property
     def magnet_z(self) -> float:

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .commands import PAPER
 from .design import TABLE_III
 from .tolerance import TrialParams, success_boundary, yaw_tolerance_vs_offset
 
@@ -88,14 +89,14 @@ def _plots(ch: list[dict], yw: list[dict], out: Path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
     for ax, variant, closed in ((axes[0], "passive", TABLE_III.r_a),
                                 (axes[1], "lightweight", TABLE_III.r_b)):
-        for mass, ls in zip(MASSES, ("-", "--", ":")):
+        for mass, ls in zip(sorted({r["mass"] for r in ch}), ("-", "--", ":")):
             rs = [r for r in ch if r["variant"] == variant and r["mass"] == mass]
             mu = [r["mu_s"] for r in rs]
             ax.semilogx(mu, [1e3 * min(r["lobe_axis"], r["diagonal"]) for r in rs], "C0" + ls,
                         marker="o", label=f"{mass:.0f} kg")
         ax.axhline(closed * 1e3, color="k", lw=0.8, ls="--",
                    label="eq 2" if variant == "passive" else "eq 4")
-        ax.axhline(27.0 if variant == "passive" else 17.0, color="C3", lw=0.8,
+        ax.axhline(PAPER[f"{variant}_mm"], color="C3", lw=0.8,
                    label="paper, measured")
         ax.set_xlabel("chassis floor friction mu_s (mu_k = 2/3 mu_s)")
         ax.set_ylabel("inscribed radius (lobe axis, diagonal) [mm]")
@@ -108,7 +109,8 @@ def _plots(ch: list[dict], yw: list[dict], out: Path) -> None:
     for r in yw:
         ax.plot(np.array(r["offsets"]) * 1e3, np.degrees(r["yaw"]), marker="o",
                 label=f"mu_s = {r['mu_s']:g}")
-    ax.axhline(12.0, color="C3", lw=0.8, label="paper: 12 deg")
+    ax.axhline(PAPER["rotation_deg"], color="C3", lw=0.8,
+               label=f"paper: {PAPER['rotation_deg']:g} deg")
     ax.set_xlabel("lateral offset along a lobe axis [mm]")
     ax.set_ylabel("yaw capture [deg]")
     ax.set_title("rotational tolerance on the rig (passive, 20 kg chassis)")

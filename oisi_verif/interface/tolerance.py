@@ -116,6 +116,21 @@ def rig_scenario_path(p: TrialParams) -> str:
     return str(default_dir("scenarios") / "rig_docking_trial.yml")
 
 
+def rig_scenario(p: TrialParams):
+    """The rig trial's scenario, loaded once per version of its files (a trial reads it
+    for the overrides and runs it)."""
+    from ..cosim.scenario import scenario_files
+    path = rig_scenario_path(p)
+    stamp = tuple((str(f), f.stat().st_mtime_ns) for f in scenario_files(path))
+    return _load_rig_scenario(path, stamp)
+
+
+@lru_cache(maxsize=8)
+def _load_rig_scenario(path: str, stamp: tuple):
+    from ..cosim.scenario import load_scenario
+    return load_scenario(path)
+
+
 #: the rig starts with the active's lobe tips this far above the counterpart's top [m]
 #: (the trial's stand-off: H + 2 mm above the docked pose for the passive ring)
 RIG_CLEARANCE = 2.0e-3
@@ -160,7 +175,6 @@ def rig_overrides(design: GuideRingDesign, dx: float, dy: float, yaw: float,
     by IK for the design. The rig scenario's counterpart is assumed level (its
     ``counterpart.quat`` the identity, as in the project's rig) -- the target is raised
     along world z."""
-    from ..cosim.scenario import load_scenario
     ov: dict[str, Any] = {f"contact.{k}": v for k, v in design_parameters(design).items()}
     ov["contact.counterpart"] = p.variant
     ov["contact.chassis.start.x"] = float(dx)
@@ -168,7 +182,7 @@ def rig_overrides(design: GuideRingDesign, dx: float, dy: float, yaw: float,
     ov["contact.chassis.start.yaw"] = float(yaw)
     ov.update({f"contact.{k}": v for k, v in p.contact.items()})
     ov.update(dict(p.rig))
-    units = load_scenario(rig_scenario_path(p)).raw["system"]["units"]
+    units = rig_scenario(p).raw["system"]["units"]
     ctrl = dict(units["ctrl"].get("parameters") or {})
     ctrl.update({k.split(".", 1)[1]: v for k, v in p.rig.items() if k.startswith("ctrl.")})
     cpar = dict(units["contact"].get("parameters") or {})
@@ -203,7 +217,7 @@ def run_rig_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.
                   p: TrialParams = TrialParams(), record: bool = False):
     """One trial of the rig model (:func:`run_trial`)."""
     from ..cosim.simulate import simulate
-    res = simulate(rig_scenario_path(p), overrides=rig_overrides(design, dx, dy, yaw, p),
+    res = simulate(rig_scenario(p), overrides=rig_overrides(design, dx, dy, yaw, p),
                    record=_RIG_RECORD)
     f = res.final
     lat, depth = f["contact.lateral_error"], f["contact.seat_depth"]
@@ -221,14 +235,11 @@ def run_rig_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.
     return out
 
 
-def run_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
-              p: TrialParams = TrialParams(), record: bool = False):
-    """Run one trial; returns a :class:`TrialResult` (and the time series if ``record``).
-    ``p.model`` selects the rig co-simulation or the lumped-mount model."""
-    if p.model == "rig":
-        return run_rig_trial(design, dx, dy, yaw, p, record)
-    if p.model != "mount":
-        raise ValueError(f"TrialParams.model: 'rig' or 'mount', got {p.model!r}")
+def mount_trial_units(design: GuideRingDesign, dx: float, dy: float, yaw: float,
+                      p: TrialParams):
+    """The lumped-mount trial's contact and approach units, set up and initialised at
+    t = 0 with the approach's mount outputs copied into the contact unit; returns
+    ``(contact, approach, approach indices, contact indices)`` of the mount signals."""
     u = ContactUnit("contact")
     a = ApproachUnit("approach")
     z0 = design.H + 2.0e-3 if math.isnan(p.z0) else p.z0
@@ -238,10 +249,22 @@ def run_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
     a.initialize(0.0)
     ia = [a.index_of(n) for n in _MOUNT]
     iu = [u.index_of(n) for n in _MOUNT]
-    va, vu = a.v, u.v
     for i, j in zip(ia, iu):
-        vu[j] = va[i]
+        u.v[j] = a.v[i]
     u.initialize(0.0)
+    return u, a, ia, iu
+
+
+def run_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
+              p: TrialParams = TrialParams(), record: bool = False):
+    """Run one trial; returns a :class:`TrialResult` (and the time series if ``record``).
+    ``p.model`` selects the rig co-simulation or the lumped-mount model."""
+    if p.model == "rig":
+        return run_rig_trial(design, dx, dy, yaw, p, record)
+    if p.model != "mount":
+        raise ValueError(f"TrialParams.model: 'rig' or 'mount', got {p.model!r}")
+    u, a, ia, iu = mount_trial_units(design, dx, dy, yaw, p)
+    va, vu = a.v, u.v
     i_fz = [u.index_of("contact.wrench." + c) for c in ("fx", "fy", "fz")]
     n = int(round(p.duration / p.step))
     t = 0.0

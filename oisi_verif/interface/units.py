@@ -52,10 +52,12 @@ class ContactUnit(Unit):
     """Rigid active interface on a compliant mount against the passive ring or lightweight plate.
 
     Frames. *Counterpart frame* C: the passive ring frame (or the plate frame); the
-    counterpart is fixed. *Interface frame* A: the active ring frame (origin at the ring
+    counterpart is fixed or, with ``counterpart_mount = "chassis"``, rides on a moving
+    chassis. *Rig frame* W0: C at its nominal placement (the model's world; C moves in it
+    with the chassis, and is W0 when fixed). *Interface frame* A: the active ring frame (origin at the ring
     base centre, z out of the face towards the mate). *Sensor frame* S: A's axes, origin
     on A's axis at the back of the active interface (the flange side, where the 6-axis
-    sensor sits; ``H - 86 mm`` along A's z by default). *World*: C placed at
+    sensor sits; ``H - 86 mm`` along A's z by default). *World*: W0 placed at
     ``counterpart.pos``/``counterpart.quat``.
 
     Inputs (the arm issue connects a flange here):
@@ -63,7 +65,7 @@ class ContactUnit(Unit):
       mount point): pose and twist of the mount (flange). The mount is the target pose of S:
       a 6-DoF spring-damper (``k_*``/``c_*``, diagonal in the mount frame) pulls S to it.
       With ``mount_frame = "seated"`` (default) pose and twist are displacements from the
-      seated pose of S, in C axes (all zero = seated); with ``"world"`` they are absolute,
+      seated pose of S, in W0 axes (all zero = seated); with ``"world"`` they are absolute,
       in world.
     - ``applied.wrench`` (fx..tz): an extra wrench on the active, world axes, about S.
 
@@ -82,7 +84,13 @@ class ContactUnit(Unit):
     - ``active.pos``/``active.quat``: pose of A in world; ``active.twist``: world axes at A;
     - ``hall.b`` [T]: dipole magnet in C on its axis, Hall sensor on A's axis, read along
       -z of A (positive when seated); ``docked``: ``hall.b`` above the field the sensor sees
-      ``docked_margin`` above the seat (the paper's completion check).
+      ``docked_margin`` above the seat (the paper's completion check);
+    - ``chassis.pos``/``chassis.quat``: pose of C in world; ``chassis.offset`` (x, y, yaw):
+      C from its nominal placement (W0); ``chassis.twist`` (vx, vy, wz): the chassis' COM
+      twist, W0 axes; ``chassis.stuck``: the chassis sticks to the floor (always for a
+      fixed counterpart);
+    - ``substeps``: contact substeps in the last step, ``substeps.limited``: of which the
+      event control shortened.
 
     Physics: :mod:`oisi_verif.interface.contact`. Outputs depend on the state only
     (no direct feed-through); ``do_step`` holds the mount input but moves the mount along
@@ -104,63 +112,73 @@ class ContactUnit(Unit):
     # --- body
     mass = Parameter(1.0, unit="kg", description="mass of the active interface (Table II)")
     gravity = Vector(Causality.PARAMETER, "gravity", XYZ, 0.0, unit="m/s2",
-                     description="gravity in C axes (0: carried by the arm / on orbit)")
+                     description="gravity in W0 axes (0: carried by the arm / on orbit)")
     # --- contact law
-    K = Parameter(2.3e9, unit="N/m^1.5", description="Hunt-Crossley stiffness of a point "
-                  "contact (vertices; Hertz Al-Al, 2 mm corner radius)")
-    n = Parameter(1.5, unit="1", description="Hunt-Crossley exponent, point contacts")
-    K_line = Parameter(7.7e9, unit="N/m^2", description="line stiffness per unit edge "
-                       "length (crest edges; Hertz line contact, Al-Al, 0.5 mm fillet)")
-    n_line = Parameter(1.0, unit="1", description="exponent of the line law")
-    c_hc = Parameter(10.0, unit="s/m", description="Hunt-Crossley dissipation")
-    mu = Parameter(0.2, unit="1", description="Coulomb friction coefficient")
-    v_eps = Parameter(1.0e-4, unit="m/s", description="friction regularisation velocity")
-    substep = Parameter(5.0e-4, unit="s", description="internal integration step (longest)")
-    touch_force = Parameter(0.3, unit="N", description="event control: a new contact "
-                            "starts with at most this force, impacts deepen gradually "
-                            "(0: fixed substeps)")
-    resolve = Parameter(0.05, unit="1", description="event control: omega h of a contact "
-                        "in an impact (0: off)")
-    v_impact = Parameter(1.0e-3, unit="m/s", description="event control: normal speed "
-                         "above which a contact is in an impact")
-    theta = Parameter(0.5, unit="1", description="stiffness forces of the implicit step at "
-                      "x + theta (x_new - x) (1: implicit Euler; 1/2 halves its damping)")
-    edge_spacing = Parameter(3.0e-3, unit="m", description="sample spacing on ridges/AT edges")
-    rim_spacing = Parameter(6.0e-3, unit="m", description="sample spacing on the rims")
-    at_clearance = Parameter(0.2e-3, unit="m", description="anti-torsional face set-back")
-    edge_radius = Parameter(0.5e-3, unit="m", description="fillet radius of convex edges")
+    K = Parameter(ContactParams.K, unit="N/m^1.5", description="Hunt-Crossley stiffness "
+                  "of a point contact (vertices; Hertz Al-Al, 2 mm corner radius)")
+    n = Parameter(ContactParams.n, unit="1", description="Hunt-Crossley exponent, point "
+                  "contacts")
+    K_line = Parameter(ContactParams.K_line, unit="N/m^2", description="line stiffness per "
+                       "unit edge length (crest edges; Hertz line contact, Al-Al, 0.5 mm "
+                       "fillet)")
+    n_line = Parameter(ContactParams.n_line, unit="1", description="exponent of the line law")
+    c_hc = Parameter(ContactParams.c_hc, unit="s/m", description="Hunt-Crossley dissipation")
+    mu = Parameter(ContactParams.mu, unit="1", description="Coulomb friction coefficient")
+    v_eps = Parameter(ContactParams.v_eps, unit="m/s",
+                      description="friction regularisation velocity")
+    substep = Parameter(ContactParams.substep, unit="s",
+                        description="internal integration step (longest)")
+    touch_force = Parameter(ContactParams.touch_force, unit="N", description="event control: "
+                            "a new contact starts with at most this force, impacts deepen "
+                            "gradually (0: fixed substeps)")
+    resolve = Parameter(ContactParams.resolve, unit="1", description="event control: omega h "
+                        "of a contact in an impact (0: off)")
+    v_impact = Parameter(ContactParams.v_impact, unit="m/s", description="event control: "
+                         "normal speed above which a contact is in an impact")
+    theta = Parameter(ContactParams.theta, unit="1", description="stiffness forces of the "
+                      "implicit step at x + theta (x_new - x) (1: implicit Euler; 1/2 halves "
+                      "its damping)")
+    edge_spacing = Parameter(ContactParams.edge_spacing, unit="m",
+                             description="sample spacing on ridges/AT edges")
+    rim_spacing = Parameter(ContactParams.rim_spacing, unit="m",
+                            description="sample spacing on the rims")
+    at_clearance = Parameter(ContactParams.at_clearance, unit="m",
+                             description="anti-torsional face set-back")
+    edge_radius = Parameter(ContactParams.edge_radius, unit="m",
+                            description="fillet radius of convex edges")
     sleep = Parameter(True, type="boolean", description="skip steps at rest (static mount)")
     # --- mount compliance (mount frame: x, y lateral; z axial)
-    k_lat = Parameter(300.0, unit="N/m", description="mount stiffness, lateral")
-    k_ax = Parameter(4000.0, unit="N/m", description="mount stiffness, axial")
-    k_tilt = Parameter(20.0, unit="N.m/rad", description="mount stiffness, tilt")
-    k_yaw = Parameter(2.0, unit="N.m/rad", description="mount stiffness, yaw")
-    c_lat = Parameter(24.0, unit="N.s/m", description="mount damping, lateral")
-    c_ax = Parameter(88.0, unit="N.s/m", description="mount damping, axial")
-    c_tilt = Parameter(0.34, unit="N.m.s/rad", description="mount damping, tilt")
-    c_yaw = Parameter(0.067, unit="N.m.s/rad", description="mount damping, yaw")
+    k_lat = Parameter(MountParams.k_lat, unit="N/m", description="mount stiffness, lateral")
+    k_ax = Parameter(MountParams.k_ax, unit="N/m", description="mount stiffness, axial")
+    k_tilt = Parameter(MountParams.k_tilt, unit="N.m/rad", description="mount stiffness, tilt")
+    k_yaw = Parameter(MountParams.k_yaw, unit="N.m/rad", description="mount stiffness, yaw")
+    c_lat = Parameter(MountParams.c_lat, unit="N.s/m", description="mount damping, lateral")
+    c_ax = Parameter(MountParams.c_ax, unit="N.s/m", description="mount damping, axial")
+    c_tilt = Parameter(MountParams.c_tilt, unit="N.m.s/rad", description="mount damping, tilt")
+    c_yaw = Parameter(MountParams.c_yaw, unit="N.m.s/rad", description="mount damping, yaw")
     # --- the moving chassis of the paper's test set-up (Sec. V-A; interface/chassis.py)
     counterpart_mount = Parameter("fixed", type="string", description="'fixed' or "
                                   "'chassis' (the counterpart on a moving chassis)")
-    chassis_mass = Parameter(20.0, name="chassis.mass", unit="kg", description="chassis "
-                             "with payload module (assumed, 5-50)")
-    chassis_inertia = Parameter(float("nan"), name="chassis.inertia", unit="kg.m2",
+    chassis_mass = Parameter(ChassisParams.mass, name="chassis.mass", unit="kg",
+                             description="chassis with payload module (assumed, 5-50)")
+    chassis_inertia = Parameter(ChassisParams.inertia, name="chassis.inertia", unit="kg.m2",
                                 description="yaw inertia about its COM (nan: square plate "
                                 "of chassis.size)")
-    chassis_size = Parameter(0.5, name="chassis.size", unit="m", description="side of the "
-                             "square support footprint (assumed, 0.3-0.8)")
-    chassis_lever = Parameter(float("nan"), name="chassis.lever", unit="m",
+    chassis_size = Parameter(ChassisParams.size, name="chassis.size", unit="m",
+                             description="side of the square support footprint (assumed, "
+                             "0.3-0.8)")
+    chassis_lever = Parameter(ChassisParams.lever, name="chassis.lever", unit="m",
                               description="torsional friction lever (nan: supports at the "
                               "footprint corners)")
-    chassis_mu_s = Parameter(0.03, name="chassis.mu_s", unit="1", description="static "
-                             "floor friction (assumed, casters 0.005-0.3)")
-    chassis_mu_k = Parameter(0.02, name="chassis.mu_k", unit="1", description="kinetic "
-                             "floor friction (assumed, <= mu_s)")
-    chassis_rr = Parameter(0.0, name="chassis.rolling_resistance", unit="1",
-                           description="fixed wheels along the chassis x axis with this "
-                           "rolling resistance (0: none)")
-    chassis_g = Parameter(9.81, name="chassis.g", unit="m/s2", description="gravity for "
-                          "the chassis' normal load")
+    chassis_mu_s = Parameter(ChassisParams.mu_s, name="chassis.mu_s", unit="1",
+                             description="static floor friction (assumed, casters 0.005-0.3)")
+    chassis_mu_k = Parameter(ChassisParams.mu_k, name="chassis.mu_k", unit="1",
+                             description="kinetic floor friction (assumed, <= mu_s)")
+    chassis_rr = Parameter(ChassisParams.rolling_resistance, name="chassis.rolling_resistance",
+                           unit="1", description="fixed wheels along the chassis x axis with "
+                           "this rolling resistance (0: none)")
+    chassis_g = Parameter(ChassisParams.g, name="chassis.g", unit="m/s2",
+                          description="gravity for the chassis' normal load")
     chassis_ring = Vector(Causality.PARAMETER, "chassis.ring", ("x", "y"), 0.0, unit="m",
                           description="interface axis relative to the chassis COM, chassis "
                           "axes")
@@ -245,6 +263,15 @@ class ContactUnit(Unit):
     sleeping = Local(False, type="boolean", description="step skipped at rest")
 
     # ------------------------------------------------------------ life cycle
+    def chassis_params(self) -> ChassisParams:
+        """The chassis of this unit's parameters (used when ``counterpart_mount`` is
+        ``chassis``)."""
+        return ChassisParams(
+            mass=self.chassis_mass, inertia=self.chassis_inertia, size=self.chassis_size,
+            lever=self.chassis_lever, mu_s=self.chassis_mu_s, mu_k=self.chassis_mu_k,
+            rolling_resistance=self.chassis_rr, g=self.chassis_g,
+            ring_x=self.chassis_ring[0], ring_y=self.chassis_ring[1])
+
     def setup(self, parameters):
         super().setup(parameters)
         try:
@@ -280,11 +307,7 @@ class ContactUnit(Unit):
                            sleep_time=ContactParams.sleep_time if self.sleep else 0.0)
         chassis = None
         if self.counterpart_mount == "chassis":
-            chassis = ChassisParams(
-                mass=self.chassis_mass, inertia=self.chassis_inertia, size=self.chassis_size,
-                lever=self.chassis_lever, mu_s=self.chassis_mu_s, mu_k=self.chassis_mu_k,
-                rolling_resistance=self.chassis_rr, g=self.chassis_g,
-                ring_x=self.chassis_ring[0], ring_y=self.chassis_ring[1])
+            chassis = self.chassis_params()
         elif any(self.chassis_start):
             raise ConfigError("a fixed counterpart cannot start displaced; set "
                               "counterpart_mount: chassis", field="chassis.start")
@@ -293,7 +316,7 @@ class ContactUnit(Unit):
         body = BodyParams(mass=self.mass, front_z=design.H)
         self.model = ContactModel(design, self.counterpart, cp, body, mp,
                                   tuple(float(g) for g in self.gravity), chassis)
-        self._Rw = quat_to_rot(*self.counterpart_quat)       # C -> world
+        self._Rw = quat_to_rot(*self.counterpart_quat)       # W0 -> world
         self._pw = np.array(self.counterpart_pos, dtype=float)
         self._seat_R, self._seat_x = self.model.sensor_pose_of(*self.model.seated_pose())
         ring = self.model.ring

@@ -79,7 +79,7 @@ class FailedPair:
     success: tuple[float, float]      # the success metric in (scenario, baseline scenario)
     run: str                          # key of the (first) run that did not succeed
 
-    def describe(self, metric: str, names: Sequence[str]) -> dict:
+    def describe(self, metric: str) -> dict:
         return {"success_metric": metric, "did_not_succeed": list(self.did_not_succeed),
                 "success": {"scenario": self.success[0], "baseline_scenario": self.success[1]},
                 "run": self.run}
@@ -550,7 +550,7 @@ class Campaign:
         def failed_case(pt, fp):
             case = self._case(req, fp.did_not_succeed[0], pt, self.run_seed(req, pt), None,
                               None, fp.run)
-            case["failed_pair"] = fp.describe(c.pair_success, names)
+            case["failed_pair"] = fp.describe(c.pair_success)
             return case
 
         pairs, runs = pair(points)
@@ -615,7 +615,7 @@ class Campaign:
             # a pair where a run did not succeed fails the requirement whatever the ratios
             # of the others: no number is claimed for it (the successful pairs' aggregate
             # is in the diagnostics, first since it is the reason, and the worst case)
-            details["failed_pairs"] = [{"point": p, **fp.describe(c.pair_success, names)}
+            details["failed_pairs"] = [{"point": p, **fp.describe(c.pair_success)}
                                        for p, fp in failed]
             diag.insert(0, f"{len(failed)} failed pair(s) ({c.pair_success} < 0.5 in "
                         f"{' / '.join(failed[0][1].did_not_succeed)} at {failed[0][0]})"
@@ -767,8 +767,9 @@ class Campaign:
             pt = dict(wc.get("parameters") or {})
             oc = other.criterion
             if oc.quantifier == "extent":
+                path = self.scenario_path(other.scenario, other, "verification.scenario")
                 for axis, (scale, refine) in zip(axes, variants):
-                    if not self._refinable(other.scenario, other, axis, diag):
+                    if not self._refinable([path], other, axis, diag):
                         continue
                     ch, n, d = self._extent_convergence(other, res, scale, refine, axis)
                     runs += n
@@ -785,7 +786,7 @@ class Campaign:
                 paths.append(self.scenario_path(other.baseline_scenario, other,
                                                 "verification.baseline_scenario"))
             for axis, (scale, refine) in zip(axes, variants):
-                if not self._refinable(other.scenario, other, axis, diag):
+                if not self._refinable(paths, other, axis, diag):
                     continue
                 tasks = [self.task(p, pt, seed, k, r) for p in paths
                          for k, r in ((1.0, ""), (scale, refine))]
@@ -833,17 +834,18 @@ class Campaign:
                             counter=worst if failed else None, diagnostics=diag,
                             details={"changes_percent": dict(changes)}, scenario="")
 
-    def _refinable(self, name, other, axis, diag) -> bool:
-        """Whether the requirement's scenario declares the discretisation ``axis`` (the
-        step always exists); an axis it lacks is skipped with a diagnostic."""
+    def _refinable(self, paths, other, axis, diag) -> bool:
+        """Whether every scenario of the requirement (``paths``: the scenario, and the
+        baseline scenario of a paired ratio) declares the discretisation ``axis`` (the
+        step always exists); an axis one lacks is skipped with a diagnostic."""
         if axis == "step":
             return True
-        path = self.scenario_path(name, other, "verification.scenario")
-        if axis in (prepared(path)[0].raw.get("discretisation") or {}):
-            return True
-        diag.append(f"{other.uid}@{axis}: {Path(path).name} declares no discretisation "
-                    f"'{axis}': not refined")
-        return False
+        for path in paths:
+            if axis not in (prepared(path)[0].raw.get("discretisation") or {}):
+                diag.append(f"{other.uid}@{axis}: {Path(path).name} declares no "
+                            f"discretisation '{axis}': not refined")
+                return False
+        return True
 
     def _extent_convergence(self, other, res, scale=0.5, refine="step", axis="step"):
         """Relative change [%] of the boundary radius along the worst ray, refined

@@ -19,8 +19,8 @@ Doorstop's own fields (``active``, ``derived``, ``header``, ``level``, ``links``
       percentile: 95               # percentile only
       aggregate: min               # paired_ratio: min (every pair) or mean
       pair_success: docked         # paired_ratio: a metric both runs of a pair must meet
-      axes: [step, geometry]       # convergence: the discretisations refined (default [step])
                                    # (>= 0.5); a pair where either did not is a failed pair
+      axes: [step, geometry]       # convergence: the discretisations refined (default [step])
       resolution: 0.25             # below this |margin| the verdict is INCONCLUSIVE
       extent: {success: docked, radius: offset_r_mm, angle: offset_angle_deg}
     campaign: {ci: {n_sobol: 4}, default: {...}}   # optional per-profile budget overrides

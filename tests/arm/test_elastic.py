@@ -200,8 +200,18 @@ def test_non_physical_joint_parameters_are_config_errors_naming_the_field(param,
     params = {**ELASTIC, param: value}
     with pytest.raises(ConfigError) as exc:
         make(**params)
-    assert exc.value.field == f"arm.{field}"
+    assert exc.value.field == field
     assert "\n" not in str(exc.value)
+
+
+def test_a_scenarios_bad_arm_parameter_names_its_field_once():
+    """The unit names the parameter, the master says where in the file it is: the field
+    is system.units.<unit>.<parameter> (the unit's name not repeated)."""
+    from oisi_verif.cosim.simulate import simulate
+    with pytest.raises(ConfigError) as exc:
+        simulate("scenarios/dock_compliant.yml", overrides={"arm.joint_model": "flexible"},
+                 stop_time=0.01)
+    assert exc.value.field == "system.units.arm.joint_model"
 
 
 def test_rigid_default_has_no_motor_state_and_reports_q_and_tau():

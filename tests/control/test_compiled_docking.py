@@ -81,5 +81,6 @@ def test_monitor_kernel_equals_do_step_through_a_rebound():
 
 def test_monitor_refuses_a_negative_tolerance():
     from oisi_verif.errors import ConfigError
-    with pytest.raises(ConfigError, match="mon.seat_tol"):
+    with pytest.raises(ConfigError, match="seat_tol") as exc:
         _monitor(seat_tol=-1e-4)
+    assert exc.value.field == "seat_tol"

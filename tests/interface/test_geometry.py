@@ -137,6 +137,10 @@ def test_seated_lobes_clear_the_bridges_at_yaw_0_and_touch_them_beyond_the_yaw_p
 
 
 def test_table_iii_bridges_are_46_8_deg_wide_and_allow_4_1_deg_of_yaw():
+    """By hand from Table III (R_o 47.5, R_i 30, H 30, h 4 mm, beta 30 deg): theta_s =
+    asin(17.5 / 47.5) = 21.618 deg, bridges 90 - 2 theta_s = 46.763 deg; D = tan(30 deg)
+    17.5 = 10.104 mm, a lobe dips below the top within pi D / (4 (H - h)) = 0.30521 rad =
+    17.487 deg of its axis at R_o (eq 1), so the yaw play is 21.618 - 17.487 = 4.131 deg."""
     plate = LightweightPlate()
     assert math.degrees(2 * plate.bridge_half_width) == pytest.approx(46.763, abs=1e-3)
     assert math.degrees(plate.yaw_play) == pytest.approx(4.131, abs=1e-3)
@@ -181,7 +185,9 @@ def test_plate_crest_lengths_add_up_to_the_edges_lengths():
 
 def test_relief_clears_the_lobes_interference_at_the_island_rim():
     """Displaced towards a diagonal, a level active would reach 0.18 mm into a conformal
-    wall at the island rim before its vertices land; the relief is deeper than that."""
+    wall at the island rim before its vertices land; the relief is deeper than that. (The
+    0.180 mm is a regression pin of lobe_interference, whose value docs/interface-geometry.md
+    quotes; the property is that the relief exceeds it.)"""
     from oisi_verif.interface.geometry import lobe_interference
     plate = LightweightPlate()
     reach = lobe_interference(TABLE_III, np.array([TABLE_III.R_i]),

@@ -30,6 +30,22 @@ def test_the_rig_starts_at_the_stand_off_pose_its_plan_starts_from():
     assert ov["ctrl.d_standoff"] == pytest.approx(TABLE_III.H + 2e-3)
 
 
+@pytest.mark.parametrize("variant", ["passive", "lightweight"])
+def test_the_rig_docks_the_tool_frame_where_the_seated_actives_lobe_tips_are(variant):
+    """Closed forms of the docked tool pose (the active's lobe-tip plane), relative to the
+    counterpart's base: on the passive the seated mate's base is at H and its lobes reach
+    down H, to z = 0, below the passive's top at H; on the plate the active's vertices sit
+    in the V bottom at (R_o, -D), D = tan(beta) (R_o - R_i) below the plate top (z = 0).
+    The stand-off is the top plus the 2 mm clearance above the docked pose."""
+    d = TABLE_III
+    z_dock, top = ((0.0, d.H) if variant == "passive"
+                   else (-math.tan(d.beta) * (d.R_o - d.R_i), 0.0))
+    cz = load_scenario(RIG).raw["system"]["units"]["contact"]["parameters"]["counterpart.pos.z"]
+    ov = rig_overrides(d, 0.0, 0.0, 0.0, TrialParams(variant=variant))
+    assert ov["ctrl.target.pos.z"] == pytest.approx(cz + z_dock, abs=1e-12)
+    assert ov["ctrl.d_standoff"] == pytest.approx(top - z_dock + 2e-3, abs=1e-12)
+
+
 def test_a_rig_trial_moves_the_chassis_and_seats_the_interface():
     res, rec = run_trial(TABLE_III, 0.010, 0.0, 0.0, TrialParams(), record=True)
     assert res.success and res.docked

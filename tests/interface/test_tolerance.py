@@ -90,6 +90,8 @@ def test_tolerance_command_prints_the_documented_json(capsys):
     assert sim["model"] == "rig" and len(sim["boundary_mm"]) == 4
     assert [o for o, _ in sim["yaw_capture_deg"]] == [0.0, 10.0, 20.0]
     assert sim["rotation_tolerance_deg"] == sim["yaw_capture_deg"][0][1]
+    # a capture of 45 deg or more would seat the lobes one pitch (90 deg / 2) over
+    assert 0.0 < sim["rotation_tolerance_deg"] < 45.0
     assert 0.0 <= sim["geometric_convergence_mm"] < 0.5
     assert doc["analytic"]["r_a_mm"] == pytest.approx(27.904, abs=1e-3)
     assert abs(sim["inscribed_radius_mm"] - doc["analytic"]["r_a_mm"]) < 1.5
