@@ -4,7 +4,14 @@ The compiled kernels of :mod:`.contact_dynamics` and :mod:`.contact_step` take t
 state, parameters and results as flat float64 arrays (numba passes those without
 conversion). Each array's layout is declared here once, as an ``IntEnum`` of offsets: a
 kernel reads ``p[P.MASS]`` or ``s[S.V + i]``, never a bare position, and the Python side
-fills the arrays through the same names. ``SIZE`` is the length of each array.
+fills the arrays through the same names. ``SIZE`` is the length of each array. Blocks
+are addressed by their offset and the block sizes below (``s[S.R:S.R + MAT3]``); the
+components of a 3-vector block are ``+ 0``, ``+ 1``, ``+ 2`` and a row-major 3 x 3 block's
+element (i, j) is ``+ 3 * i + j``. Beside the model's arrays: the generalised coordinates
+of the implicit step (:class:`G`), the components of a wrench (:class:`WR`), the contact
+statistics (:class:`STAT`), the rest flags (:class:`FL`), the face scratch of the solid
+queries (:class:`BB`) and the parts of :func:`~.contact_dynamics.advance`'s scratch
+(:class:`WS`, :class:`MATS`, :class:`QS`).
 
 Frames: ``W0`` is the rig frame -- the counterpart frame C at its initial pose (fixed).
 With a fixed counterpart C = W0; on a moving chassis C moves in W0 by the chassis pose.
@@ -14,7 +21,15 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["S", "M", "P", "Q", "O", "RES", "LAW"]
+__all__ = ["S", "M", "P", "Q", "O", "RES", "LAW", "G", "WR", "STAT", "FL", "BB", "WS", "MATS",
+           "QS", "VEC3", "SPATIAL", "MAT3", "NDOF", "N_ACTIVE", "PIECE_MAX", "BB_STRIDE", "WB", "N_W"]
+
+#: length of a 3-vector block
+VEC3 = 3
+#: length of a wrench or twist block (force or velocity, then torque or angular velocity)
+SPATIAL = 6
+#: length of a row-major 3 x 3 block
+MAT3 = 9
 
 
 class S(IntEnum):
@@ -178,3 +193,173 @@ class LAW(IntEnum):
     N = 1
     D_TOUCH = 2
     SIZE = 3
+
+
+class G(IntEnum):
+    """Generalised coordinates of the implicit step (velocities ``nu``, ``dnu``; forces
+    ``F``, ``fk``; columns of ``K``, ``D``, ``Jv``, ``Jn``), W0 axes: the active's COM
+    velocity (``LX``..``LZ``) and angular velocity (``AX``..``AZ``), then the chassis'
+    planar twist at its COM (``CX``, ``CY``: velocity, ``CZ``: yaw rate). The forces are
+    the active's force and torque about its COM, then the chassis' planar force and yaw
+    torque about its COM."""
+
+    LX = 0
+    LY = 1
+    LZ = 2
+    AX = 3
+    AY = 4
+    AZ = 5
+    CX = 6
+    CY = 7
+    CZ = 8
+    SIZE = 9
+
+
+#: all generalised coordinates (the active's twist, the chassis' planar twist)
+NDOF = int(G.SIZE)
+#: the active body's coordinates (the leading block; a fixed or stuck chassis has no more)
+N_ACTIVE = int(G.CX)
+
+
+class WR(IntEnum):
+    """Components of a wrench (force, then torque) or a twist block of length
+    :data:`SPATIAL`, relative to the block's offset (``O.WRENCH + WR.TY``)."""
+
+    FX = 0
+    FY = 1
+    FZ = 2
+    TX = 3
+    TY = 4
+    TZ = 5
+    SIZE = 6
+
+
+class STAT(IntEnum):
+    """Contact statistics of one substep (:func:`~.contact_dynamics._contact_terms`):
+    deepest penetration [m], contacts carrying force, largest normal force [N], downward
+    force of the contacts on the chassis [N], power dissipated by the normal damping and
+    the friction [W], elastic energy of the contacts [J]."""
+
+    MAX_DEPTH = 0
+    COUNT = 1
+    MAX_FN = 2
+    DOWN = 3
+    POWER = 4
+    ELASTIC = 5
+    SIZE = 6
+
+
+class FL(IntEnum):
+    """Rest flags of :func:`~.contact_dynamics.step_model`: time at rest [s], sleeping
+    (1: the last step was skipped), the last contact force (W0) [N]."""
+
+    REST_TIME = 0
+    SLEEPING = 1
+    FORCE = 2
+    SIZE = 5
+
+
+#: length of the piece-contact scratch (``cd``, rows of ``cn``) of one solid query
+PIECE_MAX = 8
+#: values per face in :class:`BB`: the depth, then the outward normal (3)
+BB_STRIDE = 4
+
+
+class BB(IntEnum):
+    """Face scratch of the solid queries (:func:`~.contact_queries._bb_add`): the three
+    faces of a convex piece the point is least deep behind, each its depth ``D*`` [m] and
+    outward unit normal ``N*`` (3), ``D1 <= D2 <= D3``; face i (0, 1, 2) starts at
+    ``BB_STRIDE * i``."""
+
+    D1 = 0
+    N1 = 1
+    D2 = 4
+    N2 = 5
+    D3 = 8
+    N3 = 9
+    SIZE = 12
+
+
+class MATS(IntEnum):
+    """The 3 x 3 blocks of :func:`~.contact_dynamics.advance`'s scratch, row-major:
+    ``W`` the :data:`N_W` work blocks of :func:`~.contact_dynamics._mount_terms`, then
+    R (A -> W0), Rc (C -> W0), Rrel (A -> C), Iw (world inertia)."""
+
+    W = 0
+    R = 63
+    RC = 72
+    RREL = 81
+    IW = 90
+    SIZE = 99
+
+
+class WB(IntEnum):
+    """The work blocks ``W`` of :func:`~.contact_dynamics._mount_terms` (each 3 x 3):
+    the mount's rotation increment, its rotation, the translational and rotational
+    stiffness and damping in W0, the skew matrix of the sensor lever."""
+
+    RINC = 0
+    RM = 1
+    KT = 2
+    DT = 3
+    KR = 4
+    DR = 5
+    SX = 6
+    SIZE = 7
+
+
+class QS(IntEnum):
+    """The solid-query scratch of :func:`~.contact_dynamics.advance`: depths and normals
+    of one query's pieces (``CD``, ``CN``: :data:`PIECE_MAX` entries), those of the event
+    control's predicted queries (``SD``, ``SN``), the face scratch (``BN``, :class:`BB`)."""
+
+    CD = 0
+    CN = 8
+    SD = 32
+    SN = 40
+    BN = 64
+    SIZE = 76
+
+
+class WS(IntEnum):
+    """The vectors of :func:`~.contact_dynamics.advance`'s scratch (offsets in its last
+    block): C's origin (``TC``), the relative COM position and twist in C, A's origin in
+    W0 and in C, the contact and mount wrenches, the contact statistics (:class:`STAT`),
+    the clearance, the chassis' static and kinetic limit axes, its friction and holding
+    wrenches, the mount's orientation error, the expected mean twist in W0 (``VE``,
+    ``WE``), the relative twist in W0 (``VW``, ``WW``) and the expected twist in C
+    (``VEC``, ``WEC``)."""
+
+    TC = 0
+    CREL = 3
+    VREL = 6
+    WREL = 9
+    XA = 12
+    XR = 15
+    FC = 18
+    MW = 24
+    STATS = 30
+    CLR = 36
+    AXS = 37
+    AXK = 40
+    FR = 43
+    HW = 46
+    EV = 49
+    VE = 52
+    WE = 55
+    VW = 58
+    WW = 61
+    VEC = 64
+    WEC = 67
+    SIZE = 70
+
+
+#: number of work blocks of :class:`WB`
+N_W = int(WB.SIZE)
+
+# the declarations above are checked against their sizes where they are used (import time)
+assert MATS.R == N_W * MAT3 and MATS.SIZE == MATS.IW + MAT3
+assert QS.CN == PIECE_MAX and QS.SD == QS.CN + PIECE_MAX * VEC3
+assert QS.SN == QS.SD + PIECE_MAX and QS.BN == QS.SN + PIECE_MAX * VEC3
+assert QS.SIZE == QS.BN + BB.SIZE and BB.D2 == BB_STRIDE and BB.D3 == 2 * BB_STRIDE
+assert WS.STATS + STAT.SIZE == WS.CLR and WS.FC + WR.SIZE == WS.MW
