@@ -47,10 +47,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..rotations import quat_of, quat_rot
-from .chassis import ChassisParams
 from . import contact_queries as cq
+from .chassis import ChassisParams
 from .contact_dynamics import step_model
-from .contact_layout import LAW, M, O, P, Q, S
+from .contact_layout import FL, LAW, MAT3, SPATIAL, VEC3, M, O, P, Q, S
 from .design import ACTIVE, TABLE_III, GuideRingDesign
 from .geometry import GuideRing, LightweightPlate, rot_z
 
@@ -72,6 +72,10 @@ def rot_to_quat(R: np.ndarray) -> np.ndarray:
     quat_of(np.ascontiguousarray(R, dtype=float), q)
     return q
 
+
+#: overlap [m] of the guide ring's neighbouring convex pieces beyond their boundaries
+#: (``contact_queries.RG_EXT``), so that no point falls between two pieces
+RING_PIECE_OVERLAP = 1.0e-3
 
 @dataclass(frozen=True)
 class ContactParams:
@@ -253,9 +257,9 @@ class ContactModel:
         d = self.design
         # the active ring's solid: no housing outside R_o (its body is 2 R_o = 95 mm wide,
         # Table II); the passive's housing face (the payload module) is unbounded
-        self.ga = np.array([d.R_o, d.R_i, d.H, d.h, math.tan(d.beta), math.tan(d.alpha),
-                            self.ring.z_centre, self.ring.z_out, math.cos(d.beta), 1.0e-3,
-                            cp.d_cut, cp.at_clearance, cp.edge_radius, d.R_o])
+        self.ga = cq.ring_vector(d, self.ring.z_centre, self.ring.z_out, cp.d_cut,
+                                 cp.at_clearance, cp.edge_radius, ext=RING_PIECE_OVERLAP,
+                                 r_housing=d.R_o)
         self.pts_a = np.ascontiguousarray(self.ring.contact_points(cp.edge_spacing,
                                                                    cp.rim_spacing))
         self.len_a = self.ring.crest_lengths(cp.edge_spacing, cp.rim_spacing)
@@ -282,20 +286,20 @@ class ContactModel:
         b, mp = self.body, self.mount
         p = np.zeros(P.SIZE)
         p[P.MASS] = b.mass
-        p[P.INERTIA:P.INERTIA + 3] = b.inertia
-        p[P.COM:P.COM + 3] = b.com
-        p[P.SENSOR:P.SENSOR + 3] = b.sensor
+        p[P.INERTIA:P.INERTIA + VEC3] = b.inertia
+        p[P.COM:P.COM + VEC3] = b.com
+        p[P.SENSOR:P.SENSOR + VEC3] = b.sensor
         p[P.C_HC], p[P.MU], p[P.V_EPS] = cp.c_hc, cp.mu, cp.v_eps
         p[P.K_LAT], p[P.K_AX], p[P.K_TILT], p[P.K_YAW] = mp.k_lat, mp.k_ax, mp.k_tilt, mp.k_yaw
         p[P.C_LAT], p[P.C_AX], p[P.C_TILT], p[P.C_YAW] = mp.c_lat, mp.c_ax, mp.c_tilt, mp.c_yaw
-        p[P.GRAVITY:P.GRAVITY + 3] = self.gravity
+        p[P.GRAVITY:P.GRAVITY + VEC3] = self.gravity
         p[P.TOP_C] = top_c
         p[P.TOP_A] = d.H
         # bounding boxes of the point clouds (far-apart test), speed bound radius
-        p[P.BOX_A_LO:P.BOX_A_LO + 3] = self.pts_a.min(axis=0)
-        p[P.BOX_A_HI:P.BOX_A_HI + 3] = self.pts_a.max(axis=0)
-        p[P.BOX_C_LO:P.BOX_C_LO + 3] = self.pts_c.min(axis=0)
-        p[P.BOX_C_HI:P.BOX_C_HI + 3] = self.pts_c.max(axis=0)
+        p[P.BOX_A_LO:P.BOX_A_LO + VEC3] = self.pts_a.min(axis=0)
+        p[P.BOX_A_HI:P.BOX_A_HI + VEC3] = self.pts_a.max(axis=0)
+        p[P.BOX_C_LO:P.BOX_C_LO + VEC3] = self.pts_c.min(axis=0)
+        p[P.BOX_C_HI:P.BOX_C_HI + VEC3] = self.pts_c.max(axis=0)
         p[P.R_MAX] = float(np.max(np.linalg.norm(self.pts_a - b.com, axis=1)))
         p[P.TOUCH_FORCE] = cp.touch_force
         p[P.IMPACT_FRACTION] = cp.impact_fraction
@@ -318,7 +322,7 @@ class ContactModel:
         self.q[Q.STUCK] = 1.0
         self.mvec = np.zeros(M.SIZE)
         self._m_last = np.full(M.SIZE, np.nan)
-        self._fl = np.zeros(5)               # time at rest [s], sleeping, last force
+        self._fl = np.zeros(FL.SIZE)         # time at rest [s], sleeping, last force
         self._sleep = np.array([cp.sleep_time, cp.sleep_v, cp.sleep_w])
         self.out = np.zeros(O.SIZE)
         self.set_chassis_pose(0.0, 0.0, 0.0)
@@ -376,30 +380,30 @@ class ContactModel:
 
     def set_pose(self, R: np.ndarray, x_A: np.ndarray, v=(0.0, 0.0, 0.0), w=(0.0, 0.0, 0.0)) -> None:
         """Place the active ring frame at (R, x_A) with COM velocity v and angular velocity w."""
-        self.s[S.COM:S.COM + 3] = x_A + R @ self.body.com
-        self.s[S.R:S.R + 9] = np.asarray(R, dtype=float).ravel()
-        self.s[S.V:S.V + 3] = v
-        self.s[S.W:S.W + 3] = w
-        self._fl[0] = 0.0
+        self.s[S.COM:S.COM + VEC3] = x_A + R @ self.body.com
+        self.s[S.R:S.R + MAT3] = np.asarray(R, dtype=float).ravel()
+        self.s[S.V:S.V + VEC3] = v
+        self.s[S.W:S.W + VEC3] = w
+        self._fl[FL.REST_TIME] = 0.0
 
     @property
     def sleeping(self) -> bool:
         """The last step was skipped: the body is at rest under a static mount."""
-        return bool(self._fl[1])
+        return bool(self._fl[FL.SLEEPING])
 
     @sleeping.setter
     def sleeping(self, value: bool) -> None:
-        self._fl[1] = 1.0 if value else 0.0
+        self._fl[FL.SLEEPING] = 1.0 if value else 0.0
 
     @property
     def R(self) -> np.ndarray:
         """Rotation of A in W0."""
-        return self.s[S.R:S.R + 9].reshape(3, 3).copy()
+        return self.s[S.R:S.R + MAT3].reshape(3, 3).copy()
 
     @property
     def x_A(self) -> np.ndarray:
         """Origin of A in W0 [m]."""
-        return self.s[S.COM:S.COM + 3] - self.R @ self.body.com
+        return self.s[S.COM:S.COM + VEC3] - self.R @ self.body.com
 
     def relative_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """(dp, dR): ring-frame displacement from the seated pose and rotation
@@ -420,11 +424,11 @@ class ContactModel:
     def set_mount(self, R_m: np.ndarray, x_m: np.ndarray, v_m=(0.0, 0.0, 0.0),
                   w_m=(0.0, 0.0, 0.0), wrench=(0.0,) * 6) -> None:
         """Mount (flange) pose = target pose of the sensor frame, its twist, applied wrench."""
-        self.mvec[M.X:M.X + 3] = x_m
-        self.mvec[M.R:M.R + 9] = np.asarray(R_m, dtype=float).ravel()
-        self.mvec[M.V:M.V + 3] = v_m
-        self.mvec[M.W:M.W + 3] = w_m
-        self.mvec[M.WRENCH:M.WRENCH + 6] = wrench
+        self.mvec[M.X:M.X + VEC3] = x_m
+        self.mvec[M.R:M.R + MAT3] = np.asarray(R_m, dtype=float).ravel()
+        self.mvec[M.V:M.V + VEC3] = v_m
+        self.mvec[M.W:M.W + VEC3] = w_m
+        self.mvec[M.WRENCH:M.WRENCH + SPATIAL] = wrench
 
     def advance(self, h: float) -> None:
         """Advance by ``h`` [s] in substeps no longer than ``contact.substep``
@@ -446,12 +450,12 @@ class ContactModel:
     @property
     def contact_wrench_world(self) -> np.ndarray:
         """Contact wrench on the active [N, N m], world axes, about the ring-frame origin."""
-        return self.out[O.WRENCH:O.WRENCH + 6].copy()
+        return self.out[O.WRENCH:O.WRENCH + SPATIAL].copy()
 
     def contact_wrench_interface(self) -> np.ndarray:
         """Contact wrench in the active ring frame A (axes and origin)."""
         R = self.R
-        w = self.out[O.WRENCH:O.WRENCH + 6]
+        w = self.out[O.WRENCH:O.WRENCH + SPATIAL]
         return np.concatenate([R.T @ w[:3], R.T @ w[3:]])
 
     def contact_wrench_sensor(self) -> np.ndarray:
@@ -471,5 +475,5 @@ class ContactModel:
     @property
     def mount_wrench(self) -> np.ndarray:
         """Wrench of the active interface on the mount (world axes, about the mount point)."""
-        return self.out[O.MOUNT_WRENCH:O.MOUNT_WRENCH + 6].copy()
+        return self.out[O.MOUNT_WRENCH:O.MOUNT_WRENCH + SPATIAL].copy()
 

@@ -16,7 +16,12 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["BB_SIZE", "ring_query", "plate_query", "plate_vector", "PL_R_ISLAND", "PL_R_RIM",
+from .contact_layout import BB, BB_STRIDE, PIECE_MAX
+
+__all__ = ["BB_SIZE", "PIECE_MAX", "ring_query", "plate_query", "plate_vector", "ring_vector",
+           "RG_R_O", "RG_R_I", "RG_H", "RG_HH", "RG_TAN_BETA", "RG_TAN_ALPHA", "RG_Z_C",
+           "RG_Z_OUT", "RG_COS_BETA", "RG_EXT", "RG_D_CUT", "RG_AT_SETBACK",
+           "RG_EDGE_RADIUS", "RG_R_HOUSING", "RG_SIZE", "PL_R_ISLAND", "PL_R_RIM",
            "PL_TAN_BETA", "PL_COS_BETA", "PL_SIN_BETA", "PL_COS_SLOT", "PL_SIN_SLOT",
            "PL_RELIEF", "PL_RELIEF_SLOPE", "PL_COS_RELIEF", "PL_SIN_RELIEF", "PL_D_CUT",
            "PL_EDGE_RADIUS", "PL_SIZE"]
@@ -28,11 +33,24 @@ _P2 = math.pi / 2.0
 #: in the lobe sector when its angle from the lobe axis is below pi/8, ay < r sin(pi/8)
 _SIN_P8 = 0.3826834323650898
 
-# ring parameter vector g (ContactModel.ga / .gc for the passive ring):
-#   0 R_o, 1 R_i, 2 H, 3 h, 4 tan(beta), 5 tan(alpha), 6 z_c, 7 z_out, 8 cos(beta), 9 ext,
-#   10 d_cut, 11 anti-torsional set-back, 12 edge (fillet) radius, 13 outer radius of the
-#   housing face (RG_R_HOUSING; R_o: no housing, the active's body is 2 R_o wide, Table II)
-RG_R_HOUSING = 13        #: outer radius of the housing face outside R_o [m]
+# Ring parameter vector g (ContactModel.ga / .gc for the passive ring; ring frame,
+# GuideRingDesign's symbols), built by ring_vector:
+RG_R_O = 0               #: R_o, outer radius of the ring [m]
+RG_R_I = 1               #: R_i, inner radius [m]
+RG_H = 2                 #: H, lobe (crest) height [m]
+RG_HH = 3                #: h, lobe height difference [m]
+RG_TAN_BETA = 4          #: tan(beta), slope of the radial cone
+RG_TAN_ALPHA = 5         #: tan(alpha), slope of the circumferential faces
+RG_Z_C = 6               #: z_c, height of the central flat [m]
+RG_Z_OUT = 7             #: z_out, height of the housing face [m]
+RG_COS_BETA = 8          #: cos(beta)
+RG_EXT = 9               #: overlap of neighbouring pieces beyond their boundaries [m]
+RG_D_CUT = 10            #: depth beyond which a piece's faces count as interior [m]
+RG_AT_SETBACK = 11       #: set-back of the anti-torsional faces [m]
+RG_EDGE_RADIUS = 12      #: fillet radius of the convex edges [m]
+RG_R_HOUSING = 13        #: outer radius of the housing face outside R_o [m] (R_o: no
+                         #: housing, the active's body is 2 R_o wide, Table II)
+RG_SIZE = 14             #: length of the ring parameter vector
 
 # Plate parameter vector g (geometry.LightweightPlate; plate frame, bridges and land at
 # z = 0): the annular V-slot between the island rim R_i and the outer rim R_2 = 2 R_o - R_i,
@@ -77,6 +95,31 @@ def plate_vector(plate, d_cut: float, edge_radius: float) -> np.ndarray:
     return g
 
 
+def ring_vector(design, z_centre: float, z_out: float, d_cut: float, at_clearance: float,
+                edge_radius: float, ext: float, r_housing: float) -> np.ndarray:
+    """The ring parameter vector ``g`` (``RG_*`` layout) of a
+    :class:`~oisi_verif.interface.design.GuideRingDesign` with the ring's central-flat and
+    housing heights ``z_centre``, ``z_out`` [m]; the detection parameters as in
+    :class:`~oisi_verif.interface.contact.ContactParams`, ``ext`` [m] the pieces'
+    overlap, ``r_housing`` [m] the housing face's outer radius."""
+    g = np.zeros(RG_SIZE)
+    g[RG_R_O] = design.R_o
+    g[RG_R_I] = design.R_i
+    g[RG_H] = design.H
+    g[RG_HH] = design.h
+    g[RG_TAN_BETA] = math.tan(design.beta)
+    g[RG_TAN_ALPHA] = math.tan(design.alpha)
+    g[RG_Z_C] = z_centre
+    g[RG_Z_OUT] = z_out
+    g[RG_COS_BETA] = math.cos(design.beta)
+    g[RG_EXT] = ext
+    g[RG_D_CUT] = d_cut
+    g[RG_AT_SETBACK] = at_clearance
+    g[RG_EDGE_RADIUS] = edge_radius
+    g[RG_R_HOUSING] = r_housing
+    return g
+
+
 @njit(cache=True)
 def _push(cd, cn, nc, d, nx, ny, nz):
     cd[nc] = d
@@ -111,36 +154,41 @@ def _filter(cd, cn, nc, dcut, dep, nrm, k, kmax):
 
 
 #: length of the face scratch array of the queries: three (depth, normal) entries
-BB_SIZE = 12
+#: (layout :class:`~.contact_layout.BB`)
+BB_SIZE = int(BB.SIZE)
 
 
 @njit(cache=True)
 def _bb_reset(bb):
-    bb[0] = 1e30
-    bb[4] = 1e30
-    bb[8] = 1e30
+    bb[BB.D1] = 1e30
+    bb[BB.D2] = 1e30
+    bb[BB.D3] = 1e30
 
 
 @njit(cache=True)
 def _bb_add(bb, d, nx, ny, nz):
     """Keep the three faces of a piece the point is least deep behind:
-    bb = [d1, n1, d2, n2, d3, n3] (``BB_SIZE`` values), d1 <= d2 <= d3."""
-    if d < bb[0]:
-        bb[8], bb[9], bb[10], bb[11] = bb[4], bb[5], bb[6], bb[7]
-        bb[4], bb[5], bb[6], bb[7] = bb[0], bb[1], bb[2], bb[3]
-        bb[0], bb[1], bb[2], bb[3] = d, nx, ny, nz
-    elif d < bb[4]:
-        bb[8], bb[9], bb[10], bb[11] = bb[4], bb[5], bb[6], bb[7]
-        bb[4], bb[5], bb[6], bb[7] = d, nx, ny, nz
-    elif d < bb[8]:
-        bb[8], bb[9], bb[10], bb[11] = d, nx, ny, nz
+    bb = [d1, n1, d2, n2, d3, n3] (layout :class:`~.contact_layout.BB`), d1 <= d2 <= d3."""
+    if d < bb[BB.D1]:
+        bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2] = (
+            bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2])
+        bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2] = (
+            bb[BB.D1], bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2])
+        bb[BB.D1], bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2] = d, nx, ny, nz
+    elif d < bb[BB.D2]:
+        bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2] = (
+            bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2])
+        bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2] = d, nx, ny, nz
+    elif d < bb[BB.D3]:
+        bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2] = d, nx, ny, nz
 
 
 @njit(cache=True)
 def _dot(bb, i, j):
     """n_i . n_j of the faces i, j (0, 1, 2) kept in bb."""
-    return (bb[4 * i + 1] * bb[4 * j + 1] + bb[4 * i + 2] * bb[4 * j + 2]
-            + bb[4 * i + 3] * bb[4 * j + 3])
+    ni, nj = BB_STRIDE * i + BB.N1, BB_STRIDE * j + BB.N1
+    return (bb[ni] * bb[nj] + bb[ni + 1] * bb[nj + 1]
+            + bb[ni + 2] * bb[nj + 2])
 
 
 @njit(cache=True)
@@ -162,27 +210,27 @@ def _bb_contact(bb, rho, cd, cn, nc):
     boundary). depth = rho - |u|; normal -u / |u|. Pushes (depth, normal) when the point is
     inside the rounded piece; returns the new candidate count.
     """
-    d1 = bb[0]
-    if bb[4] > 1e29 or rho <= 0.0:
-        return _push(cd, cn, nc, d1, bb[1], bb[2], bb[3])
-    d2 = bb[4]
+    d1 = bb[BB.D1]
+    if bb[BB.D2] > 1e29 or rho <= 0.0:
+        return _push(cd, cn, nc, d1, bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2])
+    d2 = bb[BB.D2]
     e1 = rho - d1
     e2 = rho - d2
-    c = bb[1] * bb[5] + bb[2] * bb[6] + bb[3] * bb[7]
+    c = bb[BB.N1] * bb[BB.N2] + bb[BB.N1 + 1] * bb[BB.N2 + 1] + bb[BB.N1 + 2] * bb[BB.N2 + 2]
     s2 = 1.0 - c * c
-    three = bb[8] < 1e29
-    e3 = (rho - bb[8]) if three else -1e30
+    three = bb[BB.D3] < 1e29
+    e3 = (rho - bb[BB.D3]) if three else -1e30
     c13 = _dot(bb, 0, 2) if three else 0.0
     c23 = _dot(bb, 1, 2) if three else 0.0
     if (e1 <= 0.0 and e2 <= 0.0 and e3 <= 0.0) or s2 < 1e-9:
-        return _push(cd, cn, nc, d1, bb[1], bb[2], bb[3])
+        return _push(cd, cn, nc, d1, bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2])
     # single faces (face 1 first, as before); face 3 must hold at the projection
     if e2 <= e1 * c and e3 <= e1 * c13 + 1e-15:
-        return _push(cd, cn, nc, d1, bb[1], bb[2], bb[3])
+        return _push(cd, cn, nc, d1, bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2])
     if e1 <= e2 * c and e3 <= e2 * c23 + 1e-15:
-        return _push(cd, cn, nc, d2, bb[5], bb[6], bb[7])
+        return _push(cd, cn, nc, d2, bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2])
     if e3 > 0.0 and e1 <= e3 * c13 and e2 <= e3 * c23:
-        return _push(cd, cn, nc, bb[8], bb[9], bb[10], bb[11])
+        return _push(cd, cn, nc, bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2])
     # edge of faces 1 and 2 (the former formula, kept to the last bit)
     l1 = (e1 - c * e2) / s2
     l2 = (e2 - c * e1) / s2
@@ -191,8 +239,9 @@ def _bb_contact(bb, rho, cd, cn, nc):
         if dist >= rho or dist <= 0.0:
             return nc                                   # in the rounded-off corner: free
         inv = 1.0 / dist
-        return _push(cd, cn, nc, rho - dist, (l1 * bb[1] + l2 * bb[5]) * inv,
-                     (l1 * bb[2] + l2 * bb[6]) * inv, (l1 * bb[3] + l2 * bb[7]) * inv)
+        return _push(cd, cn, nc, rho - dist, (l1 * bb[BB.N1] + l2 * bb[BB.N2]) * inv,
+                     (l1 * bb[BB.N1 + 1] + l2 * bb[BB.N2 + 1]) * inv,
+                     (l1 * bb[BB.N1 + 2] + l2 * bb[BB.N2 + 2]) * inv)
     # edges 1-3 and 2-3 (feasible for the remaining face), then the vertex
     m1 = m2 = m3 = -1.0
     s13 = 1.0 - c13 * c13
@@ -218,9 +267,9 @@ def _bb_contact(bb, rho, cd, cn, nc):
                 m1, m2, m3 = v1, v2, v3
     if m1 < 0.0:                 # degenerate: the edge of faces 1 and 2
         m1, m2, m3 = max(l1, 0.0), max(l2, 0.0), 0.0
-    wx = m1 * bb[1] + m2 * bb[5] + m3 * bb[9]
-    wy = m1 * bb[2] + m2 * bb[6] + m3 * bb[10]
-    wz = m1 * bb[3] + m2 * bb[7] + m3 * bb[11]
+    wx = m1 * bb[BB.N1] + m2 * bb[BB.N2] + m3 * bb[BB.N3]
+    wy = m1 * bb[BB.N1 + 1] + m2 * bb[BB.N2 + 1] + m3 * bb[BB.N3 + 1]
+    wz = m1 * bb[BB.N1 + 2] + m2 * bb[BB.N2 + 2] + m3 * bb[BB.N3 + 2]
     dist = math.sqrt(wx * wx + wy * wy + wz * wz)
     if dist >= rho or dist <= 0.0:
         return nc
@@ -243,10 +292,11 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
 
     Appends (depth [m], outward unit normal in the ring frame) to ``dep``/``nrm`` from
     index ``k``; returns the new count. ``cd``/``cn``/``bb`` are scratch arrays.
-    Convex edges are rounded with radius g[12].
+    Convex edges are rounded with radius ``g[RG_EDGE_RADIUS]``.
     """
-    R_o, R_i, H, hh, tb, ta = g[0], g[1], g[2], g[3], g[4], g[5]
-    zc, zout, cb, ext, dcut, cat, rho = g[6], g[7], g[8], g[9], g[10], g[11], g[12]
+    R_o, R_i, H, hh = g[RG_R_O], g[RG_R_I], g[RG_H], g[RG_HH]
+    tb, ta, zc, zout, cb = g[RG_TAN_BETA], g[RG_TAN_ALPHA], g[RG_Z_C], g[RG_Z_OUT], g[RG_COS_BETA]
+    ext, dcut, cat, rho = g[RG_EXT], g[RG_D_CUT], g[RG_AT_SETBACK], g[RG_EDGE_RADIUS]
     if z >= H:
         return k
     r = math.sqrt(x * x + y * y)
@@ -456,22 +506,24 @@ def _clear(kind, x, y, z, g):
     circumferential heights: the envelope is conservative. Plate: :func:`_plate_clear`.
     """
     if kind == 0:
-        if z >= g[2]:
+        if z >= g[RG_H]:
             return True
         r = math.sqrt(x * x + y * y)
-        if r > g[0]:
-            return z >= g[7] or r >= g[RG_R_HOUSING]
-        if r < g[1]:
-            return z >= g[6]
+        if r > g[RG_R_O]:
+            return z >= g[RG_Z_OUT] or r >= g[RG_R_HOUSING]
+        if r < g[RG_R_I]:
+            return z >= g[RG_Z_C]
         ax = abs(x)
         ay = abs(y)
         if ay > ax:
             ay = ax
-        ta = g[5]
+        ta = g[RG_TAN_ALPHA]
         if ay < r * _SIN_P8:                             # lobe sector
-            env = min(g[2] - g[4] * (g[0] - r), 0.5 * (g[2] + g[3]) + ta * (r * _P8 - ay))
+            env = min(g[RG_H] - g[RG_TAN_BETA] * (g[RG_R_O] - r),
+                      0.5 * (g[RG_H] + g[RG_HH]) + ta * (r * _P8 - ay))
         else:
-            env = max(g[4] * (g[0] - r), 0.5 * (g[2] - g[3]) + ta * (r * _P8 - ay))
+            env = max(g[RG_TAN_BETA] * (g[RG_R_O] - r),
+                      0.5 * (g[RG_H] - g[RG_HH]) + ta * (r * _P8 - ay))
         return z >= env
     return _plate_clear(x, y, z, g)
 
@@ -485,7 +537,8 @@ def _envelope(kind, X, Y, Z, g, F, margin):
     in the coming substep, so that the event control sees every contact that may start
     in it)."""
     if kind == 0:
-        R_o, R_i, H, hh, tb, ta, zc, zout = g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7]
+        R_o, R_i, H, hh = g[RG_R_O], g[RG_R_I], g[RG_H], g[RG_HH]
+        tb, ta, zc, zout = g[RG_TAN_BETA], g[RG_TAN_ALPHA], g[RG_Z_C], g[RG_Z_OUT]
         R_h = g[RG_R_HOUSING]
         for i in range(X.shape[0]):
             x, y, z = X[i], Y[i], Z[i] - margin
