@@ -40,17 +40,42 @@ from ..linalg import cholesky, cholesky_solve
 from ..rotations import rot_rotvec as _log_so3
 from ..rotations import rotvec_rot as _rodrigues
 from .chassis import breakaway_wrench, friction_wrench, inside, limit_axes
-from .contact_layout import LAW, RES, M, O, P, Q, S
-from .contact_queries import BB_SIZE, _clear, _envelope, _query, ring_query
+from .contact_layout import (
+    FL,
+    LAW,
+    MAT3,
+    MATS,
+    N_ACTIVE,
+    N_W,
+    NDOF,
+    PIECE_MAX,
+    QS,
+    RES,
+    SPATIAL,
+    STAT,
+    VEC3,
+    WB,
+    WR,
+    WS,
+    G,
+    M,
+    O,
+    P,
+    Q,
+    S,
+)
+from .contact_queries import _clear, _envelope, _query, ring_query
 
 __all__ = ["advance", "step_model", "summarize", "arrays_equal"]
 
-#: generalised coordinates: the active body's twist (6), the chassis' planar twist (3)
-NDOF = 9
-#: scratch of :func:`advance` besides the 4 (na + nc) point arrays: K, D, A, Km (9 x 9),
-#: F, fk, rhs, dnu, nu, Jn (9), Jv (3 x 9), W (7 x 3 x 3), R, Rc, Rrel, Iw (3 x 3), the
-#: query scratch (8 + 24 + 8 + 24 + BB_SIZE) and 70 scalars (tc .. wec)
-WS_FIXED = 4 * NDOF * NDOF + 6 * NDOF + 3 * NDOF + 63 + 36 + 64 + BB_SIZE + 70
+#: scratch of :func:`advance` besides the 4 (na + nc) point arrays: K, D, A, Km (NDOF x
+#: NDOF), F, fk, rhs, dnu, nu, Jn (NDOF, layout :class:`G`), Jv (3 x NDOF), the 3 x 3
+#: blocks (:class:`MATS`), the query scratch (:class:`QS`) and the vectors (:class:`WS`)
+N_POINT_ARRAYS = 4  # per side: X, Y, Z, flag
+N_SQ = 4           # the NDOF x NDOF matrices
+N_VEC = 6          # the NDOF vectors
+WS_FIXED = (N_SQ * NDOF * NDOF + N_VEC * NDOF + VEC3 * NDOF + MATS.SIZE + QS.SIZE
+            + WS.SIZE)
 #: free flight: the rest of an interval is taken as one step only when it is at most this
 #: long [s] (assumed: 40 nominal substeps; the speed bound ``vb`` of the broad phase holds
 #: the twist and the last acceleration, which a changing mount force outdates over longer
@@ -328,7 +353,7 @@ def _expected_twist(p, F, Iw, Rc, hc, vrel, wrel, vw, ww, ve, we, vec, wec):
     c12 = a01 * a02 - a00 * a12
     c22 = a00 * a11 - a01 * a01
     det = a00 * c00 + a01 * c01 + a02 * c02
-    t0, t1, t2 = F[3], F[4], F[5]
+    t0, t1, t2 = F[G.AX], F[G.AY], F[G.AZ]
     al0 = (c00 * t0 + c01 * t1 + c02 * t2) / det
     al1 = (c01 * t0 + c11 * t1 + c12 * t2) / det
     al2 = (c02 * t0 + c12 * t1 + c22 * t2) / det
@@ -358,10 +383,10 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
     COM, the chassis' planar wrench at its COM), the stiffness -k_n J_n^T J_n and the
     dampings -(b_n - c_f) J_n^T J_n - c_f J_v^T J_v to ``K``/``D`` (upper triangles of the
     leading ``nd`` x ``nd`` block; ``nd`` = 6 without a chassis), the contact wrench on the
-    active about its ring origin ``xa`` to ``fc``. ``stats``: 0 max depth, 1 count,
-    2 max F_n, 3 downward force on the chassis [N], 4 power dissipated by the normal
-    damping and the friction [W], 5 elastic energy of the contacts [J]. ``Jv``, ``Jn``:
-    scratch."""
+    active about its ring origin ``xa`` to ``fc`` (:class:`WR`). ``stats``: :class:`STAT`
+    (max depth, count, max F_n, downward force on the chassis [N], power dissipated by the
+    normal damping and the friction [W], elastic energy of the contacts [J]). ``Jv``,
+    ``Jn``: scratch (columns :class:`G`)."""
     chc, mu, veps = p[P.C_HC], p[P.MU], p[P.V_EPS]
     chassis = p[P.CHASSIS] != 0.0
     c0, c1, c2 = s[S.COM], s[S.COM + 1], s[S.COM + 2]
@@ -375,10 +400,10 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
         Jv[0, j] = 0.0
         Jv[1, j] = 0.0
         Jv[2, j] = 0.0
-    Jv[0, 0] = Jv[1, 1] = Jv[2, 2] = 1.0
+    Jv[0, G.LX] = Jv[1, G.LY] = Jv[2, G.LZ] = 1.0
     if chassis:
-        Jv[0, 6] = -1.0
-        Jv[1, 7] = -1.0
+        Jv[0, G.CX] = -1.0
+        Jv[1, G.CY] = -1.0
     maxd = maxf = down = pdiss = eel = 0.0
     nact = 0
     for j in range(k):
@@ -413,35 +438,35 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
         fx = Fn * mx - cf * vtx
         fy = Fn * my - cf * vty
         fz = Fn * mz - cf * vtz
-        F[0] += fx
-        F[1] += fy
-        F[2] += fz
-        F[3] += ry * fz - rz * fy
-        F[4] += rz * fx - rx * fz
-        F[5] += rx * fy - ry * fx
+        F[G.LX] += fx
+        F[G.LY] += fy
+        F[G.LZ] += fz
+        F[G.AX] += ry * fz - rz * fy
+        F[G.AY] += rz * fx - rx * fz
+        F[G.AZ] += rx * fy - ry * fx
         ax_, ay_, az_ = cpt[j, 0] - xa[0], cpt[j, 1] - xa[1], cpt[j, 2] - xa[2]
-        fc[0] += fx
-        fc[1] += fy
-        fc[2] += fz
-        fc[3] += ay_ * fz - az_ * fy
-        fc[4] += az_ * fx - ax_ * fz
-        fc[5] += ax_ * fy - ay_ * fx
-        Jn[0], Jn[1], Jn[2] = mx, my, mz
-        Jn[3], Jn[4], Jn[5] = ry * mz - rz * my, rz * mx - rx * mz, rx * my - ry * mx
+        fc[WR.FX] += fx
+        fc[WR.FY] += fy
+        fc[WR.FZ] += fz
+        fc[WR.TX] += ay_ * fz - az_ * fy
+        fc[WR.TY] += az_ * fx - ax_ * fz
+        fc[WR.TZ] += ax_ * fy - ay_ * fx
+        Jn[G.LX], Jn[G.LY], Jn[G.LZ] = mx, my, mz
+        Jn[G.AX], Jn[G.AY], Jn[G.AZ] = ry * mz - rz * my, rz * mx - rx * mz, rx * my - ry * mx
         if chassis:
-            F[6] -= fx
-            F[7] -= fy
-            F[8] -= qx * fy - qy * fx
+            F[G.CX] -= fx
+            F[G.CY] -= fy
+            F[G.CZ] -= qx * fy - qy * fx
             down += fz
-            Jn[6], Jn[7], Jn[8] = -mx, -my, -(qx * my - qy * mx)
-            Jv[0, 8] = qy
-            Jv[1, 8] = -qx
+            Jn[G.CX], Jn[G.CY], Jn[G.CZ] = -mx, -my, -(qx * my - qy * mx)
+            Jv[0, G.CZ] = qy
+            Jv[1, G.CZ] = -qx
         kn = nj * kj * d ** (nj - 1.0) * (1.0 + chc * ddot)
         bc = kj * dn * chc - cf
         # the active's part of J_v: [I, -[r]x]
-        Jv[0, 4], Jv[0, 5] = rz, -ry
-        Jv[1, 3], Jv[1, 5] = -rz, rx
-        Jv[2, 3], Jv[2, 4] = ry, -rx
+        Jv[0, G.AY], Jv[0, G.AZ] = rz, -ry
+        Jv[1, G.AX], Jv[1, G.AZ] = -rz, rx
+        Jv[2, G.AX], Jv[2, G.AY] = ry, -rx
         for a_ in range(nd):
             ja = Jn[a_]
             for b_ in range(a_, nd):
@@ -449,12 +474,12 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
                 K[a_, b_] -= kn * jj
                 D[a_, b_] -= bc * jj + cf * (Jv[0, a_] * Jv[0, b_] + Jv[1, a_] * Jv[1, b_]
                                              + Jv[2, a_] * Jv[2, b_])
-    stats[0] = maxd
-    stats[1] = nact
-    stats[2] = maxf
-    stats[3] = down
-    stats[4] = pdiss
-    stats[5] = eel
+    stats[STAT.MAX_DEPTH] = maxd
+    stats[STAT.COUNT] = nact
+    stats[STAT.MAX_FN] = maxf
+    stats[STAT.DOWN] = down
+    stats[STAT.POWER] = pdiss
+    stats[STAT.ELASTIC] = eel
 
 
 @njit(cache=True)
@@ -465,13 +490,14 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
     (J_s = [I, -[r_s]x], K_m = R_m diag(k) R_m^T), the mount's motion within the substep
     h J_s^T K_t v_m and h K_r w_m to ``fk`` (taken implicitly), and the spring-damper
     wrench on the active (force and torque about the sensor point, W0) to ``mw``.
-    ``W``, ``ev``: scratch (7 3 x 3 blocks, 3)."""
-    Rinc, Rm, Kt, Dt, Kr, Dr, Sx = W[0], W[1], W[2], W[3], W[4], W[5], W[6]
+    ``W``, ``ev``: scratch (the 3 x 3 blocks :class:`WB`, 3)."""
+    Rinc, Rm, Kt, Dt = W[WB.RINC], W[WB.RM], W[WB.KT], W[WB.DT]
+    Kr, Dr, Sx = W[WB.KR], W[WB.DR], W[WB.SX]
     _rodrigues(m[M.W] * tau, m[M.W + 1] * tau, m[M.W + 2] * tau, Rinc)
     for i in range(3):
         for j in range(3):
             Rm[i, j] = (Rinc[i, 0] * m[M.R + j] + Rinc[i, 1] * m[M.R + 3 + j]
-                        + Rinc[i, 2] * m[M.R + 6 + j])
+                        + Rinc[i, 2] * m[M.R + 3 * 2 + j])
     xm0 = m[M.X] + m[M.V] * tau
     xm1 = m[M.X + 1] + m[M.V + 1] * tau
     xm2 = m[M.X + 2] + m[M.V + 2] * tau
@@ -513,32 +539,33 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
     tm0 = Kr[0, 0] * ev[0] + Kr[0, 1] * ev[1] + Kr[0, 2] * ev[2] + Dr[0, 0] * dw0 + Dr[0, 1] * dw1 + Dr[0, 2] * dw2
     tm1 = Kr[1, 0] * ev[0] + Kr[1, 1] * ev[1] + Kr[1, 2] * ev[2] + Dr[1, 0] * dw0 + Dr[1, 1] * dw1 + Dr[1, 2] * dw2
     tm2 = Kr[2, 0] * ev[0] + Kr[2, 1] * ev[1] + Kr[2, 2] * ev[2] + Dr[2, 0] * dw0 + Dr[2, 1] * dw1 + Dr[2, 2] * dw2
-    mw[0], mw[1], mw[2], mw[3], mw[4], mw[5] = fm0, fm1, fm2, tm0, tm1, tm2
+    mw[WR.FX], mw[WR.FY], mw[WR.FZ] = fm0, fm1, fm2
+    mw[WR.TX], mw[WR.TY], mw[WR.TZ] = tm0, tm1, tm2
     mass = p[P.MASS]
     fa0, fa1, fa2 = m[M.WRENCH], m[M.WRENCH + 1], m[M.WRENCH + 2]
-    F[0] += fm0 + fa0 + mass * p[P.GRAVITY]
-    F[1] += fm1 + fa1 + mass * p[P.GRAVITY + 1]
-    F[2] += fm2 + fa2 + mass * p[P.GRAVITY + 2]
+    F[G.LX] += fm0 + fa0 + mass * p[P.GRAVITY]
+    F[G.LY] += fm1 + fa1 + mass * p[P.GRAVITY + 1]
+    F[G.LZ] += fm2 + fa2 + mass * p[P.GRAVITY + 2]
     gx, gy, gz = fm0 + fa0, fm1 + fa1, fm2 + fa2
-    F[3] += tm0 + m[M.WRENCH + 3] + rs1 * gz - rs2 * gy
-    F[4] += tm1 + m[M.WRENCH + 4] + rs2 * gx - rs0 * gz
-    F[5] += tm2 + m[M.WRENCH + 5] + rs0 * gy - rs1 * gx
+    F[G.AX] += tm0 + m[M.WRENCH + WR.TX] + rs1 * gz - rs2 * gy
+    F[G.AY] += tm1 + m[M.WRENCH + WR.TY] + rs2 * gx - rs0 * gz
+    F[G.AZ] += tm2 + m[M.WRENCH + WR.TZ] + rs0 * gy - rs1 * gx
     Sx[0, 0], Sx[0, 1], Sx[0, 2] = 0.0, -rs2, rs1
     Sx[1, 0], Sx[1, 1], Sx[1, 2] = rs2, 0.0, -rs0
     Sx[2, 0], Sx[2, 1], Sx[2, 2] = -rs1, rs0, 0.0
     _mount_block(Kt, Kr, Sx, Km, Rinc)
     _mount_block(Dt, Dr, Sx, D, Rinc)
     for i in range(3):
-        fk[i] = Kt[i, 0] * m[M.V] + Kt[i, 1] * m[M.V + 1] + Kt[i, 2] * m[M.V + 2]
+        fk[G.LX + i] = Kt[i, 0] * m[M.V] + Kt[i, 1] * m[M.V + 1] + Kt[i, 2] * m[M.V + 2]
     for i in range(3):
-        fk[3 + i] = (Sx[i, 0] * fk[0] + Sx[i, 1] * fk[1] + Sx[i, 2] * fk[2]
+        fk[G.AX + i] = (Sx[i, 0] * fk[G.LX] + Sx[i, 1] * fk[G.LY] + Sx[i, 2] * fk[G.LZ]
                      + Kr[i, 0] * m[M.W] + Kr[i, 1] * m[M.W + 1] + Kr[i, 2] * m[M.W + 2])
 
 
 @njit(cache=True)
 def _inertia_terms(s, p, R, F, Iw):
     """The active's world inertia R diag(I) R^T into ``Iw`` and its gyroscopic torque
-    -w x (I_w w) added to ``F[3:6]``."""
+    -w x (I_w w) added to the torque of ``F`` (:class:`G`)."""
     I0, I1, I2 = p[P.INERTIA], p[P.INERTIA + 1], p[P.INERTIA + 2]
     for i in range(3):
         for j in range(3):
@@ -547,9 +574,9 @@ def _inertia_terms(s, p, R, F, Iw):
     L0 = Iw[0, 0] * w0 + Iw[0, 1] * w1 + Iw[0, 2] * w2
     L1 = Iw[1, 0] * w0 + Iw[1, 1] * w1 + Iw[1, 2] * w2
     L2 = Iw[2, 0] * w0 + Iw[2, 1] * w1 + Iw[2, 2] * w2
-    F[3] -= w1 * L2 - w2 * L1
-    F[4] -= w2 * L0 - w0 * L2
-    F[5] -= w0 * L1 - w1 * L0
+    F[G.AX] -= w1 * L2 - w2 * L1
+    F[G.AY] -= w2 * L0 - w0 * L2
+    F[G.AZ] -= w0 * L1 - w1 * L0
 
 
 @njit(cache=True)
@@ -566,33 +593,33 @@ def _implicit_step(nd, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu):
     ``K``/``Km``/``D`` hold upper triangles (``Km`` the 6 x 6 block only).
     M: the active's mass and world inertia ``Iw``, then the chassis' diag(m_c, m_c, I_z).
     Leaves nu (the twist at the substep's start) and dnu; does not update the state."""
-    nu[0], nu[1], nu[2] = s[S.V], s[S.V + 1], s[S.V + 2]
-    nu[3], nu[4], nu[5] = s[S.W], s[S.W + 1], s[S.W + 2]
-    nu[6], nu[7], nu[8] = s_q[Q.VX], s_q[Q.VY], s_q[Q.WZ]
+    nu[G.LX], nu[G.LY], nu[G.LZ] = s[S.V], s[S.V + 1], s[S.V + 2]
+    nu[G.AX], nu[G.AY], nu[G.AZ] = s[S.W], s[S.W + 1], s[S.W + 2]
+    nu[G.CX], nu[G.CY], nu[G.CZ] = s_q[Q.VX], s_q[Q.VY], s_q[Q.WZ]
     for a_ in range(nd):
         for b_ in range(a_):
             K[a_, b_] = K[b_, a_]
             D[a_, b_] = D[b_, a_]
-    for a_ in range(6):
+    for a_ in range(N_ACTIVE):
         for b_ in range(a_):
             Km[a_, b_] = Km[b_, a_]
     th = p[P.THETA]
     for i in range(nd):
         acc = 0.0
         for j in range(nd):
-            kk = th * K[i, j] + (Km[i, j] if (i < 6 and j < 6) else 0.0)
+            kk = th * K[i, j] + (Km[i, j] if (i < N_ACTIVE and j < N_ACTIVE) else 0.0)
             A[i, j] = -h * D[i, j] - h * h * kk
             acc += kk * nu[j]
         rhs[i] = h * (F[i] + h * (acc + fk[i]))
     mass = p[P.MASS]
     for i in range(3):
-        A[i, i] += mass
+        A[G.LX + i, G.LX + i] += mass
         for j in range(3):
-            A[3 + i, 3 + j] += Iw[i, j]
-    if nd > 6:
-        A[6, 6] += p[P.CH_MASS]
-        A[7, 7] += p[P.CH_MASS]
-        A[8, 8] += p[P.CH_IZ]
+            A[G.AX + i, G.AX + j] += Iw[i, j]
+    if nd > N_ACTIVE:
+        A[G.CX, G.CX] += p[P.CH_MASS]
+        A[G.CY, G.CY] += p[P.CH_MASS]
+        A[G.CZ, G.CZ] += p[P.CH_IZ]
     Av = A[:nd, :nd]
     cholesky(Av)
     cholesky_solve(Av, rhs[:nd], dnu[:nd])
@@ -604,10 +631,10 @@ def _holding_wrench(h, nu, dnu, F, K, D, out):
     (W0 axes, chassis COM): F_c + h K_cA nu_A,new + D_cA dnu_A (the chassis rows of the
     linearised contact force, the active's motion over the substep)."""
     for r in range(3):
-        acc = F[6 + r]
-        for j in range(6):
-            # K, D hold upper triangles: the chassis rows are the columns 6..8
-            acc += h * K[j, 6 + r] * (nu[j] + dnu[j]) + D[j, 6 + r] * dnu[j]
+        acc = F[G.CX + r]
+        for j in range(N_ACTIVE):
+            # K, D hold upper triangles: the chassis rows are the columns G.CX..G.CZ
+            acc += h * K[j, G.CX + r] * (nu[j] + dnu[j]) + D[j, G.CX + r] * dnu[j]
         out[r] = acc
 
 
@@ -637,14 +664,14 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
         t0z = s_q[Q.WZ]
         stuck = not friction_wrench(axk, t0x, t0y, t0z, fr)
     if stuck:
-        _implicit_step(6, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
+        _implicit_step(N_ACTIVE, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
         _holding_wrench(h, nu, dnu, F, K, D, hw)
         hx, hy = cp * hw[0] + sp * hw[1], -sp * hw[0] + cp * hw[1]
         if inside(axs, hx, hy, hw[2]):
             s_q[Q.STUCK] = 1.0
             for i in range(3):
                 s_q[Q.FRICTION + i] = -hw[i]
-            return 6
+            return N_ACTIVE
         breakaway_wrench(axs, axk, hx, hy, hw[2], fr)
         # the break-away twist is the one the friction opposes: t0 ~ -A fr
         t0x = -fr[0] / a0 if axk[0] > 0.0 else 0.0
@@ -652,17 +679,17 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
         t0z = -fr[2] / a2 if axk[2] > 0.0 else 0.0
     s_q[Q.STUCK] = 0.0
     frx, fry = cp * fr[0] - sp * fr[1], sp * fr[0] + cp * fr[1]     # chassis -> W0 axes
-    F[6] += frx
-    F[7] += fry
-    F[8] += fr[2]
+    F[G.CX] += frx
+    F[G.CY] += fry
+    F[G.CZ] += fr[2]
     s_q[Q.FRICTION] = frx
     s_q[Q.FRICTION + 1] = fry
     s_q[Q.FRICTION + 2] = fr[2]
     _implicit_step(NDOF, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
-    vx, vy = nu[6] + dnu[6], nu[7] + dnu[7]
-    t1x, t1y, t1z = cp * vx + sp * vy, -sp * vx + cp * vy, nu[8] + dnu[8]
+    vx, vy = nu[G.CX] + dnu[G.CX], nu[G.CY] + dnu[G.CY]
+    t1x, t1y, t1z = cp * vx + sp * vy, -sp * vx + cp * vy, nu[G.CZ] + dnu[G.CZ]
     if a0 * t0x * t1x + a1 * t0y * t1y + a2 * t0z * t1z <= 0.0:
-        dnu[6], dnu[7], dnu[8] = -nu[6], -nu[7], -nu[8]
+        dnu[G.CX], dnu[G.CY], dnu[G.CZ] = -nu[G.CX], -nu[G.CY], -nu[G.CZ]
         s_q[Q.STUCK] = 1.0
     return NDOF
 
@@ -676,71 +703,86 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
     na, nc_ = pts_a.shape[0], pts_c.shape[0]
     chassis = p[P.CHASSIS] != 0.0
     # scratch: one allocation, views into it
-    ws = np.empty(4 * (na + nc_) + WS_FIXED)
+    ws = np.empty(N_POINT_ARRAYS * (na + nc_) + WS_FIXED)
     o_ = 0
     XA = ws[o_:o_ + na]
-    YA = ws[o_ + na:o_ + 2 * na]
-    ZA = ws[o_ + 2 * na:o_ + 3 * na]
-    FA = ws[o_ + 3 * na:o_ + 4 * na]
-    o_ += 4 * na
+    o_ += na
+    YA = ws[o_:o_ + na]
+    o_ += na
+    ZA = ws[o_:o_ + na]
+    o_ += na
+    FA = ws[o_:o_ + na]
+    o_ += na
     XC = ws[o_:o_ + nc_]
-    YC = ws[o_ + nc_:o_ + 2 * nc_]
-    ZC = ws[o_ + 2 * nc_:o_ + 3 * nc_]
-    FC = ws[o_ + 3 * nc_:o_ + 4 * nc_]
-    o_ += 4 * nc_
-    K = ws[o_:o_ + NDOF * NDOF].reshape(NDOF, NDOF)
-    D = ws[o_ + NDOF * NDOF:o_ + 2 * NDOF * NDOF].reshape(NDOF, NDOF)
-    A = ws[o_ + 2 * NDOF * NDOF:o_ + 3 * NDOF * NDOF].reshape(NDOF, NDOF)
-    Km = ws[o_ + 3 * NDOF * NDOF:o_ + 4 * NDOF * NDOF].reshape(NDOF, NDOF)
-    o_ += 4 * NDOF * NDOF
+    o_ += nc_
+    YC = ws[o_:o_ + nc_]
+    o_ += nc_
+    ZC = ws[o_:o_ + nc_]
+    o_ += nc_
+    FC = ws[o_:o_ + nc_]
+    o_ += nc_
+    nn = NDOF * NDOF                  # the N_SQ matrices, then the N_VEC vectors
+    K = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    o_ += nn
+    D = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    o_ += nn
+    A = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    o_ += nn
+    Km = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    o_ += nn
     F = ws[o_:o_ + NDOF]
-    fk = ws[o_ + NDOF:o_ + 2 * NDOF]
-    rhs = ws[o_ + 2 * NDOF:o_ + 3 * NDOF]
-    dnu = ws[o_ + 3 * NDOF:o_ + 4 * NDOF]
-    nu = ws[o_ + 4 * NDOF:o_ + 5 * NDOF]
-    Jn = ws[o_ + 5 * NDOF:o_ + 6 * NDOF]
-    o_ += 6 * NDOF
-    Jv = ws[o_:o_ + 3 * NDOF].reshape(3, NDOF)
-    o_ += 3 * NDOF
-    W = ws[o_:o_ + 63].reshape(7, 3, 3)
-    R = ws[o_ + 63:o_ + 72].reshape(3, 3)
-    Rc = ws[o_ + 72:o_ + 81].reshape(3, 3)
-    Rrel = ws[o_ + 81:o_ + 90].reshape(3, 3)
-    Iw = ws[o_ + 90:o_ + 99].reshape(3, 3)
-    o_ += 99
-    cd = ws[o_:o_ + 8]
-    cn = ws[o_ + 8:o_ + 32].reshape(8, 3)
-    sd = ws[o_ + 32:o_ + 40]
-    sn = ws[o_ + 40:o_ + 64].reshape(8, 3)
-    bn = ws[o_ + 64:o_ + 64 + BB_SIZE]
-    o_ += 64 + BB_SIZE
-    tc = ws[o_:o_ + 3]
-    crel = ws[o_ + 3:o_ + 6]
-    vrel = ws[o_ + 6:o_ + 9]
-    wrel = ws[o_ + 9:o_ + 12]
-    xa = ws[o_ + 12:o_ + 15]
-    xr = ws[o_ + 15:o_ + 18]
-    fc = ws[o_ + 18:o_ + 24]
-    mw = ws[o_ + 24:o_ + 30]
-    stats = ws[o_ + 30:o_ + 36]
-    clr = ws[o_ + 36:o_ + 37]
-    axs = ws[o_ + 37:o_ + 40]
-    axk = ws[o_ + 40:o_ + 43]
-    fr = ws[o_ + 43:o_ + 46]
-    hw = ws[o_ + 46:o_ + 49]
-    ev = ws[o_ + 49:o_ + 52]
-    ve = ws[o_ + 52:o_ + 55]
-    we = ws[o_ + 55:o_ + 58]
-    vw = ws[o_ + 58:o_ + 61]
-    ww = ws[o_ + 61:o_ + 64]
-    vec = ws[o_ + 64:o_ + 67]
-    wec = ws[o_ + 67:o_ + 70]
-    if o_ + 70 != ws.shape[0]:
+    o_ += NDOF
+    fk = ws[o_:o_ + NDOF]
+    o_ += NDOF
+    rhs = ws[o_:o_ + NDOF]
+    o_ += NDOF
+    dnu = ws[o_:o_ + NDOF]
+    o_ += NDOF
+    nu = ws[o_:o_ + NDOF]
+    o_ += NDOF
+    Jn = ws[o_:o_ + NDOF]
+    o_ += NDOF
+    Jv = ws[o_:o_ + VEC3 * NDOF].reshape(3, NDOF)
+    o_ += VEC3 * NDOF
+    W = ws[o_ + MATS.W:o_ + MATS.R].reshape(N_W, 3, 3)
+    R = ws[o_ + MATS.R:o_ + MATS.R + MAT3].reshape(3, 3)
+    Rc = ws[o_ + MATS.RC:o_ + MATS.RC + MAT3].reshape(3, 3)
+    Rrel = ws[o_ + MATS.RREL:o_ + MATS.RREL + MAT3].reshape(3, 3)
+    Iw = ws[o_ + MATS.IW:o_ + MATS.IW + MAT3].reshape(3, 3)
+    o_ += MATS.SIZE
+    cd = ws[o_ + QS.CD:o_ + QS.CN]
+    cn = ws[o_ + QS.CN:o_ + QS.SD].reshape(PIECE_MAX, 3)
+    sd = ws[o_ + QS.SD:o_ + QS.SN]
+    sn = ws[o_ + QS.SN:o_ + QS.BN].reshape(PIECE_MAX, 3)
+    bn = ws[o_ + QS.BN:o_ + QS.SIZE]
+    o_ += QS.SIZE
+    tc = ws[o_ + WS.TC:o_ + WS.TC + VEC3]
+    crel = ws[o_ + WS.CREL:o_ + WS.CREL + VEC3]
+    vrel = ws[o_ + WS.VREL:o_ + WS.VREL + VEC3]
+    wrel = ws[o_ + WS.WREL:o_ + WS.WREL + VEC3]
+    xa = ws[o_ + WS.XA:o_ + WS.XA + VEC3]
+    xr = ws[o_ + WS.XR:o_ + WS.XR + VEC3]
+    fc = ws[o_ + WS.FC:o_ + WS.FC + SPATIAL]
+    mw = ws[o_ + WS.MW:o_ + WS.MW + SPATIAL]
+    stats = ws[o_ + WS.STATS:o_ + WS.STATS + STAT.SIZE]
+    clr = ws[o_ + WS.CLR:o_ + WS.CLR + 1]
+    axs = ws[o_ + WS.AXS:o_ + WS.AXS + VEC3]
+    axk = ws[o_ + WS.AXK:o_ + WS.AXK + VEC3]
+    fr = ws[o_ + WS.FR:o_ + WS.FR + VEC3]
+    hw = ws[o_ + WS.HW:o_ + WS.HW + VEC3]
+    ev = ws[o_ + WS.EV:o_ + WS.EV + VEC3]
+    ve = ws[o_ + WS.VE:o_ + WS.VE + VEC3]
+    we = ws[o_ + WS.WE:o_ + WS.WE + VEC3]
+    vw = ws[o_ + WS.VW:o_ + WS.VW + VEC3]
+    ww = ws[o_ + WS.WW:o_ + WS.WW + VEC3]
+    vec = ws[o_ + WS.VEC:o_ + WS.VEC + VEC3]
+    wec = ws[o_ + WS.WEC:o_ + WS.WEC + VEC3]
+    if o_ + WS.SIZE != ws.shape[0] or WS.WEC + VEC3 != WS.SIZE:
         raise AssertionError("contact scratch layout")
-    for i in range(6):
+    for i in range(SPATIAL):
         fc[i] = 0.0
         mw[i] = 0.0
-    for i in range(6):
+    for i in range(STAT.SIZE):
         stats[i] = 0.0
     ztop_c, ztop_a = p[P.TOP_C], p[P.TOP_A]
     rmax = p[P.R_MAX]
@@ -775,9 +817,10 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
         # skipped. vb bounds a point's speed over the substep (the last acceleration too).
         vb = (math.sqrt(vrel[0] ** 2 + vrel[1] ** 2 + vrel[2] ** 2)
               + rmax * math.sqrt(wrel[0] ** 2 + wrel[1] ** 2 + wrel[2] ** 2)
-              + hc * (math.sqrt(s_q[Q.ACC] ** 2 + s_q[Q.ACC + 1] ** 2 + s_q[Q.ACC + 2] ** 2)
-                      + rmax * math.sqrt(s_q[Q.ACC + 3] ** 2 + s_q[Q.ACC + 4] ** 2
-                                         + s_q[Q.ACC + 5] ** 2)))
+              + hc * (math.sqrt(s_q[Q.ACC + G.LX] ** 2 + s_q[Q.ACC + G.LY] ** 2
+                                + s_q[Q.ACC + G.LZ] ** 2)
+                      + rmax * math.sqrt(s_q[Q.ACC + G.AX] ** 2 + s_q[Q.ACC + G.AY] ** 2
+                                         + s_q[Q.ACC + G.AZ] ** 2)))
         za = xr[2]
         zc = -(Rrel[0, 2] * xr[0] + Rrel[1, 2] * xr[1] + Rrel[2, 2] * xr[2])
         for j in range(3):
@@ -806,7 +849,7 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
                     cpt[j, i] = Rc[i, 0] * x0 + Rc[i, 1] * x1 + Rc[i, 2] * x2 + tc[i]
                     cm[j, i] = Rc[i, 0] * n0 + Rc[i, 1] * n1 + Rc[i, 2] * n2
         # ---- forces and their derivatives (they do not depend on the substep)
-        nd_all = NDOF if chassis else 6
+        nd_all = NDOF if chassis else N_ACTIVE
         for i in range(NDOF):
             F[i] = 0.0
             fk[i] = 0.0
@@ -814,7 +857,7 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
                 K[i, j] = 0.0
                 Km[i, j] = 0.0
                 D[i, j] = 0.0
-        for i in range(6):
+        for i in range(SPATIAL):
             fc[i] = 0.0
         _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd_all, F, K, D, fc, Jv, Jn,
                        stats)
@@ -835,30 +878,30 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
             s_q[Q.H_LAST] = hl
             h = min(hl, rest)
         # ---- implicit step (with the chassis' stick or slip)
-        nd = 6
+        nd = N_ACTIVE
         if chassis:
-            load = p[P.CH_MASS] * p[P.CH_G] + stats[3]
+            load = p[P.CH_MASS] * p[P.CH_G] + stats[STAT.DOWN]
             s_q[Q.LOAD] = load
             # Rc from _chassis_frame at the same yaw: (cos, sin) = (Rc[0, 0], Rc[1, 0])
             nd = _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load,
                                   axs, axk, fr, hw, Rc[0, 0], Rc[1, 0])
         else:
-            _implicit_step(6, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
+            _implicit_step(N_ACTIVE, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
         # ---- integration (positions with the new velocities)
-        v0 = s[S.V] + dnu[0]
-        v1 = s[S.V + 1] + dnu[1]
-        v2 = s[S.V + 2] + dnu[2]
-        w0 = s[S.W] + dnu[3]
-        w1 = s[S.W + 1] + dnu[4]
-        w2 = s[S.W + 2] + dnu[5]
+        v0 = s[S.V] + dnu[G.LX]
+        v1 = s[S.V + 1] + dnu[G.LY]
+        v2 = s[S.V + 2] + dnu[G.LZ]
+        w0 = s[S.W] + dnu[G.AX]
+        w1 = s[S.W + 1] + dnu[G.AY]
+        w2 = s[S.W + 2] + dnu[G.AZ]
         s[S.COM] = c0 + h * v0
         s[S.COM + 1] = c1 + h * v1
         s[S.COM + 2] = c2_ + h * v2
         s[S.V], s[S.V + 1], s[S.V + 2] = v0, v1, v2
         s[S.W], s[S.W + 1], s[S.W + 2] = w0, w1, w2
-        for i in range(6):
+        for i in range(N_ACTIVE):
             s_q[Q.ACC + i] = dnu[i] / h
-        Rinc = W[0]
+        Rinc = W[WB.RINC]
         _rodrigues(h * w0, h * w1, h * w2, Rinc)
         for i in range(3):
             for j in range(3):
@@ -866,23 +909,23 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
                                       + Rinc[i, 2] * R[2, j])
         if chassis:
             if nd == NDOF:
-                s_q[Q.VX] += dnu[6]
-                s_q[Q.VY] += dnu[7]
-                s_q[Q.WZ] += dnu[8]
+                s_q[Q.VX] += dnu[G.CX]
+                s_q[Q.VY] += dnu[G.CY]
+                s_q[Q.WZ] += dnu[G.CZ]
             else:
                 s_q[Q.VX] = s_q[Q.VY] = s_q[Q.WZ] = 0.0
             s_q[Q.X] += h * s_q[Q.VX]
             s_q[Q.Y] += h * s_q[Q.VY]
             s_q[Q.PSI] += h * s_q[Q.WZ]
         # ---- results of this substep (the last one is kept)
-        for i in range(6):
+        for i in range(SPATIAL):
             o[O.WRENCH + i] = fc[i]
             o[O.MOUNT_WRENCH + i] = -mw[i]
-        o[O.MAX_DEPTH] = stats[0]
-        o[O.COUNT] = stats[1]
-        o[O.MAX_FN] = stats[2]
-        o[O.ELASTIC] = stats[5]
-        s_q[Q.DISSIPATED] += h * stats[4]
+        o[O.MAX_DEPTH] = stats[STAT.MAX_DEPTH]
+        o[O.COUNT] = stats[STAT.COUNT]
+        o[O.MAX_FN] = stats[STAT.MAX_FN]
+        o[O.ELASTIC] = stats[STAT.ELASTIC]
+        s_q[Q.DISSIPATED] += h * stats[STAT.POWER]
         t_done += h
         n_done += 1
     o[O.SUBSTEPS] = n_done
@@ -907,19 +950,19 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
     ``sleep_time`` under a static, unchanged mount (and a stuck chassis), with a contact
     force that no longer changes (by less than 0.1 % + 1 mN per step: the stiff seat can
     still be relaxing by nanometres at rest speeds), is an equilibrium: the step is
-    skipped (``fl[1] = 1``). ``fl``: 0 time at rest [s], 1 sleeping, 2:5 the last contact
-    force [N]. Returns 1 when asleep, 0 after a step, -1 when the state is not finite (the
+    skipped (``fl[FL.SLEEPING] = 1``). ``fl``: :class:`FL` (time at rest [s], sleeping,
+    the last contact force [N]). Returns 1 when asleep, 0 after a step, -1 when the state is not finite (the
     caller discards the step)."""
     static = True
-    for i in range(6):                              # the mount twist (v, w)
+    for i in range(SPATIAL):                        # the mount twist (v, w)
         if mvec[M.V + i] != 0.0:
             static = False
     resting = p[P.CHASSIS] == 0.0 or s_q[Q.STUCK] != 0.0
-    if sleep[0] > 0.0 and static and resting and fl[0] >= sleep[0] \
+    if sleep[0] > 0.0 and static and resting and fl[FL.REST_TIME] >= sleep[0] \
             and arrays_equal(mvec, m_last):
-        fl[1] = 1.0
+        fl[FL.SLEEPING] = 1.0
         return 1
-    fl[1] = 0.0
+    fl[FL.SLEEPING] = 0.0
     for i in range(mvec.shape[0]):
         m_last[i] = mvec[i]
     n = max(1, int(math.ceil(h / substep - 1e-9)))
@@ -937,27 +980,27 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
     df = 0.0
     fn = 0.0
     for i in range(3):
-        df += (o[O.WRENCH + i] - fl[2 + i]) ** 2
+        df += (o[O.WRENCH + i] - fl[FL.FORCE + i]) ** 2
         fn += o[O.WRENCH + i] ** 2
-        fl[2 + i] = o[O.WRENCH + i]
+        fl[FL.FORCE + i] = o[O.WRENCH + i]
     steady = math.sqrt(df) <= 1e-3 * math.sqrt(fn) + 1e-3
     if static and resting and steady and vv < sleep[1] * sleep[1] \
             and ww < sleep[2] * sleep[2]:
-        fl[0] += h
+        fl[FL.REST_TIME] += h
     else:
-        fl[0] = 0.0
+        fl[FL.REST_TIME] = 0.0
     # the mount moves on with its twist during the step
     for i in range(3):
         mvec[M.X + i] += h * mvec[M.V + i]
     if mvec[M.W] != 0.0 or mvec[M.W + 1] != 0.0 or mvec[M.W + 2] != 0.0:
         Ri = np.empty((3, 3))
         _rodrigues(h * mvec[M.W], h * mvec[M.W + 1], h * mvec[M.W + 2], Ri)
-        Rn = np.empty(9)
+        Rn = np.empty(MAT3)
         for i in range(3):
             for j in range(3):
                 Rn[3 * i + j] = (Ri[i, 0] * mvec[M.R + j] + Ri[i, 1] * mvec[M.R + 3 + j]
-                                 + Ri[i, 2] * mvec[M.R + 6 + j])
-        for k in range(9):
+                                 + Ri[i, 2] * mvec[M.R + 3 * 2 + j])
+        for k in range(MAT3):
             mvec[M.R + k] = Rn[k]
     return 0
 
@@ -982,15 +1025,15 @@ def summarize(s, s_q, p, o, seat_R, seat_p, hall_local, mag, moment, res):
     for i in range(3):
         res[RES.WRENCH_A + i] = R[0, i] * o[O.WRENCH] + R[1, i] * o[O.WRENCH + 1] \
             + R[2, i] * o[O.WRENCH + 2]
-        res[RES.WRENCH_A + 3 + i] = R[0, i] * o[O.WRENCH + 3] + R[1, i] * o[O.WRENCH + 4] \
-            + R[2, i] * o[O.WRENCH + 5]
+        res[RES.WRENCH_A + WR.TX + i] = R[0, i] * o[O.WRENCH + WR.TX] \
+            + R[1, i] * o[O.WRENCH + WR.TY] + R[2, i] * o[O.WRENCH + WR.TZ]
     # to the sensor point: M_s = M_A + (A origin - sensor) x F
     rx, ry, rz = -p[P.SENSOR], -p[P.SENSOR + 1], -p[P.SENSOR + 2]
     fx, fy, fz = res[RES.WRENCH_A], res[RES.WRENCH_A + 1], res[RES.WRENCH_A + 2]
     res[RES.WRENCH_S], res[RES.WRENCH_S + 1], res[RES.WRENCH_S + 2] = fx, fy, fz
-    res[RES.WRENCH_S + 3] = res[RES.WRENCH_A + 3] + ry * fz - rz * fy
-    res[RES.WRENCH_S + 4] = res[RES.WRENCH_A + 4] + rz * fx - rx * fz
-    res[RES.WRENCH_S + 5] = res[RES.WRENCH_A + 5] + rx * fy - ry * fx
+    res[RES.WRENCH_S + WR.TX] = res[RES.WRENCH_A + WR.TX] + ry * fz - rz * fy
+    res[RES.WRENCH_S + WR.TY] = res[RES.WRENCH_A + WR.TY] + rz * fx - rx * fz
+    res[RES.WRENCH_S + WR.TZ] = res[RES.WRENCH_A + WR.TZ] + rx * fy - ry * fx
     # A in the counterpart's current frame C
     Rc = np.empty((3, 3))
     tc = np.empty(3)
