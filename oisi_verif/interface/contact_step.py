@@ -15,19 +15,11 @@ Frames and units as in :mod:`.contact` (SI; the model's world is the rig frame W
 counterpart frame at its nominal placement ``counterpart.pos/quat``; C moves in it with
 the chassis).
 
-Unit constants ``cu`` (float64), filled by :func:`unit_constants`::
-
-    0 world (1: inputs in world, 0: relative to the seated pose), 1 start_at_mount,
-    2:11 R_w (W0 -> world, row-major), 11:14 p_w (W0 origin in world),
-    14:23 R_seat (sensor frame seated, W0, row-major), 23:26 x_seat (sensor point seated, W0),
-    26:29 r_com, 29:32 r_sensor (A frame), 32:35 Hall sensor (A frame),
-    35:38 magnet (C), 38:41 magnet moment, 41 docked threshold [T],
-    42:48 mount stiffness, 48:54 mount damping (mount frame diagonals),
-    54:63 R and 63:66 origin of the ring frame A when seated (the reference of rel.*)
-
-Unit state ``us``: 0 first step pending, 1 last input valid; ``last_in`` (19) the last
-mount input seen. Model flags ``fl``: 0 time at rest [s], 1 sleeping. Model arrays
-(``s``, ``s_q``, ``p``, ``o``, ``res``): :mod:`.contact_layout`; the outputs: :class:`OUT`.
+Unit constants ``cu`` (float64): layout :class:`CU`, filled by :func:`unit_constants`.
+The unit's input ``inp``: :class:`IN`. Unit state ``us``: :class:`US`; ``last_in``
+(``IN.SIZE``) the last mount input seen. Model flags ``fl``: :class:`~.contact_layout.FL`.
+Model arrays (``s``, ``s_q``, ``p``, ``o``, ``res``): :mod:`.contact_layout`; the
+outputs: :class:`OUT`.
 """
 
 from __future__ import annotations
@@ -40,12 +32,63 @@ from numba import njit
 
 from ..rotations import quat_of, quat_rot
 from .contact_dynamics import arrays_equal, step_model, summarize
-from .contact_layout import RES, M, O, P, Q, S
+from .contact_layout import FL, MAT3, RES, SPATIAL, VEC3, WR, M, O, P, Q, S
 
-__all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT", "OUT"]
+__all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT", "OUT", "IN", "CU",
+           "US"]
+
+
+class IN(IntEnum):
+    """The contact unit's inputs, in their declared order: mount.pos (world or seated-
+    relative) [m], mount.quat (w, x, y, z), mount.twist (v [m/s], omega [rad/s]),
+    applied.wrench (force [N], torque [N m])."""
+
+    POS = 0
+    QUAT = 3
+    V = 7
+    W = 10
+    WRENCH = 13
+    SIZE = 19
+
 
 #: mount.pos (3), mount.quat (4), mount.twist (6), applied.wrench (6)
-N_IN = 19
+N_IN = int(IN.SIZE)
+
+
+class CU(IntEnum):
+    """Unit constants: ``WORLD`` (1: inputs in world, 0: relative to the seated pose),
+    ``START_AT_MOUNT``, ``R_W`` (W0 -> world, row-major), ``P_W`` (W0 origin in world),
+    ``R_SEAT`` (sensor frame seated, W0, row-major), ``X_SEAT`` (sensor point seated,
+    W0), ``COM``, ``SENSOR`` (A frame), ``HALL`` (Hall sensor, A frame), ``MAGNET`` (C),
+    ``MOMENT`` (magnet moment), ``B_DOCKED`` (docked threshold [T]), ``K6``, ``C6``
+    (mount stiffness and damping, mount-frame diagonals), ``R_REF`` and ``P_REF``
+    (rotation and origin of the ring frame A when seated: the reference of rel.*)."""
+
+    WORLD = 0
+    START_AT_MOUNT = 1
+    R_W = 2
+    P_W = 11
+    R_SEAT = 14
+    X_SEAT = 23
+    COM = 26
+    SENSOR = 29
+    HALL = 32
+    MAGNET = 35
+    MOMENT = 38
+    B_DOCKED = 41
+    K6 = 42
+    C6 = 48
+    R_REF = 54
+    P_REF = 63
+    SIZE = 66
+
+
+class US(IntEnum):
+    """Unit state: the first step is pending, the last input is valid (1.0 each)."""
+
+    FIRST = 0
+    INPUT_VALID = 1
+    SIZE = 2
 
 
 class OUT(IntEnum):
@@ -84,24 +127,24 @@ N_OUT = int(OUT.SIZE)
 
 def unit_constants(world, start_at_mount, R_w, p_w, R_seat, x_seat, com, sensor, hall,
                    magnet, moment, b_docked, k6, c6, R_ref, p_ref) -> np.ndarray:
-    """The ``cu`` vector of :func:`unit_step` (layout in the module docstring)."""
-    cu = np.zeros(66)
-    cu[0] = 1.0 if world else 0.0
-    cu[1] = 1.0 if start_at_mount else 0.0
-    cu[2:11] = np.asarray(R_w, dtype=float).ravel()
-    cu[11:14] = p_w
-    cu[14:23] = np.asarray(R_seat, dtype=float).ravel()
-    cu[23:26] = x_seat
-    cu[26:29] = com
-    cu[29:32] = sensor
-    cu[32:35] = hall
-    cu[35:38] = magnet
-    cu[38:41] = moment
-    cu[41] = b_docked
-    cu[42:48] = k6
-    cu[48:54] = c6
-    cu[54:63] = np.asarray(R_ref, dtype=float).ravel()
-    cu[63:66] = p_ref
+    """The ``cu`` vector of :func:`unit_step` (layout :class:`CU`)."""
+    cu = np.zeros(CU.SIZE)
+    cu[CU.WORLD] = 1.0 if world else 0.0
+    cu[CU.START_AT_MOUNT] = 1.0 if start_at_mount else 0.0
+    cu[CU.R_W:CU.R_W + MAT3] = np.asarray(R_w, dtype=float).ravel()
+    cu[CU.P_W:CU.P_W + VEC3] = p_w
+    cu[CU.R_SEAT:CU.R_SEAT + MAT3] = np.asarray(R_seat, dtype=float).ravel()
+    cu[CU.X_SEAT:CU.X_SEAT + VEC3] = x_seat
+    cu[CU.COM:CU.COM + VEC3] = com
+    cu[CU.SENSOR:CU.SENSOR + VEC3] = sensor
+    cu[CU.HALL:CU.HALL + VEC3] = hall
+    cu[CU.MAGNET:CU.MAGNET + VEC3] = magnet
+    cu[CU.MOMENT:CU.MOMENT + VEC3] = moment
+    cu[CU.B_DOCKED] = b_docked
+    cu[CU.K6:CU.K6 + SPATIAL] = k6
+    cu[CU.C6:CU.C6 + SPATIAL] = c6
+    cu[CU.R_REF:CU.R_REF + MAT3] = np.asarray(R_ref, dtype=float).ravel()
+    cu[CU.P_REF:CU.P_REF + VEC3] = p_ref
     return cu
 
 
@@ -110,25 +153,31 @@ def _mount_in_w0(inp, cu, Rm, xm, vm, wm):
     """Mount pose and twist in the rig frame W0 (the model's world) from the unit's input
     (world, or relative to the seated pose in W0)."""
     Rq = np.empty((3, 3))
-    if not quat_rot(inp[3], inp[4], inp[5], inp[6], Rq):
+    if not quat_rot(inp[IN.QUAT], inp[IN.QUAT + 1], inp[IN.QUAT + 2], inp[IN.QUAT + 3], Rq):
         return False
-    if cu[0] == 0.0:                                    # seated: Rm = Rq R_seat
+    if cu[CU.WORLD] == 0.0:                             # seated: Rm = Rq R_seat
         for i in range(3):
             for j in range(3):
-                Rm[i, j] = (Rq[i, 0] * cu[14 + j] + Rq[i, 1] * cu[17 + j]
-                            + Rq[i, 2] * cu[20 + j])
-            xm[i] = cu[23 + i] + inp[i]
-            vm[i] = inp[7 + i]
-            wm[i] = inp[10 + i]
+                Rm[i, j] = (Rq[i, 0] * cu[CU.R_SEAT + j] + Rq[i, 1] * cu[CU.R_SEAT + 3 + j]
+                            + Rq[i, 2] * cu[CU.R_SEAT + 3 * 2 + j])
+            xm[i] = cu[CU.X_SEAT + i] + inp[IN.POS + i]
+            vm[i] = inp[IN.V + i]
+            wm[i] = inp[IN.W + i]
         return True
-    # world: Rm = R_w^T Rq, xm = R_w^T (pos - p_w), twist rotated
+    # world: Rm = R_w^T Rq, xm = R_w^T (pos - p_w), twist rotated; column i of R_w is
+    # (cu[r0 + i], cu[r1 + i], cu[r2 + i]) with r0, r1, r2 its rows' offsets
+    r0, r1, r2 = CU.R_W, CU.R_W + 3, CU.R_W + 3 * 2
     for i in range(3):
         for j in range(3):
-            Rm[i, j] = cu[2 + i] * Rq[0, j] + cu[5 + i] * Rq[1, j] + cu[8 + i] * Rq[2, j]
-        d0, d1, d2 = inp[0] - cu[11], inp[1] - cu[12], inp[2] - cu[13]
-        xm[i] = cu[2 + i] * d0 + cu[5 + i] * d1 + cu[8 + i] * d2
-        vm[i] = cu[2 + i] * inp[7] + cu[5 + i] * inp[8] + cu[8 + i] * inp[9]
-        wm[i] = cu[2 + i] * inp[10] + cu[5 + i] * inp[11] + cu[8 + i] * inp[12]
+            Rm[i, j] = cu[r0 + i] * Rq[0, j] + cu[r1 + i] * Rq[1, j] + cu[r2 + i] * Rq[2, j]
+        d0 = inp[IN.POS] - cu[CU.P_W]
+        d1 = inp[IN.POS + 1] - cu[CU.P_W + 1]
+        d2 = inp[IN.POS + 2] - cu[CU.P_W + 2]
+        xm[i] = cu[r0 + i] * d0 + cu[r1 + i] * d1 + cu[r2 + i] * d2
+        vm[i] = (cu[r0 + i] * inp[IN.V] + cu[r1 + i] * inp[IN.V + 1]
+                 + cu[r2 + i] * inp[IN.V + 2])
+        wm[i] = (cu[r0 + i] * inp[IN.W] + cu[r1 + i] * inp[IN.W + 1]
+                 + cu[r2 + i] * inp[IN.W + 2])
     return True
 
 
@@ -141,19 +190,22 @@ def _place_at_mount(inp, cu, s, fl):
         return False
     for i in range(3):
         # ring origin x_A = x_m - R r_sensor; COM = x_A + R r_com
-        xa = xm[i] - (Rm[i, 0] * cu[29] + Rm[i, 1] * cu[30] + Rm[i, 2] * cu[31])
-        s[S.COM + i] = xa + Rm[i, 0] * cu[26] + Rm[i, 1] * cu[27] + Rm[i, 2] * cu[28]
+        xa = xm[i] - (Rm[i, 0] * cu[CU.SENSOR] + Rm[i, 1] * cu[CU.SENSOR + 1]
+                      + Rm[i, 2] * cu[CU.SENSOR + 2])
+        s[S.COM + i] = (xa + Rm[i, 0] * cu[CU.COM] + Rm[i, 1] * cu[CU.COM + 1]
+                        + Rm[i, 2] * cu[CU.COM + 2])
         for j in range(3):
             s[S.R + 3 * i + j] = Rm[i, j]
     r = np.empty(3)
     for i in range(3):
-        r[i] = (Rm[i, 0] * (cu[26] - cu[29]) + Rm[i, 1] * (cu[27] - cu[30])
-                + Rm[i, 2] * (cu[28] - cu[31]))
+        r[i] = (Rm[i, 0] * (cu[CU.COM] - cu[CU.SENSOR])
+                + Rm[i, 1] * (cu[CU.COM + 1] - cu[CU.SENSOR + 1])
+                + Rm[i, 2] * (cu[CU.COM + 2] - cu[CU.SENSOR + 2]))
     s[S.V] = vm[0] + wm[1] * r[2] - wm[2] * r[1]
     s[S.V + 1] = vm[1] + wm[2] * r[0] - wm[0] * r[2]
     s[S.V + 2] = vm[2] + wm[0] * r[1] - wm[1] * r[0]
     s[S.W], s[S.W + 1], s[S.W + 2] = wm[0], wm[1], wm[2]
-    fl[0] = 0.0
+    fl[FL.REST_TIME] = 0.0
     return True
 
 
@@ -161,11 +213,11 @@ def _place_at_mount(inp, cu, s, fl):
 def _apply_inputs(inp, cu, us, last_in, mvec):
     """Mount target and applied wrench from the input; an unchanged input (a slower
     source) leaves the model moving the mount on along its twist."""
-    if us[1] != 0.0 and arrays_equal(inp, last_in):
+    if us[US.INPUT_VALID] != 0.0 and arrays_equal(inp, last_in):
         return True
     for i in range(inp.shape[0]):
         last_in[i] = inp[i]
-    us[1] = 1.0
+    us[US.INPUT_VALID] = 1.0
     Rm = np.empty((3, 3))
     xm, vm, wm = np.empty(3), np.empty(3), np.empty(3)
     if not _mount_in_w0(inp, cu, Rm, xm, vm, wm):
@@ -176,14 +228,16 @@ def _apply_inputs(inp, cu, us, last_in, mvec):
             mvec[M.R + 3 * i + j] = Rm[i, j]
         mvec[M.V + i] = vm[i]
         mvec[M.W + i] = wm[i]
-    for b in range(2):
+    r0, r1, r2 = CU.R_W, CU.R_W + 3, CU.R_W + 3 * 2        # rows of R_w
+    for b in range(2):                                        # force, torque
+        f = IN.WRENCH + 3 * b
         for i in range(3):
-            if cu[0] != 0.0:
-                mvec[M.WRENCH + 3 * b + i] = (cu[2 + i] * inp[13 + 3 * b]
-                                              + cu[5 + i] * inp[14 + 3 * b]
-                                              + cu[8 + i] * inp[15 + 3 * b])
+            if cu[CU.WORLD] != 0.0:
+                mvec[M.WRENCH + 3 * b + i] = (cu[r0 + i] * inp[f]
+                                              + cu[r1 + i] * inp[f + 1]
+                                              + cu[r2 + i] * inp[f + 2])
             else:
-                mvec[M.WRENCH + 3 * b + i] = inp[13 + 3 * b + i]
+                mvec[M.WRENCH + 3 * b + i] = inp[f + i]
     return True
 
 
@@ -191,16 +245,18 @@ def _apply_inputs(inp, cu, us, last_in, mvec):
 def _to_world(cu, v, out, k):
     """out[k:k+3] = R_w v (W0 axes -> world axes)."""
     for i in range(3):
-        out[k + i] = cu[2 + 3 * i] * v[0] + cu[3 + 3 * i] * v[1] + cu[4 + 3 * i] * v[2]
+        ri = CU.R_W + 3 * i
+        out[k + i] = cu[ri] * v[0] + cu[ri + 1] * v[1] + cu[ri + 2] * v[2]
 
 
 @njit(cache=True)
 def pack_outputs(s, s_q, p, o, fl, cu, res, out):
     """Every output of the contact unit, in its declared order (:class:`OUT`)."""
-    summarize(s, s_q, p, o, cu[54:63].reshape(3, 3), cu[63:66], cu[32:35], cu[35:38],
-              cu[38:41], res)
-    world = cu[0] != 0.0
-    for i in range(6):
+    summarize(s, s_q, p, o, cu[CU.R_REF:CU.R_REF + MAT3].reshape(3, 3),
+              cu[CU.P_REF:CU.P_REF + VEC3], cu[CU.HALL:CU.HALL + VEC3],
+              cu[CU.MAGNET:CU.MAGNET + VEC3], cu[CU.MOMENT:CU.MOMENT + VEC3], res)
+    world = cu[CU.WORLD] != 0.0
+    for i in range(SPATIAL):
         out[OUT.CONTACT_WRENCH + i] = res[RES.WRENCH_A + i]
         out[OUT.SENSOR_WRENCH + i] = res[RES.WRENCH_S + i]
     for b in range(2):
@@ -210,9 +266,9 @@ def pack_outputs(s, s_q, p, o, fl, cu, res, out):
         else:
             for i in range(3):
                 out[OUT.MOUNT_WRENCH + 3 * b + i] = o[O.MOUNT_WRENCH + 3 * b + i]
-    for i in range(6):
-        out[OUT.MOUNT_STIFFNESS + i] = cu[42 + i]
-        out[OUT.MOUNT_DAMPING + i] = cu[48 + i]
+    for i in range(SPATIAL):
+        out[OUT.MOUNT_STIFFNESS + i] = cu[CU.K6 + i]
+        out[OUT.MOUNT_DAMPING + i] = cu[CU.C6 + i]
     out[OUT.PENETRATION] = o[O.MAX_DEPTH]
     out[OUT.COUNT] = o[O.COUNT]
     for i in range(3):
@@ -232,15 +288,16 @@ def pack_outputs(s, s_q, p, o, fl, cu, res, out):
     if world:
         for i in range(3):
             for j in range(3):
-                Rw[i, j] = (cu[2 + 3 * i] * res[RES.R_A + j] + cu[3 + 3 * i] * res[RES.R_A + 3 + j]
-                            + cu[4 + 3 * i] * res[RES.R_A + 6 + j])
+                ri = CU.R_W + 3 * i
+                Rw[i, j] = (cu[ri] * res[RES.R_A + j] + cu[ri + 1] * res[RES.R_A + 3 + j]
+                            + cu[ri + 2] * res[RES.R_A + 3 * 2 + j])
         _to_world(cu, res[RES.X_A:RES.X_A + 3], out, OUT.ACTIVE_POS)
         _to_world(cu, res[RES.C_POS:RES.C_POS + 3], out, OUT.CHASSIS_POS)
         for i in range(3):
-            out[OUT.ACTIVE_POS + i] += cu[11 + i]
-            out[OUT.CHASSIS_POS + i] += cu[11 + i]
+            out[OUT.ACTIVE_POS + i] += cu[CU.P_W + i]
+            out[OUT.CHASSIS_POS + i] += cu[CU.P_W + i]
         _to_world(cu, res[RES.V_A:RES.V_A + 3], out, OUT.ACTIVE_TWIST)
-        _to_world(cu, s[S.W:S.W + 3], out, OUT.ACTIVE_TWIST + 3)
+        _to_world(cu, s[S.W:S.W + 3], out, OUT.ACTIVE_TWIST + WR.TX)
     else:
         for i in range(3):
             for j in range(3):
@@ -248,7 +305,7 @@ def pack_outputs(s, s_q, p, o, fl, cu, res, out):
             out[OUT.ACTIVE_POS + i] = res[RES.X_A + i]
             out[OUT.CHASSIS_POS + i] = res[RES.C_POS + i]
             out[OUT.ACTIVE_TWIST + i] = res[RES.V_A + i]
-            out[OUT.ACTIVE_TWIST + 3 + i] = s[S.W + i]
+            out[OUT.ACTIVE_TWIST + WR.TX + i] = s[S.W + i]
     quat_of(Rw, q)
     for i in range(4):
         out[OUT.ACTIVE_QUAT + i] = q[i]
@@ -256,8 +313,8 @@ def pack_outputs(s, s_q, p, o, fl, cu, res, out):
     if world:
         for i in range(3):
             for j in range(3):
-                Rw[i, j] = (cu[2 + 3 * i] * Rc[0, j] + cu[3 + 3 * i] * Rc[1, j]
-                            + cu[4 + 3 * i] * Rc[2, j])
+                ri = CU.R_W + 3 * i
+                Rw[i, j] = cu[ri] * Rc[0, j] + cu[ri + 1] * Rc[1, j] + cu[ri + 2] * Rc[2, j]
     else:
         for i in range(3):
             for j in range(3):
@@ -279,8 +336,8 @@ def pack_outputs(s, s_q, p, o, fl, cu, res, out):
     out[OUT.SUBSTEPS] = o[O.SUBSTEPS]
     out[OUT.LIMITED] = o[O.IMPACT_SUBSTEPS]
     out[OUT.HALL] = res[RES.HALL]
-    out[OUT.DOCKED] = 1.0 if res[RES.HALL] >= cu[41] else 0.0
-    out[OUT.SLEEPING] = fl[1]
+    out[OUT.DOCKED] = 1.0 if res[RES.HALL] >= cu[CU.B_DOCKED] else 0.0
+    out[OUT.SLEEPING] = fl[FL.SLEEPING]
 
 
 @njit(cache=True)
@@ -300,11 +357,11 @@ def unit_step(inp, cu, us, last_in, s, s_q, mvec, m_last, fl, p, ga, kind, gc, p
               pts_c, law_c, h, substep, sleep, o, dep, nrm, cpt, cm, claw, res, out):
     """The unit's ``do_step``. Returns 0 (outputs in ``out``), 1 (asleep: outputs
     unchanged), -1 (non-finite state: discard), -2 (zero mount quaternion)."""
-    if us[0] != 0.0 and cu[1] != 0.0:
+    if us[US.FIRST] != 0.0 and cu[CU.START_AT_MOUNT] != 0.0:
         if not _place_at_mount(inp, cu, s, fl):
             return -2
-        us[1] = 0.0
-    us[0] = 0.0
+        us[US.INPUT_VALID] = 0.0
+    us[US.FIRST] = 0.0
     if not _apply_inputs(inp, cu, us, last_in, mvec):
         return -2
     code = step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, law_c,
