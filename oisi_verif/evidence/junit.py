@@ -22,6 +22,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any, Mapping
 
+from ..verification.results import CampaignResult, as_campaign_result
 from .plots import _num
 
 SUITE = "oisi-verif"
@@ -33,60 +34,63 @@ def _s(x: Any) -> str:
     return repr(x) if isinstance(x, float) else str(x)
 
 
-def junit_tree(doc: Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
-               ) -> ET.ElementTree:
-    reqs = doc["requirements"]
-    camp = doc.get("campaign") or {}
-    timing = camp.get("timing_s") or {}
-    n_fail = sum(r["verdict"] in ("FAIL", "INCONCLUSIVE") for r in reqs)
-    n_err = sum(r["verdict"] == "ERROR" for r in reqs)
-    total = sum((_num(timing.get(r["uid"])) or 0.0) for r in reqs)
+def junit_tree(doc: CampaignResult | Mapping[str, Any],
+               evidence: Mapping[str, list[dict]] | None = None) -> ET.ElementTree:
+    result = as_campaign_result(doc)
+    reqs = result.requirements
+    camp = result.campaign
+    present = camp.to_dict()
+    timing = camp.timing_s or {}
+    n_fail = sum(r.verdict in ("FAIL", "INCONCLUSIVE") for r in reqs)
+    n_err = sum(r.verdict == "ERROR" for r in reqs)
+    total = sum((_num(timing.get(r.uid)) or 0.0) for r in reqs)
     root = ET.Element("testsuites", name=SUITE, tests=str(len(reqs)), failures=str(n_fail),
                       errors=str(n_err), time=f"{total:.3f}")
     suite = ET.SubElement(root, "testsuite", name=f"{SUITE} requirements",
                           tests=str(len(reqs)), failures=str(n_fail), errors=str(n_err),
                           skipped="0", time=f"{total:.3f}",
-                          timestamp=str(camp.get("started", "")))
+                          timestamp=str(present.get("started", "")))
     props = ET.SubElement(suite, "properties")
     for k in ("profile", "seed", "version", "executor", "workers", "runs_executed"):
-        if k in camp:
-            ET.SubElement(props, "property", name=k, value=_s(camp[k]))
+        if k in present:
+            ET.SubElement(props, "property", name=k, value=_s(present[k]))
     for r in reqs:
-        uid = r["uid"]
-        unit = r.get("unit") or ""
+        uid = r.uid
+        e = r.to_dict()  # the entry as results.json has it (absent keys absent)
+        unit = r.unit or ""
         case = ET.SubElement(suite, "testcase",
-                             classname=f"requirements.{r.get('method') or 'unknown'}",
-                             name=f"{uid}: {r.get('title', '')}",
+                             classname=f"requirements.{r.method or 'unknown'}",
+                             name=f"{uid}: {r.title}",
                              time=f"{(_num(timing.get(uid)) or 0.0):.3f}")
         cp = ET.SubElement(case, "properties")
-        files = [e["file"] for e in (evidence or {}).get(uid, [])]
-        for k, v in (("uid", uid), ("verdict", r["verdict"]), ("margin", r.get("margin")),
-                     ("value", r.get("value")), ("threshold", r.get("threshold")),
-                     ("comparator", r.get("comparator")), ("unit", unit),
-                     ("method", r.get("method")), ("quantifier", r.get("quantifier")),
-                     ("runs", r.get("runs")), ("errors", r.get("errors")),
-                     ("criterion", r.get("criterion")), ("evidence", "; ".join(files))):
+        files = [f["file"] for f in (evidence or {}).get(uid, [])]
+        for k, v in (("uid", uid), ("verdict", r.verdict), ("margin", e.get("margin")),
+                     ("value", e.get("value")), ("threshold", e.get("threshold")),
+                     ("comparator", e.get("comparator")), ("unit", unit),
+                     ("method", e.get("method")), ("quantifier", e.get("quantifier")),
+                     ("runs", e.get("runs")), ("errors", e.get("errors")),
+                     ("criterion", e.get("criterion")), ("evidence", "; ".join(files))):
             ET.SubElement(cp, "property", name=k, value=_s(v))
-        cx = r.get("counterexample") or r.get("worst_case") or {}
-        body = [f"{r.get('criterion', '')}: value {_s(r.get('value'))} {unit}, margin "
-                f"{_s(r.get('margin'))} {unit} over {r.get('runs', 0)} runs"]
-        if cx.get("replay"):
-            body.append(f"replay: {cx['replay']}")
-        body += list(r.get("diagnostics") or [])[:10]
+        cx = r.shown_case
+        body = [f"{r.criterion}: value {_s(e.get('value'))} {unit}, margin "
+                f"{_s(e.get('margin'))} {unit} over {r.runs} runs"]
+        if cx is not None and cx.replay:
+            body.append(f"replay: {cx.replay}")
+        body += list(r.diagnostics or [])[:10]
         text = "\n".join(body)
-        v = r["verdict"]
+        v = r.verdict
         if v == "FAIL":
             ET.SubElement(case, "failure", type="FAIL",
-                          message=f"margin {_s(r.get('margin'))} {unit} < 0").text = text
+                          message=f"margin {_s(e.get('margin'))} {unit} < 0").text = text
         elif v == "INCONCLUSIVE":
             ET.SubElement(case, "failure", type="INCONCLUSIVE",
-                          message=f"|margin| {_s(r.get('margin'))} {unit} below the "
+                          message=f"|margin| {_s(e.get('margin'))} {unit} below the "
                                   "criterion's resolution").text = text
         elif v == "ERROR":
             ET.SubElement(case, "error", type="ERROR",
-                          message=f"{r.get('errors', 0)} run(s) failed; nothing can be "
+                          message=f"{r.errors} run(s) failed; nothing can be "
                                   "claimed").text = text
-        out = [f"{r.get('text', '')}", text]
+        out = [f"{r.text}", text]
         ET.SubElement(case, "system-out").text = "\n".join(out)
     ET.indent(root)
     return ET.ElementTree(root)

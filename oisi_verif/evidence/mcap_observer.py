@@ -320,7 +320,7 @@ class McapObserver(Observer):
     def _open(self, master: "Master | None") -> None:
         if self._file is not None:
             raise RuntimeError("a McapObserver writes one run; make a new one for each run")
-        from .. import __version__
+        from .._version import __version__
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
         w = Writer(self._file, chunk_size=self.chunk_size,
@@ -529,7 +529,7 @@ def _show(x: Any) -> str:
 def _versions() -> dict[str, str]:
     from importlib.metadata import PackageNotFoundError, version
 
-    from .. import __version__
+    from .._version import __version__
     out = {"oisi_verif": __version__, "python": platform.python_version(),
            "platform": platform.platform()}
     for pkg in ("numpy", "scipy", "mcap", "fmpy", "pin", "opencv-python-headless"):

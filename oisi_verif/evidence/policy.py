@@ -33,6 +33,11 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from ..errors import ConfigError
+from ..paths import default_dir
+from ..verification.results import Case as CaseOf
+from ..verification.results import CampaignResult, RequirementVerdict, RunResult, \
+    as_campaign_result
+from ..verification.results import read_runs as _read_runs
 from .mcap_observer import McapObserver
 
 log = logging.getLogger(__name__)
@@ -68,22 +73,18 @@ def _plain(d: Mapping[str, Any]) -> dict:
     return {k: (float(v) if isinstance(v, float) else v) for k, v in sorted(d.items())}
 
 
-def read_runs(out_dir: Path) -> list[dict]:
+def read_runs(out_dir: Path) -> list[RunResult]:
     """The campaign's ``runs.jsonl`` (empty when absent); cut lines are skipped."""
-    p = out_dir / "runs.jsonl"
-    if not p.exists():
-        return []
-    runs = []
-    for line in p.read_text().splitlines():
-        try:
-            runs.append(json.loads(line))
-        except json.JSONDecodeError:
-            continue
-    return runs
+    return _read_runs(Path(out_dir) / "runs.jsonl")
 
 
-def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str | Path, *,
-                 runs: Sequence[dict] = (), requirements_dir: str | Path | None = None,
+def _absent_none(req: RequirementVerdict, key: str):
+    """A field of the verdict, None when results.json did not have it (as ``.get``)."""
+    return None if key in req.absent else getattr(req, key)
+
+
+def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, scenarios_dir: str | Path, *,
+                 runs: Sequence[RunResult] = (), requirements_dir: str | Path | None = None,
                  cap: int = 4) -> list[Case]:
     """The cases ``policy`` logs for the requirements of ``results_doc`` (in order)."""
     if policy not in POLICIES:
@@ -96,17 +97,18 @@ def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str
         return []
     from ..verification.campaign import run_seed_for
     from ..verification.runner import Task
-    camp = results_doc.get("campaign") or {}
-    overrides = dict(camp.get("overrides") or {})
-    campaign_seed = int(camp.get("seed", 0))
+    result = as_campaign_result(results_doc)
+    camp = result.campaign
+    overrides = dict(camp.overrides or {})
+    campaign_seed = int(camp.seed or 0)
     sdir = Path(scenarios_dir)
     cases: list[Case] = []
-    for req in results_doc.get("requirements", []):
-        uid = req["uid"]
-        if not req.get("scenario"):
+    for req in result.requirements:
+        uid = req.uid
+        if not req.scenario:
             continue
-        primary = sdir / req["scenario"]
-        base = sdir / req["baseline_scenario"] if req.get("baseline_scenario") else None
+        primary = sdir / req.scenario
+        base = sdir / req.baseline_scenario if req.baseline_scenario else None
         if not primary.exists() or (base is not None and not base.exists()):
             missing = primary if not primary.exists() else base
             raise ConfigError(f"scenario of {uid} not found (results.json names "
@@ -125,11 +127,11 @@ def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str
             if point is None or seed is None or not isinstance(point, Mapping):
                 return
             c = Case(uid, kind, str(path), dict(point), int(seed), overrides, tuple(attach),
-                     {"requirement": uid, "title": req.get("title", ""), "kind": kind,
-                      "verdict": req.get("verdict"), "margin": req.get("margin"),
-                      "unit": req.get("unit"), "criterion": req.get("criterion"),
+                     {"requirement": uid, "title": req.title, "kind": kind,
+                      "verdict": req.verdict, "margin": req.margin,
+                      "unit": _absent_none(req, "unit"), "criterion": _absent_none(req, "criterion"),
                       "scenario": Path(path).name, "point": dict(point), "seed": int(seed),
-                      "campaign_seed": campaign_seed, "profile": camp.get("profile"),
+                      "campaign_seed": campaign_seed, "profile": camp.profile,
                       "overrides": overrides})
             if c.identity() in seen:
                 return
@@ -140,32 +142,34 @@ def select_cases(results_doc: Mapping[str, Any], policy: str, scenarios_dir: str
 
         # runs of this requirement on its primary scenario, in campaign order
         keys = {}
-        own = [r for r in runs if r.get("requirement") == uid and r.get("step_scale", 1.0) == 1.0]
+        own = [r for r in runs if r.requirement == uid and r.step_scale == 1.0]
         for r in own:
-            t = Task(str(primary), r.get("point", {}), r.get("seed", 0), 1.0, overrides)
-            keys[r.get("key")] = t.key() == r.get("key")
-        on_primary = [r for r in own if keys.get(r.get("key"))]
-        wc = req.get("worst_case") or {}
-        add("worst", wc.get("parameters"), wc.get("seed"))
-        if req.get("verdict") != "PASS":
-            ce = req.get("counterexample") or {}
-            add("counterexample", ce.get("parameters"), ce.get("seed"))
-            errors = [r for r in own if r.get("status") == "error"]
+            t = Task(str(primary), r.point, r.seed, 1.0, overrides)
+            keys[r.key] = t.key() == r.key
+        on_primary = [r for r in own if keys.get(r.key)]
+        wc = req.worst_case or CaseOf()
+        add("worst", wc.parameters if "parameters" not in wc.absent else None,
+            wc.seed if "seed" not in wc.absent else None)
+        if req.verdict != "PASS":
+            ce = req.counterexample or CaseOf()
+            add("counterexample", ce.parameters if "parameters" not in ce.absent else None,
+                ce.seed if "seed" not in ce.absent else None)
+            errors = [r for r in own if r.status == "error"]
             for k, r in enumerate(errors[:cap]):
-                path = primary if keys.get(r.get("key")) else (base or primary)
-                add(f"error-{k + 1}", r.get("point"), r.get("seed"), on_base=False, path=path)
+                path = primary if keys.get(r.key) else (base or primary)
+                add(f"error-{k + 1}", r.point, r.seed, on_base=False, path=path)
         if policy == "all":
             add("nominal", {}, run_seed_for(campaign_seed, uid, primary, {}))
-            ff = wc.get("first_failure")
+            ff = wc.first_failure
             if ff:
                 add("first-failure", ff, run_seed_for(campaign_seed, uid, primary, ff))
-            ok = [r for r in on_primary if r.get("status") == "ok"]
+            ok = [r for r in on_primary if r.status == "ok"]
             if ok and cap:
                 step = max(1, len(ok) // cap)
                 n = 0
                 for r in ok[::step]:
                     before = len(mine)
-                    add(f"sample-{n + 1}", r.get("point"), r.get("seed"))
+                    add(f"sample-{n + 1}", r.point, r.seed)
                     if len(mine) > before:
                         n += 1
                     if n >= cap:
@@ -204,15 +208,15 @@ def _log_case_job(args):
     return log_case(case, out_dir, decimation=decimation)
 
 
-def log_campaign_runs(out_dir: str | Path, results_doc: Mapping[str, Any],
+def log_campaign_runs(out_dir: str | Path, results_doc: CampaignResult | Mapping[str, Any],
                       policy: str = "failures", scenarios_dir: str | Path | None = None, *,
                       requirements_dir: str | Path | None = None, cap: int = 4,
                       decimation: int = 1, jobs: int = 1) -> dict[str, list[str]]:
     """Log the runs ``policy`` selects; return ``{UID: [file, ...]}`` with paths relative
     to ``out_dir`` (``mcap/<UID>-<kind>.mcap``), every UID of ``results_doc`` present."""
     out = Path(out_dir)
+    results_doc = as_campaign_result(results_doc)
     if scenarios_dir is None:
-        from ..verification.commands import default_dir
         scenarios_dir = default_dir("scenarios")
     cases = select_cases(results_doc, policy, scenarios_dir, runs=read_runs(out),
                          requirements_dir=requirements_dir, cap=cap)
@@ -221,7 +225,7 @@ def log_campaign_runs(out_dir: str | Path, results_doc: Mapping[str, Any],
         for old in mdir.glob("*.mcap"):
             old.unlink()
         (mdir / INDEX).unlink(missing_ok=True)
-    files: dict[str, list[str]] = {r["uid"]: [] for r in results_doc.get("requirements", [])}
+    files: dict[str, list[str]] = {r.uid: [] for r in results_doc.requirements}
     if not cases:
         return files
     mdir.mkdir(parents=True, exist_ok=True)

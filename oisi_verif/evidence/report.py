@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import base64
 import datetime as _dt
-import json
 import logging
 import math
 from pathlib import Path
@@ -27,7 +26,10 @@ from typing import Any, Mapping
 import jinja2
 
 from ..errors import ConfigError, OisiError
+from ..paths import default_dir
 from ..quantities import factor
+from ..verification.results import (Case, CampaignResult, RequirementVerdict, RunResult,
+                                     as_campaign_result, read_runs)
 from . import plots
 from .junit import write_junit
 from .policy import MCAP_DIR, read_index
@@ -44,24 +46,13 @@ REQUIREMENT_DEFAULTS = {"title": "", "text": "", "method": "", "quantifier": "",
                         "baseline_scenario": "", "rationale": "", "runs": 0, "errors": 0}
 
 
-def load_results(out_dir: str | Path) -> dict:
+def load_results(out_dir: str | Path) -> CampaignResult:
+    """``out_dir/results.json``, read and validated (``CampaignResult.load``)."""
     p = Path(out_dir) / "results.json"
-    try:
-        doc = json.loads(p.read_text())
-    except FileNotFoundError:
+    if not p.exists():
         raise ConfigError("no results.json here (run oisi-verif verify --out DIR first)",
-                          source=str(p)) from None
-    except json.JSONDecodeError as exc:
-        raise ConfigError(f"not valid JSON: line {exc.lineno}, column {exc.colno}: {exc.msg}",
-                          source=str(p)) from None
-    if not isinstance(doc, dict) or not isinstance(doc.get("requirements"), list):
-        raise ConfigError("expected an object with a 'requirements' list", source=str(p),
-                          field="requirements")
-    for k, r in enumerate(doc["requirements"]):
-        if not isinstance(r, dict) or "uid" not in r or "verdict" not in r:
-            raise ConfigError("expected a requirement with 'uid' and 'verdict'", source=str(p),
-                              field=f"requirements[{k}]")
-    return doc
+                          source=str(p))
+    return CampaignResult.load(p)
 
 
 def num(x: Any) -> float | None:
@@ -77,14 +68,15 @@ def fmt(x: Any, unit: str = "") -> str:
     return f"{s} {unit}".strip()
 
 
-def evidence_of(out_dir: Path, doc: Mapping[str, Any]) -> dict[str, list[dict]]:
+def evidence_of(out_dir: Path, doc: CampaignResult | Mapping[str, Any]
+                ) -> dict[str, list[dict]]:
     """Per UID the logged runs: ``{file, kind, status, error}``, from results.json's
     ``evidence`` lists, the MCAP index, or the file names (in this order)."""
     index = {e["file"]: e for e in read_index(out_dir) if "file" in e}
     out: dict[str, list[dict]] = {}
-    for r in doc["requirements"]:
-        uid = r["uid"]
-        files = r.get("evidence")
+    for r in as_campaign_result(doc).requirements:
+        uid = r.uid
+        files = None if "evidence" in r.absent else r.evidence
         if files is None:
             files = [e["file"] for e in index.values() if e.get("uid") == uid]
         if not files:
@@ -110,31 +102,32 @@ def _is_length(unit: str) -> bool:
         return False
 
 
-def closed_form_companions(req: Mapping[str, Any], doc: Mapping[str, Any]) -> list[dict]:
+def closed_form_companions(req: RequirementVerdict, doc: CampaignResult
+                           ) -> list[RequirementVerdict]:
     """``value`` requirements in a length unit linked with ``req`` (see module doc)."""
-    others = [r for r in doc["requirements"] if r is not req and r.get("quantifier") == "value"
-              and _is_length(r.get("unit") or "") and num(r.get("value")) is not None]
-    mine = set(req.get("links") or [])
-    direct = [r for r in others if r["uid"] in mine or req["uid"] in (r.get("links") or [])]
+    others = [r for r in doc.requirements if r is not req and r.quantifier == "value"
+              and _is_length(r.unit or "") and num(r.value) is not None]
+    mine = set(req.links or [])
+    direct = [r for r in others if r.uid in mine or req.uid in (r.links or [])]
     if direct:
         return direct
-    return [r for r in others if mine & set(r.get("links") or [])]
+    return [r for r in others if mine & set(r.links or [])]
 
 
-def _circles(req: Mapping[str, Any], doc: Mapping[str, Any]) -> list[tuple[str, float]]:
-    det = req.get("details") or {}
-    unit = det.get("radius_unit") or req.get("unit") or ""
+def _circles(req: RequirementVerdict, doc: CampaignResult) -> list[tuple[str, float]]:
+    det = req.details or {}
+    unit = det.get("radius_unit") or req.unit or ""
     out = []
-    thr = num(req.get("threshold"))
+    thr = num(req.threshold)
     if thr is not None:
-        out.append((f"required {req.get('comparator', '')} {thr:g} {req.get('unit', '')}",
-                    thr * factor(req.get("unit") or unit, unit)))
+        out.append((f"required {req.comparator} {thr:g} {req.unit}",
+                    thr * factor(req.unit or unit, unit)))
     for c in closed_form_companions(req, doc):
         try:
-            v = num(c["value"]) * factor(c["unit"], unit)
+            v = num(c.value) * factor(c.unit, unit)
         except ValueError:
             continue
-        out.append((f"closed form ({c['uid']}): {v:.4g} {unit}", v))
+        out.append((f"closed form ({c.uid}): {v:.4g} {unit}", v))
     for key, val in det.items():  # a closed-form value the quantifier itself reported
         if key.startswith(("closed_form", "analytic")) and num(val) is not None:
             out.append((f"{key}: {num(val):.4g} {unit}", num(val)))
@@ -178,18 +171,17 @@ def scenario_space(path: Path | None) -> list[dict]:
     return rows
 
 
-def _scenario_path(name: str | None, req: Mapping[str, Any], out_dir: Path,
+def _scenario_path(name: str | None, req: RequirementVerdict, out_dir: Path,
                    scenarios_dir: Path | None) -> Path | None:
     if not name:
         return None
     cands = []
     if scenarios_dir is not None:
         cands.append(Path(scenarios_dir) / name)
-    replay = ((req.get("worst_case") or {}).get("replay") or "").split()
+    replay = ((req.worst_case.replay if req.worst_case else None) or "").split()
     if "simulate" in replay and replay.index("simulate") + 1 < len(replay):
         shown = Path(replay[replay.index("simulate") + 1])
         cands += [shown, out_dir / shown]
-    from ..verification.commands import default_dir
     cands.append(default_dir("scenarios") / name)
     for c in cands:
         if c.name == Path(name).name and c.exists():
@@ -201,12 +193,14 @@ def _b64(png: bytes | None) -> str | None:
     return base64.b64encode(png).decode() if png else None
 
 
-def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
+def _figures(verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
+             ) -> tuple[list[dict], list[str]]:
     from .mcap_read import read_run
     figs: list[dict] = []
     notes: list[str] = []
-    uid = req["uid"]
-    det = req.get("details") or {}
+    uid = verdict.uid
+    det = verdict.details or {}
+    req = verdict.to_dict()  # the plots read the results.json entry
 
     def add(caption: str, make, note: str = ""):
         try:
@@ -222,7 +216,7 @@ def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
     add("Margin of every run of the batch, and against each varied parameter",
         lambda: plots.margin_figure(req))
     if det.get("boundary"):
-        circles = _circles(req, doc)
+        circles = _circles(verdict, doc)
         add("Tolerance boundary along rays (bisection)", lambda: plots.extent_figure(
             req, circles), "circles: " + "; ".join(label for label, _ in circles))
     files = {e["kind"]: out_dir / e["file"] for e in ev if e["exists"]}
@@ -233,11 +227,11 @@ def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
             runs[kind] = read_run(files[kind])
         return runs[kind]
 
-    if req.get("baseline_scenario"):
+    if verdict.baseline_scenario:
         for kind in ("counterexample", "worst", "nominal"):
             if kind in files and f"{kind}-baseline" in files:
-                labels = (req.get("scenario") or "scenario",
-                          req.get("baseline_scenario") or "baseline")
+                labels = (verdict.scenario or "scenario",
+                          verdict.baseline_scenario or "baseline")
                 add(f"{kind.capitalize()} case on both scenarios (same point and seed)",
                     lambda k=kind: plots.paired_figure(req, run(k), run(f"{k}-baseline"),
                                                        labels))
@@ -252,7 +246,7 @@ def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
         if isinstance(val, dict) and val and all(num(v) is not None for v in val.values()):
             unit = "%" if key.endswith("percent") else ""
             # the criterion's threshold applies when the entry is in the criterion's unit
-            thr = num(req.get("threshold")) if unit and unit == req.get("unit") else None
+            thr = num(verdict.threshold) if unit and unit == verdict.unit else None
             add(key.replace("_", " "), lambda k=key, v=val, u=unit, t=thr:
                 plots.bars_figure(f"{uid}: {k}", v, u, t))
     return figs, notes
@@ -263,19 +257,21 @@ def _figures(req, doc, ev, out_dir: Path) -> tuple[list[dict], list[str]]:
 _SENSITIVITY = __import__("re").compile(r"^d[A-Za-z0-9]+(?:_[A-Za-z0-9]+)*_d[A-Za-z]")
 
 
-def _sensitivity_figures(req: Mapping[str, Any], runs: Mapping[str, dict]) -> list[dict]:
-    import base64
-    run = runs.get((req.get("worst_case") or {}).get("run") or "") or {}
-    sens = {k: v for k, v in (run.get("metrics") or {}).items() if _SENSITIVITY.match(k)}
+def _sensitivity_figures(req: RequirementVerdict, runs: Mapping[str, RunResult]
+                         ) -> list[dict]:
+    run = runs.get((req.worst_case.run if req.worst_case else None) or "")
+    if run is None:
+        return []
+    sens = {k: v for k, v in (run.metrics or {}).items() if _SENSITIVITY.match(k)}
     if not sens:
         return []
-    units = run.get("metric_units") or {}
+    units = run.metric_units or {}
     labelled = {f"{k} [{units.get(k, '') or '1'}]": v for k, v in sorted(sens.items())}
     try:
-        png = plots.bars_figure(f"{req['uid']}: design sensitivities at the worst case",
+        png = plots.bars_figure(f"{req.uid}: design sensitivities at the worst case",
                                 labelled, "", None)
     except Exception as exc:  # a broken figure must not cost the report
-        log.warning("%s: sensitivity figure failed: %s", req.get("uid"), exc)
+        log.warning("%s: sensitivity figure failed: %s", req.uid, exc)
         return []
     if not png:
         return []
@@ -283,33 +279,23 @@ def _sensitivity_figures(req: Mapping[str, Any], runs: Mapping[str, dict]) -> li
              "Design sensitivities (automatic differentiation) at the worst case", "note": ""}]
 
 
-def _case(c: Mapping[str, Any] | None, unit: str,
-          runs: Mapping[str, dict] | None = None) -> dict | None:
-    if not c:
+def _case(c: Case | None, unit: str,
+          runs: Mapping[str, RunResult] | None = None) -> dict | None:
+    if c is None:
         return None
-    run = (runs or {}).get(c.get("run") or "") or {}
-    units = run.get("metric_units") or {}
+    run = (runs or {}).get(c.run or "")
+    units = (run.metric_units if run else None) or {}
     metrics = [(k, fmt(v, units.get(k, "")))
-               for k, v in sorted((run.get("metrics") or {}).items())]
-    return {"parameters": c.get("parameters") or {}, "value": fmt(c.get("value"), unit),
-            "margin": fmt(c.get("margin"), unit), "seed": c.get("seed"),
-            "replay": c.get("replay"), "first_failure": c.get("first_failure"),
+               for k, v in sorted(((run.metrics if run else None) or {}).items())]
+    return {"parameters": c.parameters or {}, "value": fmt(c.value, unit),
+            "margin": fmt(c.margin, unit), "seed": c.seed,
+            "replay": c.replay, "first_failure": c.first_failure,
             "metrics": metrics}
 
 
-def _runs_by_key(out: Path) -> dict[str, dict]:
+def _runs_by_key(out: Path) -> dict[str, RunResult]:
     """Finished runs of the campaign (``runs.jsonl``), for the metrics of a case."""
-    import json
-    path = out / "runs.jsonl"
-    runs: dict[str, dict] = {}
-    if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                r = json.loads(line)
-            except json.JSONDecodeError:
-                continue
-            runs[r.get("key", "")] = r
-    return runs
+    return {r.key: r for r in read_runs(out / "runs.jsonl")}
 
 
 def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = None
@@ -317,28 +303,29 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
     """Write report.html, summary.md, junit.xml and vcd.csv into ``out_dir``; return their
     paths by name."""
     out = Path(out_dir)
-    doc = load_results(out)
-    ev = evidence_of(out, doc)
+    result = load_results(out)
+    doc = result.to_dict()  # the template's view of results.json
+    ev = evidence_of(out, result)
     sdir = Path(scenarios_dir) if scenarios_dir else None
-    uids = {r["uid"] for r in doc["requirements"]}
+    uids = {v.uid for v in result.requirements}
     runs = _runs_by_key(out)
     sections = []
-    for r in doc["requirements"]:
-        unit = r.get("unit") or ""
-        figs, notes = _figures(r, doc, ev[r["uid"]], out)
-        figs += _sensitivity_figures(r, runs)
-        r = {**REQUIREMENT_DEFAULTS, **{k: v for k, v in r.items() if v is not None}}
+    for v, entry in zip(result.requirements, doc["requirements"]):
+        unit = v.unit or ""
+        figs, notes = _figures(v, result, ev[v.uid], out)
+        figs += _sensitivity_figures(v, runs)
+        r = {**REQUIREMENT_DEFAULTS, **{k: x for k, x in entry.items() if x is not None}}
         sections.append({
             "r": r, "unit": unit, "figures": figs, "notes": notes,
-            "value": fmt(r.get("value"), unit), "margin": fmt(r.get("margin"), unit),
-            "threshold": fmt(r.get("threshold"), unit),
-            "worst": _case(r.get("worst_case"), unit, runs),
-            "counter": _case(r.get("counterexample"), unit, runs),
-            "space": scenario_space(_scenario_path(r.get("scenario"), r, out, sdir)),
-            "evidence": ev[r["uid"]],
-            "diagnostics": (r.get("diagnostics") or [])[:12],
-            "more_diagnostics": max(0, len(r.get("diagnostics") or []) - 12),
-            "links": [(u, u in uids) for u in r.get("links") or []],
+            "value": fmt(v.value, unit), "margin": fmt(v.margin, unit),
+            "threshold": fmt(v.threshold, unit),
+            "worst": _case(v.worst_case, unit, runs),
+            "counter": _case(v.counterexample, unit, runs),
+            "space": scenario_space(_scenario_path(v.scenario, v, out, sdir)),
+            "evidence": ev[v.uid],
+            "diagnostics": list(v.diagnostics or [])[:12],
+            "more_diagnostics": max(0, len(v.diagnostics or []) - 12),
+            "links": [(u, u in uids) for u in v.links or []],
         })
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
@@ -347,11 +334,11 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
     camp = doc.get("campaign") or {}
     page = env.get_template("report.html.j2").render(
         doc=doc, camp=camp, sections=sections, summary=doc.get("summary") or {},
-        total_runs=sum(int(r.get("runs") or 0) for r in doc["requirements"]),
+        total_runs=sum(int(v.runs or 0) for v in result.requirements),
         built=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
     paths = {name: out / name for name in OUTPUTS}
     paths["report.html"].write_text(page)
-    write_summary_md(paths["summary.md"], doc, ev)
-    write_junit(paths["junit.xml"], doc, ev)
-    write_vcd(paths["vcd.csv"], doc, ev)
+    write_summary_md(paths["summary.md"], result, ev)
+    write_junit(paths["junit.xml"], result, ev)
+    write_vcd(paths["vcd.csv"], result, ev)
     return paths

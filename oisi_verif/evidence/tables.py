@@ -7,6 +7,7 @@ import csv
 from pathlib import Path
 from typing import Any, Mapping
 
+from ..verification.results import CampaignResult, as_campaign_result
 from .plots import _num
 
 #: GitHub refuses comments above 65,536 characters; stay well below.
@@ -25,43 +26,44 @@ def _cell(s: Any) -> str:
     return str(s).replace("|", "\\|").replace("\n", " ")
 
 
-def summary_md(doc: Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None,
+def summary_md(doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None,
                max_chars: int = MAX_SUMMARY_CHARS) -> str:
     """A short Markdown summary: counts, one table row per requirement, then the replay
     command and first diagnostic of every requirement that did not pass."""
-    reqs = doc["requirements"]
-    camp = doc.get("campaign") or {}
+    result = as_campaign_result(doc)
+    reqs = result.requirements
+    camp = result.campaign.to_dict()
     counts: dict[str, int] = {}
     for r in reqs:
-        counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
+        counts[r.verdict] = counts.get(r.verdict, 0) + 1
     head = ", ".join(f"{n} {v}" for v, n in sorted(counts.items()))
     wall = _num(camp.get("wall_time_s"))
     lines = [f"### oisi-verif: {head}",
              "",
-             f"{len(reqs)} requirements, {sum(int(r.get('runs') or 0) for r in reqs)} runs, "
+             f"{len(reqs)} requirements, {sum(int(r.runs or 0) for r in reqs)} runs, "
              f"profile `{camp.get('profile', '?')}`, seed {camp.get('seed', '?')}"
              + (f", {wall:.1f} s" if wall is not None else "") + ".",
              "",
              "| UID | verdict | margin | method | runs | title |",
              "|---|---|---|---|---:|---|"]
     for r in reqs:
-        lines.append(f"| {_cell(r['uid'])} | {MARK.get(r['verdict'], r['verdict'])} | "
-                     f"{_fmt(r.get('margin'), r.get('unit') or '')} | {_cell(r.get('method', ''))}"
-                     f" | {r.get('runs', 0)} | {_cell(r.get('title', ''))} |")
-    bad = [r for r in reqs if r["verdict"] != "PASS"]
+        lines.append(f"| {_cell(r.uid)} | {MARK.get(r.verdict, r.verdict)} | "
+                     f"{_fmt(r.margin, r.unit or '')} | {_cell(r.method)}"
+                     f" | {r.runs} | {_cell(r.title)} |")
+    bad = [r for r in reqs if r.verdict != "PASS"]
     if bad:
         lines += ["", "<details><summary>Not passing: how to replay</summary>", ""]
         for r in bad:
-            case = r.get("counterexample") or r.get("worst_case") or {}
-            what = ", ".join(x for x in (_cell(r.get("criterion") or ""),
-                                          f"value {_fmt(r.get('value'), r.get('unit') or '')}")
+            case = r.shown_case
+            what = ", ".join(x for x in (_cell(r.criterion or ""),
+                                          f"value {_fmt(r.value, r.unit or '')}")
                              if x and x != "value -")
-            lines.append(f"- **{r['uid']}** {r['verdict']}" + (f": {what}" if what else ""))
-            if case.get("replay"):
-                lines.append(f"  `{case['replay']}`")
-            for d in (r.get("diagnostics") or [])[:1]:
+            lines.append(f"- **{r.uid}** {r.verdict}" + (f": {what}" if what else ""))
+            if case is not None and case.replay:
+                lines.append(f"  `{case.replay}`")
+            for d in list(r.diagnostics or [])[:1]:
                 lines.append(f"  {_cell(d)[:300]}")
-            for e in (evidence or {}).get(r["uid"], [])[:3]:
+            for e in (evidence or {}).get(r.uid, [])[:3]:
                 lines.append(f"  MCAP: `{e['file']}`")
         lines += ["", "</details>"]
     lines += ["", "Full report: `report.html` (self-contained); JUnit: `junit.xml`; "
@@ -81,19 +83,19 @@ VCD_COLUMNS = ("UID", "title", "text", "method", "criterion", "verdict", "value"
                "unit", "runs", "errors", "evidence")
 
 
-def vcd_rows(doc: Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
+def vcd_rows(doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
              ) -> list[dict]:
     """Rows of the verification control document. ``evidence`` lists the MCAP files of
     the requirement, then ``results.json#UID`` (the verdict's own record)."""
     rows = []
-    for r in doc["requirements"]:
-        files = [e["file"] for e in (evidence or {}).get(r["uid"], [])]
-        files.append(f"results.json#{r['uid']}")
-        rows.append({"UID": r["uid"], "title": r.get("title", ""), "text": r.get("text", ""),
-                     "method": r.get("method", ""), "criterion": r.get("criterion", ""),
-                     "verdict": r["verdict"], "value": _csv_num(r.get("value")),
-                     "margin": _csv_num(r.get("margin")), "unit": r.get("unit", ""),
-                     "runs": r.get("runs", 0), "errors": r.get("errors", 0),
+    for r in as_campaign_result(doc).requirements:
+        files = [e["file"] for e in (evidence or {}).get(r.uid, [])]
+        files.append(f"results.json#{r.uid}")
+        rows.append({"UID": r.uid, "title": r.title, "text": r.text,
+                     "method": r.method, "criterion": r.criterion,
+                     "verdict": r.verdict, "value": _csv_num(r.value),
+                     "margin": _csv_num(r.margin), "unit": r.unit,
+                     "runs": r.runs, "errors": r.errors,
                      "evidence": "; ".join(files)})
     return rows
 

@@ -9,12 +9,12 @@ or a margin that grows passes and is reported.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Mapping
 
-from ..errors import ConfigError
+from .results import CampaignResult, as_campaign_result, as_float
 
 
 @dataclass(frozen=True)
@@ -29,55 +29,32 @@ class GateRow:
     reason: str = ""
 
 
-def load_results(path: str | Path) -> dict:
-    p = Path(path)
-    if not p.exists():
-        raise ConfigError("results file not found", source=str(p))
-    try:
-        data = json.loads(p.read_text())
-    except json.JSONDecodeError as exc:
-        raise ConfigError(f"not valid JSON: {exc.msg} at line {exc.lineno}", source=str(p)) \
-            from None
-    if not isinstance(data, dict) or not isinstance(data.get("requirements"), list):
-        raise ConfigError("expected a results.json with a 'requirements' list", source=str(p),
-                          field="requirements")
-    for k, r in enumerate(data["requirements"]):
-        if not isinstance(r, dict) or "uid" not in r or "verdict" not in r:
-            raise ConfigError("each requirement needs 'uid' and 'verdict'", source=str(p),
-                              field=f"requirements[{k}]")
-    return data
+def load_results(path: str | Path) -> CampaignResult:
+    """A results.json, read and validated (``CampaignResult.load``)."""
+    return CampaignResult.load(path)
 
 
-def _num(x):
-    if x is None or isinstance(x, str):
-        try:
-            return float(x) if x is not None else None
-        except ValueError:
-            return None
-    return float(x)
-
-
-def compare(baseline: dict, current: dict, tolerance: float = 0.05,
-            abs_tolerance: float = 1e-9) -> list[GateRow]:
-    cur = {r["uid"]: r for r in current["requirements"]}
-    base = {r["uid"]: r for r in baseline["requirements"]}
+def compare(baseline: CampaignResult | Mapping, current: CampaignResult | Mapping,
+            tolerance: float = 0.05, abs_tolerance: float = 1e-9) -> list[GateRow]:
+    cur = as_campaign_result(current, source="current").by_uid()
+    base = as_campaign_result(baseline, source="baseline").by_uid()
     rows = []
     for uid, b in base.items():
-        bm = _num(b.get("margin"))
+        bm = as_float(b.margin)
         c = cur.get(uid)
         if c is None:
-            rows.append(GateRow(uid, b["verdict"], "-", bm, None, b.get("unit", ""), "MISSING",
+            rows.append(GateRow(uid, b.verdict, "-", bm, None, b.unit, "MISSING",
                                 "not in the current results"))
             continue
-        cm = _num(c.get("margin"))
-        bv, cv = b["verdict"], c["verdict"]
+        cm = as_float(c.margin)
+        bv, cv = b.verdict, c.verdict
         status, reason = "ok", ""
         if bv == "PASS" and cv != "PASS":
             status, reason = "REGRESSION", f"verdict {bv} -> {cv}"
         elif bm is not None and cm is not None and math.isfinite(bm) and math.isfinite(cm):
             allowed = max(tolerance * abs(bm), abs_tolerance)
             if bm - cm > allowed:
-                status, reason = "REGRESSION", (f"margin shrank by {bm - cm:.4g} {b.get('unit', '')}"
+                status, reason = "REGRESSION", (f"margin shrank by {bm - cm:.4g} {b.unit}"
                                                 f" (allowed {allowed:.3g})")
             elif cv == "PASS" and bv != "PASS":
                 status, reason = "improved", f"verdict {bv} -> {cv}"
@@ -87,11 +64,12 @@ def compare(baseline: dict, current: dict, tolerance: float = 0.05,
             status, reason = "REGRESSION", "margin missing"
         elif cv == "PASS" and bv != "PASS":
             status, reason = "improved", f"verdict {bv} -> {cv}"
-        rows.append(GateRow(uid, bv, cv, bm, cm, c.get("unit", b.get("unit", "")), status, reason))
+        rows.append(GateRow(uid, bv, cv, bm, cm, c.unit if "unit" not in c.absent else b.unit,
+                            status, reason))
     for uid, c in cur.items():
         if uid not in base:
-            rows.append(GateRow(uid, "-", c["verdict"], None, _num(c.get("margin")),
-                                c.get("unit", ""), "new", "not in the baseline"))
+            rows.append(GateRow(uid, "-", c.verdict, None, as_float(c.margin), c.unit, "new",
+                                "not in the baseline"))
     return rows
 
 

@@ -1,0 +1,4 @@
+"""The package version (a module of its own so that any layer can read it without
+importing the package's entry points)."""
+
+__version__ = "0.1.0"

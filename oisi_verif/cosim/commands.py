@@ -1,0 +1,176 @@
+"""The engine's own commands: ``oisi-verif simulate`` and ``oisi-verif inspect``, and the
+helpers every layer's commands use (``parse_sets``, ``print_json``).
+
+Like every layer's ``commands.py``, ``add_commands(subparsers)`` adds the subcommands
+(the CLI finds it through the entry-point group ``oisi_verif.commands``, see
+``oisi_verif.cli``). The verification layer's metrics are reached by name when they
+are installed: the engine does not import the verification layer.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+from ..errors import ConfigError, SimulationError
+
+
+def parse_sets(items: Sequence[str] | None, *, field: str = "--set") -> dict[str, Any]:
+    """``["a.b=1", "c=true"]`` -> ``{"a.b": 1, "c": True}`` (values as YAML scalars)."""
+    from .scenario import parse_cli_value
+    out: dict[str, Any] = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ConfigError(f"'{item}' is not NAME=VALUE", source="<cli>", field=field)
+        k, v = item.split("=", 1)
+        k = k.strip()
+        if not k:
+            raise ConfigError(f"'{item}' has an empty name", source="<cli>", field=field)
+        out[k] = parse_cli_value(v.strip())
+    return out
+
+
+def _json_default(o: Any):
+    import numpy as np
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def print_json(obj: Any) -> None:
+    sys.stdout.write(json.dumps(obj, indent=2, default=_json_default, allow_nan=True) + "\n")
+
+
+def cmd_simulate(args) -> int:
+    from .observers import write_csv
+    from .simulate import simulate
+    path = Path(args.scenario)
+    if path.suffix.lower() == ".ssp":
+        # the FMU packaging layer, found by name (it builds on the engine, not under it)
+        scenario = importlib.import_module("oisi_verif.fmus.ssp").load_ssp_scenario(path)
+    else:
+        scenario = str(path)
+    overrides = parse_sets(args.set)
+    try:
+        res = simulate(scenario, overrides=overrides, stop_time=args.stop_time,
+                       algorithm=args.algorithm, backend=args.backend,
+                       extra_record=_metric_signals(scenario), execution=args.execution)
+    except SimulationError as exc:
+        partial = getattr(exc, "result", None)
+        if args.csv and partial is not None:
+            write_csv(args.csv, partial.time, partial.signals)
+        raise
+    if args.csv:
+        write_csv(args.csv, res.time, res.signals)
+    metrics = _metrics_for(scenario, res)
+    if args.json:
+        out = {"scenario": res.scenario, "sim_time_s": res.sim_time_s,
+               "wall_time_s": res.wall_time_s, "steps": res.steps,
+               "stopped_by": res.info.stopped_by, "execution": res.info.execution,
+               "final": res.final}
+        if res.info.execution_note:
+            out["execution_note"] = res.info.execution_note
+        if metrics is not None:
+            out["metrics"] = metrics
+        print_json(out)
+    else:
+        print(f"{res.scenario}: {res.steps} steps to t = {res.sim_time_s:.6g} s in "
+              f"{res.wall_time_s:.3f} s wall ({res.info.execution} execution)"
+              + (f" (stopped: {res.info.stopped_by})" if res.info.stopped_by else ""))
+        for k, v in res.final.items():
+            print(f"  {k:40s} {v: .9g}")
+        for k, v in (metrics or {}).items():
+            print(f"  metric {k:33s} {v}")
+    return 0
+
+
+def _metric_signals(scenario) -> list[str]:
+    """The signals the scenario's metrics read, if the verification layer is there."""
+    try:
+        mod = importlib.import_module("oisi_verif.verification.runner")
+    except ModuleNotFoundError:
+        return []
+    return mod.metric_signals(scenario)
+
+
+def _metrics_for(scenario, res):
+    """Metrics declared in the scenario's ``metrics`` section, if the layer exists."""
+    try:
+        mod = importlib.import_module("oisi_verif.verification.metrics")
+    except ModuleNotFoundError:
+        return None
+    fn = getattr(mod, "evaluate_scenario_metrics", None)
+    return fn(scenario, res) if fn else None
+
+
+# ------------------------------------------------------------------- inspect
+def cmd_inspect(args) -> int:
+    from .unit import unit_variables_table
+    path = Path(args.target)
+    rows_by_unit: dict[str, list[dict]] = {}
+    if path.suffix.lower() == ".fmu":
+        from .fmu import FmuUnit
+        u = FmuUnit(path.stem, str(path))
+        rows_by_unit[u.name] = unit_variables_table(u)
+        extra = {u.name: getattr(u, "describe", lambda: {})()}
+    elif path.suffix.lower() in (".yml", ".yaml"):
+        from .scenario import build_system, load_scenario
+        scn = load_scenario(path)
+        system = build_system(scn)
+        for n, e in system.entries.items():
+            rows_by_unit[n] = unit_variables_table(e.unit)
+        extra = {n: {"type": e.unit.type_name, "step_multiple": e.step_multiple,
+                     "feedthrough": {o: list(i) for o, i in e.unit.feedthrough_map().items()
+                                     if i}}
+                 for n, e in system.entries.items()}
+    else:
+        from .registry import REGISTRY
+        if args.target in REGISTRY.names():
+            u = REGISTRY.get(args.target)("unit")
+            rows_by_unit[args.target] = unit_variables_table(u)
+            extra = {args.target: {"type": args.target}}
+        else:
+            raise ConfigError("expected an .fmu, a scenario .yml or a registered unit type "
+                              f"(known: {', '.join(REGISTRY.names())})", source=str(path))
+    if args.json:
+        print_json({n: {"variables": rows, **extra.get(n, {})}
+                    for n, rows in rows_by_unit.items()})
+        return 0
+    for n, rows in rows_by_unit.items():
+        meta = extra.get(n, {})
+        print(f"{n}" + (f"  [{meta.get('type')}]" if meta.get("type") else ""))
+        print(f"  {'name':32s} {'causality':10s} {'type':8s} {'unit':8s} {'start':>12s}  description")
+        for r in rows:
+            start = "" if r["start"] is None else str(r["start"])
+            print(f"  {r['name']:32s} {r['causality']:10s} {r['type']:8s} {r['unit']:8s} "
+                  f"{start:>12s}  {r['description']}")
+    return 0
+
+
+def add_commands(sub) -> None:
+    s = sub.add_parser("simulate", help="run one scenario (.yml, or .ssp)")
+    s.add_argument("scenario")
+    s.add_argument("--set", action="append", metavar="UNIT.PARAM=VALUE",
+                   help="override a unit parameter (repeatable)")
+    s.add_argument("--stop-time", type=float, metavar="T", help="[s]")
+    s.add_argument("--algorithm", choices=["jacobi", "gauss-seidel"])
+    s.add_argument("--backend", choices=["native", "fmu"], default="native",
+                   help="run the native units, or each as its FMU")
+    s.add_argument("--execution", choices=["python", "compiled", "auto"],
+                   help="replace the scenario's system.execution (default auto: compiled "
+                   "when every unit has a kernel step)")
+    s.add_argument("--csv", metavar="FILE", help="write the recorded signals")
+    s.add_argument("--json", action="store_true", help="print a JSON summary")
+    s.set_defaults(func=cmd_simulate)
+
+    s = sub.add_parser("inspect", help="list the variables of an FMU, a scenario or a unit type")
+    s.add_argument("target", metavar="FMU_OR_SCENARIO")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_inspect)
