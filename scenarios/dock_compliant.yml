@@ -154,7 +154,7 @@ system:
 # contact substep with it) and the geometric sampling (every crest sample spacing halved)
 discretisation:
   step: {contact.substep: 0.5}
-  geometry: {contact.edge_spacing: 0.5, contact.rim_spacing: 0.5}
+  geometry: {contact.edge_spacing: 0.5, contact.rim_spacing: 0.5, contact.bridge_spacing: 0.5}
 
 # Metrics on the processed sensor force F_r (world axes at the tool origin), as in the
 # paper's experiment; windows open at the first contact (mon.in_contact) and close at the

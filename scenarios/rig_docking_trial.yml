@@ -130,7 +130,7 @@ system:
 # contact substep with it) and the geometric sampling (every crest sample spacing halved)
 discretisation:
   step: {contact.substep: 0.5}
-  geometry: {contact.edge_spacing: 0.5, contact.rim_spacing: 0.5}
+  geometry: {contact.edge_spacing: 0.5, contact.rim_spacing: 0.5, contact.bridge_spacing: 0.5}
 
 metrics:
   docked_flag:      {fn: success, signal: contact.docked}

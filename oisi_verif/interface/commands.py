@@ -123,7 +123,7 @@ def rig_description(p) -> dict[str, Any]:
         "mount": {k: getattr(cu, k) for k in ("k_lat", "k_ax", "k_tilt", "k_yaw", "c_lat",
                                               "c_ax", "c_tilt", "c_yaw")},
         "contact": {k: getattr(cu, k) for k in ("mu", "K", "K_line", "c_hc", "edge_spacing",
-                                                "rim_spacing", "substep")},
+                                                "rim_spacing", "bridge_spacing", "substep")},
         "chassis": {"mounted": cu.counterpart_mount == "chassis", "mass": ch.mass,
                     "yaw_inertia": ch.yaw_inertia, "size": ch.size,
                     "torsion_lever": ch.torsion_lever, "mu_s": ch.mu_s, "mu_k": ch.mu_k,
@@ -179,7 +179,9 @@ def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | Non
         cp = ContactUnit("defaults")
         es = float((contact or {}).get("edge_spacing", cp.edge_spacing))
         rs = float((contact or {}).get("rim_spacing", cp.rim_spacing))
-        ph = trial_params_with(p, edge_spacing=0.5 * es, rim_spacing=0.5 * rs)
+        bs = float((contact or {}).get("bridge_spacing", cp.bridge_spacing))
+        ph = trial_params_with(p, edge_spacing=0.5 * es, rim_spacing=0.5 * rs,
+                               bridge_spacing=0.5 * bs)
         worst = np.argsort(b.radius)[:3]
         bh = success_boundary(design, ph, rays=rays, n_jobs=n_jobs, only=worst)
         sim["geometric_convergence_mm"] = abs(float(np.min(bh.radius))

@@ -52,7 +52,7 @@ from .chassis import ChassisParams
 from .contact_dynamics import step_model
 from .contact_layout import FL, LAW, MAT3, SPATIAL, VEC3, M, O, P, Q, S
 from .design import ACTIVE, TABLE_III, GuideRingDesign
-from .geometry import GuideRing, LightweightPlate, rot_z
+from .geometry import E_ALUMINIUM, GuideRing, LightweightPlate, rot_z
 
 __all__ = ["ContactParams", "BodyParams", "MountParams", "ContactModel", "quat_to_rot",
            "rot_to_quat"]
@@ -77,6 +77,21 @@ def rot_to_quat(R: np.ndarray) -> np.ndarray:
 #: (``contact_queries.RG_EXT``), so that no point falls between two pieces
 RING_PIECE_OVERLAP = 1.0e-3
 
+#: Effective modulus [Pa] of an aluminium-aluminium contact, E* = E / (2 (1 - nu^2)) with
+#: E = 70 GPa, nu = 0.33 (REFERENCES.md, contact mechanics): 39.3 GPa.
+E_STAR_AL_AL = E_ALUMINIUM / (2.0 * (1.0 - 0.33 ** 2))
+
+
+def hertz_line_stiffness(E_star: float, rho: float, load_per_length: float) -> float:
+    """Secant stiffness per unit length [N/m^2] of a cylinder of radius ``rho`` [m] pressed
+    on a flat with ``load_per_length`` P' [N/m] (Johnson, Contact Mechanics, 1985,
+    sec. 5.6): the approach d = P' / (pi E*) (2 ln(4 rho / a) - 1), with the contact
+    half-width a = sqrt(4 P' rho / (pi E*)), gives K_line = P' / d =
+    pi E* / (2 ln(4 rho / a) - 1). ``E_star`` [Pa] is the effective modulus."""
+    a = math.sqrt(4.0 * load_per_length * rho / (math.pi * E_star))
+    return math.pi * E_star / (2.0 * math.log(4.0 * rho / a) - 1.0)
+
+
 @dataclass(frozen=True)
 class ContactParams:
     """Contact laws and detection parameters (SI).
@@ -92,14 +107,18 @@ class ContactParams:
     flat (Johnson, Contact Mechanics, 1985, sec. 5.6: d = P' / (pi E*) (2 ln(4 rho / a) - 1)
     for P' per unit length, a = sqrt(4 P' rho / (pi E*)) the half-width), linear in d to
     within its logarithm; with E* = 39.3 GPa (Al-Al), rho = 0.5 mm and P' = 1e4 N/m:
-    K_line = pi E* / (2 ln(4 rho / a) - 1) = 7.7e9 N/m^2 (6.7e9..9.0e9 for P' = 1e3..1e5).
+    K_line = pi E* / (2 ln(4 rho / a) - 1) = 1.35e10 N/m^2 (1.08e10..1.81e10 for
+    P' = 1e3..1e5; :func:`hertz_line_stiffness`). P' = 1e4 N/m is a seated edge's load
+    (some 100 N over the order of 10 mm of edge in contact).
     c_hc [s/m]: dissipation, 1.5 (1 - e) / v_ref with restitution e = 0.8 at
     v_ref = 0.03 m/s (REFERENCES.md: e ~ 0.6-0.9). mu [-]: Coulomb coefficient
     (REFERENCES.md: 0.1-0.3 for anodised or lubricated Al). v_eps [m/s]: friction
     regularisation.
 
     **Geometry.** edge_spacing [m]: largest distance between samples on the ridges and
-    anti-torsional edges, rim_spacing [m] on the rims. d_cut [m]: depth beyond which a
+    anti-torsional edges, rim_spacing [m] on the rims, bridge_spacing [m] on the
+    lightweight plate's bridge ends (:class:`~.geometry.LightweightPlate`; the smaller of it
+    and edge_spacing is used). d_cut [m]: depth beyond which a
     piece's faces count as interior. at_clearance [m]: set-back of each anti-torsional
     face (GuideRing.at_clearance), a running-fit play without which the vertical faces jam
     (assumption: 0.2 mm). edge_radius [m]: fillet radius of the convex edges of the solids
@@ -155,7 +174,7 @@ class ContactParams:
 
     K: float = 2.3e9
     n: float = 1.5
-    K_line: float = 7.7e9
+    K_line: float = float(f"{hertz_line_stiffness(E_STAR_AL_AL, 0.5e-3, 1.0e4):.3g}")
     n_line: float = 1.0
     c_hc: float = 10.0
     mu: float = 0.2
@@ -163,6 +182,7 @@ class ContactParams:
     substep: float = 5.0e-4
     edge_spacing: float = 3.0e-3
     rim_spacing: float = 6.0e-3
+    bridge_spacing: float = LightweightPlate.bridge_spacing
     d_cut: float = 1.0e-3
     at_clearance: float = 0.2e-3
     edge_radius: float = 0.5e-3
@@ -273,7 +293,7 @@ class ContactModel:
             top_c = d.H
         else:
             self.kind = 1
-            self.plate = LightweightPlate(d)
+            self.plate = LightweightPlate(d, bridge_spacing=cp.bridge_spacing)
             self.gc = cq.plate_vector(self.plate, cp.d_cut, cp.edge_radius)
             self.pts_c = np.ascontiguousarray(self.plate.contact_points(cp.edge_spacing,
                                                                         cp.rim_spacing))

@@ -142,6 +142,9 @@ class ContactUnit(Unit):
                              description="sample spacing on ridges/AT edges")
     rim_spacing = Parameter(ContactParams.rim_spacing, unit="m",
                             description="sample spacing on the rims")
+    bridge_spacing = Parameter(ContactParams.bridge_spacing, unit="m",
+                               description="sample spacing on the lightweight plate's "
+                               "bridge ends (at most edge_spacing)")
     at_clearance = Parameter(ContactParams.at_clearance, unit="m",
                              description="anti-torsional face set-back")
     edge_radius = Parameter(ContactParams.edge_radius, unit="m",
@@ -289,7 +292,7 @@ class ContactUnit(Unit):
             raise ConfigError(f"'{self.counterpart_mount}': expected 'fixed' or 'chassis'",
                               field="counterpart_mount")
         for name in ("K", "n", "K_line", "n_line", "substep", "edge_spacing", "rim_spacing",
-                     "mass"):
+                     "bridge_spacing", "mass"):
             if not getattr(self, name) > 0.0:
                 raise ConfigError(f"must be > 0, got {getattr(self, name)!r}", field=name)
         if not 0.5 <= self.theta <= 1.0:
@@ -301,7 +304,8 @@ class ContactUnit(Unit):
         cp = ContactParams(K=self.K, n=self.n, K_line=self.K_line, n_line=self.n_line,
                            c_hc=self.c_hc, mu=self.mu, v_eps=self.v_eps,
                            substep=self.substep, edge_spacing=self.edge_spacing,
-                           rim_spacing=self.rim_spacing, at_clearance=self.at_clearance,
+                           rim_spacing=self.rim_spacing,
+                           bridge_spacing=self.bridge_spacing, at_clearance=self.at_clearance,
                            edge_radius=self.edge_radius, touch_force=self.touch_force,
                            resolve=self.resolve, v_impact=self.v_impact, theta=self.theta,
                            sleep_time=ContactParams.sleep_time if self.sleep else 0.0)

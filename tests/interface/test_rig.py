@@ -96,7 +96,7 @@ def test_halving_every_crest_sample_spacing_moves_the_boundary_by_less_than_half
         variant):
     base = _boundary(TABLE_III, variant, (0.0,), tol=0.1e-3)
     half = _boundary(TABLE_III, variant, (0.0,), tol=0.1e-3, edge_spacing=1.5e-3,
-                     rim_spacing=3e-3)
+                     rim_spacing=3e-3, bridge_spacing=0.5e-3)
     assert abs(half.inscribed_radius - base.inscribed_radius) < 0.5e-3
 
 
