@@ -56,7 +56,6 @@ class _RefreshKernelCacheOnFirstUse:
                 pass
             from ._kernel_cache import refresh
             refresh()
-        return None
 
 
 if not any(f is _RefreshKernelCacheOnFirstUse for f in _sys.meta_path):

@@ -12,8 +12,9 @@ from __future__ import annotations
 import importlib
 import json
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from ..errors import ConfigError, SimulationError
 
@@ -119,7 +120,7 @@ def cmd_inspect(args) -> int:
         from .fmu import FmuUnit
         u = FmuUnit(path.stem, str(path))
         rows_by_unit[u.name] = unit_variables_table(u)
-        extra = {u.name: getattr(u, "describe", lambda: {})()}
+        extra = {u.name: getattr(u, "describe", dict)()}
     elif path.suffix.lower() in (".yml", ".yaml"):
         from .scenario import build_system, load_scenario
         scn = load_scenario(path)

@@ -19,9 +19,10 @@ import datetime as _dt
 import importlib
 import logging
 import time
+from collections.abc import Callable, Mapping, Sequence
 from importlib.metadata import entry_points
 from pathlib import Path
-from typing import Any, Callable, Mapping, Protocol, Sequence
+from typing import Any, Protocol
 
 from .._version import __version__
 from ..errors import ConfigError
@@ -134,7 +135,7 @@ def verify(requirements: str | Path | None = None, scenarios: str | Path | None 
     if not resume and runs_path.exists():
         runs_path.unlink()
     store = RunStore(runs_path, resume)
-    started = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    started = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
     t0 = time.perf_counter()
     report_progress = progress or (lambda what, n: None)
     report_progress("total", len(reqs))
@@ -165,5 +166,10 @@ def verify(requirements: str | Path | None = None, scenarios: str | Path | None 
     return result
 
 
-__all__ = ["verify", "evidence_writer", "EvidenceWriter", "CampaignResult",
-           "RequirementVerdict"]
+__all__ = [
+    "CampaignResult",
+    "EvidenceWriter",
+    "RequirementVerdict",
+    "evidence_writer",
+    "verify",
+]

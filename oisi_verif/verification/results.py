@@ -18,9 +18,10 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, ClassVar, Mapping, Sequence
+from typing import Any, ClassVar
 
 from ..errors import ConfigError
 
@@ -98,11 +99,11 @@ class _Record:
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {}
-        absent = getattr(self, "absent")
+        absent = self.absent
         for k in self._keys():
             if k not in absent:
                 out[k] = self._out(k, getattr(self, k))
-        out.update(getattr(self, "extra"))
+        out.update(self.extra)
         return out
 
 

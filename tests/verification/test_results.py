@@ -12,8 +12,14 @@ from oisi_verif.cli import main
 from oisi_verif.errors import ConfigError
 from oisi_verif.verification import quantifiers
 from oisi_verif.verification.gate import compare
-from oisi_verif.verification.results import (CampaignInfo, CampaignResult, Case,
-                                             RequirementVerdict, RunResult, read_runs)
+from oisi_verif.verification.results import (
+    CampaignInfo,
+    CampaignResult,
+    Case,
+    RequirementVerdict,
+    RunResult,
+    read_runs,
+)
 
 FIX = Path(__file__).parent / "fixtures"
 BASELINE = Path(__file__).resolve().parents[2] / "reports" / "baseline" / "results.json"
@@ -128,3 +134,32 @@ def test_the_library_verify_checks_its_input_before_writing(tmp_path):
         oisi_verif.verify(FIX / "requirements", FIX / "scenarios", out=tmp_path / "x",
                           profile="huge")
     assert not (tmp_path / "x").exists()
+
+
+def test_the_evidence_writer_is_a_plug_in(monkeypatch):
+    from oisi_verif.verification import api
+    from oisi_verif.evidence.writer import write_evidence
+    monkeypatch.setattr(api, "entry_points", lambda group: [])
+    assert api.evidence_writer() is write_evidence  # the built-in one, by name
+
+    class EP:
+        name = "mine"
+
+        @staticmethod
+        def load():
+            return print
+
+    monkeypatch.setattr(api, "entry_points", lambda group: [EP()])
+    assert api.evidence_writer() is print
+
+
+def test_cli_commands_come_from_the_layers_and_entry_points(monkeypatch):
+    from oisi_verif import cli
+
+    class EP:
+        value = "some_plugin.commands:add_commands"
+
+    monkeypatch.setattr("importlib.metadata.entry_points", lambda group: [EP()])
+    mods = cli.command_modules()
+    assert mods[0] == "oisi_verif.cosim.commands" and mods[-1] == "some_plugin.commands"
+    assert "oisi_verif.verification.commands" in mods
