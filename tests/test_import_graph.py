@@ -135,6 +135,21 @@ def test_no_cycle_between_packages():
         _describe(c, edges) for c in found)
 
 
+#: Imports of the app layer from below it (each closes a cycle as soon as the app imports
+#: that package): the helpers of the commands are in ``cosim/commands.py``
+#: (``parse_sets``, ``print_json``; ``cli`` re-exports them for these two files).
+KNOWN_APP_IMPORTS = {
+    "oisi_verif.interface.commands -> oisi_verif.cli",
+    "oisi_verif.arm.commands -> oisi_verif.cli",
+}
+
+
+def test_nothing_below_the_app_imports_it():
+    found = {w.split(" (line")[0] for (a, b), where in import_edges().items()
+             if b == "app" for w in where}
+    assert found <= KNOWN_APP_IMPORTS, sorted(found - KNOWN_APP_IMPORTS)
+
+
 def test_known_cycle_edges_still_exist():
     edges = import_edges()
     gone = [e for e in KNOWN_CYCLE_EDGES if e not in edges]

@@ -74,6 +74,9 @@ class _Record:
     """Shared ``from_dict`` / ``to_dict``: the dataclass fields are the schema's keys in
     order (minus ``NOT_KEYS``); ``absent`` names the keys the input did not have."""
 
+    extra: Mapping[str, Any]   # keys of the input this class does not know
+    absent: frozenset[str]     # keys the input did not have
+
     NOT_KEYS: ClassVar[tuple[str, ...]] = ("extra", "absent")
     #: fields read through :func:`number` (non-finite strings back to floats)
     NUMBERS: ClassVar[tuple[str, ...]] = ()
