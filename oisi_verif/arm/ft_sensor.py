@@ -35,6 +35,7 @@ import numpy as np
 from numba import njit
 from scipy.signal import butter, sosfilt_zi
 
+from ..cosim.kernel import FALLBACK, OK
 from ..rotations import quat_rot
 from .dynamics import cross
 
@@ -200,25 +201,26 @@ def sensor_unit_kernel(t, h, x, i_in, i_out, rate, noisy, flags, noise, kn, P, s
     """One sample of the F/T sensor unit over its value array ``x`` (the compiled
     execution, :mod:`oisi_verif.cosim.compiled`): :func:`_sample_kernel` on the input
     block ``x[i_in:i_in + 19]``, outputs into ``x[i_out:i_out + 18]``. Returns 1 (the
-    Python step does it) during the tare, when the noise block is used up, or when ``h``
-    is not the sample period; else 0."""
+    Python step does it: FALLBACK) during the tare, when the noise block is used up, or
+    when ``h`` is not the sample period; else OK."""
     if abs(h * rate - 1.0) > 1e-6 or flags[2]:
-        return 1
+        return FALLBACK
     if noisy:
         k = kn[0]
         if k >= noise.shape[0]:
-            return 1
+            return FALLBACK
         kn[0] = k + 1
         _sample_kernel(flags, x[i_in:i_in + 19], noise[k], P, sos, zi, zi_unit, out)
     else:
         _sample_kernel(flags, x[i_in:i_in + 19], zero6, P, sos, zi, zi_unit, out)
     flags[1] = False
     x[i_out:i_out + 18] = out[:18]
-    return 0
+    return OK
 
 
 class FTSensorModel:
-    """Sample-by-sample sensor + processing. Deep-copyable (the unit's rollback state).
+    """Sample-by-sample sensor + processing; get_state/set_state (arrays in place) are the
+    unit's rollback state.
 
     ``transmitted = False``: the input wrench is the contact wrench on the payload (world
     axes at the tool origin) and the payload's gravity and inertia are added here.
@@ -264,6 +266,26 @@ class FTSensorModel:
         """The model's arguments of :func:`sensor_unit_kernel` after ``rate``."""
         return (self._noisy, self._flags, self._noise, self._kn, self._P, self._sos, self._zi,
                 self._zi_unit, self.out, self._zero6)
+
+    #: the arrays the kernel changes: restored in place (the kernel keeps them)
+    _STATE_ARRAYS = ("_flags", "_noise", "_kn", "_zi", "out", "_P", "_tare_sum")
+
+    def get_state(self):
+        """A copy of the model's state: its arrays, the tare counts and estimate, the
+        noise generator's state."""
+        import copy
+        return ({a: getattr(self, a).copy() for a in self._STATE_ARRAYS},
+                self._n_tare, self._n_skip, self.shift_est.copy(),
+                copy.deepcopy(self.rng.bit_generator.state))
+
+    def set_state(self, state) -> None:
+        """Restore :meth:`get_state`, the arrays in place."""
+        import copy
+        arrays, self._n_tare, self._n_skip, shift, rng = state
+        for a, val in arrays.items():
+            getattr(self, a)[...] = val
+        self.shift_est = shift.copy()
+        self.rng.bit_generator.state = copy.deepcopy(rng)
 
     @property
     def tare_done(self) -> bool:

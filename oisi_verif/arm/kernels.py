@@ -13,6 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..cosim.kernel import CODE_BITS, OK, REPORT
 from ..linalg import cholesky, cholesky_solve
 
 __all__ = ["quat_wxyz_of", "log3", "dls_step"]
@@ -569,15 +570,24 @@ def arm_elastic_substep(x, position, first, q, dq, th, dth, Mu, nle, g, E, Jt, R
 
 
 @njit(cache=True)
+def report_masks(m):
+    """A step's limit masks as a return code (:mod:`oisi_verif.cosim.kernel`): OK when
+    there is nothing to report, else REPORT with the masks as payload."""
+    if m == 0:
+        return OK
+    return REPORT | (m << CODE_BITS)
+
+
+@njit(cache=True)
 def arm_unit_kernel(t, h, x, i_in, position, q, dq, Mu, nle, g, P, Jt, R, t_s, e, u, tau,
                     ddq, Js, A):
     """One step of the arm unit over its value array ``x`` (the compiled execution,
     :mod:`oisi_verif.cosim.compiled`): :func:`arm_unit_substep` on the input block
     ``x[i_in:i_in + 32]``, with M (upper triangle), nle and g at the step's start computed
-    by Pinocchio beforehand. Returns the substep's masks shifted left by one (0: nothing
-    to report)."""
-    return arm_unit_substep(x[i_in:i_in + 32], position, True, q, dq, Mu, nle, g, P, Jt, R,
-                            t_s, h, e, u, tau, ddq, Js, A) << 1
+    by Pinocchio beforehand. Returns OK, or REPORT with the substep's masks as payload
+    (:func:`report_masks`)."""
+    return report_masks(arm_unit_substep(x[i_in:i_in + 32], position, True, q, dq, Mu, nle,
+                                         g, P, Jt, R, t_s, h, e, u, tau, ddq, Js, A))
 
 
 @njit(cache=True)
@@ -602,6 +612,7 @@ def arm_unit_outputs(t, h, x, i_q, i_sat, i_stop, i_th, q, dq, tau, p, R, J, t_s
 def arm_elastic_kernel(t, h, x, i_in, position, q, dq, th, dth, Mu, nle, g, E, Jt, R, t_s,
                        e, u, tau, tau_J, ddq, Js, A):
     """:func:`arm_unit_kernel` for the elastic joints: :func:`arm_elastic_substep` on the
-    input block ``x[i_in:i_in + 32]``. Returns its masks shifted left by one."""
-    return arm_elastic_substep(x[i_in:i_in + 32], position, True, q, dq, th, dth, Mu, nle,
-                               g, E, Jt, R, t_s, h, e, u, tau, tau_J, ddq, Js, A) << 1
+    input block ``x[i_in:i_in + 32]``. Returns OK, or REPORT with its masks."""
+    return report_masks(arm_elastic_substep(x[i_in:i_in + 32], position, True, q, dq, th,
+                                            dth, Mu, nle, g, E, Jt, R, t_s, h, e, u, tau,
+                                            tau_J, ddq, Js, A))

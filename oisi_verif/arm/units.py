@@ -18,7 +18,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from ..cosim.compiled import KernelStep, stable_view
+from ..cosim.kernel import KernelStep, payload_of, stable_view
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
@@ -29,9 +29,8 @@ from .iiwa14_data import (DEFAULT_DRIVES, HD_SIZE, JOINT_ZETA_RANGE, MOTOR_OMEGA
                           SENSOR_DEFLECTION, SENSOR_DEFLECTION_RANGE, ArmSpec, Cylinder,
                           JointDriveSpec, ToolStack)
 from .joints import ElasticJoints, JointParameterError
-from .kernels import (arm_elastic_kernel, arm_elastic_substep, arm_unit_kernel,
-                      arm_unit_outputs, arm_unit_substep, pack_arm_outputs,
-                      pack_arm_outputs_jac)
+from .kernels import (arm_elastic_kernel, arm_unit_kernel, arm_unit_outputs,
+                      pack_arm_outputs, pack_arm_outputs_jac)
 from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]
@@ -111,7 +110,7 @@ class IiwaArm(Unit):
 
     type_name = "oisi.arm.iiwa"
     feedthrough = {}
-    state_attributes = ("_q", "_dq", "_ddq", "_tau", "_R", "_J", "_saturated", "_at_stop",
+    state_attributes = ("_q", "_dq", "_ddq", "_tau", "_R", "_J", "_counts",
                         "_theta", "_dtheta", "_tau_J")
 
     mode = Parameter("position", type="string", description="'position' or 'torque'")
@@ -333,16 +332,26 @@ class IiwaArm(Unit):
         else:
             self._theta = self._dtheta = self._tau_J = None
         self._J = None
-        self._saturated = 0
-        self._at_stop = 0
+        # substeps with a clipped torque, with a joint on its stop (cumulative)
+        self._counts = np.zeros(2, dtype=np.int64)
         self._publish()
 
     def do_step(self, t, h):
+        """The common configuration (semi-implicit Euler, one substep, no tool
+        acceleration or energy: ``_fast``) steps through :meth:`kernel_step`, as in the
+        compiled execution; the others (RK4, substeps, tool acceleration, energy) only
+        in Python (:meth:`_step_general`)."""
+        if self._fast:
+            return Unit.do_step(self, t, h)
+        return self._step_general(t, h)
+
+    def _step_general(self, t, h):
+        """The configurations the kernel does not serve: Pinocchio's terms and the
+        compiled Euler substeps (:meth:`~.dynamics.ArmDynamics.step_unit_block` and its
+        elastic form) or RK4 (:meth:`_step_rk4`), then :meth:`_publish`."""
         v = self.v
+        i = self._i_in
         if self._elastic:
-            if self._fast:
-                return self._step_fast_elastic(t, h, v)
-            i = self._i_in
             x = np.array(v[i:i + 32])
             masks = self.dyn.step_unit_block_elastic(
                 x, self._position, self._q, self._dq, self._theta, self._dtheta, h,
@@ -350,12 +359,7 @@ class IiwaArm(Unit):
                 self._J)
             if masks:
                 self._check(masks, t + h)
-            self._publish()
-            return True
-        if self._fast:
-            return self._step_fast(t, h, v)
-        if self._euler:
-            i = self._i_in
+        elif self._euler:
             x = np.array(v[i:i + 32])
             masks = self.dyn.step_unit_block(x, self._position, self._q, self._dq, h,
                                              self.n_substeps, self._R, self._off, self._tau,
@@ -367,80 +371,21 @@ class IiwaArm(Unit):
         self._publish()
         return True
 
-    def _step_fast(self, t, h, v):
-        """The common case in one pass (semi-implicit Euler, one substep, no tool
-        acceleration): Pinocchio's gravity, crba and nonLinearEffects at q, the compiled
-        step (:func:`~oisi_verif.arm.kernels.arm_unit_substep`), the tool placement and
-        Jacobian at the new q (kept for the next step) and the packed outputs. Equal to
-        ``step_unit_block`` + ``_publish``."""
-        dyn = self.dyn
-        model, data, q, dq = dyn.model, dyn.data, self._q, self._dq
-        i = self._i_in
-        x = np.array(v[i:i + 32])
-        g = _gravity(model, data, q) if self._gff else dyn._zeros
-        masks = arm_unit_substep(x, self._position, True, q, dq, _crba(model, data, q),
-                                 _nle(model, data, q, dq), g, self._P, self._J, self._R,
-                                 self._off, h, dyn._e, dyn._u, self._tau, self._ddq, dyn._js,
-                                 dyn._A)
-        return self._publish_fast(t, h, v, masks, q, self._tau)
-
-    def _step_fast_elastic(self, t, h, v):
-        """:meth:`_step_fast` for the elastic joints: gravity (position mode with
-        compensation), crba and nonLinearEffects at q, the compiled step
-        (:func:`~oisi_verif.arm.kernels.arm_elastic_substep`), the tool placement and
-        Jacobian at the new q and the packed outputs. Equal to ``step_unit_block_elastic``
-        + ``_publish``."""
-        dyn = self.dyn
-        model, data, q, dq = dyn.model, dyn.data, self._q, self._dq
-        i = self._i_in
-        x = np.array(v[i:i + 32])
-        g = _gravity(model, data, q) if self._gff else dyn._zeros
-        masks = arm_elastic_substep(x, self._position, True, q, dq, self._theta,
-                                    self._dtheta, _crba(model, data, q),
-                                    _nle(model, data, q, dq), g, self._P, self._J, self._R,
-                                    self._off, h, dyn._e, dyn._u, self._tau, self._tau_J,
-                                    self._ddq, dyn._js, dyn._A)
-        return self._publish_fast(t, h, v, masks, self._theta, self._tau_J)
-
-    def _publish_fast(self, t, h, v, masks, theta, tau_J):
-        """The end of :meth:`_step_fast` and :meth:`_step_fast_elastic`: the kernel's
-        limit masks reported, the tool placement and Jacobian at the new q (kept for the
-        next step), the packed outputs, and the motor positions ``theta`` [rad] and joint
-        torques ``tau_J`` [N m] (for rigid joints q and the motor torque)."""
-        dyn = self.dyn
-        model, data, q, dq = dyn.model, dyn.data, self._q, self._dq
-        if masks:
-            self._check(masks, t + h)
-        J = _jacobian(model, data, q, self._tool_id, _LWA)
-        oMf = data.oMf[self._tool_id]
-        R = oMf.rotation
-        out = self._out
-        pack_arm_outputs_jac(q, dq, self._tau, oMf.translation, R, J, self._t_s, out)
-        self._J, self._R = J, R
-        i = self._i_q
-        v[i:i + 53] = out.tolist()
-        if masks:
-            v[self._i_sat] = self._saturated
-            v[self._i_stop] = self._at_stop
-        i = self._i_th
-        v[i:i + 7] = theta.tolist()
-        v[i + 7:i + 14] = tau_J.tolist()
-        return True
-
     def kernel_step(self, x):
-        """The step of :meth:`_step_fast` (:func:`.kernels.arm_unit_kernel`) or, for
-        elastic joints, of :meth:`_step_fast_elastic` (:func:`.kernels.arm_elastic_kernel`)
-        over ``x``, for the configurations they serve (semi-implicit Euler, one substep, no
-        tool acceleration or energy).
+        """The step of the common configuration (``_fast``: semi-implicit Euler, one
+        substep, no tool acceleration or energy; else None) over ``x``, for both
+        executions: :func:`.kernels.arm_unit_kernel`, or for elastic joints
+        :func:`.kernels.arm_elastic_kernel`.
 
-        Pinocchio's calls, through its Python bindings, are the hook after each step
-        (``finish``): the tool Jacobian at the new q, then gravity, crba and
-        nonLinearEffects at the new (q, dq) for the next step -- the calls ``_step_fast``
-        and ``_step_fast_elastic`` make, in the same order on the same ``Data``. The
-        kernels read Pinocchio's results in place (``data.M``, ``data.nle``, ``data.g`` and
-        the tool placement ``data.oMf``, which keep their memory); the outputs (with theta
-        and tau_J) are packed by the compiled continuation
-        :func:`.kernels.arm_unit_outputs`."""
+        Pinocchio's calls, through its Python bindings, are the hooks, in this order
+        every step: ``prepare`` (it reads only the unit's state) gravity, crba and
+        nonLinearEffects at (q, dq); the kernel; ``finish`` the tool Jacobian at the new
+        q (it also places the tool frame, kept for the next step). The kernels read
+        Pinocchio's results in place (``data.M``, ``data.nle``, ``data.g`` and the tool
+        placement ``data.oMf``, which keep their memory); the outputs (with theta and
+        tau_J) are packed by the compiled continuation :func:`.kernels.arm_unit_outputs`.
+        The Jacobian and the tool rotation are the declared state ``_J``, ``_R``
+        (copied back into the kernel's arrays if a restore rebound them)."""
         if not self._fast:
             return None
         dyn = self.dyn
@@ -450,13 +395,21 @@ class IiwaArm(Unit):
                  stable_view(lambda: data.g), stable_view(lambda: data.oMf[tid].translation),
                  stable_view(lambda: data.oMf[tid].rotation)]
         if any(v is None for v in views):
-            return None          # Pinocchio's Data fields are copies here: Python path
+            raise RuntimeError(f"{self.name}: Pinocchio's Data fields are copies here; "
+                               "the arm's kernel reads them in place")
         M, nle, g, p, R = views
         Jb = np.array(self._J, dtype=float, order="C")
+        R[:] = self._R
         self._J, self._R = Jb, R
-        counts = np.array([self._saturated, self._at_stop], dtype=np.int64)
+        counts = self._counts
 
-        def terms():
+        def prepare(t, h):
+            if self._J is not Jb:          # rebound by a restore: into the kernel's arrays
+                Jb[:] = self._J
+                self._J = Jb
+            if self._R is not R:
+                R[:] = self._R
+                self._R = R
             if gff:
                 _gravity(model, data, q)
             _crba(model, data, q)
@@ -464,27 +417,24 @@ class IiwaArm(Unit):
 
         def finish(t, h):
             Jb[:] = _jacobian(model, data, q, tid, _LWA)
-            terms()
 
-        def on_code(code, t, h):
-            self._check(code >> 1, t + h)
-            counts[0], counts[1] = self._saturated, self._at_stop
+        def on_code(code, t, h):           # REPORT: the limit masks
+            self._check(payload_of(code), t + h)
 
-        terms()
         g_arg = g if gff else dyn._zeros
         if self._elastic:
             th, dth, tau_J = self._theta, self._dtheta, self._tau_J
             return KernelStep(arm_elastic_kernel, (
                 self._i_in, self._position, q, dq, th, dth, M, nle, g_arg, self._P, Jb, R,
                 float(self._off), dyn._e, dyn._u, self._tau, tau_J, self._ddq, dyn._js,
-                dyn._A), finish=finish, on_code=on_code,
-                post=arm_unit_outputs, post_args=(
+                dyn._A), prepare=prepare, prepare_reads_inputs=False, finish=finish,
+                on_code=on_code, post=arm_unit_outputs, post_args=(
                     self._i_q, self._i_sat, self._i_stop, self._i_th, q, dq, self._tau, p,
                     R, Jb, float(self._t_s), self._out, counts, th, tau_J))
         return KernelStep(arm_unit_kernel, (
             self._i_in, self._position, q, dq, M, nle, g_arg, self._P, Jb,
             R, float(self._off), dyn._e, dyn._u, self._tau, self._ddq, dyn._js, dyn._A),
-            finish=finish, on_code=on_code,
+            prepare=prepare, prepare_reads_inputs=False, finish=finish, on_code=on_code,
             post=arm_unit_outputs, post_args=(
                 self._i_q, self._i_sat, self._i_stop, self._i_th, q, dq, self._tau, p, R,
                 Jb, float(self._t_s), self._out, counts, q, self._tau))
@@ -524,11 +474,11 @@ class IiwaArm(Unit):
 
     def _report(self, rep: StepReport, t: float) -> None:
         if rep.saturated:
-            self._saturated += rep.saturated
+            self._counts[0] += rep.saturated
             self._warn_once("sat", "joint torque saturated at the data-sheet limit on joints "
                             f"{_joints(rep.saturated_mask)} (t = {t:.4f} s)")
         if rep.at_stop:
-            self._at_stop += rep.at_stop
+            self._counts[1] += rep.at_stop
             self._warn_once("stop", f"joint(s) {_joints(rep.stop_mask)} on their position "
                             f"stop (t = {t:.4f} s)")
         if rep.overspeed_mask:
@@ -553,8 +503,8 @@ class IiwaArm(Unit):
         i = self._i_q
         v = self.v
         v[i:i + 53] = out.tolist()
-        v[self._i_sat] = self._saturated
-        v[self._i_stop] = self._at_stop
+        v[self._i_sat] = int(self._counts[0])
+        v[self._i_stop] = int(self._counts[1])
         i = self._i_th
         th, tj = (self._theta, self._tau_J) if self._elastic else (q, self._tau)
         v[i:i + 7] = th.tolist()
@@ -600,7 +550,7 @@ class FTSensor(Unit):
 
     type_name = "oisi.arm.ft_sensor"
     feedthrough = {}
-    state_attributes = ("_model",)
+    state_attributes = ()          # get_state / set_state: the model's, in place
 
     rate = Parameter(1000.0, unit="Hz", description="sampling rate (the unit samples at "
                      "every step of this length; set the step multiple accordingly)")
@@ -677,7 +627,10 @@ class FTSensor(Unit):
         self._i_in = FTSensor.wrench_c.index
         self._i_out = FTSensor.F_s.index
 
-    def do_step(self, t, h):
+    def _sample_in_python(self, t, h):
+        """The kernel's FALLBACK: the phases only the Python model has -- a step that is
+        not the sample period (an error), the tare, a new block of noise from the
+        generator -- as one sample of :meth:`.ft_sensor.FTSensorModel.step`."""
         if abs(h * self.rate - 1.0) > 1e-6:
             raise SimulationError(f"step h = {h:.6g} s but the sensor samples at rate = "
                                   f"{self.rate:.6g} Hz: give this unit a step of 1/rate "
@@ -689,8 +642,18 @@ class FTSensor(Unit):
         v[o:o + 18] = out.tolist()
         return True
 
+    def get_state(self):
+        return (list(self.v), self._model.get_state())
+
+    def set_state(self, state):
+        values, model_state = state
+        self.v[:] = values
+        self._model.set_state(model_state)
+
     def kernel_step(self, x):
-        """The sample of :meth:`do_step` over ``x`` (:func:`.ft_sensor.sensor_unit_kernel`;
-        the tare and each new noise block in Python)."""
+        """A sample (:func:`.ft_sensor.sensor_unit_kernel`), for both executions; the
+        tare, each new noise block and a wrong step length in Python
+        (:meth:`_sample_in_python`). The model's arrays are the kernel's and its state
+        (restored in place)."""
         return KernelStep(sensor_unit_kernel, (self._i_in, self._i_out, float(self.rate))
-                          + self._model.kernel_args())
+                          + self._model.kernel_args(), fallback=self._sample_in_python)

@@ -11,6 +11,7 @@ import numpy as np
 from numba import njit
 
 from ..arm.kernels import dls_step, log3, quat_wxyz_of
+from ..cosim.kernel import CONTINUE, OK
 from ..linalg import cholesky, cholesky_solve
 
 __all__ = ["impedance_torque", "impedance_feed", "compliant_cycle", "compliant_update", "exp3",
@@ -254,55 +255,49 @@ def compliant_update(p_d, R_d, F_r, scale, K_f, K_c, K_c_rot, F_d):
 @njit(cache=True)
 def compliant_unit_kernel(t, h, x, i_F, i_xd, flag, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d,
                           q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out):
-    """A cycle of the compliant controller over its value array ``x`` (the compiled
-    execution, :mod:`oisi_verif.cosim.compiled`), by ``flag[0]``: 1 docking phase,
+    """A cycle of the compliant controller over its value array ``x`` (both executions,
+    :mod:`oisi_verif.cosim.kernel`), by ``flag[0]``: 1 docking phase,
     :func:`compliant_cycle` on F_r = ``x[i_F:i_F + 6]``; 2 transfer, :func:`ik_cycle`
-    towards the plan's (p_d, R_d) set beforehand; 0 returns 1 (the Python step does it).
-    Outputs x_d, phase and q_d into ``x[i_xd:i_xd + 15]``. Returns 2 when the IK step
-    needs more iterations (they run in Python), else 0."""
-    mode = flag[0]
-    if mode == 0:
-        return 1
-    if mode == 1:
+    towards the plan's (p_d, R_d) set beforehand. Outputs x_d, phase and q_d into
+    ``x[i_xd:i_xd + 15]``. Returns CONTINUE when the IK step needs more iterations (they
+    run in Python), else OK."""
+    if flag[0] == 1:
         c = compliant_cycle(x[i_F:i_F + 6], scale[0], K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J,
                             p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out)
     else:
         c = ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
                      0.0, out)
     if c:
-        return 2
+        return CONTINUE
     x[i_xd:i_xd + 15] = out
-    return 0
+    return OK
 
 
 @njit(cache=True)
 def position_unit_kernel(t, h, x, i_xd, phase, p_d, R_d, q, J, p, R, lam2, q_min, q_max,
                          tol_pos, tol_rot, q_new, e, out):
-    """A cycle of the position controller over its value array ``x`` (the compiled
-    execution): one :func:`ik_cycle` towards the plan's (p_d, R_d) set beforehand.
-    Outputs x_d, phase and q_d into ``x[i_xd:i_xd + 15]``. Returns 2 when the IK step
-    needs more iterations (they run in Python), else 0."""
+    """A cycle of the position controller over its value array ``x`` (both executions):
+    one :func:`ik_cycle` towards the plan's (p_d, R_d) set beforehand, ``phase[0]`` the
+    phase. Outputs x_d, phase and q_d into ``x[i_xd:i_xd + 15]``. Returns CONTINUE when
+    the IK step needs more iterations (they run in Python), else OK."""
     if ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
-                phase[0], out):
-        return 2
+                float(phase[0]), out):
+        return CONTINUE
     x[i_xd:i_xd + 15] = out
-    return 0
+    return OK
 
 
 @njit(cache=True)
 def impedance_unit_kernel(t, h, x, i_xd, i_tau, i_phase, flag, xq, i_dq, J, Minv, p, R, plan,
                           ref, R_ref, q_rest, K, zeta, k_null, d_null, g, tau, last_D, xd):
-    """A cycle of the impedance controller over its value array ``x`` (the compiled
-    execution, :mod:`oisi_verif.cosim.compiled`), from the measured (q, dq) ``xq`` and
-    Pinocchio's terms at q computed beforehand, by ``flag[0]``: 1 feed phase,
-    :func:`impedance_feed`; 2 transfer, :func:`impedance_torque` towards the plan's
-    reference ``ref`` (p_d, R_d row-major, v_d, w_d; R_d also as ``R_ref``); 0 returns 1
-    (the Python step does it). Outputs x_d, phase and tau into ``x``; returns 0."""
-    mode = flag[0]
-    if mode == 0:
-        return 1
+    """A cycle of the impedance controller over its value array ``x`` (both executions,
+    :mod:`oisi_verif.cosim.kernel`), from the measured (q, dq) ``xq`` and Pinocchio's
+    terms at q computed beforehand, by ``flag[0]``: 1 feed phase, :func:`impedance_feed`;
+    2 transfer, :func:`impedance_torque` towards the plan's reference ``ref`` (p_d, R_d
+    row-major, v_d, w_d; R_d also as ``R_ref``). Outputs x_d, phase and tau into ``x``;
+    returns OK."""
     n = tau.shape[0]
-    if mode == 1:
+    if flag[0] == 1:
         impedance_feed(J, Minv, p, R, xq, i_dq, t + h, plan, q_rest, K, zeta, k_null, d_null,
                        g, tau, last_D, xd)
         x[i_phase] = 1.0
@@ -313,4 +308,4 @@ def impedance_unit_kernel(t, h, x, i_xd, i_tau, i_phase, flag, xq, i_dq, J, Minv
         x[i_phase] = 0.0
     x[i_xd:i_xd + 7] = xd
     x[i_tau:i_tau + 7] = tau
-    return 0
+    return OK

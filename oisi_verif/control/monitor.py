@@ -43,7 +43,7 @@ import numpy as np
 from numba import njit
 
 from ..arm.units import WRENCH
-from ..cosim.compiled import KernelStep
+from ..cosim.kernel import KernelStep
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Input, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
@@ -97,6 +97,7 @@ class DockingMonitor(Unit):
         self._n_settle = max(1, int(round(self.settle_time * self.rate)))
 
     def initialize(self, t0):
+        # declared state (the kernel's arrays, restored in place by set_state)
         self._buf = np.zeros((self._n, 6))
         self._sum = np.zeros(6)
         self._k = np.zeros(1, dtype=np.int64)     # samples taken (ring index = k mod n)
@@ -107,26 +108,10 @@ class DockingMonitor(Unit):
         self._i_in = DockingMonitor.F_r.index
         self._i_out = DockingMonitor.F_qs.index
 
-    def do_step(self, t, h):
-        v = self.v
-        i = self._i_in
-        _boxcar(self._buf, self._sum, self._k, np.array(v[i:i + 6]), self._out)
-        o = self._i_out
-        v[o:o + 6] = self._out.tolist()
-        tn = t + h
-        tf = self._tf
-        if math.isnan(tf[0]) and self.n_contacts > 0.5:
-            tf[0] = tn
-        if not math.isnan(tf[0]):
-            self.in_contact = True
-            self.t_contact = tn - tf[0]
-        self.seated = bool(_seat_hold(self._hold, float(self.seat_depth),
-                                      float(self.lateral_error), float(self.seat_tol),
-                                      float(self.lateral_tol), self._n_settle))
-        return True
-
     def kernel_step(self, x):
-        """The step of :meth:`do_step` over ``x`` (:func:`_monitor_kernel`)."""
+        """The monitor's step (:func:`_monitor_kernel`), for both executions; the ring
+        buffer, its sum and count, the first contact time and the hold count are the
+        declared state."""
         cls = type(self)
         return KernelStep(_monitor_kernel, (
             self._i_in, self._i_out, cls.n_contacts.index, cls.in_contact.index,
@@ -138,8 +123,8 @@ class DockingMonitor(Unit):
 @njit(cache=True)
 def _monitor_kernel(t, h, x, i_in, i_out, i_n, i_in_contact, i_t_contact, i_depth, i_lat,
                     i_seated, buf, acc, k, out, tf, hold, seat_tol, lateral_tol, n_settle):
-    """:meth:`DockingMonitor.do_step` over the unit's value array ``x`` (the compiled
-    execution, :mod:`oisi_verif.cosim.compiled`)."""
+    """The docking monitor's step over the unit's value array ``x``: the boxcar mean of
+    F_r, the latched contact time, the seat hold count."""
     _boxcar(buf, acc, k, x[i_in:i_in + 6], out)
     x[i_out:i_out + 6] = out
     tn = t + h

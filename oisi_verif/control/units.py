@@ -38,13 +38,12 @@ from ..arm.iiwa14_data import ArmSpec
 from ..arm.kernels import quat_wxyz_of
 from ..arm.model import load_arm, orientation_error, rotation_from_quat_wxyz
 from ..arm.units import DEFAULT_Q0, JOINTS, QUAT, WRENCH, XYZ
-from ..cosim.compiled import KernelStep, stable_view
+from ..cosim.kernel import KernelStep, stable_view
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
-from ..errors import ConfigError
+from ..errors import ConfigError, SimulationError
 from .ik import DampedLeastSquaresIK, IKParams
-from .kernels import (compliant_cycle, compliant_unit_kernel, impedance_feed,
-                      impedance_unit_kernel, position_unit_kernel)
+from .kernels import compliant_unit_kernel, impedance_unit_kernel, position_unit_kernel
 from .loop_unit import LoopMarginsUnit  # noqa: F401  (registers oisi.control.loop_margins)
 from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
 from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
@@ -54,6 +53,7 @@ __all__ = ["PositionController", "CompliantController", "ImpedanceController",
            "DockingMonitor", "LoopMarginsUnit"]
 
 log = logging.getLogger(__name__)
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 #: With T1 = 0 (no transfer) the tool must start this close to the plan's stand-off pose,
 #: [m] and [rad]. Far looser than the IK's tolerance (1e-7 m, 1e-6 rad, ``setup``): q0
@@ -154,7 +154,11 @@ class _DockingController(Unit):
 
 
 class _JointSetpointController(_DockingController):
-    """Controllers that output joint set-points for the arm's position mode."""
+    """Controllers that output joint set-points for the arm's position mode.
+
+    Their step is the kernel step only (:meth:`kernel_step` of the subclasses), run by
+    both executions. State: the joint set-point ``_q_d`` and the Cartesian set-point
+    (``_p_d``, ``_R_d``), arrays the kernel updates in place (never rebound)."""
 
     state_attributes = ("_q_d", "_p_d", "_R_d")
 
@@ -163,10 +167,44 @@ class _JointSetpointController(_DockingController):
 
     def initialize(self, t0):
         self._check_reachable(t0)
-        self._q_d = self.q0
+        self._q_d = np.array(self.q0, dtype=float)
         ref = self.plan.at(0.0)
-        self._p_d, self._R_d = ref.p, ref.R
+        self._p_d, self._R_d = np.array(ref.p, dtype=float), np.array(ref.R, dtype=float)
+        # the IK step's scratch (kernel arguments; rewritten every cycle)
+        self._qn, self._e, self._out = np.empty(7), np.empty(6), np.empty(15)
+        self._J_tool, self._flag = np.zeros((6, 7)), np.zeros(1, dtype=np.int64)
         self._publish(t0)
+
+    def _tool_views(self):
+        """The tool placement in the IK's Pinocchio ``Data`` as views (read in place by
+        the kernel after :meth:`_tool_jacobian`)."""
+        data, tid = self.ik.data, self.arm.tool_id
+        p = stable_view(lambda: data.oMf[tid].translation)
+        R = stable_view(lambda: data.oMf[tid].rotation)
+        if p is None or R is None:
+            raise RuntimeError(f"{self.name}: Pinocchio's frame placements are copies here; "
+                               "the controller's kernel reads them in place")
+        return p, R
+
+    def _tool_jacobian(self) -> None:
+        """Pinocchio's tool Jacobian (LOCAL_WORLD_ALIGNED) at the previous joint
+        set-point, into ``_J_tool`` (it also places the tool frame)."""
+        self._J_tool[:] = pin.computeFrameJacobian(self.ik.model, self.ik.data, self._q_d,
+                                                   self.arm.tool_id, _LWA)
+
+    def _continue_ik(self, code, t, h):
+        """``on_code`` (CONTINUE): the IK step goes on iterating in Python from the
+        kernel's first iterate; then the outputs."""
+        self._solve(t + h, q=self._qn.copy(), done=1)
+        self.phase = 1 if self._flag[0] == 1 else 0
+        self._publish(t + h)
+
+    def _ik_args(self) -> tuple:
+        """The arguments of :func:`~.kernels.ik_cycle` after the Jacobian."""
+        ik = self.ik
+        p, R = self._tool_views()
+        return (p, R, float(ik._lam2s), self.arm.q_min, self.arm.q_max, float(ik.p.tol_pos),
+                float(ik.p.tol_rot), self._qn, self._e, self._out)
 
     def _solve(self, t, q=None, done=0):
         """Joint set-point for the current x_d, warm-started from the previous one.
@@ -187,7 +225,7 @@ class _JointSetpointController(_DockingController):
                 break
         else:
             q = ik.solve(q, p_d, R_d, where=self.name, time=t)
-        self._q_d = q
+        self._q_d[:] = q
 
     def _publish(self, t):
         i = _JointSetpointController.q_d.index
@@ -214,53 +252,26 @@ class PositionController(_JointSetpointController):
         self._i_xd = cls.xd_pos.index
         if cls.q_d.index - self._i_xd != 8:
             raise AssertionError("position controller: x_d, phase, q_d not contiguous")
-        self._qn, self._e, self._out = np.empty(7), np.empty(6), np.empty(15)
 
-    def do_step(self, t, h):
-        ref = self.plan.at(t + h)
-        self._p_d, self._R_d = ref.p, ref.R
-        self.phase = 0 if t + h < self.plan.t_feed else 1
-        self._solve(t + h)
-        self._publish(t + h)
-        return True
+    def _prepare(self, t, h):
+        """Before the cycle (it reads only this unit's state): the plan's set-point at
+        the cycle's end, the phase, the tool Jacobian at the previous joint set-point."""
+        tn = t + h
+        pl = self.plan
+        ref = pl.at(tn)
+        self._p_d[:] = ref.p
+        self._R_d[:] = ref.R
+        self._tool_jacobian()
+        self._flag[0] = 0 if tn < pl.t_feed else 1
 
     def kernel_step(self, x):
-        """The cycle of :meth:`do_step` over ``x`` (:func:`~.kernels.position_unit_kernel`):
-        before the tick (it reads only this unit's state) the plan's set-point at the
-        cycle's end and Pinocchio's tool Jacobian at the previous joint set-point (the tool
-        placement read in place from the IK's ``Data``), then one IK step in compiled code;
-        an IK step that needs more iterations goes on in Python."""
-        ik, pl = self.ik, self.plan
-        model, data, tid = ik.model, ik.data, self.arm.tool_id
-        kp_t = stable_view(lambda: data.oMf[tid].translation)
-        kR_t = stable_view(lambda: data.oMf[tid].rotation)
-        if kp_t is None or kR_t is None:
-            return None
-        kq, kp, kR = np.array(self._q_d, dtype=float), np.zeros(3), np.eye(3)
-        kJ, phase = np.zeros((6, 7)), np.zeros(1)
-        LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
-        def prepare(t, h):
-            tn = t + h
-            ref = pl.at(tn)
-            kp[:] = ref.p
-            kR[:] = ref.R
-            self._p_d, self._R_d = kp, kR
-            if self._q_d is not kq:
-                kq[:] = self._q_d
-                self._q_d = kq
-            kJ[:] = pin.computeFrameJacobian(model, data, kq, tid, LWA)
-            phase[0] = 0.0 if tn < pl.t_feed else 1.0
-
-        def on_code(code, t, h):           # 2: the IK step goes on iterating in Python
-            self._solve(t + h, q=self._qn.copy(), done=1)
-            self.phase = int(phase[0])
-            self._publish(t + h)
-
+        """The controller's cycle (:func:`~.kernels.position_unit_kernel`): ``_prepare``,
+        then one IK step in compiled code; an IK step that needs more iterations goes on
+        in Python (``_continue_ik``)."""
         return KernelStep(position_unit_kernel, (
-            self._i_xd, phase, kp, kR, kq, kJ, kp_t, kR_t, float(ik._lam2s), self.arm.q_min,
-            self.arm.q_max, float(ik.p.tol_pos), float(ik.p.tol_rot), self._qn, self._e,
-            self._out), prepare=prepare, prepare_reads_inputs=False, on_code=on_code)
+            self._i_xd, self._flag, self._p_d, self._R_d, self._q_d, self._J_tool)
+            + self._ik_args(), prepare=self._prepare, prepare_reads_inputs=False,
+            on_code=self._continue_ik)
 
 
 @register_unit
@@ -296,12 +307,11 @@ class CompliantController(_JointSetpointController):
 
     def initialize(self, t0):
         super().initialize(t0)
-        self._plan_p = self._p_d
         cls = type(self)
-        self._i_F, self._i_xd, self._i_phase = cls.F_r.index, cls.xd_pos.index, cls.phase.index
+        self._i_F, self._i_xd = cls.F_r.index, cls.xd_pos.index
         if cls.q_d.index - self._i_xd != 8:
             raise AssertionError("compliant controller: x_d, phase, q_d not contiguous")
-        self._qn, self._e, self._out = np.empty(7), np.empty(6), np.empty(15)
+        self._scale = np.zeros(1)
 
     def setup(self, parameters):
         super().setup(parameters)
@@ -311,9 +321,11 @@ class CompliantController(_JointSetpointController):
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
 
-    def do_step(self, t, h):
+    def _prepare(self, t, h):
+        """Before the cycle (it reads only this unit's state), by phase: in the transfer
+        the plan's set-point (flag 2), in the docking phase the feed-force ramp ``scale``
+        (flag 1); then the tool Jacobian at the previous joint set-point."""
         if abs(h - self.control_period) > 1e-9:
-            from ..errors import SimulationError
             raise SimulationError(f"step h = {h:.6g} s differs from control_period = "
                                   f"{self.control_period:.6g} s: eq 6 gains are per cycle",
                                   unit=self.name, time=t)
@@ -321,111 +333,25 @@ class CompliantController(_JointSetpointController):
         pl = self.plan
         if tn < pl.t_feed:
             ref = pl.at(tn)
-            self._p_d, self._R_d = ref.p, ref.R
-            self._plan_p = ref.p
-            self.phase = 0
+            self._p_d[:] = ref.p
+            self._R_d[:] = ref.R
+            self._flag[0] = 2
         else:
-            self.phase = 1
-            scale = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.t_feed) / pl.t_acc)
-            if self._p_d is self._plan_p:      # own copies before updating in place
-                self._p_d, self._R_d = self._p_d.copy(), self._R_d.copy()
-                self._q_d = self._q_d.copy()
-            return self._docking_step(tn, scale)
-        self._solve(tn)
-        self._publish(tn)
-        return True
-
-
-    def _docking_step(self, tn: float, scale: float) -> bool:
-        """Eqs 6-7, the IK step and the outputs in one compiled call
-        (:func:`~.kernels.compliant_cycle`) around Pinocchio's tool Jacobian; a set-point
-        the single step does not reach goes on iterating in ``_solve``."""
-        v = self.v
-        i = self._i_F
-        F = np.array(v[i:i + 6])
-        q = self._q_d
-        ik, g = self.ik, self.law.g
-        model, data, tid = ik.model, ik.data, self.arm.tool_id
-        J = pin.computeFrameJacobian(model, data, q, tid,
-                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        oMf = data.oMf[tid]
-        out = self._out
-        if compliant_cycle(F, scale, g.K_f, g.K_c, g.K_c_rot, g.F_d, self._p_d, self._R_d, q,
-                           J, oMf.translation, oMf.rotation, ik._lam2s, self.arm.q_min,
-                           self.arm.q_max, ik.p.tol_pos, ik.p.tol_rot, self._qn, self._e,
-                           out):
-            self._solve(tn, q=self._qn.copy(), done=1)
-            self.phase = 1
-            self._publish(tn)
-            return True
-        k = self._i_xd
-        v[k:k + 15] = out.tolist()
-        v[self._i_phase] = 1
-        return True
-
+            self._scale[0] = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.t_feed) / pl.t_acc)
+            self._flag[0] = 1
+        self._tool_jacobian()
 
     def kernel_step(self, x):
-        """The cycles of :meth:`do_step` over ``x`` (:func:`~.kernels.compliant_unit_kernel`):
-        the transfer's IK step towards the plan and the docking phase's eqs 6-7 and IK
-        step. Before them, at the start of the tick (it reads only this unit's state):
-        the plan's set-point in the transfer, and Pinocchio's tool Jacobian at the
-        previous joint set-point (the tool placement is read in place from the IK's
-        ``Data``). The first docking cycle and IK steps that need more iterations run in
-        Python. The set-point arrays become the kernel's buffers (copied in when the
-        Python code has replaced them)."""
-        ik, g, pl = self.ik, self.law.g, self.plan
-        model, data, tid = ik.model, ik.data, self.arm.tool_id
-        kp_t = stable_view(lambda: data.oMf[tid].translation)
-        kR_t = stable_view(lambda: data.oMf[tid].rotation)
-        if kp_t is None or kR_t is None:
-            return None
-        kq, kp, kR = np.array(self._q_d, dtype=float), np.zeros(3), np.eye(3)
-        kJ = np.zeros((6, 7))
-        flag, scale = np.zeros(1, dtype=np.int64), np.zeros(1)
-        LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        period = self.control_period
-
-        def prepare(t, h):
-            tn = t + h
-            if abs(h - period) > 1e-9:
-                flag[0] = 0                # the Python step reports it
-                return
-            if tn < pl.t_feed:             # transfer: the plan's set-point
-                ref = pl.at(tn)
-                kp[:] = ref.p
-                kR[:] = ref.R
-                self._p_d, self._R_d = kp, kR
-                self._plan_p = kp
-                mode = 2
-            elif self._p_d is self._plan_p:
-                flag[0] = 0                # first docking cycle: in Python (own copies)
-                return
-            else:
-                if self._p_d is not kp:
-                    kp[:] = self._p_d
-                    self._p_d = kp
-                    self._plan_p = None    # the set-point is this unit's own from here
-                if self._R_d is not kR:
-                    kR[:] = self._R_d
-                    self._R_d = kR
-                scale[0] = 1.0 if pl.t_acc == 0 else min(1.0, (tn - pl.t_feed) / pl.t_acc)
-                mode = 1
-            if self._q_d is not kq:
-                kq[:] = self._q_d
-                self._q_d = kq
-            kJ[:] = pin.computeFrameJacobian(model, data, kq, tid, LWA)
-            flag[0] = mode
-
-        def on_code(code, t, h):           # 2: the IK step goes on iterating in Python
-            self._solve(t + h, q=self._qn.copy(), done=1)
-            self.phase = 1 if flag[0] == 1 else 0
-            self._publish(t + h)
-
+        """The controller's cycle (:func:`~.kernels.compliant_unit_kernel`): ``_prepare``,
+        then the transfer's IK step towards the plan or the docking phase's eqs 6-7 and
+        IK step (:func:`~.kernels.compliant_cycle`) on the set-point, updated in place; an
+        IK step that needs more iterations goes on in Python (``_continue_ik``)."""
+        g = self.law.g
         return KernelStep(compliant_unit_kernel, (
-            self._i_F, self._i_xd, flag, scale, float(g.K_f), float(g.K_c), float(g.K_c_rot),
-            float(g.F_d), kp, kR, kq, kJ, kp_t, kR_t, float(ik._lam2s), self.arm.q_min,
-            self.arm.q_max, float(ik.p.tol_pos), float(ik.p.tol_rot), self._qn, self._e,
-            self._out), prepare=prepare, prepare_reads_inputs=False, on_code=on_code)
+            self._i_F, self._i_xd, self._flag, self._scale, float(g.K_f), float(g.K_c),
+            float(g.K_c_rot), float(g.F_d), self._p_d, self._R_d, self._q_d, self._J_tool)
+            + self._ik_args(), prepare=self._prepare, prepare_reads_inputs=False,
+            on_code=self._continue_ik)
 
 
 @register_unit
@@ -482,59 +408,37 @@ class ImpedanceController(_DockingController):
         self._i_xd, self._i_tau = cls.xd_pos.index, cls.tau.index
         self._i_phase = cls.phase.index
         self._tau_buf, self._xd_buf = np.empty(7), np.empty(7)
-
-    def _feed_step(self, tn: float) -> bool:
-        """The feed phase in one compiled call (:func:`~.kernels.impedance_feed`) around
-        Pinocchio's Jacobian, inverse inertia and gravity torque at the measured q."""
-        v = self.v
-        i, j = self._i_q, self._i_dq
-        x = np.array(v[i:j + 7])
-        q = x[0:7]
-        law = self.law
-        J, p, R, Minv, g = law.terms(q)
-        gains = law.g
-        tau, xd = self._tau_buf, self._xd_buf
-        impedance_feed(J, Minv, p, R, x, j - i, tn, self._plan_vec,
-                       law.q_rest, law.K, gains.zeta, gains.k_null, gains.d_null, g, tau,
-                       law.last_D, xd)
-        k = self._i_xd
-        v[k:k + 7] = xd.tolist()
-        v[self._i_phase] = 1
-        k = self._i_tau
-        v[k:k + 7] = tau.tolist()
-        return True
+        # the cycle's scratch (kernel arguments, rewritten by the kernel step's prepare):
+        # measured (q, dq), the tool Jacobian, the plan's reference, a phase flag
+        self._xq, self._J_tool = np.zeros(self._i_dq + 7 - self._i_q), np.zeros((6, 7))
+        self._ref, self._R_ref = np.zeros(18), np.eye(3)
+        self._flag = np.zeros(1, dtype=np.int64)
 
     def kernel_step(self, x):
-        """The cycles of :meth:`do_step` over ``x`` (:func:`~.kernels.impedance_unit_kernel`):
-        the transfer's and the feed's. Just before them (they read the input q):
-        Pinocchio's terms at the measured q, the calls of
-        :meth:`~.laws.CartesianImpedance.terms` in its order (the Jacobian copied, the
-        tool placement, M^-1 and g read in place from the law's ``Data``), and in the
-        transfer the plan's reference."""
+        """The controller's cycle (:func:`~.kernels.impedance_unit_kernel`), the
+        transfer's and the feed's. Just before it (it reads the input q): Pinocchio's
+        terms at the measured q, the calls of :meth:`~.laws.CartesianImpedance.terms` in
+        its order (the Jacobian copied, the tool placement, M^-1 and g read in place from
+        the law's ``Data``), and in the transfer the plan's reference."""
         law = self.law
-        if law.q_rest is None:
-            return None
         model, data, tid = law.model, law.data, law.arm.tool_id
         views = [stable_view(lambda: data.oMf[tid].translation),
                  stable_view(lambda: data.oMf[tid].rotation), stable_view(lambda: data.Minv),
                  stable_view(lambda: data.g)]
         if any(v is None for v in views):
-            return None
+            raise RuntimeError(f"{self.name}: Pinocchio's results are copies here; the "
+                               "controller's kernel reads them in place")
         kp, kR, kMinv, kg = views
         i, j = self._i_q, self._i_dq
-        xq = np.zeros(j + 7 - i)
+        xq, kJ, ref, R_ref, flag = self._xq, self._J_tool, self._ref, self._R_ref, self._flag
         q = xq[0:7]
-        kJ = np.zeros((6, 7))
-        ref, R_ref = np.zeros(18), np.eye(3)
-        flag = np.zeros(1, dtype=np.int64)
         pl = self.plan
         t_feed = pl.t_feed
-        LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
         def prepare(t, h):
             tn = t + h
             xq[:] = x[i:j + 7]
-            kJ[:] = pin.computeFrameJacobian(model, data, q, tid, LWA)
+            kJ[:] = pin.computeFrameJacobian(model, data, q, tid, _LWA)
             pin.computeMinverse(model, data, q)
             pin.computeGeneralizedGravity(model, data, q)
             if tn >= t_feed:
@@ -560,14 +464,3 @@ class ImpedanceController(_DockingController):
         ref = self.plan.at(t0)
         self._publish_xd(ref.p, ref.R)
         self.tau = self.law.torque(self.q0, np.zeros(7), ref.p, ref.R, ref.v, ref.omega)
-
-    def do_step(self, t, h):
-        # the torque for [t + h, t + 2h] from the state measured at t and the reference
-        # at t + h (one cycle of latency, as for the position controllers)
-        if t + h >= self.plan.t_feed:
-            return self._feed_step(t + h)
-        ref = self.plan.at(t + h)
-        self.phase = 0 if t + h < self.plan.t_feed else 1
-        self.tau = self.law.torque(self.q, self.dq, ref.p, ref.R, ref.v, ref.omega)
-        self._publish_xd(ref.p, ref.R)
-        return True

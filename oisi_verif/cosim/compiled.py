@@ -14,11 +14,13 @@ functions (*blocks*) instead:
   called through their Python bindings) end a block with their ``finish`` hook or start
   one with their ``prepare`` hook; a ``prepare`` that reads only the unit's own state
   (``prepare_reads_inputs = False``) is run at the start of the tick and splits nothing;
-- a kernel that cannot do a step (a phase of the unit that only the Python code has)
-  returns :data:`FALLBACK` without changing anything: the unit's own ``do_step`` then runs
-  on its value list, synchronised both ways, and the block goes on with the next unit;
-  any other non-zero code goes to the unit's ``on_code`` hook (warnings, errors, a
-  Python continuation of the step), synchronised the same way;
+- a kernel returns a :class:`~.kernel.StepCode`: :data:`FALLBACK` (it did nothing: a
+  phase only Python has) runs the unit's Python ``fallback`` on its value list,
+  synchronised both ways, and the block goes on with the next unit; ``DISCARD`` rejects
+  the step; any other non-zero code goes to the unit's ``on_code`` hook (warnings,
+  errors, a Python continuation of the step), synchronised the same way. A unit's
+  Python execution (``Unit.do_step``) runs the same :class:`KernelStep` as a one-unit
+  block (:class:`~.kernel.KernelRunner`);
 - recorders sample in the tick's last block (:class:`RecordSink`), stop conditions read
   the arrays; the values other observers read go back into the units' value lists
   (``unit.v``) after each tick, all of them at the end of the run, so that observers and
@@ -30,6 +32,11 @@ and step lengths: one call costs about 0.4 us whatever the number of arrays, whe
 passing 60 arrays through numba's dispatcher would cost about 6 us. Arrays are used in
 place: a unit must keep the arrays it gave in ``args`` (copy into them, never rebind).
 
+Parts: :mod:`.kernel` (the step definition, codes, value sync), :mod:`.pointers` (the
+pointer intrinsics of the blocks), :mod:`.record_sink` (recording inside the blocks),
+:mod:`.block_cache` (where generated blocks live); this module generates and runs the
+blocks of a tick (:class:`CompiledTick`).
+
 The source of the blocks depends on the system's structure only (units' kernels, the
 types of their arguments, connections, step multiples), not on parameter values: it is
 written to a cache directory under a hash of itself, of the package's kernel sources and
@@ -40,271 +47,29 @@ Scope: Gauss-Seidel, no rollback, no events, no direct feed-through. Outside tha
 or when a unit has no kernel, the master runs the reference execution (``"auto"``) or
 reports why it cannot (``"compiled"``); so it does when the kernels do not compile. The
 same inputs give bit-identical results in both executions (tests/cosim/test_compiled.py,
-tests/control/test_compiled_docking.py).
+tests/control/test_compiled_docking.py), by construction for units that define only
+their kernel step (:mod:`.kernel`).
 """
 
 from __future__ import annotations
 
-import hashlib
-import importlib.util
-import math
-import os
-import shutil
-import sys
-import tempfile
-import time
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Sequence
 
 import numpy as np
-from numba import types
-from numba.extending import intrinsic
 
-from .variables import Causality, VarType
+from .block_cache import _digest_dir, _kernels_digest, _load_module, cache_dir  # noqa: F401
+from .kernel import (DISCARD, FALLBACK, KernelStep, StepCode, ValueSync, code_of,
+                     fallback_of, stable_view, values_to_x)
+from .pointers import PTR as _PTR
+from .record_sink import RecordSink
 
-__all__ = ["KernelStep", "FALLBACK", "CompiledTick", "EXECUTIONS", "RecordSink", "cache_dir",
-           "stable_view", "values_to_x"]
+__all__ = ["KernelStep", "StepCode", "FALLBACK", "CompiledTick", "EXECUTIONS", "RecordSink",
+           "cache_dir", "stable_view", "values_to_x"]
 
 #: ``execution`` settings of a master: the reference Python loop, compiled blocks (an
 #: error if the system cannot be compiled), or compiled when possible.
 EXECUTIONS = ("python", "compiled", "auto")
-
-#: Kernel return code: this step was not done; run the unit's Python ``do_step``.
-FALLBACK = 1
-
-
-@dataclass
-class KernelStep:
-    """A unit's ``do_step`` as a compiled kernel over its value array ``x``.
-
-    ``kernel(t, h, x, *args) -> int``: a numba ``njit`` function; ``t`` [s] the step's
-    start, ``h`` [s] its length. Returns 0 when it did the step, :data:`FALLBACK` when it
-    did nothing (the master runs ``do_step``), another code for ``on_code``.
-
-    ``args``: numpy arrays (contiguous float64, int64 or bool, used in place: the unit
-    never rebinds them while it runs, and their memory stays put), Python floats, ints
-    and bools.
-
-    Hooks (Python, optional): ``prepare(t, h)`` before the kernel and ``finish(t, h)``
-    after every step of the unit (kernel or fallback), both working on ``x``;
-    ``on_code(code, t, h)`` for a code other than 0 and FALLBACK, run like a fallback on
-    the unit's value list synchronised both ways, so that it may go on with the unit's
-    Python code (it may raise; returning False discards the step, as a ``do_step``
-    returning False). ``post(t, h, x, *post_args)``: a
-    compiled continuation after ``finish`` (it starts the next block; its non-zero codes
-    go to ``on_code``), e.g. packing outputs from what ``finish`` computed.
-    """
-
-    kernel: Callable
-    args: Sequence[Any] = ()
-    prepare: Callable[[float, float], None] | None = None
-    prepare_reads_inputs: bool = True
-    finish: Callable[[float, float], None] | None = None
-    on_code: Callable[[int, float, float], Any] | None = None
-    post: Callable | None = None
-    post_args: Sequence[Any] = ()
-
-
-# ------------------------------------------------------------ pointer intrinsics
-def _ptr_intrinsic(dtype):
-    @intrinsic
-    def ptr(typingctx, addr):
-        sig = types.CPointer(dtype)(types.int64)
-
-        def codegen(context, builder, signature, args):
-            return builder.inttoptr(args[0], context.get_value_type(types.CPointer(dtype)))
-        return sig, codegen
-    return ptr
-
-
-#: address (int64) -> typed pointer, for numba.carray in the generated blocks
-f64p = _ptr_intrinsic(types.float64)
-i64p = _ptr_intrinsic(types.int64)
-b1p = _ptr_intrinsic(types.boolean)
-_PTR = {np.dtype(np.float64): ("f64p", "float64"), np.dtype(np.int64): ("i64p", "int64"),
-        np.dtype(np.bool_): ("b1p", "boolean")}
-
-
-# ------------------------------------------------------------------ value sync
-def _runs_of(keep: list[bool]) -> list[tuple[int, int]]:
-    """Contiguous index ranges [a, b) where ``keep`` is true."""
-    runs, start = [], None
-    for k, ok in enumerate(list(keep) + [False]):
-        if ok and start is None:
-            start = k
-        elif not ok and start is not None:
-            runs.append((start, k))
-            start = None
-    return runs
-
-
-_SYNCED = (Causality.INPUT, Causality.OUTPUT, Causality.LOCAL)
-
-
-class RecordSink:
-    """Values recorded by the compiled execution itself: after tick n -> n + 1, when
-    n + 1 is a multiple of ``decimation``, the time t_{n+1} = (t0_ns + (n + 1) h_ns) / 1e9
-    [s] (as the master computes it) and the values at the (array, index) pairs
-    ``sources``, into buffers that grow by doubling. ``names`` name the sources (for the
-    divergence error)."""
-
-    def __init__(self, sources, names, decimation: int, t0_ns: int, h_ns: int,
-                 check_finite: bool = True, rows: int = 4096):
-        self.sources = [(x, int(i)) for x, i in sources]
-        self.names = list(names)
-        self.decimation = int(decimation)
-        self.t0_ns, self.h_ns = int(t0_ns), int(h_ns)
-        self.check_finite = bool(check_finite)
-        self.buf = np.zeros((rows, len(self.sources)))
-        self.tbuf = np.zeros(rows)
-        self.k = np.zeros(1, dtype=np.int64)
-        self.slots = ()
-
-    def grow(self) -> None:
-        k = int(self.k[0])
-        if k < self.tbuf.shape[0]:
-            return
-        buf, tbuf = np.zeros((2 * k, self.buf.shape[1])), np.zeros(2 * k)
-        buf[:k] = self.buf[:k]
-        tbuf[:k] = self.tbuf[:k]
-        self.buf, self.tbuf = buf, tbuf
-
-    def rows(self) -> tuple[np.ndarray, np.ndarray]:
-        """(times [s], values: one row per time) recorded so far."""
-        k = int(self.k[0])
-        return self.tbuf[:k], self.buf[:k]
-
-    def diverged(self) -> None:
-        from ..errors import SimulationError
-        t, rows = self.rows()
-        bad = [n for n, v in zip(self.names, rows[-1]) if not math.isfinite(v)]
-        raise SimulationError(f"diverged: non-finite value in {', '.join(bad)}",
-                              time=float(t[-1]))
-
-
-class ValueSync:
-    """Copies between a unit's value list ``v`` and its array ``x``: inputs, outputs and
-    locals (parameters are constant during a run and strings stay in ``v``)."""
-
-    def __init__(self, unit, x):
-        self.v, self.x = unit.v, x
-        keep = [var.causality in _SYNCED and var.type is not VarType.STRING
-                for var in unit.variables]
-        self.runs = _runs_of(keep)
-        self.ints = [var.index for var in unit.variables
-                     if keep[var.index] and var.type is VarType.INTEGER]
-        self.bools = [var.index for var in unit.variables
-                      if keep[var.index] and var.type is VarType.BOOLEAN]
-
-    def to_values(self) -> None:
-        v, x = self.v, self.x
-        for a, b in self.runs:
-            v[a:b] = x[a:b].tolist()
-        for i in self.ints:
-            v[i] = int(v[i])
-        for i in self.bools:
-            v[i] = bool(v[i])
-
-    def to_x(self) -> None:
-        v, x = self.v, self.x
-        for a, b in self.runs:
-            x[a:b] = v[a:b]
-
-
-def stable_view(get: Callable[[], np.ndarray]) -> np.ndarray | None:
-    """``get()`` when it returns a view whose memory stays put (two calls, same address),
-    such as a Pinocchio ``Data`` field; None when it returns fresh copies."""
-    a, b = get(), get()
-    if isinstance(a, np.ndarray) and isinstance(b, np.ndarray) \
-            and a.ctypes.data == b.ctypes.data:
-        return a
-    return None
-
-
-def values_to_x(unit) -> np.ndarray:
-    """The unit's values as a float64 array (strings as NaN)."""
-    x = np.full(len(unit.v), np.nan)
-    for k, var in enumerate(unit.variables):
-        if var.type is not VarType.STRING:
-            x[k] = float(unit.v[k])
-    return x
-
-
-# ----------------------------------------------------------------- cache place
-def cache_dir() -> Path:
-    """Where generated blocks are written: ``$OISI_VERIF_CACHE_DIR``, else
-    ``$XDG_CACHE_HOME/oisi-verif`` (``~/.cache/oisi-verif``), else a temporary directory."""
-    env = os.environ.get("OISI_VERIF_CACHE_DIR")
-    if env:
-        base = Path(env)
-    else:
-        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "oisi-verif"
-    d = base / "compiled"
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        probe = d / ".probe"
-        probe.write_text("")
-        probe.unlink()
-    except OSError:
-        d = Path(tempfile.gettempdir()) / "oisi-verif-compiled"
-        d.mkdir(parents=True, exist_ok=True)
-    return d
-
-
-_DIGEST: list[str] = []
-
-
-def _kernels_digest() -> str:
-    if not _DIGEST:
-        from .._kernel_cache import sources_digest
-        _DIGEST.append(sources_digest())
-    return _DIGEST[0]
-
-
-def _digest_dir() -> Path:
-    """``cache_dir()/<kernel sources digest>``; directories of other digests (older
-    package sources) are removed once they have not been used for a day."""
-    base = cache_dir()
-    d = base / _kernels_digest()[:16]
-    if not d.exists():
-        d.mkdir(parents=True, exist_ok=True)
-        for old in base.iterdir():
-            try:
-                if old.is_dir() and old != d and old.name != "__pycache__" \
-                        and time.time() - old.stat().st_mtime > 86400.0:
-                    shutil.rmtree(old, ignore_errors=True)
-            except OSError:
-                pass
-    return d
-
-
-def _load_module(source: str, files: Sequence[str] = ()):
-    """Import the generated ``source`` from the cache directory. Its name hashes the
-    source, the package's kernel sources and the ``files`` that define the kernels it
-    calls: numba's cache of the blocks holds the kernels' machine code, so that editing
-    a kernel must give new blocks."""
-    h = hashlib.sha256((_kernels_digest() + source).encode())
-    for f in sorted(set(files)):
-        try:
-            h.update(Path(f).read_bytes())
-        except OSError:
-            h.update(f.encode())
-    tag = h.hexdigest()[:20]
-    name = f"oisi_compiled_{tag}"
-    if name in sys.modules:
-        return sys.modules[name]
-    path = _digest_dir() / f"{name}.py"
-    if not path.exists() or path.read_text() != source:
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(source)
-        tmp.replace(path)
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
-
 
 # ------------------------------------------------------------- the tick plan
 #: block(start, tick, t, hk, P, S, SF, SI, ST) -> position of the entry that returned a
@@ -479,7 +244,7 @@ class CompiledTick:
             blocks[s] = args
         head = ["# generated by oisi_verif.cosim.compiled: one tick's compiled blocks",
                 "from numba import njit, carray, float64, int64, boolean",
-                "from oisi_verif.cosim.compiled import f64p, i64p, b1p"]
+                "from oisi_verif.cosim.pointers import f64p, i64p, b1p"]
         for key, alias in imports.items():
             mod, qual = key.split(":")
             head.append(f"from {mod} import {qual} as {alias}")
@@ -585,7 +350,10 @@ class CompiledTick:
                     m, what, j, _ = entries[pos]
                     self.current = m.name
                     code = int(ST[0])
-                    if what == "post" or code != FALLBACK:
+                    c = code_of(code)
+                    if c == DISCARD:
+                        return m.name
+                    if what == "post" or c != FALLBACK:
                         if m.ks.on_code is None:
                             raise RuntimeError(f"kernel returned code {code} and the unit "
                                                "has no on_code")
@@ -607,8 +375,11 @@ class CompiledTick:
 
     @staticmethod
     def _fallback(m: _Member, t: float, h: float):
+        hook = fallback_of(m.unit, m.ks)
+        if hook is None:
+            raise RuntimeError("kernel returned FALLBACK and the unit has no fallback")
         m.sync.to_values()
-        ok = m.unit.do_step(t, h)
+        ok = hook(t, h)
         m.sync.to_x()
         return ok
 

@@ -494,7 +494,7 @@ class Master:
                 if self.execution == "compiled":
                     raise ConfigError(f"the compiled execution cannot run this system: {why}",
                                       source=self.source, field="system.execution") from exc
-                log.warning("%s; running the Python execution", why)
+                _warn_fallback(self.source, why)
                 self.compiled_why = why
                 return
             self._tick_observers = tick_observers
@@ -507,7 +507,7 @@ class Master:
         if self.execution == "compiled":
             raise ConfigError(f"the compiled execution cannot run this system: {why}",
                               source=self.source, field="system.execution")
-        log.debug("reference execution: %s", why)
+        _warn_fallback(self.source, why)
 
     def _run_compiled(self, n: int, n_end: int, observers, deadline) -> str | None:
         """The tick loop of the compiled execution (as in :meth:`run`, no events: the
@@ -650,6 +650,22 @@ class Master:
             if sc.holds(float(v[i])):
                 return sc.describe()
         return None
+
+
+_warned_fallbacks: set[tuple[str | None, str]] = set()
+
+
+def _warn_fallback(source: str | None, why: str) -> None:
+    """Under ``execution: auto``, why a system runs the Python execution: a warning the
+    first time for a (source, reason) in this process (a campaign runs a scenario many
+    times), then at debug level."""
+    key = (source, why)
+    if key in _warned_fallbacks:
+        log.debug("%s: Python execution: %s", source or "system", why)
+        return
+    _warned_fallbacks.add(key)
+    log.warning("%s: running the Python execution, not the compiled one: %s",
+                source or "system", why)
 
 
 def _runs(plain: list) -> list:

@@ -210,6 +210,10 @@ class Unit:
       ``unit.v``, make the complete state; declaring it (even as ``()``) enables the
       default ``get_state``/``set_state`` and hence rollback.
     - ``may_discard``: True when ``do_step`` may return False.
+
+    A unit steps either through its own ``do_step`` (Python) or, with no ``do_step`` of
+    its own, through its ``kernel_step`` (one step definition for both executions:
+    docs/adding-units.md).
     """
 
     type_name: ClassVar[str | None] = None
@@ -242,6 +246,11 @@ class Unit:
             raise TypeError(f"{cls.__name__}: variable names declared twice: {sorted(dup)}")
         cls._decls = decls
         cls.variables = tuple(variables)
+        # a new setup or initialize builds new kernel arguments: drop the kernel runner
+        for hook in ("setup", "initialize"):
+            fn = vars(cls).get(hook)
+            if fn is not None and not getattr(fn, "_drops_runner", False):
+                setattr(cls, hook, _dropping_runner(fn))
 
     def __init__(self, name: str):
         self.name = name
@@ -303,20 +312,31 @@ class Unit:
                 f"{type(self).__name__} declares direct feed-through but no update_outputs()")
 
     def do_step(self, t: float, h: float) -> bool | None:
-        """Advance from ``t`` to ``t + h`` [s], inputs held. Return ``False`` to discard."""
-        raise NotImplementedError
+        """Advance from ``t`` to ``t + h`` [s], inputs held. Return ``False`` to discard.
+
+        A unit with a kernel does not write this: the default runs the unit's
+        :meth:`kernel_step` from Python on the unit's own value array (built at the first
+        step after ``initialize``, kept in sync with ``self.v`` both ways), hook for hook
+        as a one-unit block of the compiled execution (:class:`~.kernel.KernelRunner`),
+        so both executions run the same step definition."""
+        run = self.__dict__.get("_kernel_runner")
+        if run is None:
+            from .kernel import KernelRunner
+            run = self._kernel_runner = KernelRunner(self)
+        return run.step(t, h)
 
     def terminate(self) -> None:
         """Release resources. Called once, also after a failed run."""
 
     def kernel_step(self, x) -> Any:
-        """This unit's ``do_step`` as a compiled kernel over the value array ``x``
-        (a :class:`~oisi_verif.cosim.compiled.KernelStep`), or None (the default: the unit
-        steps in Python only). Called after ``initialize``, when the master is asked for the
-        compiled execution; the unit then steps through the kernel and its hooks, with the
-        same results as ``do_step``. Building it must not change what ``do_step`` would
-        do: the master may still run the Python execution (another unit has no kernel,
-        or the kernels do not compile)."""
+        """This unit's step as a compiled kernel over the value array ``x`` (a
+        :class:`~oisi_verif.cosim.kernel.KernelStep`), or None (the default: the unit
+        steps in Python only, through its own ``do_step``). Called after ``initialize``:
+        by the compiled execution with the array of its blocks, by the default
+        ``do_step`` with the unit's own. A unit may be asked more than once (the master
+        may still run the Python execution: another unit has no kernel, or the kernels do
+        not compile); each KernelStep reads the unit's current state, and the last one
+        built is the one that runs."""
         return None
 
     # ------------------------------------------------------------------ state
@@ -333,7 +353,13 @@ class Unit:
         values, attrs = state
         self.v[:] = values
         for a, val in attrs.items():
-            setattr(self, a, _copy(val))
+            cur = getattr(self, a, None)
+            if isinstance(cur, np.ndarray) and isinstance(val, np.ndarray) \
+                    and cur.shape == val.shape and cur.dtype == val.dtype \
+                    and cur.flags.writeable:
+                cur[...] = val        # in place: a kernel's arguments stay valid
+            else:
+                setattr(self, a, _copy(val))
 
     # ------------------------------------------------------------------- misc
     def set_value(self, name: str, value: Any) -> None:
@@ -345,6 +371,17 @@ class Unit:
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name!r} ({self.type_name})>"
+
+
+def _dropping_runner(fn):
+    import functools
+
+    @functools.wraps(fn)
+    def wrapped(self, *args, **kwargs):
+        self.__dict__.pop("_kernel_runner", None)
+        return fn(self, *args, **kwargs)
+    wrapped._drops_runner = True  # type: ignore[attr-defined]
+    return wrapped
 
 
 def _copy(value: Any) -> Any:

@@ -14,14 +14,14 @@ import math
 
 import numpy as np
 
-from ..cosim.compiled import KernelStep
+from ..cosim.kernel import KernelStep
 from ..cosim.registry import register_unit
 from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError
 from .chassis import ChassisParams
 from .contact import BodyParams, ContactModel, ContactParams, MountParams, quat_to_rot
 from .contact_layout import RES
-from .contact_step import N_IN, N_OUT, OUT, unit_constants, unit_init, unit_kernel, unit_step
+from .contact_step import N_IN, N_OUT, OUT, unit_constants, unit_init, unit_kernel
 from .design import GuideRingDesign
 from .locking import LockingUnit  # noqa: F401  (registers oisi.interface.locking)
 
@@ -383,29 +383,15 @@ class ContactUnit(Unit):
             raise ValueError("zero quaternion on mount.quat")
         self._publish()
 
-    def do_step(self, t, h):
-        """Mount input into C, the model's step, every output: one compiled call
-        (:func:`~oisi_verif.interface.contact_step.unit_step`)."""
-        m = self.model
-        code = unit_step(self._inputs(), self._cu, self._us, self._last_in, m.s, m.q,
-                         m.mvec, m._m_last, m._fl, m.p, m.ga, m.kind, m.gc, m.pts_a, m.law_a,
-                         m.pts_c, m.law_c, h, m.contact.substep, m._sleep, m.out, m._dep,
-                         m._nrm, m._cpt, m._cm, m._claw, self._res, self._out)
-        if code == 0:
-            self._publish()
-        elif code == -1:       # a non-finite state: discard the step
-            return False
-        elif code == -2:
-            raise ValueError("zero quaternion on mount.quat")
-        return True
-
     def kernel_step(self, x):
-        """The step of :meth:`do_step` over ``x`` (:func:`.contact_step.unit_kernel`)."""
+        """The unit's step, for both executions (:func:`.contact_step.unit_kernel`): mount
+        input into C, the model's step, every output, in one compiled call. A non-finite
+        state discards the step (DISCARD); a zero mount quaternion is an error
+        (INVALID). The model's arrays are the kernel's and the unit's state
+        (:meth:`get_state`, restored in place)."""
         m = self.model
 
-        def on_code(code, t, h):
-            if code == 2:           # a non-finite state: discard the step
-                return False
+        def on_code(code, t, h):            # StepCode.INVALID
             raise ValueError("zero quaternion on mount.quat")
         return KernelStep(unit_kernel, (
             self._i_in, self._i_out, self._cu, self._us, self._last_in, m.s, m.q, m.mvec,

@@ -151,7 +151,7 @@ def test_rollback_replays_the_elastic_arm_bit_identically():
 
 def test_general_elastic_step_equals_the_fast_step():
     # compute_acc takes the general path (step_unit_block_elastic + _publish), without it
-    # the one-pass _step_fast_elastic: the same state, bit for bit
+    # the kernel step (arm_elastic_kernel, run from Python): the same state, bit for bit
     a = make(mode="position", compute_acc=True, **ELASTIC, **DOCK)
     b = make(mode="position", compute_acc=False, **ELASTIC, **DOCK)
     for u in (a, b):

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from oisi_verif.cosim.compiled import KernelStep
+from oisi_verif.cosim.kernel import KernelStep
 from oisi_verif.cosim.registry import register_unit
 from oisi_verif.cosim.unit import Input, Output, Parameter, Unit
 
@@ -24,7 +24,7 @@ def _integrate(t, h, x, i_u, i_y, i_n, a, b, every, fail_at, nan_at, count):
     if every > 0 and (count[0] + 1) % every == 0:
         return 1                                  # this step in Python
     if t >= fail_at:
-        return 2
+        return 3                                  # StepCode.INVALID: on_code raises
     count[0] += 1
     x[i_y] = x[i_y] + h * (a * x[i_u] + b)
     if t >= nan_at:
@@ -152,3 +152,49 @@ class Broken(Unit):
 
     def kernel_step(self, x):
         return KernelStep(_broken, (type(self).y.index,))
+
+
+@njit(cache=True)
+def _only_kernel(t, h, x, i_u, i_y, i_n, acc, n, discard_at):
+    if t >= discard_at and h > 0.0015:
+        return 2                                  # DISCARD: only steps of at most 1.5 ms
+    if n[0] % 4 == 3:
+        return 1                                  # FALLBACK: this step in Python
+    acc[0] += h * x[i_u]
+    n[0] += 1
+    x[i_y] = acc[0]
+    x[i_n] = n[0]
+    return 0
+
+
+@register_unit
+class KernelOnly(Unit):
+    """A unit with a kernel step and no ``do_step``: both executions run the kernel; every
+    4th step goes through the named Python phase ``_in_python``; from ``discard_at`` on a
+    step longer than 1.5 ms is discarded (rollback halves it). State: two arrays."""
+
+    type_name = "test.kernel.only"
+    feedthrough = {}
+    state_attributes = ("_acc", "_n")
+    may_discard = True
+    discard_at = Parameter(math.inf)
+    u = Input(0.0)
+    y = Output(0.0)
+    n = Output(0, type="integer")
+
+    def initialize(self, t0):
+        self._acc, self._n = np.zeros(1), np.zeros(1, dtype=np.int64)
+        self.python_steps = 0
+
+    def _in_python(self, t, h):
+        self.python_steps += 1
+        self._acc[0] += h * self.u
+        self._n[0] += 1
+        self.y = float(self._acc[0])
+        self.n = int(self._n[0])
+
+    def kernel_step(self, x):
+        cls = type(self)
+        return KernelStep(_only_kernel, (cls.u.index, cls.y.index, cls.n.index, self._acc,
+                                         self._n, float(self.discard_at)),
+                          fallback=self._in_python)

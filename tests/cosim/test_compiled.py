@@ -204,3 +204,61 @@ def test_kernels_that_do_not_compile_fall_back_or_are_refused(caplog):
     with pytest.raises(ConfigError) as err:
         master.run()
     assert err.value.field == "system.execution" and "compiling" in str(err.value)
+
+
+ONLY = {"name": "kernel-only",
+        "system": {"step": 0.001, "stop_time": 0.05,
+                   "units": {"src": {"type": "test.kernel.integrator",
+                                     "parameters": {"b": 1.0}},
+                             "k": {"type": "test.kernel.only"}},
+                   "connections": [{"from": "src.y", "to": "k.u"}],
+                   "record": ["src.y", "k.y", "k.n"]}}
+
+
+def _only(**system):
+    raw = copy.deepcopy(ONLY)
+    raw["system"].update(system)
+    return load_scenario(raw, source="kernel-only.yml")
+
+
+def test_a_unit_with_only_a_kernel_step_runs_it_in_both_executions():
+    """No do_step: the generic Unit.do_step runs the KernelStep on the unit's own array
+    (fallback phase included), the same bit for bit as the compiled blocks."""
+    from oisi_verif.cosim.unit import Unit
+    from tests.cosim.kernel_units_for_tests import KernelOnly
+    assert KernelOnly.do_step is Unit.do_step
+    scn = _only(rollback=False)
+    py, co = _both(scn)
+    _same(py, co)
+    assert py.signals["k.n"][-1] == 50
+    _, master, _ = prepare(scn, execution="python")
+    master.run()
+    assert master.system.entries["k"].unit.python_steps == 50 // 4
+
+
+def test_rollback_restores_a_kernel_units_arrays_in_place():
+    """A 2 ms step of the kernel-only unit is discarded from t = 20 ms and retried as two
+    halves: the declared state arrays are restored in place (the kernel keeps them), so
+    the run equals one with the same unit at 1 ms after 20 ms."""
+    scn = _only(step=0.002, stop_time=0.04, rollback=True,
+                units={"src": {"type": "test.kernel.integrator", "parameters": {"b": 1.0}},
+                       "k": {"type": "test.kernel.only", "parameters": {"discard_at": 0.02}}})
+    _, master, _ = prepare(scn, execution="python")
+    k = master.system.entries["k"].unit
+    info = master.run()
+    assert info.rejected_steps == 10
+    acc = k._acc
+    assert k._kernel_runner.ks.args[3] is acc        # still the kernel's array
+    assert k.n == 20 + 10                              # 10 steps of 2 ms, 20 of 1 ms
+
+
+def test_auto_falls_back_with_a_warning(caplog):
+    raw = copy.deepcopy(ONLY)
+    raw["system"]["units"]["p"] = {"type": "test.kernel.python_only"}
+    raw["system"]["connections"].append({"from": "k.y", "to": "p.u"})
+    scn = load_scenario(raw, source="auto-warning.yml")
+    with caplog.at_level("WARNING"):
+        res = simulate(scn, execution="auto")
+    assert res.info.execution == "python"
+    assert any(r.levelname == "WARNING" and "has no kernel step" in r.getMessage()
+               for r in caplog.records)
