@@ -41,6 +41,8 @@ from dataclasses import dataclass, field
 from typing import Any, Iterable, Sequence
 
 from ..errors import ConfigError, SimulationError
+from .algorithms import ALGORITHM_CLASSES, Rollback, Strict
+from .algorithms import transfer as _transfer
 from .compiled import EXECUTIONS, CompiledTick, values_to_x
 from .events import EVENT_KINDS, Event, StopCondition
 from .observers import Observer
@@ -49,7 +51,7 @@ from .variables import Causality, VarType, coerce
 
 log = logging.getLogger(__name__)
 
-ALGORITHMS = ("gauss-seidel", "jacobi")
+ALGORITHMS = tuple(ALGORITHM_CLASSES)
 #: How the length of a step is passed to units: ``nominal`` (k * step, the same float every
 #: step) or ``endpoint`` (t_{n+k} - t_n as doubles, so that t + h is exactly the next time
 #: point: libcosim's convention, for runs compared with libcosim bit for bit).
@@ -86,7 +88,12 @@ class _Entry:
 
 
 class Master:
-    """Fixed-step co-simulation master (multi-rate, Gauss-Seidel or Jacobi, rollback)."""
+    """Fixed-step co-simulation master (multi-rate, Gauss-Seidel or Jacobi, rollback).
+
+    The master keeps time, events, observers, stop rules and the wall clock; how the
+    due units step is a strategy (:mod:`.algorithms`: ``GaussSeidel`` / ``Jacobi`` behind
+    ``Strict`` / ``Rollback``) in the Python execution, or the compiled tick
+    (:mod:`.compiled`) in the compiled one."""
 
     def __init__(self, system: System, *, step: float, stop_time: float, start_time: float = 0.0,
                  algorithm: str = "gauss-seidel", events: Iterable[Event] = (),
@@ -164,6 +171,11 @@ class Master:
                 no = [n for n, e in system.entries.items() if not e.unit.supports_state]
                 raise ConfigError(f"rollback needs every unit to save its state; these cannot: "
                                   f"{', '.join(no)}", source=src, field="system.rollback")
+        #: the algorithm (Gauss-Seidel, Jacobi) and the step policy (rollback or strict):
+        #: strategies of the Python execution (:mod:`.algorithms`)
+        self._algorithm = ALGORITHM_CLASSES[algorithm]()
+        self._policy = (Rollback(self._algorithm, self, self.max_halvings) if self.rollback
+                        else Strict(self._algorithm, self))
         self._events: dict[int, list[Event]] = {}
         for ev in events:
             self._check_event(ev)
@@ -368,70 +380,9 @@ class Master:
                                       unit=name, time=t) from exc
 
     def _advance(self, steps, t: float, hk: dict, a: float, b: float) -> str | None:
-        """Step every entry over the fraction [a, a + b) of its macro step; ``hk[k]`` is the
-        length [s] of a macro step of ``k`` base steps from ``t``. Returns the name of a
-        unit that discarded, or None."""
-        name = ""
-        try:
-            if self.algorithm == "jacobi":
-                for _, plain, scaled, _, _ in steps:
-                    for sv, si, dv, di in plain:
-                        dv[di] = sv[si]
-                    for sv, si, dv, di, g, o in scaled:
-                        dv[di] = sv[si] * g + o
-                if a == 0.0 and b == 1.0:
-                    for do_step, _, _, k, name in steps:
-                        if do_step(t, hk[k]) is False:
-                            return name
-                else:
-                    for do_step, _, _, k, name in steps:
-                        kh = hk[k]
-                        if do_step(t + a * kh, b * kh) is False:
-                            return name
-            elif a == 0.0 and b == 1.0:
-                for do_step, plain, scaled, k, name in steps:
-                    for sv, si, dv, di in plain:
-                        dv[di] = sv[si]
-                    if scaled:
-                        for sv, si, dv, di, g, o in scaled:
-                            dv[di] = sv[si] * g + o
-                    if do_step(t, hk[k]) is False:
-                        return name
-            else:
-                for do_step, plain, scaled, k, name in steps:
-                    _transfer(plain, scaled)
-                    kh = hk[k]
-                    if do_step(t + a * kh, b * kh) is False:
-                        return name
-        except SimulationError:
-            raise
-        except Exception as exc:
-            raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}", unit=name,
-                                  time=t) from exc
-        return None
-
-    def _step_with_rollback(self, steps, units, t: float, hk: dict, a: float, b: float,
-                            depth: int) -> None:
-        states = [u.get_state() for u in units] if self.rollback else None
-        bad = self._advance(steps, t, hk, a, b)
-        H = min(hk.values())
-        if bad is None:
-            self.unit_steps += len(steps)
-            return
-        self.rejected_steps += 1
-        if not self.rollback:
-            raise SimulationError(
-                f"discarded the step of {b * H:.3g} s and rollback is off "
-                "(every unit must support get_state/set_state)", unit=bad, time=t + a * H)
-        if depth >= self.max_halvings:
-            raise SimulationError(
-                f"discarded the step even after {depth} halvings (step {b * H:.3g} s)",
-                unit=bad, time=t + a * H)
-        for u, s in zip(units, states):
-            u.set_state(s)
-        half = b * 0.5
-        self._step_with_rollback(steps, units, t, hk, a, half, depth + 1)
-        self._step_with_rollback(steps, units, t, hk, a + half, half, depth + 1)
+        """Step every entry over the fraction [a, a + b) of its macro step through the
+        algorithm (:mod:`.algorithms`); the name of a unit that discarded, or None."""
+        return self._algorithm.advance(steps, t, hk, a, b)
 
     # ------------------------------------------------------- compiled execution
     def _compiled_blocker(self) -> str:
@@ -572,7 +523,7 @@ class Master:
             observers = self.observers
             events = self._events
             stop_sources = self._stop_sources
-            rollback = self.rollback
+            policy = self._policy.step
             plans, period = self._plans, self._period
             t0_ns, h_ns = self.start_ns, self.step_ns
             endpoint = self.step_convention == "endpoint"
@@ -594,17 +545,7 @@ class Master:
                     hk = {k: (t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks}
                 else:
                     hk = nominal
-                if rollback:
-                    self._step_with_rollback(steps, units, t, hk, 0.0, 1.0, 0)
-                else:
-                    bad = self._advance(steps, t, hk, 0.0, 1.0)
-                    if bad is not None:
-                        self.rejected_steps += 1
-                        raise SimulationError(
-                            "discarded the step and rollback is off (it needs every unit to "
-                            "support get_state/set_state, and a unit that may discard to "
-                            "declare may_discard, or system.rollback: true)", unit=bad, time=t)
-                    self.unit_steps += len(steps)
+                policy(steps, units, t, hk)
                 n += 1
                 self.tick = n
                 t = t_next
@@ -690,10 +631,3 @@ def _runs(plain: list) -> list:
                        (sv, slice(s0, s0 + n), dv, slice(d0, d0 + n)))
             start = j
     return out
-
-
-def _transfer(plain, scaled) -> None:
-    for sv, si, dv, di in plain:
-        dv[di] = sv[si]
-    for sv, si, dv, di, g, o in scaled:
-        dv[di] = sv[si] * g + o

@@ -262,3 +262,11 @@ def test_auto_falls_back_with_a_warning(caplog):
     assert res.info.execution == "python"
     assert any(r.levelname == "WARNING" and "has no kernel step" in r.getMessage()
                for r in caplog.records)
+
+
+def test_the_python_execution_steps_through_algorithm_strategies():
+    from oisi_verif.cosim.algorithms import GaussSeidel, Jacobi, Rollback, Strict
+    _, m, _ = prepare(_scn(algorithm="jacobi", rollback=False), execution="python")
+    assert isinstance(m._algorithm, Jacobi) and isinstance(m._policy, Strict)
+    _, m, _ = prepare(_only(rollback=True), execution="python")
+    assert isinstance(m._algorithm, GaussSeidel) and isinstance(m._policy, Rollback)
