@@ -507,6 +507,47 @@ class Master:
                     f"(a hung or far too slow run)", time=t)
         return None
 
+    def _run_python(self, n: int, n_end: int, deadline) -> str | None:
+        """The tick loop of the Python execution: events, the due units through the
+        step policy and algorithm (:mod:`.algorithms`), feed-through refresh, observers,
+        stop rules, the wall clock. Returns why it stopped, or None."""
+        observers = self.observers
+        events = self._events
+        stop_sources = self._stop_sources
+        policy = self._policy.step
+        plans, period = self._plans, self._period
+        t0_ns, h_ns = self.start_ns, self.step_ns
+        endpoint = self.step_convention == "endpoint"
+        nominal = {k: self.step_of(k) for k in {e.k for e in self._entries}}
+        stopped_by = None
+        while stopped_by is None and n < n_end:
+            if n in events:
+                self._apply_events(events[n])
+                plans, period = self._plans, self._period
+            steps, updates, units, ks = plans[n % period] if period else \
+                self._plan_manual(n)
+            t = (t0_ns + n * h_ns) / 1e9
+            t_next = (t0_ns + (n + 1) * h_ns) / 1e9
+            if endpoint:
+                hk = {k: (t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks}
+            else:
+                hk = nominal
+            policy(steps, units, t, hk)
+            n += 1
+            self.tick = n
+            t = t_next
+            if updates:
+                self._refresh(updates, t)
+            for ob in observers:
+                ob.observe(n, t)
+            if stop_sources:
+                stopped_by = self._check_stop()
+            if deadline is not None and not n & 1023 and _time.perf_counter() > deadline:
+                raise SimulationError(
+                    f"wall-clock limit of {self.max_wall_time:g} s exceeded at tick {n} "
+                    f"(a hung or far too slow run)", time=t)
+        return stopped_by
+
     def run(self) -> RunInfo:
         """Initialize (if needed), run to ``stop_time`` or a stop condition, terminate."""
         wall0 = _time.perf_counter()
@@ -517,48 +558,12 @@ class Master:
                 self.initialize()
             if self.compiled is None and self.tick == 0:
                 self._setup_compiled()
-            compiled = self.compiled
+            execution = (CompiledExecution(self._tick_observers) if self.compiled is not None
+                         else PythonExecution())
             stopped_by = self._check_stop()
-            n_end = self.n_ticks
-            observers = self.observers
-            events = self._events
-            stop_sources = self._stop_sources
-            policy = self._policy.step
-            plans, period = self._plans, self._period
-            t0_ns, h_ns = self.start_ns, self.step_ns
-            endpoint = self.step_convention == "endpoint"
-            nominal = {k: self.step_of(k) for k in {e.k for e in self._entries}}
-            deadline = (wall0 + self.max_wall_time) if self.max_wall_time else None
-            n = self.tick
-            if compiled is not None and stopped_by is None:
-                stopped_by = self._run_compiled(n, n_end, self._tick_observers, deadline)
-                n = n_end
-            while stopped_by is None and n < n_end:
-                if n in events:
-                    self._apply_events(events[n])
-                    plans, period = self._plans, self._period
-                steps, updates, units, ks = plans[n % period] if period else \
-                    self._plan_manual(n)
-                t = (t0_ns + n * h_ns) / 1e9
-                t_next = (t0_ns + (n + 1) * h_ns) / 1e9
-                if endpoint:
-                    hk = {k: (t0_ns + (n + k) * h_ns) / 1e9 - t for k in ks}
-                else:
-                    hk = nominal
-                policy(steps, units, t, hk)
-                n += 1
-                self.tick = n
-                t = t_next
-                if updates:
-                    self._refresh(updates, t)
-                for ob in observers:
-                    ob.observe(n, t)
-                if stop_sources:
-                    stopped_by = self._check_stop()
-                if deadline is not None and not n & 1023 and _time.perf_counter() > deadline:
-                    raise SimulationError(
-                        f"wall-clock limit of {self.max_wall_time:g} s exceeded at tick {n} "
-                        f"(a hung or far too slow run)", time=t)
+            if stopped_by is None:
+                deadline = (wall0 + self.max_wall_time) if self.max_wall_time else None
+                stopped_by = execution.run(self, self.tick, self.n_ticks, deadline)
         except BaseException as exc:  # keep what was computed; report the error
             error = exc
         finally:
@@ -607,6 +612,41 @@ def _warn_fallback(source: str | None, why: str) -> None:
     _warned_fallbacks.add(key)
     log.warning("%s: running the Python execution, not the compiled one: %s",
                 source or "system", why)
+
+
+class Execution:
+    """How a master runs its ticks from ``n`` to ``n_end`` (one interface): returns why
+    it stopped (a stop condition), or None. The master keeps time, events, observers,
+    stop rules and the wall clock; the execution decides how the units step."""
+
+    name = ""
+
+    def run(self, master: "Master", n: int, n_end: int, deadline) -> str | None:
+        raise NotImplementedError
+
+
+class PythonExecution(Execution):
+    """Every due unit's ``do_step`` from Python, through the master's algorithm and step
+    policy (:mod:`.algorithms`); a kernel unit's ``do_step`` is its kernel step
+    (:mod:`.kernel`)."""
+
+    name = "python"
+
+    def run(self, master, n, n_end, deadline):
+        return master._run_python(n, n_end, deadline)
+
+
+class CompiledExecution(Execution):
+    """The tick as generated compiled blocks (:class:`~.compiled.CompiledTick`); the
+    observers that read value lists get them after each tick."""
+
+    name = "compiled"
+
+    def __init__(self, observers):
+        self.observers = observers
+
+    def run(self, master, n, n_end, deadline):
+        return master._run_compiled(n, n_end, self.observers, deadline)
 
 
 def _runs(plain: list) -> list:
