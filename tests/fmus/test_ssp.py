@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-import zipfile
 import xml.etree.ElementTree as ET
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +15,8 @@ from oisi_verif.fmus.ssp import NS, export_ssp, load_ssp_scenario
 ROOT = Path(__file__).resolve().parents[2]
 DOCK = ROOT / "scenarios" / "interface_docking_trial.yml"
 STOP = 0.5  # first 100 steps with the engine's nominal step lengths
+# the first touch is at 0.51 s (K_line = 1.35e10): 120 steps reach the contact phase
+STOP_CONTACT = 0.6
 
 
 @pytest.fixture(scope="module")
@@ -48,21 +50,23 @@ def test_simulating_the_ssp_gives_the_scenarios_signals(dock_ssp):
 def test_exported_ssp_runs_in_libcosim_like_the_engines_jacobi_run(dock_ssp):
     pytest.importorskip("libcosimpy")
     from oisi_verif.fmus.libcosim_run import run_ssp_in_libcosim
-    eng = simulate(str(DOCK), stop_time=STOP, algorithm="jacobi")
+    eng = simulate(str(DOCK), stop_time=STOP_CONTACT, algorithm="jacobi")
     reals = [k for k in eng.signals if k not in ("contact.contact.count", "contact.docked")]
-    n = int(round(STOP / 0.005))
+    n = int(round(STOP_CONTACT / 0.005))
     _, sig, _ = run_ssp_in_libcosim(dock_ssp, reals, 0.005, n)
     fz = np.asarray(eng.signals["contact.contact.wrench.fz"])
-    # the 100 steps reach contact (the first touch is resolved by the contact's event
+    # the 120 steps reach contact (the first touch is resolved by the contact's event
     # control: a few newtons, not the spike of a substep that started it too deep)
     assert np.asarray(eng.signals["contact.contact.count"]).max() > 0
     assert np.abs(fz).max() > 1.0
     for k in reals:
         x = np.asarray(eng.signals[k], float)[1:n + 1]
-        # relative to the signal's range; signals that stay at rounding noise (|x| < 1e-9
-        # in SI) are compared to 1e-9
+        # relative to the signal's range (1e-6); signals that stay at rounding noise
+        # (|x| < 1e-9 in SI, e.g. the lateral pose of a centred trial) to 1e-12 absolute:
+        # through the contact phase the nominal step convention drifts by ulps that
+        # friction amplifies (the next test)
         scale = max(np.abs(x).max(), 1e-9)
-        assert np.max(np.abs(x - sig[k][1:])) / scale <= 1e-6, k
+        assert np.max(np.abs(x - sig[k][1:])) <= max(1e-6 * scale, 1e-12), k
 
 
 def test_the_whole_trial_in_libcosim_equals_the_engine_with_libcosims_step_convention(dock_ssp):
