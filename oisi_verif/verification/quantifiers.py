@@ -35,7 +35,7 @@ class FailedPair:
     success: tuple[float, float]      # the success metric in (scenario, baseline scenario)
     run: str                          # key of the (first) run that did not succeed
 
-    def describe(self, metric: str) -> dict:
+    def describe(self, metric: str | None) -> dict:
         return {"success_metric": metric, "did_not_succeed": list(self.did_not_succeed),
                 "success": {"scenario": self.success[0], "baseline_scenario": self.success[1]},
                 "run": self.run}
@@ -157,6 +157,7 @@ class Batch(Quantifier):
         details = {"margins": margins, "points": [o[0] for o in ok]}
         if c.quantifier == "percentile":
             values = np.array([o[2] for o in ok])
+            assert c.percentile is not None  # load_requirement requires it for percentile
             # the tail that matters: the high tail for an upper bound, the low one otherwise
             q = c.percentile if c.comparator in ("<=", "<") else 100 - c.percentile
             value = float(np.percentile(values, q))
@@ -318,6 +319,7 @@ class PairedRatio(Quantifier):
                 counter = failed_case(*failed[0])
             return cp._result(req, FAIL, None, None, n_runs, worst=worst, counter=counter,
                                 errors=errors, diagnostics=diag, details=details)
+        assert margin is not None  # no pair failed, so ok is not empty and worst is set
         failed_margin = not c.satisfied(margin)
         verdict = cp._verdict(req, margin, errors, failed_margin)
         if failed_margin and counter is None:
@@ -578,6 +580,28 @@ class Convergence(Quantifier):
                 return False
         return True
 
+    def _island_convergence(self, cp, other, path, ext, pt, scale, refine, axis):
+        """The extent's worst case is a failure the property search found inside the
+        rays' boundary (an island): run that point at the base and at the refined
+        discretisation. A failure in both is converged (0 %: the value, the failure's
+        radius, stands); a failure that the refined model docks is a discretisation
+        effect (100 %: the extent is not converged)."""
+        outcome = []
+        for s, ref in ((1.0, ""), (scale, refine)):
+            run = cp.evaluate(other, [cp.task(path, pt, cp.run_seed(other, pt), s, ref)])[0]
+            outcome.append(run["status"] == "ok"
+                           and run["metrics"].get(ext["success"], 0) >= 0.5)
+        where = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                          for k, v in pt.items())
+        if not outcome[0] and not outcome[1]:
+            return 0.0, 2, [f"{other.uid}@{axis}: the failure inside the boundary at "
+                            f"{where} fails refined too"]
+        got = "docks" if outcome[1] else "fails"
+        base = "docks" if outcome[0] else "fails"
+        return 100.0, 2, [f"{other.uid}@{axis}: the failure inside the boundary at {where} "
+                          f"{base} at the base discretisation and {got} refined: not "
+                          "converged"]
+
     def _extent_convergence(self, cp, other, res, scale=0.5, refine="step", axis="step"):
         """Relative change [%] of the boundary radius along the worst ray, refined
         (``scale`` times the base step, the ``refine`` discretisation)."""
@@ -591,6 +615,9 @@ class Convergence(Quantifier):
         if rname not in pt:
             return None, 0, [f"{other.uid}: no worst case to refine"]
         r_ok = abs(pt[rname])
+        ce = res.counterexample
+        if first_fail is None and ce is not None and dict(ce.parameters or {}) == pt:
+            return self._island_convergence(cp, other, path, ext, pt, scale, refine, axis)
         if first_fail is None:
             return 0.0, 0, [f"{other.uid}: extent censored at the search range; convergence "
                             "checked on nothing"]
@@ -603,12 +630,12 @@ class Convergence(Quantifier):
         tol = max(1e-3 * r_ok, 1e-6)
         n = 0
         found = []
-        for scale, ref in ((1.0, ""), (scale, refine)):
+        for s, ref in ((1.0, ""), (scale, refine)):
             lo, hi = max(0.0, r_ok - 2 * (r_bad - r_ok)), min(r_max, r_bad + 2 * (r_bad - r_ok))
             for edge, want in ((lo, True), (hi, False)):
                 p = {**pt, rname: sign * edge}
                 run = cp.evaluate(other, [cp.task(path, p, cp.run_seed(other, p),
-                                                      scale, ref)])[0]
+                                                      s, ref)])[0]
                 n += 1
                 good = run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5
                 if good != want:  # the boundary moved out of the bracket: widen it
@@ -618,7 +645,7 @@ class Convergence(Quantifier):
                 mid = 0.5 * (lo + hi)
                 p = {**pt, rname: sign * mid}
                 run = cp.evaluate(other, [cp.task(path, p, cp.run_seed(other, p),
-                                                      scale, ref)])[0]
+                                                      s, ref)])[0]
                 n += 1
                 if run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5:
                     lo = mid
