@@ -42,8 +42,16 @@ import numpy as np
 import pinocchio as pin
 
 from .joints import ElasticJoints
-from .kernels import (arm_elastic_substep, arm_unit_substep, joint7_force, joint_stops,
-                      joint_torque, over_mask, rk4_combine, rk_stage)
+from .kernels import (
+    arm_elastic_substep,
+    arm_unit_substep,
+    joint7_force,
+    joint_stops,
+    joint_torque,
+    over_mask,
+    rk4_combine,
+    rk_stage,
+)
 from .model import ArmModel
 
 __all__ = ["JointServo", "ArmDynamics", "StepReport", "cross", "SERVO_OMEGA"]
@@ -70,7 +78,7 @@ class JointServo:
 
     @classmethod
     def from_bandwidth(cls, arm: ArmModel, q_ref: np.ndarray, omega: float, zeta: float,
-                       gravity_ff: bool = True) -> "JointServo":
+                       gravity_ff: bool = True) -> JointServo:
         """K_p = omega^2 M(q_ref), K_d = 2 zeta omega M(q_ref): every joint-space mode at
         natural frequency ``omega`` [rad/s] with damping ratio ``zeta`` at ``q_ref``.
 

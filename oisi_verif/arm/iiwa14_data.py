@@ -34,9 +34,9 @@ controllers' own models equal to the plant, this changes little for docking.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Mapping
 
 __all__ = [
     "JOINT_OFFSETS", "FLANGE_OFFSET", "JOINT_AXES", "Q_LIMIT_DEG", "TAU_MAX", "DQ_MAX_DEG",

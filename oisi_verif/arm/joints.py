@@ -102,7 +102,7 @@ class ElasticJoints:
 
     @classmethod
     def from_spec(cls, arm: ArmModel, q_ref, spec: JointDriveSpec = DEFAULT_DRIVES,
-                  gravity_comp: bool = True) -> "ElasticJoints":
+                  gravity_comp: bool = True) -> ElasticJoints:
         """The arrays of ``spec`` (validated by :func:`check_drive_spec`).
 
         D_j,i = 2 zeta_j sqrt(K_j,i m_i), m_i = B_i M_ii / (B_i + M_ii) the reduced inertia

@@ -24,13 +24,29 @@ from ..cosim.unit import Causality, Local, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
 from .dynamics import SERVO_OMEGA, ArmDynamics, JointServo, StepReport
 from .ft_sensor import FTSensorModel, FTSensorParams, sensor_unit_kernel
-from .iiwa14_data import (DEFAULT_DRIVES, HD_SIZE, JOINT_ZETA_RANGE, MOTOR_OMEGA_RANGE,
-                          MOTOR_ZETA_RANGE, ROTOR_INERTIA, ROTOR_INERTIA_RANGE,
-                          SENSOR_DEFLECTION, SENSOR_DEFLECTION_RANGE, ArmSpec, Cylinder,
-                          JointDriveSpec, ToolStack)
+from .iiwa14_data import (
+    DEFAULT_DRIVES,
+    HD_SIZE,
+    JOINT_ZETA_RANGE,
+    MOTOR_OMEGA_RANGE,
+    MOTOR_ZETA_RANGE,
+    ROTOR_INERTIA,
+    ROTOR_INERTIA_RANGE,
+    SENSOR_DEFLECTION,
+    SENSOR_DEFLECTION_RANGE,
+    ArmSpec,
+    Cylinder,
+    JointDriveSpec,
+    ToolStack,
+)
 from .joints import ElasticJoints, JointParameterError
-from .kernels import (arm_elastic_kernel, arm_unit_kernel, arm_unit_outputs,
-                      pack_arm_outputs, pack_arm_outputs_jac)
+from .kernels import (
+    arm_elastic_kernel,
+    arm_unit_kernel,
+    arm_unit_outputs,
+    pack_arm_outputs,
+    pack_arm_outputs_jac,
+)
 from .model import load_arm
 
 __all__ = ["IiwaArm", "FTSensor", "JOINTS", "DEFAULT_Q0"]

@@ -15,8 +15,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .iiwa14_data import (DEFAULT_SPEC, FLANGE_OFFSET, JOINT_AXES, JOINT_OFFSETS, TAU_MAX,
-                          ArmSpec, Cylinder)
+from .iiwa14_data import (
+    DEFAULT_SPEC,
+    FLANGE_OFFSET,
+    JOINT_AXES,
+    JOINT_OFFSETS,
+    TAU_MAX,
+    ArmSpec,
+    Cylinder,
+)
 
 __all__ = ["urdf_xml", "URDF_PATH", "write_default_urdf"]
 

@@ -37,8 +37,9 @@ monotonic (the docking's is not: docs/arm-and-control.md, section 6) is seen, no
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any
 
 from ..errors import OisiError
 

@@ -44,9 +44,9 @@ from ..cosim.unit import Causality, Output, Parameter, Unit, Vector
 from ..errors import ConfigError, SimulationError
 from .ik import DampedLeastSquaresIK, IKParams
 from .kernels import compliant_unit_kernel, impedance_unit_kernel, position_unit_kernel
+from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
 from .loop_unit import LoopMarginsUnit  # noqa: F401  (registers oisi.control.loop_margins)
 from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
-from .laws import CartesianImpedance, CompliantDocking, CompliantGains, ImpedanceGains
 from .trajectory import ApproachPlan
 
 __all__ = ["PositionController", "CompliantController", "ImpedanceController",

@@ -12,7 +12,7 @@ import pytest
 
 from oisi_verif.arm import iiwa14_data as data
 from oisi_verif.arm.model import load_arm, orientation_error, rotation_from_quat_wxyz
-from oisi_verif.arm.stiffness import (DOCKING_Q, natural_frequencies, tool_stiffness)
+from oisi_verif.arm.stiffness import DOCKING_Q, natural_frequencies, tool_stiffness
 from oisi_verif.arm.units import IiwaArm
 from oisi_verif.cli import main
 from oisi_verif.cosim.simulate import prepare, simulate

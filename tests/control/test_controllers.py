@@ -7,8 +7,12 @@ import pytest
 
 from oisi_verif.arm.model import load_arm
 from oisi_verif.arm.units import IiwaArm
-from oisi_verif.control.laws import (CartesianImpedance, CompliantDocking, CompliantGains,
-                                     ImpedanceGains)
+from oisi_verif.control.laws import (
+    CartesianImpedance,
+    CompliantDocking,
+    CompliantGains,
+    ImpedanceGains,
+)
 from oisi_verif.control.units import ImpedanceController
 from oisi_verif.cosim.simulate import simulate
 from oisi_verif.errors import SimulationError

@@ -1,7 +1,6 @@
 """The two docking scenarios: same system but for the controller; monitor; and (slow) the
 10 mm X docking of the paper with both controllers."""
 
-import math
 from pathlib import Path
 
 import numpy as np

@@ -7,8 +7,15 @@ import warnings
 import numpy as np
 import pytest
 
-from oisi_verif.control.loop_analysis import (LoopModel, _k_max, loop_transfer, margins,
-                                              model_from_arm, stiffness_limit, sweep)
+from oisi_verif.control.loop_analysis import (
+    LoopModel,
+    _k_max,
+    loop_transfer,
+    margins,
+    model_from_arm,
+    stiffness_limit,
+    sweep,
+)
 from oisi_verif.cosim.simulate import simulate
 
 from .harness import scenario

@@ -1,5 +1,8 @@
 """FMUs through the engine's ``simulate``: equal to fmpy.simulate_fmu, connected, rolled back."""
 
+# The session fixtures imported from conftest_fmu are the tests' parameters by name.
+# ruff: noqa: F811
+
 from __future__ import annotations
 
 import math
@@ -16,8 +19,7 @@ from oisi_verif.cosim.fmu import release_pythonfmu_state
 from oisi_verif.cosim.simulate import simulate
 from oisi_verif.errors import ConfigError
 
-from .conftest_fmu import (fmu_build_dir, integrator2_fmu, msd_python_fmu,  # noqa: F401
-                           oscillator3_fmu)
+from .conftest_fmu import fmu_build_dir, integrator2_fmu, msd_python_fmu, oscillator3_fmu  # noqa: F401
 
 
 def fmpy_reference(path, **kw):

@@ -1,5 +1,8 @@
 """FmuUnit: FMI 2.0 and 3.0 co-simulation FMUs (built during the tests) as units."""
 
+# The session fixtures imported from conftest_fmu are the tests' parameters by name.
+# ruff: noqa: F811
+
 from __future__ import annotations
 
 import ctypes
@@ -13,8 +16,14 @@ from oisi_verif.cosim.fmu import FmuArchive, FmuUnit, describe_fmu
 from oisi_verif.cosim.variables import Causality, VarType
 from oisi_verif.errors import ConfigError, FmuError, SimulationError
 
-from .conftest_fmu import (FIXTURES, fmu_build_dir, integrator2_fmu,  # noqa: F401
-                           msd_python_fmu, oscillator3_fmu, rewrite_fmu)
+from .conftest_fmu import (  # noqa: F401
+    FIXTURES,
+    fmu_build_dir,
+    integrator2_fmu,
+    msd_python_fmu,
+    oscillator3_fmu,
+    rewrite_fmu,
+)
 
 
 @pytest.fixture

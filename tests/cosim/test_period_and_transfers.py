@@ -77,7 +77,7 @@ def test_consecutive_plain_copies_merge_into_slices_with_the_same_effect():
     slices = [r for r in runs if isinstance(r[1], slice)]
     assert len(slices) == 2 and len(runs) == 4
     expect = [None] * 10
-    for sv, si, dv, di in plain:
+    for sv, si, _dv, di in plain:
         expect[di] = sv[si]
     for sv, si, dv, di in runs:
         dv[di] = sv[si]
