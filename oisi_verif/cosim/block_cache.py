@@ -14,8 +14,8 @@ import shutil
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 __all__ = ["cache_dir", "load_module", "digest_dir"]
 
@@ -88,6 +88,7 @@ def _load_module(source: str, files: Sequence[str] = ()):
         tmp.write_text(source)
         tmp.replace(path)
     spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None  # a .py file always has both
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
     spec.loader.exec_module(mod)

@@ -53,14 +53,24 @@ their kernel step (:mod:`.kernel`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from .block_cache import _digest_dir, _kernels_digest, _load_module, cache_dir  # noqa: F401
-from .kernel import (DISCARD, FALLBACK, KernelStep, StepCode, ValueSync, code_of,
-                     fallback_of, stable_view, values_to_x)
+from .kernel import (
+    DISCARD,
+    FALLBACK,
+    KernelStep,
+    StepCode,
+    ValueSync,
+    code_of,
+    fallback_of,
+    stable_view,
+    values_to_x,
+)
 from .pointers import PTR as _PTR
 from .record_sink import RecordSink
 
@@ -157,8 +167,8 @@ class CompiledTick:
     """
 
     def __init__(self, members, connections, step_lengths: dict[int, float],
-                 sinks: Sequence["RecordSink"] = ()):
-        self.members = []
+                 sinks: Sequence[RecordSink] = ()):
+        self.members: list[_Member] = []
         xs = {}
         for name, unit, k, ks, x in members:
             xs[name] = x
@@ -220,7 +230,7 @@ class CompiledTick:
                 lines.append(f"        x = {args.array(m.x, f'{m.name}: x')}")
                 in_python = m.ks.prepare is not None and m.ks.prepare_reads_inputs
                 if what == "step" and not in_python:
-                    for src, si, dst, di, g, o in m.copies:
+                    for src, si, _dst, di, g, o in m.copies:  # dst is m.x
                         sx = args.array(src, f"{m.name}: connection source")
                         if isinstance(si, slice):
                             rhs = f"{sx}[{si.start}:{si.stop}]"
@@ -250,7 +260,8 @@ class CompiledTick:
             head.append(f"from {mod} import {qual} as {alias}")
         self.source = "\n".join(head) + "\n\n\n" + "\n\n\n".join(bodies) + "\n"
         mod = _load_module(self.source, files)
-        self.stages = []
+        # ("block", fn, entries, vectors, arrays kept alive) | ("prepare" | "finish", m)
+        self.stages: list[tuple[Any, ...]] = []
         for s, (kind, obj) in enumerate(stages):
             if kind == "block":
                 args = blocks[s]
@@ -263,7 +274,7 @@ class CompiledTick:
                 self.stages.append((kind, obj))
         self._plan()
 
-    def _sink_tail(self, args: "_Args", n_entries: int) -> list[str]:
+    def _sink_tail(self, args: _Args, n_entries: int) -> list[str]:
         """Code at the end of the tick's last block: each sink's row at t_{n+1}."""
         lines = ["    tn = tick + 1"]
         for j, sk in enumerate(self.sinks):
@@ -306,8 +317,10 @@ class CompiledTick:
         entries (member, "step" | "post", step-length index, names of the block's units
         from it on), (1, member, prepare, index), (2, member, finish, index)."""
         j = self.ks_list.index
-        self.hoisted_plan = [(m, m.ks.prepare, j(m.k)) for m in self.hoisted]
-        self.plan = []
+        # m.ks.prepare is not None for the hoisted members
+        self.hoisted_plan: list[tuple[_Member, Any, int]] = [
+            (m, m.ks.prepare, j(m.k)) for m in self.hoisted]
+        self.plan: list[tuple[int, Any, Any, Any]] = []
         for st in self.stages:
             if st[0] == "block":
                 _, fn, entries, vecs, _ = st
@@ -386,7 +399,7 @@ class CompiledTick:
     @staticmethod
     def _on_code(m: _Member, code: int, t: float, h: float):
         m.sync.to_values()
-        ok = m.ks.on_code(code, t, h)
+        ok = m.ks.on_code(code, t, h)  # type: ignore[misc]  # step() checked it is set
         m.sync.to_x()
         return ok
 

@@ -23,9 +23,10 @@ rollback works in both executions. Hooks keep no state of their own.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 

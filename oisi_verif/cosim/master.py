@@ -37,8 +37,9 @@ from __future__ import annotations
 import logging
 import math
 import time as _time
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 from ..errors import ConfigError, SimulationError
 from .algorithms import ALGORITHM_CLASSES, Rollback, Strict
@@ -464,6 +465,7 @@ class Master:
         """The tick loop of the compiled execution (as in :meth:`run`, no events: the
         compiled execution is not used with events). Returns why it stopped, or None."""
         ct = self.compiled
+        assert ct is not None  # run() chose the compiled execution
         step = ct.step
         sync = ct.to_values if observers else None
         t0_ns, h_ns = self.start_ns, self.step_ns
@@ -621,7 +623,7 @@ class Execution:
 
     name = ""
 
-    def run(self, master: "Master", n: int, n_end: int, deadline) -> str | None:
+    def run(self, master: Master, n: int, n_end: int, deadline) -> str | None:
         raise NotImplementedError
 
 

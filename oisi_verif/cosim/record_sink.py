@@ -29,7 +29,8 @@ class RecordSink:
         self.buf = np.zeros((rows, len(self.sources)))
         self.tbuf = np.zeros(rows)
         self.k = np.zeros(1, dtype=np.int64)
-        self.slots = ()
+        #: (index of buf, index of tbuf) in the block's addresses, set by the block's code
+        self.slots: tuple[tuple[int, int], ...] = ()
 
     def grow(self) -> None:
         k = int(self.k[0])

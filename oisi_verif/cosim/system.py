@@ -8,8 +8,9 @@ the scenario file, such as ``system.connections[2].to``) and says what was expec
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import AlgebraicLoopError, ConfigError
 from .graph import find_cycle, stepping_order, strongly_connected_components
@@ -211,7 +212,7 @@ class System:
         for comp in strongly_connected_components(nodes, edges):
             if len(comp) > 1:
                 cyc = find_cycle(comp, edges)
-                units = []
+                units: list[str] = []
                 for u, _ in cyc:
                     if not units or units[-1] != u:
                         units.append(u)
@@ -223,7 +224,8 @@ class System:
         return any(var in ins for ins in self.entries[unit].unit.feedthrough_map().values())
 
     def stepping_order(self) -> list[str]:
-        soft, hard = [], []
+        soft: list[tuple[str, str]] = []
+        hard: list[tuple[str, str]] = []
         for c in self.connections:
             (hard if self.feeds_through(c.dst_unit, c.dst_var) else soft).append(
                 (c.src_unit, c.dst_unit))

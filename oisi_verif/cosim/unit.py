@@ -36,7 +36,8 @@ a numpy array.
 from __future__ import annotations
 
 import copy
-from typing import Any, ClassVar, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -61,7 +62,8 @@ class _Decl:
         self.start = default_start(self.type) if start is None else start
         self.unit = unit
         self.description = description
-        self.name = name
+        # None until __set_name__ gives the attribute's name; a str from then on
+        self.name: str = name  # type: ignore[assignment]
         self.variability = variability
         self.attr = ""
         self.index = -1
@@ -278,7 +280,7 @@ class Unit:
         outs = [v.name for v in self.variables_of(Causality.OUTPUT)]
         if self.feedthrough is None:
             return {o: inputs for o in outs}
-        ft = {o: () for o in outs}
+        ft: dict[str, tuple[str, ...]] = {o: () for o in outs}
         for o, ins in self.feedthrough.items():
             ft[o] = tuple(ins)
         return ft
@@ -380,7 +382,7 @@ def _dropping_runner(fn):
     def wrapped(self, *args, **kwargs):
         self.__dict__.pop("_kernel_runner", None)
         return fn(self, *args, **kwargs)
-    wrapped._drops_runner = True  # type: ignore[attr-defined]
+    wrapped._drops_runner = True
     return wrapped
 
 
