@@ -42,13 +42,14 @@ def main(argv=None) -> int:
     models = {"rig": TrialParams(model="rig"),
               "mount": TrialParams(model="mount", stop_at_rest=False)}
     for name, p in models.items():
-        w, _, res = _one(lambda: run_trial(TABLE_III, 0.020, 0.0, 0.0, p))
+        # called at once, inside the iteration
+        w, _, res = _one(lambda: run_trial(TABLE_III, 0.020, 0.0, 0.0, p))  # noqa: B023
         print(f"{name}: first call (kernel load/compile + trial): {w * 1e3:.0f} ms; "
               f"outcome {res.outcome}, t_end {res.t_end:.3f} s")
     times: dict[str, tuple[list, list]] = {n: ([], []) for n in models}
     for _ in range(args.repeat):
         for name, p in models.items():
-            w, c, _ = _one(lambda: run_trial(TABLE_III, 0.020, 0.0, 0.0, p))
+            w, c, _ = _one(lambda: run_trial(TABLE_III, 0.020, 0.0, 0.0, p))  # noqa: B023 (called at once)
             times[name][0].append(w)
             times[name][1].append(c)
     for name, (wall, cpu) in times.items():

@@ -75,9 +75,9 @@ def bench_run(scenario: Path, stop_time: float, tmp: Path) -> dict:
 
 
 def bench_reports(tmp: Path) -> dict:
-    from oisi_verif.cli import main
     import tests.cosim.units_for_tests  # noqa: F401  (test.exploder)
     import tests.evidence.units_for_tests  # noqa: F401  (test.evidence_spinner)
+    from oisi_verif.cli import main
     from oisi_verif.evidence.policy import log_campaign_runs
     fx = ROOT / "tests/evidence/fixtures"
     out = tmp / "campaign"

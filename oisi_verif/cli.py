@@ -16,7 +16,7 @@ import importlib
 import logging
 import sys
 import traceback
-from typing import Sequence
+from collections.abc import Sequence
 
 from ._version import __version__
 from .cosim.commands import cmd_inspect, cmd_simulate, parse_sets, print_json  # noqa: F401

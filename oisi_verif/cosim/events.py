@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-
 EVENT_KINDS = ("set", "bias", "reset")
 
 

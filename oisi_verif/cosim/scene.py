@@ -14,7 +14,7 @@ zero lifetime), because Foxglove reads JSON messages without defaults.
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 

@@ -52,7 +52,7 @@ class Variable:
     variability: str = ""
     index: int = -1
 
-    def with_index(self, index: int) -> "Variable":
+    def with_index(self, index: int) -> Variable:
         return replace(self, index=index)
 
     @property

@@ -19,8 +19,8 @@ Colliding takes precedence: a node counted as colliding is not counted as suspen
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 

@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -75,10 +75,11 @@ def point_labels(params: RobotParameters, workspaces: Mapping[str, Iterable[Node
         sh = params.shoulder_xy(b)
         start = params.azimuth[BRANCHES.index(b)] + math.pi / 2
 
+        # key is used by sorted() in this iteration only
         def key(w: Node) -> tuple[float, float]:
-            d = np.asarray(w, dtype=float) * pitch - sh
+            d = np.asarray(w, dtype=float) * pitch - sh  # noqa: B023
             phi = math.atan2(d[1], d[0])
-            cw = (start - phi) % (2 * math.pi)       # clockwise angle from the start ray
+            cw = (start - phi) % (2 * math.pi)  # noqa: B023 (clockwise angle from the start ray)
             return (round(cw, 9), float(np.hypot(*d)))
 
         out[b] = {w: n + 1 for n, w in enumerate(sorted(map(tuple, workspaces[b]), key=key))}

@@ -8,15 +8,20 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
 from .astar import MOVES, PathResult, astar
 from .environment import CrawlMap, Node, build_map, fit_envelope
 from .locomotion import (
-    Gait, footprint_points, locomotion_mask, plan_gait, point_labels, transition_table,
+    Gait,
+    footprint_points,
+    locomotion_mask,
+    plan_gait,
+    point_labels,
+    transition_table,
 )
 from .robot import BRANCHES, CrawlerModel
 from .spec import CrawlSpec

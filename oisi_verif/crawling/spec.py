@@ -25,8 +25,9 @@ Every error names the file and the dotted field (``crawl.obstacles[0].a_m``).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import ConfigError
 from .environment import Truss
@@ -128,7 +129,7 @@ class _Reader:
                               field=self.field(key))
         return tuple(int(x) if integer else float(x) for x in v)
 
-    def sub(self, key: str, default: Any = ...) -> "_Reader":
+    def sub(self, key: str, default: Any = ...) -> _Reader:
         return _Reader(self.raw(key, default), self.source, self.field(key))
 
     def done(self) -> None:

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
 import numpy as np
 
 __all__ = [
@@ -103,11 +104,11 @@ class Superellipse:
         # diagonal direction of the axes box (eps > 1 bulges less than the box corner)
         return math.hypot(self.a, self.b) if self.eps < 1.0 else max(self.a, self.b)
 
-    def moved(self, dx: float, dy: float) -> "Superellipse":
+    def moved(self, dx: float, dy: float) -> Superellipse:
         """The same body translated by ``(dx, dy)`` [m]."""
         return Superellipse(self.a, self.b, self.eps, self.theta, self.cx + dx, self.cy + dy)
 
-    def reflected(self) -> "Superellipse":
+    def reflected(self) -> Superellipse:
         """``-B = {-x : x in B}``: a superellipse is centrally symmetric, so only c flips."""
         return Superellipse(self.a, self.b, self.eps, self.theta, -self.cx, -self.cy)
 

@@ -32,7 +32,12 @@ from .environment import Truss
 from .locomotion import plan_gait
 from .planner import CrawlPlan, plan_crawl
 from .robot import (
-    BRANCHES, JOINTS, BranchParameters, CrawlerModel, RobotParameters, attach_rotation,
+    BRANCHES,
+    JOINTS,
+    BranchParameters,
+    CrawlerModel,
+    RobotParameters,
+    attach_rotation,
 )
 from .schedule import GaitSchedule
 from .spec import PLACEMENTS, CrawlSpec, GaitTiming
@@ -177,7 +182,7 @@ class GaitUnit(_RobotUnit):
         """The unit's parameters as a ``CrawlSpec`` (ConfigError naming the parameter)."""
         missing = set()
         text = self.missing.strip()
-        for k, item in enumerate(filter(None, (s.strip() for s in text.split(";")))):
+        for item in filter(None, (s.strip() for s in text.split(";"))):
             try:
                 i, j = (int(x) for x in item.split(","))
             except ValueError:

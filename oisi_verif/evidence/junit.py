@@ -19,8 +19,9 @@ GitLab, junitparser's xunit2 reader) read it. ``time`` is the requirement's wall
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..verification.results import CampaignResult, as_campaign_result
 from .plots import _num

@@ -44,18 +44,25 @@ import math
 import operator
 import platform
 import time as _time
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from mcap.writer import CompressionType, Writer
 
+from ..cosim import scene as _scene
 from ..cosim.observers import Observer
 from ..cosim.variables import Causality, VarType
 from ..errors import ConfigError
-from ..cosim import scene as _scene
-from .schemas import (FRAME_TRANSFORM, SCENE_UPDATE, dumps, events_schema,
-                      frame_transform_schema, scene_update_schema)
+from .schemas import (
+    FRAME_TRANSFORM,
+    SCENE_UPDATE,
+    dumps,
+    events_schema,
+    frame_transform_schema,
+    scene_update_schema,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..cosim.master import Master
@@ -317,7 +324,7 @@ class McapObserver(Observer):
         self._t_offset = 0.0
 
     # ------------------------------------------------------------- opening
-    def _open(self, master: "Master | None") -> None:
+    def _open(self, master: Master | None) -> None:
         if self._file is not None:
             raise RuntimeError("a McapObserver writes one run; make a new one for each run")
         from .._version import __version__
@@ -409,7 +416,7 @@ class McapObserver(Observer):
         self.messages[topic] += 1
 
     # ------------------------------------------------------------- observing
-    def start(self, master: "Master") -> None:
+    def start(self, master: Master) -> None:
         self._open(master)
 
     def observe(self, tick: int, t: float) -> None:
@@ -486,7 +493,7 @@ class McapObserver(Observer):
                   json.dumps(msg, separators=(",", ":"), default=str).encode())
 
     # ------------------------------------------------------------- finishing
-    def finish(self, master: "Master | None" = None, error: BaseException | None = None
+    def finish(self, master: Master | None = None, error: BaseException | None = None
                ) -> None:
         """Write the end of the run and close the file, whatever happened before."""
         if self._finished:

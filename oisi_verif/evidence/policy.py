@@ -27,16 +27,16 @@ from __future__ import annotations
 
 import json
 import logging
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from ..errors import ConfigError
 from ..paths import default_dir
+from ..verification.results import CampaignResult, RequirementVerdict, RunResult, as_campaign_result
 from ..verification.results import Case as CaseOf
-from ..verification.results import CampaignResult, RequirementVerdict, RunResult, \
-    as_campaign_result
 from ..verification.results import read_runs as _read_runs
 from .mcap_observer import McapObserver
 
@@ -122,23 +122,24 @@ def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, s
         seen: set[str] = set()
         mine: list[Case] = []
 
+        # add is called only within this iteration (the closure never outlives it)
         def add(kind: str, point: Mapping[str, Any] | None, seed: Any, on_base=True,
                 path: Path = primary) -> None:
             if point is None or seed is None or not isinstance(point, Mapping):
                 return
-            c = Case(uid, kind, str(path), dict(point), int(seed), overrides, tuple(attach),
-                     {"requirement": uid, "title": req.title, "kind": kind,
-                      "verdict": req.verdict, "margin": req.margin,
-                      "unit": _absent_none(req, "unit"), "criterion": _absent_none(req, "criterion"),
+            c = Case(uid, kind, str(path), dict(point), int(seed), overrides, tuple(attach),  # noqa: B023
+                     {"requirement": uid, "title": req.title, "kind": kind,  # noqa: B023
+                      "verdict": req.verdict, "margin": req.margin,  # noqa: B023
+                      "unit": _absent_none(req, "unit"), "criterion": _absent_none(req, "criterion"),  # noqa: B023
                       "scenario": Path(path).name, "point": dict(point), "seed": int(seed),
                       "campaign_seed": campaign_seed, "profile": camp.profile,
                       "overrides": overrides})
-            if c.identity() in seen:
+            if c.identity() in seen:  # noqa: B023
                 return
-            seen.add(c.identity())
-            mine.append(c)
-            if base is not None and on_base and path == primary:
-                add(f"{kind}-baseline", point, seed, path=base)
+            seen.add(c.identity())  # noqa: B023
+            mine.append(c)  # noqa: B023
+            if base is not None and on_base and path == primary:  # noqa: B023
+                add(f"{kind}-baseline", point, seed, path=base)  # noqa: B023
 
         # runs of this requirement on its primary scenario, in campaign order
         keys = {}

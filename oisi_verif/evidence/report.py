@@ -20,16 +20,23 @@ import base64
 import datetime as _dt
 import logging
 import math
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import jinja2
 
 from ..errors import ConfigError, OisiError
 from ..paths import default_dir
 from ..quantities import factor
-from ..verification.results import (Case, CampaignResult, RequirementVerdict, RunResult,
-                                     as_campaign_result, read_runs)
+from ..verification.results import (
+    CampaignResult,
+    Case,
+    RequirementVerdict,
+    RunResult,
+    as_campaign_result,
+    read_runs,
+)
 from . import plots
 from .junit import write_junit
 from .policy import MCAP_DIR, read_index
@@ -233,8 +240,8 @@ def _figures(verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
                 labels = (verdict.scenario or "scenario",
                           verdict.baseline_scenario or "baseline")
                 add(f"{kind.capitalize()} case on both scenarios (same point and seed)",
-                    lambda k=kind: plots.paired_figure(req, run(k), run(f"{k}-baseline"),
-                                                       labels))
+                    lambda k=kind, labels=labels: plots.paired_figure(
+                        req, run(k), run(f"{k}-baseline"), labels))
                 break
     else:
         for kind in ("counterexample", "worst"):
@@ -335,7 +342,7 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
     page = env.get_template("report.html.j2").render(
         doc=doc, camp=camp, sections=sections, summary=doc.get("summary") or {},
         total_runs=sum(int(v.runs or 0) for v in result.requirements),
-        built=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+        built=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"))
     paths = {name: out / name for name in OUTPUTS}
     paths["report.html"].write_text(page)
     write_summary_md(paths["summary.md"], result, ev)

@@ -4,8 +4,9 @@ document: one row per requirement with its method, verdict, margin and evidence)
 from __future__ import annotations
 
 import csv
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..verification.results import CampaignResult, as_campaign_result
 from .plots import _num

@@ -12,8 +12,8 @@ DEFAULT_OUT = Path("fmus") / "dist"
 def cmd_fmus_build(args) -> int:
     from fmpy.validation import validate_fmu
 
-    from .export import build_fmus, model_units
     from ..cosim.registry import REGISTRY
+    from .export import build_fmus, model_units
     names = args.units or model_units()
     known = set(REGISTRY.names())
     unknown = [n for n in names if n not in known]

@@ -18,8 +18,8 @@ import shutil
 import sys
 import tempfile
 import zipfile
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 from ..cosim.registry import REGISTRY, get_unit_class
 from ..cosim.unit import Unit

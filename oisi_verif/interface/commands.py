@@ -140,8 +140,7 @@ def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | Non
     """The ``--json`` document (plus ``"_extra"`` with details for the text report)."""
     from .geometry import GuideRing, LightweightPlate
     from .landing_map import inscribed_radius
-    from .tolerance import (TrialParams, success_boundary, trial_params_with,
-                            yaw_tolerance_vs_offset)
+    from .tolerance import TrialParams, success_boundary, trial_params_with, yaw_tolerance_vs_offset
 
     design = TABLE_III.with_overrides_mm(design_mm or {}, source="<cli>")
     if rays < 4:

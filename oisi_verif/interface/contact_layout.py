@@ -144,7 +144,7 @@ class Q(IntEnum):
     SIZE = 19
 
 
-class O(IntEnum):
+class O(IntEnum):  # noqa: E742 (one-letter block names like S, M, P, Q)
     """Results of a step: contact wrench on the active (W0 axes, about A's origin), the
     deepest penetration [m], contacts carrying force, the wrench of the active on the
     mount (W0 axes, about the mount point), substeps done, the largest normal force of

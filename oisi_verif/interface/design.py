@@ -24,8 +24,9 @@ there, so the ring of :mod:`.geometry` does not exist).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields, replace
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import ConfigError
 
@@ -139,12 +140,12 @@ class GuideRingDesign:
 
     # ------------------------------------------------------------ edge units
     @classmethod
-    def from_mm(cls, *, source: str | None = None, **values_mm: float) -> "GuideRingDesign":
+    def from_mm(cls, *, source: str | None = None, **values_mm: float) -> GuideRingDesign:
         """Build from edge names ``R_o_mm, R_i_mm, H_mm, h_mm, beta_deg`` (missing: Table III)."""
         return TABLE_III.with_overrides_mm(values_mm, source=source)
 
     def with_overrides_mm(self, overrides: Mapping[str, float], *,
-                          source: str | None = None) -> "GuideRingDesign":
+                          source: str | None = None) -> GuideRingDesign:
         """A copy with ``{"R_o_mm": 50.0, "beta_deg": 28.0, ...}`` applied.
 
         Unknown names and non-physical results raise ``ConfigError`` naming the edge field.

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from ..cosim.registry import register_unit
 from ..cosim.unit import Output, Parameter, Unit
-from .design import ACTIVE, LIGHTWEIGHT, PASSIVE, GuideRingDesign, TABLE_III
+from .design import ACTIVE, LIGHTWEIGHT, PASSIVE, TABLE_III, GuideRingDesign
 
 
 @register_unit

@@ -331,7 +331,7 @@ def plot_trap_forces(ax=None, mu: float = 0.3, offset: float = 10.0e-3, t: float
             u = _trial_unit(TABLE_III, c, c, p, t)
         m = u.model
         label = "e = 0" if relief == 0.0 else "default (relieved)"
-        for name, w, f in plate_contacts(m):
+        for _name, w, f in plate_contacts(m):
             ax.annotate("", xy=((w[0] + f[0] * 2e-3) * 1e3, (w[1] + f[1] * 2e-3) * 1e3),
                         xytext=(w[0] * 1e3, w[1] * 1e3),
                         arrowprops={"arrowstyle": "->", "color": colour, "lw": 1.2})

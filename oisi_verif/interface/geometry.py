@@ -90,7 +90,7 @@ def _trapezoid_weights(seg: np.ndarray) -> np.ndarray:
     return w
 
 
-def _lower_surface(ring: "GuideRing", R: np.ndarray, p: np.ndarray, x, y):
+def _lower_surface(ring: GuideRing, R: np.ndarray, p: np.ndarray, x, y):
     """Height [m] of the lower surface of ``ring`` placed at ``(R, p)`` (ring frame ->
     here, the ring turned over so its solid lies above), at (x, y) here [m]: the ring-frame
     point under (x, y) is the planar part of R^T (x - p), and a ring point of height f is

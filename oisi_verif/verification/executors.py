@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import logging
 import multiprocessing as mp
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from typing import Callable, Sequence
 
 from ..errors import ConfigError
 

@@ -10,9 +10,9 @@ or a margin that grows passes and is reported.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
 from .results import CampaignResult, as_campaign_result, as_float
 

@@ -20,8 +20,9 @@ holds no sample (``.inf`` makes "never valid" fail an upper bound).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -207,7 +208,7 @@ def _norm(time, sig, signals, at="final", **a):
 COMPOSITE = {"all_of"}
 
 
-def _all_of(values: Mapping[str, float], spec: "MetricSpec") -> float:
+def _all_of(values: Mapping[str, float], spec: MetricSpec) -> float:
     """1 when every listed condition holds: a flag metric (>= 0.5), or {metric: {below|above}}."""
     for cond in spec.args["conditions"]:
         if isinstance(cond, str):

@@ -14,15 +14,16 @@ import logging
 import math
 import time
 import traceback
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
-from ..cosim.scenario import scenario_files, Scenario, load_scenario
+from ..cosim.parameters import parse_parameters as parse_space
+from ..cosim.scenario import Scenario, load_scenario, scenario_files
 from ..errors import ConfigError, OisiError
 from .metrics import parse_metrics
-from ..cosim.parameters import parse_parameters as parse_space
 
 log = logging.getLogger(__name__)
 

@@ -38,8 +38,15 @@ import numpy as np
 
 from .camera import Camera
 from .scene import MarkerSpec, Scene
-from .sensor import (Exposure, SensorParams, auto_exposure, background_noise_sigma_dn, blur,
-                     defocus_sigma_px, expose)
+from .sensor import (
+    Exposure,
+    SensorParams,
+    auto_exposure,
+    background_noise_sigma_dn,
+    blur,
+    defocus_sigma_px,
+    expose,
+)
 
 __all__ = ["Renderer", "RenderedImage"]
 

@@ -144,10 +144,10 @@ def test_campaign_scenario_validates_and_its_defaults_are_the_warehouse_crawl():
 
 
 def test_segment_mask_removes_a_move_whose_straight_line_grazes_an_obstacle():
+    from oisi_verif.crawling.astar import MOVES
     from oisi_verif.crawling.environment import Truss, build_map
     from oisi_verif.crawling.planner import segment_mask
     from oisi_verif.crawling.superellipse import Superellipse
-    from oisi_verif.crawling.astar import MOVES
     ws = {b: ((0, 0),) for b in BRANCHES}
     pin_ = Superellipse(0.03, 0.03, 1.0, 0.0, 1.25, 1.25)   # at the middle of a diagonal
     m = build_map(Truss(5, 5, 0.5), [pin_], Superellipse(0.2, 0.2, 1.0), ws,

@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings, strategies as st
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from oisi_verif.crawling.environment import Truss, build_map, fit_envelope, support_count
 from oisi_verif.crawling.robot import BRANCHES, CrawlerModel

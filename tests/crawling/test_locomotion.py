@@ -6,13 +6,21 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from oisi_verif.crawling.astar import astar
 from oisi_verif.crawling.environment import Truss, build_map, fit_envelope
 from oisi_verif.crawling.locomotion import (
-    PAPER_TABLE_IV, compare_with_table_iv, footprint_points, format_transition_table,
-    locomotion_mask, plan_gait, point_labels, swing_point, transition_offsets,
+    PAPER_TABLE_IV,
+    compare_with_table_iv,
+    footprint_points,
+    format_transition_table,
+    locomotion_mask,
+    plan_gait,
+    point_labels,
+    swing_point,
+    transition_offsets,
     transition_table,
 )
 from oisi_verif.crawling.robot import BRANCHES, CrawlerModel, RobotParameters

@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 from oisi_verif.crawling.robot import (
-    BRANCHES, BranchParameters, CrawlerModel, RobotParameters, attach_rotation,
+    BRANCHES,
+    BranchParameters,
+    CrawlerModel,
+    RobotParameters,
+    attach_rotation,
 )
 
 

@@ -6,14 +6,22 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from oisi_verif.crawling.superellipse import (
-    MinkowskiSum, Superellipse, configuration_obstacle, unit_normals,
+    MinkowskiSum,
+    Superellipse,
+    configuration_obstacle,
+    unit_normals,
 )
 
 from .brute import (
-    body_polygon, polygon_signed_distance, polygons_distance, polygons_overlap, sample_body,
+    body_polygon,
+    polygon_signed_distance,
+    polygons_distance,
+    polygons_overlap,
+    sample_body,
     sum_polygon,
 )
 

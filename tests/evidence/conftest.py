@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from oisi_verif.cli import main
-
 from tests.cosim import units_for_tests as _engine_units  # noqa: F401  (test.exploder)
+
 from . import units_for_tests  # noqa: F401  (test.evidence_spinner)
 
 HERE = Path(__file__).resolve().parent

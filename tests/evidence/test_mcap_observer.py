@@ -12,8 +12,8 @@ from oisi_verif.cosim.simulate import simulate
 from oisi_verif.errors import ConfigError, SimulationError
 from oisi_verif.evidence.mcap_observer import McapObserver
 from oisi_verif.evidence.mcap_read import read_run
-
 from tests.cosim import units_for_tests as _engine_units  # noqa: F401  (test.exploder)
+
 from . import units_for_tests  # noqa: F401  (test.evidence_spinner)
 from .units_for_tests import spinner_scenario
 

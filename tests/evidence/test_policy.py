@@ -1,6 +1,5 @@
 """Which runs a campaign logs as MCAP, and that they are the campaign's own runs."""
 
-import json
 
 import pytest
 
@@ -8,7 +7,7 @@ from oisi_verif.errors import ConfigError
 from oisi_verif.evidence.mcap_read import read_run
 from oisi_verif.evidence.policy import log_campaign_runs, read_index, select_cases
 
-from .conftest import REQS, SCNS
+from .conftest import SCNS
 
 
 def by_uid(results):

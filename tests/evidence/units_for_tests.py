@@ -2,9 +2,9 @@
 
 import math
 
+from oisi_verif.cosim import scene
 from oisi_verif.cosim.registry import register_unit
 from oisi_verif.cosim.unit import Causality, Output, Parameter, Unit, Vector
-from oisi_verif.cosim import scene
 
 
 @register_unit

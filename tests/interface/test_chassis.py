@@ -12,8 +12,13 @@ import numpy as np
 import pytest
 
 from oisi_verif.errors import ConfigError
-from oisi_verif.interface.chassis import (ChassisParams, breakaway_wrench, friction_wrench,
-                                          inside, limit_axes)
+from oisi_verif.interface.chassis import (
+    ChassisParams,
+    breakaway_wrench,
+    friction_wrench,
+    inside,
+    limit_axes,
+)
 from oisi_verif.interface.contact import ContactModel, MountParams
 from oisi_verif.interface.contact_layout import P, Q
 
@@ -21,7 +26,7 @@ MOUNT = MountParams(k_lat=1.0e4, k_ax=1.0e4, k_tilt=50.0, k_yaw=50.0, c_lat=200.
                     c_ax=200.0, c_tilt=1.0, c_yaw=1.0)
 
 
-def _seated(chassis=ChassisParams(), push_z=2.0e-3):
+def _seated(chassis=ChassisParams(), push_z=2.0e-3):  # noqa: B008 (frozen dataclass)
     """A chassis-borne passive with the active seated, its mount pressed push_z into the
     seat (k_ax push_z of axial load); returns the model and the mount's seated pose."""
     m = ContactModel(mount=MOUNT, chassis=chassis)
@@ -108,7 +113,7 @@ def test_a_sliding_chassis_decelerates_at_the_kinetic_friction():
     s[12] = v0                                  # the active rides along
     # the mount follows the active (no spring force)
     x0 = m.q[Q.X]
-    for k in range(2000):
+    for _ in range(2000):
         Rn, xn = m.sensor_pose_of(m.R, m.x_A)
         m.set_mount(Rn, xn, v_m=(float(s[12]), 0.0, 0.0))
         m.advance(1e-3)

@@ -15,7 +15,10 @@ from oisi_verif.interface.units import ContactUnit, hall_field
 
 
 def _query(model, p):
-    dep = np.zeros(8); nrm = np.zeros((8, 3)); cd = np.zeros(8); cn = np.zeros((8, 3))
+    dep = np.zeros(8)
+    nrm = np.zeros((8, 3))
+    cd = np.zeros(8)
+    cn = np.zeros((8, 3))
     bb = np.zeros(BB_SIZE)
     k = ring_query(p[0], p[1], p[2], model.ga, dep, nrm, 0, 8, cd, cn, bb)
     return dep[:k], nrm[:k]
@@ -133,7 +136,10 @@ def test_lightweight_active_from_zero_offset_seats_and_reports_docked():
 
 def _plate_query(model, p):
     from oisi_verif.interface.contact_queries import plate_query
-    dep = np.zeros(8); nrm = np.zeros((8, 3)); cd = np.zeros(8); cn = np.zeros((8, 3))
+    dep = np.zeros(8)
+    nrm = np.zeros((8, 3))
+    cd = np.zeros(8)
+    cn = np.zeros((8, 3))
     k = plate_query(p[0], p[1], p[2], model.gc, dep, nrm, 0, 8, cd, cn, np.zeros(BB_SIZE))
     return dep[:k], nrm[:k]
 
@@ -244,7 +250,8 @@ def _rounded_depth(faces, rho):
     """_bb_contact on faces given as (depth, normal) pairs."""
     from oisi_verif.interface.contact_queries import BB_SIZE, _bb_add, _bb_contact, _bb_reset
     bb = np.zeros(BB_SIZE)
-    cd = np.zeros(8); cn = np.zeros((8, 3))
+    cd = np.zeros(8)
+    cn = np.zeros((8, 3))
     _bb_reset(bb)
     for d, n in faces:
         _bb_add(bb, d, *n)

@@ -5,10 +5,21 @@ import math
 import pytest
 
 from oisi_verif.errors import ConfigError
-from oisi_verif.interface.casadi_model import (PARAMS, DesignBounds, closed_form_function,
-                                               optimise_r_a, sensitivities)
-from oisi_verif.interface.design import (LIGHTWEIGHT, PASSIVE, TABLE_III, VARIANTS,
-                                         GuideRingDesign, closed_form)
+from oisi_verif.interface.casadi_model import (
+    PARAMS,
+    DesignBounds,
+    closed_form_function,
+    optimise_r_a,
+    sensitivities,
+)
+from oisi_verif.interface.design import (
+    LIGHTWEIGHT,
+    PASSIVE,
+    TABLE_III,
+    VARIANTS,
+    GuideRingDesign,
+    closed_form,
+)
 
 
 def test_table_iii_gives_the_papers_alpha_and_r_b():
@@ -65,7 +76,7 @@ def test_phi_r_vanishes_exactly_at_the_closed_form_beta_limit():
                                                     beta=math.radians(27.0))])
 def test_ad_sensitivities_equal_central_finite_differences(design):
     sens = sensitivities(design)
-    for j, pname in enumerate(PARAMS):
+    for pname in PARAMS:
         step = 1e-6 if pname != "beta" else 1e-6
         up = closed_form(**{**_kw(design), pname: getattr(design, pname) + step})
         dn = closed_form(**{**_kw(design), pname: getattr(design, pname) - step})

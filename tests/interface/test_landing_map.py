@@ -7,8 +7,7 @@ import pytest
 
 from oisi_verif.interface.design import TABLE_III, GuideRingDesign
 from oisi_verif.interface.geometry import Face, GuideRing, LightweightPlate
-from oisi_verif.interface.landing_map import (Outcome, inscribed_radius, predict,
-                                              predict_lightweight)
+from oisi_verif.interface.landing_map import Outcome, inscribed_radius, predict, predict_lightweight
 
 DESIGNS = [TABLE_III,
            GuideRingDesign(R_o=0.052, R_i=0.031, H=0.034, h=0.005, beta=math.radians(28.0)),

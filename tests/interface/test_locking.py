@@ -7,8 +7,13 @@ import numpy as np
 import pytest
 
 from oisi_verif.cosim.simulate import simulate
-from oisi_verif.interface.locking import (LockingParams, LockingUnit, cam_lift, overlap,
-                                          phase_sequence)
+from oisi_verif.interface.locking import (
+    LockingParams,
+    LockingUnit,
+    cam_lift,
+    overlap,
+    phase_sequence,
+)
 
 SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "interface_lock.yml"
 D = math.pi / 180

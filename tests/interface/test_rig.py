@@ -11,8 +11,7 @@ from oisi_verif.cosim.scenario import load_scenario
 from oisi_verif.cosim.simulate import prepare, simulate
 from oisi_verif.cosim.variables import Causality
 from oisi_verif.interface.design import TABLE_III, GuideRingDesign
-from oisi_verif.interface.tolerance import (TrialParams, rig_overrides, run_trial,
-                                            success_boundary)
+from oisi_verif.interface.tolerance import TrialParams, rig_overrides, run_trial, success_boundary
 
 RIG = "scenarios/rig_docking_trial.yml"
 OTHER_DESIGNS = [GuideRingDesign(R_o=52e-3, R_i=31e-3, H=34e-3, h=5e-3, beta=math.radians(28)),

@@ -20,7 +20,7 @@ def test_scene_has_the_counterpart_and_the_active_ring_each_in_its_frame(tmp_pat
              observers=[McapObserver(path)], stop_time=0.2)
     frames, entities = set(), {}
     with open(path, "rb") as f:
-        for schema, channel, message in make_reader(f, validate_crcs=True).iter_messages():
+        for _schema, channel, message in make_reader(f, validate_crcs=True).iter_messages():
             data = json.loads(message.data)
             if channel.topic == "/tf":
                 frames.add(data["child_frame_id"])

@@ -9,8 +9,13 @@ import math
 import pytest
 
 from oisi_verif.interface.design import TABLE_III, GuideRingDesign
-from oisi_verif.interface.tolerance import (TrialParams, classify, run_trial, success_boundary,
-                                            yaw_tolerance)
+from oisi_verif.interface.tolerance import (
+    TrialParams,
+    classify,
+    run_trial,
+    success_boundary,
+    yaw_tolerance,
+)
 
 # two designs other than Table III, with eq (2) radii on either side of it
 WIDE = GuideRingDesign(R_o=0.052, R_i=0.031, H=0.034, h=0.005, beta=math.radians(28.0))

@@ -137,8 +137,8 @@ def test_the_library_verify_checks_its_input_before_writing(tmp_path):
 
 
 def test_the_evidence_writer_is_a_plug_in(monkeypatch):
-    from oisi_verif.verification import api
     from oisi_verif.evidence.writer import write_evidence
+    from oisi_verif.verification import api
     monkeypatch.setattr(api, "entry_points", lambda group: [])
     assert api.evidence_writer() is write_evidence  # the built-in one, by name
 

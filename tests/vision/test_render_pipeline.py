@@ -104,6 +104,7 @@ def test_render_matches_a_brute_force_supersampled_render():
     direct render to a few digital numbers: the texture sampling is area sampling and
     the half-pixel bookkeeping of both routes is the same."""
     import cv2
+
     from oisi_verif.vision.camera import Intrinsics
     S = 4
     i = d405_intrinsics()
