@@ -19,13 +19,15 @@ touches no file.
 from __future__ import annotations
 
 import sys as _sys
+from typing import Any as _Any
 
 from ._version import __version__
 
 __all__ = ["__version__", "simulate", "verify"]
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> _Any:
+    value: _Any  # a function of either module
     if name == "simulate":
         from .cosim.simulate import simulate as value
     elif name == "verify":

@@ -6,6 +6,8 @@ expected*, in one line, so that the CLI can print it without a traceback.
 
 from __future__ import annotations
 
+from typing import Any
+
 
 class OisiError(Exception):
     """Base of every error raised on purpose by oisi-verif."""
@@ -40,6 +42,8 @@ class SimulationError(OisiError):
 
     ``time`` is the simulation time [s] at which it happened, ``unit`` the unit.
     """
+
+    result: Any  # the partial SimulationResult, set by cosim.simulate.simulate on failure
 
     def __init__(self, message: str, *, unit: str | None = None, time: float | None = None):
         self.unit = unit

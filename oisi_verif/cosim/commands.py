@@ -14,9 +14,12 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import ConfigError, SimulationError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .unit import Unit
 
 
 def parse_sets(items: Sequence[str] | None, *, field: str = "--set") -> dict[str, Any]:
@@ -116,6 +119,8 @@ def cmd_inspect(args) -> int:
     from .unit import unit_variables_table
     path = Path(args.target)
     rows_by_unit: dict[str, list[dict]] = {}
+    extra: dict[str, dict[str, Any]]
+    u: Unit
     if path.suffix.lower() == ".fmu":
         from .fmu import FmuUnit
         u = FmuUnit(path.stem, str(path))

@@ -60,12 +60,29 @@ import shutil
 import tempfile
 import weakref
 import zipfile
-from ctypes import (byref, c_bool, c_char_p, c_double, c_float, c_int, c_int8,
-                    c_int16, c_int32, c_int64, c_size_t, c_uint, c_uint8, c_uint16, c_uint32,
-                    c_uint64, c_void_p)
+from collections.abc import Iterable, Mapping, Sequence
+from ctypes import (
+    byref,
+    c_bool,
+    c_char_p,
+    c_double,
+    c_float,
+    c_int,
+    c_int8,
+    c_int16,
+    c_int32,
+    c_int64,
+    c_size_t,
+    c_uint,
+    c_uint8,
+    c_uint16,
+    c_uint32,
+    c_uint64,
+    c_void_p,
+)
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
 
 import fmpy
 from fmpy import fmi2 as _fmi2
@@ -419,7 +436,7 @@ def _on_fmi2_log(env, instance_name, status, category, message):
 #: pointer): an FMU that outlives its unit (left allocated after fmi2Fatal) can then
 #: still log safely. This is the one process-wide table of the engine; it holds nothing
 #: that affects results.
-_LOG_SINKS: "weakref.WeakValueDictionary[int, _FmuLog]" = weakref.WeakValueDictionary()
+_LOG_SINKS: weakref.WeakValueDictionary[int, _FmuLog] = weakref.WeakValueDictionary()
 _FMI2_LOGGER = _fmi2.fmi2CallbackLoggerTYPE(_on_fmi2_log)
 # libc allocators passed as plain C pointers: no Python on the FMU's allocations
 _CALLOC = _fmi2.fmi2CallbackAllocateMemoryTYPE(ctypes.cast(fmpy.calloc, c_void_p).value)
@@ -466,7 +483,9 @@ def _native_slot(name: str) -> int:
 
 
 def _address(fn) -> int:
-    return ctypes.cast(fn, c_void_p).value
+    addr = ctypes.cast(fn, c_void_p).value
+    assert addr is not None  # a function of a loaded library
+    return addr
 
 
 # ------------------------------------------------------------------------- buffers
@@ -480,7 +499,7 @@ class _Group:
     copy from/to ``v`` with one slice assignment.
     """
 
-    def __init__(self, unit: "FmuUnit", fmi_type: str, indices: Sequence[int],
+    def __init__(self, unit: FmuUnit, fmi_type: str, indices: Sequence[int],
                  slots: Sequence[_Slot]):
         self.fmi_type = fmi_type
         self.ctype = ctype = unit._ctype(fmi_type)
@@ -492,6 +511,7 @@ class _Group:
         self.nvr = len(vrs)
         self.nvalues = self.stop - self.start
         self.vr = (c_uint * self.nvr)(*vrs)
+        self.buf: Any  # a ctypes array of the FMI type
         if unit._all_real:
             self.buf = (c_double * self.nvalues).from_buffer(unit.v, 8 * self.start)
             self.copy = False
@@ -499,6 +519,7 @@ class _Group:
             self.buf = (ctype * self.nvalues)()
             self.copy = True
         self.setter, self.getter = unit._accessors(fmi_type)
+        self.args: tuple[Any, ...]
         if unit._fmi3:
             self.args = (unit._comp, self.vr, c_size_t(self.nvr), self.buf,
                          c_size_t(self.nvalues))
@@ -533,7 +554,7 @@ class _SavedState:
 
     __slots__ = ("ptr", "values", "owner")
 
-    def __init__(self, owner: "FmuUnit", ptr: int, values):
+    def __init__(self, owner: FmuUnit, ptr: int | None, values):
         self.ptr = ptr
         self.values = values
         self.owner = owner
@@ -558,6 +579,8 @@ class FmuUnit(Unit):
     """
 
     type_name = "oisi.cosim.fmu"
+    v: Any  # a ctypes c_double array in the all-real layout, else a list
+
 
     def __init__(self, name: str, fmu: str | Path | FmuArchive, *,
                  locals: bool | Iterable[str] = True, logging_on: bool = False,
@@ -576,8 +599,9 @@ class FmuUnit(Unit):
         except FmuError:
             self._close_archive()
             raise
-        self.variables = iface.variables  # per instance: shadows the class attribute
-        self.feedthrough = iface.feedthrough
+        # per instance: shadows the class attribute (mypy forbids it for a ClassVar)
+        self.variables = iface.variables  # type: ignore[misc]
+        self.feedthrough = iface.feedthrough  # type: ignore[misc]
         self._slots = iface.slots
         super().__init__(name)
         self.fmi_version = archive.fmi_version
@@ -592,11 +616,11 @@ class FmuUnit(Unit):
         self._initialized = False
         self._terminated = False
         self._broken = 0         # worst error status returned so far (3 error, 4 fatal)
-        self._live: dict[int, int] = {}  # id of a live _SavedState -> its FMU state
+        self._live: dict[int, int | None] = {}  # id of a live _SavedState -> its FMU state
         self._callbacks = None
         self._native_p = None
         self._state_functions = None
-        self._pythonfmu_release = None
+        self._pythonfmu_release: weakref.finalize | None = None
         self._want_native = (os.environ.get("OISI_FMU_NATIVE", "1") != "0") if native is None \
             else bool(native)
 
@@ -651,7 +675,7 @@ class FmuUnit(Unit):
             v = (c_double * max(n, 1))()
             for var in self.variables:
                 v[var.index] = var.start if var.start is not None else 0.0
-            self.v = v  # type: ignore[assignment]
+            self.v = v
         else:
             self.v = [var.start if var.start is not None
                       else {VarType.REAL: 0.0, VarType.INTEGER: 0, VarType.BOOLEAN: False,
@@ -698,6 +722,7 @@ class FmuUnit(Unit):
         no_prior = (c_bool if fmi3 else c_int)(not self._can_state)
         step_fn = self._raw("fmi3DoStep" if fmi3 else "fmi2DoStep")
         step_name = "fmi3DoStep" if fmi3 else "fmi2DoStep"
+        step_args: tuple[Any, ...]
         if fmi3:
             event, terminate, early, last = c_bool(), c_bool(), c_bool(), c_double()
             step_args = (comp, ct, ch, no_prior, byref(event), byref(terminate), byref(early),
@@ -900,7 +925,7 @@ class FmuUnit(Unit):
                                field=f"parameters.{name}")
             self.v[i] = value
             pending.setdefault(slot.vr, i - slot.element)
-        for vr, first in pending.items():
+        for first in pending.values():
             try:
                 self._set_variable(first, None)
             except SimulationError as exc:

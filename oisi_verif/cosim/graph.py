@@ -14,12 +14,13 @@ Tarjan's strongly-connected-components algorithm (iterative) is used for both.
 
 from __future__ import annotations
 
-from typing import Hashable, Iterable, Sequence
+from collections.abc import Hashable, Iterable, Mapping, Sequence
+from typing import TypeVar
 
-Node = Hashable
+Node = TypeVar("Node", bound=Hashable)
 
 
-def strongly_connected_components(nodes: Sequence[Node], edges: dict[Node, list[Node]]
+def strongly_connected_components(nodes: Sequence[Node], edges: Mapping[Node, list[Node]]
                                   ) -> list[list[Node]]:
     """Tarjan's SCCs, iteratively; components come in *reverse* topological order."""
     index: dict[Node, int] = {}
@@ -68,7 +69,7 @@ def strongly_connected_components(nodes: Sequence[Node], edges: dict[Node, list[
     return out
 
 
-def find_cycle(component: Sequence[Node], edges: dict[Node, list[Node]]) -> list[Node]:
+def find_cycle(component: Sequence[Node], edges: Mapping[Node, list[Node]]) -> list[Node]:
     """One simple cycle inside a strongly connected component (for error messages)."""
     members = set(component)
     start = component[0]
@@ -84,7 +85,7 @@ def find_cycle(component: Sequence[Node], edges: dict[Node, list[Node]]) -> list
         node = nxt
 
 
-def topological_order(nodes: Sequence[Node], edges: dict[Node, list[Node]]) -> list[Node]:
+def topological_order(nodes: Sequence[Node], edges: Mapping[Node, list[Node]]) -> list[Node]:
     """Kahn's algorithm; ties broken by the order of ``nodes``; cycles broken by that order too."""
     rank = {n: i for i, n in enumerate(nodes)}
     indeg = {n: 0 for n in nodes}

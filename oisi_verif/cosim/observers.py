@@ -13,20 +13,22 @@ from __future__ import annotations
 import csv
 import math
 from array import array
-from typing import TYPE_CHECKING, Sequence
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import SimulationError
 
 if TYPE_CHECKING:  # pragma: no cover
+    from .compiled import RecordSink
     from .master import Master
 
 
 class Observer:
     """Base class; every hook is optional."""
 
-    def start(self, master: "Master") -> None:
+    def start(self, master: Master) -> None:
         pass
 
     def observe(self, tick: int, t: float) -> None:
@@ -44,7 +46,7 @@ class Observer:
         """The sink given by :meth:`compiled_sink` will not be used after all (the run
         goes on in the Python execution): observe as usual."""
 
-    def finish(self, master: "Master", error: BaseException | None = None) -> None:
+    def finish(self, master: Master, error: BaseException | None = None) -> None:
         pass
 
 
@@ -56,6 +58,8 @@ class Recorder(Observer):
     a NaN or an infinity in a recorded variable into a ``SimulationError`` (the run
     diverged), naming the variable.
     """
+
+    _sink: RecordSink | None  # set by compiled_sink only (no class attribute)
 
     def __init__(self, variables: Sequence[str], decimation: int = 1, check_finite: bool = True):
         if decimation < 1:
@@ -78,7 +82,7 @@ class Recorder(Observer):
     def release_sink(self) -> None:
         self._sink = None
 
-    def finish(self, master: "Master", error: BaseException | None = None) -> None:
+    def finish(self, master: Master, error: BaseException | None = None) -> None:
         sink = getattr(self, "_sink", None)
         if sink is not None:
             t, rows = sink.rows()
@@ -86,7 +90,7 @@ class Recorder(Observer):
             self._data.extend(rows.ravel().tolist())
             self._sink = None
 
-    def start(self, master: "Master") -> None:
+    def start(self, master: Master) -> None:
         from ..errors import ConfigError
         from .variables import VarType
         sources = []

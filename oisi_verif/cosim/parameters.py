@@ -27,8 +27,9 @@ verification layer turns ``space`` into samples and strategies
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import ConfigError
 from ..quantities import factor, to_si
@@ -179,11 +180,11 @@ class ScenarioSpace:
             a_si = a * to_si(self.dimension(b.angle).unit)[0]
             out[b.to_x] = self._convert(r_si * math.cos(a_si), "m", b.to_x, b.field)
             out[b.to_y] = self._convert(r_si * math.sin(a_si), "m", b.to_y, b.field)
-        for b in self.tilt:
-            ang = values[b.angle] * to_si(self.dimension(b.angle).unit)[0]
-            az = (values[b.azimuth] * to_si(self.dimension(b.azimuth).unit)[0]
-                  if b.azimuth else 0.0)
-            for target, q in zip(b.to_quat, b.quaternion(ang, az)):
+        for tb in self.tilt:
+            ang = values[tb.angle] * to_si(self.dimension(tb.angle).unit)[0]
+            az = (values[tb.azimuth] * to_si(self.dimension(tb.azimuth).unit)[0]
+                  if tb.azimuth else 0.0)
+            for target, q in zip(tb.to_quat, tb.quaternion(ang, az)):
                 out[target] = float(q)
         if seed is not None:
             for target in self.seed_to:
@@ -238,7 +239,7 @@ def _dimension(name: str, spec: Any, source: str, fld: str, base: Dimension | No
         lo, hi = num(raw[0], "range"), num(raw[1], "range")
         if not lo <= hi:
             raise ConfigError(f"low {lo} is above high {hi}", source=source, field=f"{fld}.range")
-        args = (lo, hi)
+        args: tuple[Any, ...] = (lo, hi)
     elif kind == "choice":
         if not isinstance(raw, list) or not raw:
             raise ConfigError("expected a non-empty list", source=source, field=f"{fld}.choice")
@@ -283,7 +284,8 @@ def _tilt_binding(b, sp, source, fld) -> TiltBinding:
                                                             for x in to):
         raise ConfigError("expected 4 targets unit.w, unit.x, unit.y, unit.z", source=source,
                           field=f"{fld}.to_quat")
-    return TiltBinding(t["angle"], t.get("azimuth"), tuple(float(x) for x in base), tuple(to),
+    w, x, y, z = (float(c) for c in base)
+    return TiltBinding(t["angle"], t.get("azimuth"), (w, x, y, z), (to[0], to[1], to[2], to[3]),
                        fld)
 
 
@@ -344,8 +346,8 @@ def _resolve_targets(sp: ScenarioSpace, raw: Mapping[str, Any], source: str) -> 
         targets += [(t, f"{d.field}.to") for t in d.to]
     for b in sp.polar:
         targets += [(b.to_x, f"{b.field}.to_x"), (b.to_y, f"{b.field}.to_y")]
-    for b in sp.tilt:
-        targets += [(t, f"{b.field}.to_quat") for t in b.to_quat]
+    for tb in sp.tilt:
+        targets += [(t, f"{tb.field}.to_quat") for t in tb.to_quat]
     targets += [(t, "seed_to") for t in sp.seed_to]
     for target, fld in targets:
         un, pn = target.split(".", 1)

@@ -39,10 +39,11 @@ Every error names the file and the field.
 from __future__ import annotations
 
 import copy
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
@@ -53,6 +54,9 @@ from .observers import Observer, Recorder
 from .registry import get_unit_class
 from .system import System
 from .variables import Causality
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .unit import Unit
 
 SYSTEM_KEYS = {"step", "stop_time", "start_time", "algorithm", "rollback", "max_halvings",
                "units", "connections", "record", "record_every", "events", "stop_when",
@@ -296,6 +300,7 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
     system = System(source=src)
     for uname, spec in sysm["units"].items():
         fld = f"system.units.{uname}"
+        unit: Unit
         if "fmu" in spec:
             from .fmu import FmuUnit  # fmpy is only needed when FMUs are used
             path = Path(spec["fmu"])
@@ -344,7 +349,7 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
                  algorithm: str | None = None, record: list[str] | None = None,
                  record_every: int | None = None,
                  observers: list[Observer] | None = None,
-                 extra_record: list[str] = (),
+                 extra_record: Sequence[str] = (),
                  execution: str | None = None) -> tuple[Master, Recorder]:
     """The master for a scenario's system, with its recorder as the first observer.
 

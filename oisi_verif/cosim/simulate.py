@@ -9,9 +9,10 @@ exception as ``exc.result`` (nothing computed is lost).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -58,7 +59,7 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
             algorithm: str | None = None, record: list[str] | None = None,
             record_every: int | None = None, observers: list[Observer] | None = None,
             backend: str = "native", strict: bool = True,
-            extra_record: list[str] = (),
+            extra_record: Sequence[str] = (),
             execution: str | None = None) -> tuple[Scenario, Master, Recorder]:
     """Load, override, build and validate; return the scenario, master and recorder.
 
@@ -105,7 +106,7 @@ def simulate(scenario: str | Path | Mapping | Scenario, *,
              algorithm: str | None = None, record: list[str] | None = None,
              record_every: int | None = None, observers: list[Observer] | None = None,
              backend: str = "native", strict: bool = True,
-             extra_record: list[str] = (), execution: str | None = None) -> SimulationResult:
+             extra_record: Sequence[str] = (), execution: str | None = None) -> SimulationResult:
     """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals.
 
     ``record`` replaces the scenario's record list, ``extra_record`` adds to it;
@@ -123,7 +124,9 @@ def simulate(scenario: str | Path | Mapping | Scenario, *,
     try:
         info = master.run()
     except SimulationError as exc:
-        info = getattr(exc, "run_info", None)
-        exc.result = SimulationResult(scn.name, rec.time, rec.signals, info, params, units)
+        # the partial result of a failed run: the master's RunInfo, None if it has none
+        exc.result = SimulationResult(scn.name, rec.time, rec.signals,
+                                      getattr(exc, "run_info", None),  # type: ignore[arg-type]
+                                      params, units)
         raise
     return SimulationResult(scn.name, rec.time, rec.signals, info, params, units)

@@ -33,6 +33,7 @@ def cache_dir() -> Path:
 
 def fmu_path_for(cls: type[Unit]) -> Path:
     """The cached FMU of the unit class ``cls``, built on first use."""
+    assert cls.type_name is not None  # a registered unit class has its type name
     folder = cache_dir() / interface_digest(cls)
     path = folder / f"{model_identifier(cls.type_name)}.fmu"
     if not path.exists():

@@ -34,9 +34,10 @@ import hashlib
 import json
 import logging
 import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -168,7 +169,10 @@ class Campaign:
         self.executed = 0
 
     # ------------------------------------------------------------- plumbing
-    def scenario_path(self, name: str, req: Requirement, fld: str) -> str:
+    def scenario_path(self, name: str | None, req: Requirement, fld: str) -> str:
+        if name is None:  # load_requirement requires the scenarios a quantifier runs
+            raise ConfigError("required field is missing (a scenario file name)",
+                              source=req.path, field=fld)
         p = Path(name)
         if not p.is_absolute():
             p = self.scenarios_dir / p
@@ -239,11 +243,12 @@ class Campaign:
             q = quantifier_of(req)
             if not q.needs_scenario:
                 continue
-            paths = [("verification.scenario", req.scenario)]
+            paths: list[tuple[str, str | None]] = [("verification.scenario", req.scenario)]
             if q.baseline:
                 paths.append(("verification.baseline_scenario", req.baseline_scenario))
             for fld, name in paths:
                 path = self.scenario_path(name, req, fld)
+                assert name is not None  # scenario_path raised otherwise
                 scn, space, metrics = prepared(path)
                 q.check_scenario(req, name, space, metrics)
 

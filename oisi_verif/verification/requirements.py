@@ -31,9 +31,10 @@ Every error names the file and the field and says what was expected.
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..cosim.scenario import load_yaml
 from ..errors import ConfigError
@@ -202,10 +203,10 @@ def load_requirement(path: Path, settings: Mapping) -> Requirement:
         if not isinstance(ext, dict):
             raise ConfigError("expected a mapping {success, radius[, angle, rays]}", source=src,
                               field="criterion.extent")
-        for k in ("success", "radius"):
-            if not isinstance(ext.get(k), str):
-                raise ConfigError(f"expected '{k}' (a name)", source=src,
-                                  field=f"criterion.extent.{k}")
+        for name in ("success", "radius"):
+            if not isinstance(ext.get(name), str):
+                raise ConfigError(f"expected '{name}' (a name)", source=src,
+                                  field=f"criterion.extent.{name}")
     pair_success = cri.get("pair_success")
     if pair_success is not None:
         if quant != "paired_ratio":
@@ -274,8 +275,9 @@ def load_requirements(folder: str | Path) -> list[Requirement]:
         if path.name.startswith("."):
             continue
         req = load_requirement(path, settings)
-        key = normalize_uid(req.uid, settings["digits"])
-        key = (key[0], key[2])
+        uid = normalize_uid(req.uid, settings["digits"])
+        assert uid is not None  # load_requirement checked the UID
+        key = (uid[0], uid[2])
         if key in seen:
             raise ConfigError(f"duplicated UID: {req.uid} is also {seen[key]}", source=str(path))
         seen[key] = path.name

@@ -9,7 +9,8 @@ search (floats shrink towards zero: the simplest scenario is the smallest offset
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -73,7 +74,9 @@ def strategy(space: ScenarioSpace, names: list[str] | None = None, restrict: Map
         elif d.kind == "choice":
             parts[d.name] = st.sampled_from(list(d.args))
         else:
-            lo, hi = lim if lim else d.bounds()
+            span = lim if lim else d.bounds()
+            assert span is not None  # range and normal dimensions have bounds
+            lo, hi = span
             if d.integer:
                 parts[d.name] = st.integers(int(math.ceil(lo)), int(math.floor(hi)))
             else:
