@@ -1,15 +1,15 @@
 <?xml version='1.0' encoding='utf-8'?>
-<testsuites name="oisi-verif" tests="21" failures="4" errors="0" time="406.049">
-  <testsuite name="oisi-verif requirements" tests="21" failures="4" errors="0" skipped="0" time="406.049" timestamp="2026-12-18T10:49:53+00:00">
+<testsuites name="oisi-verif" tests="21" failures="4" errors="0" time="670.207">
+  <testsuite name="oisi-verif requirements" tests="21" failures="4" errors="0" skipped="0" time="670.207" timestamp="2026-12-18T11:40:13+00:00">
     <properties>
       <property name="profile" value="ci" />
       <property name="seed" value="0" />
       <property name="version" value="0.1.0" />
       <property name="executor" value="process" />
       <property name="workers" value="2" />
-      <property name="runs_executed" value="282" />
+      <property name="runs_executed" value="284" />
     </properties>
-    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.095">
+    <testcase classname="requirements.analysis" name="OISI-001: Passive-interface misalignment tolerance (analysis)" time="0.670">
       <properties>
         <property name="uid" value="OISI-001" />
         <property name="verdict" value="PASS" />
@@ -29,7 +29,7 @@
 value: r_a_mm &gt;= 27 mm: value 27.9037624841619 mm, margin 0.9037624841618985 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="82.757">
+    <testcase classname="requirements.test" name="OISI-002: Passive-interface misalignment tolerance (simulated docking)" time="340.503">
       <properties>
         <property name="uid" value="OISI-002" />
         <property name="verdict" value="PASS" />
@@ -49,7 +49,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 extent: inscribed_radius_mm &gt;= 27 mm: value 27.7734375 mm, margin 0.7734375 mm over 77 runs
 replay: oisi-verif simulate scenarios/interface_tolerance_passive.yml --json --set offset_mm=27.7734375 --set offset_dir_deg=45.0 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-003: Lightweight-interface misalignment tolerance (analysis)" time="0.000">
+    <testcase classname="requirements.analysis" name="OISI-003: Lightweight-interface misalignment tolerance (analysis)" time="0.001">
       <properties>
         <property name="uid" value="OISI-003" />
         <property name="verdict" value="PASS" />
@@ -69,7 +69,7 @@ replay: oisi-verif simulate scenarios/interface_tolerance_passive.yml --json --s
 value: r_b_mm &gt;= 17 mm: value 17.5 mm, margin 0.5 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="4.005">
+    <testcase classname="requirements.test" name="OISI-004: Lightweight-interface misalignment tolerance (simulated docking)" time="13.016">
       <properties>
         <property name="uid" value="OISI-004" />
         <property name="verdict" value="PASS" />
@@ -89,7 +89,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 extent: inscribed_radius_mm &gt;= 17 mm: value 17.40234375 mm, margin 0.40234375 mm over 77 runs
 replay: oisi-verif simulate scenarios/interface_tolerance_lightweight.yml --json --set offset_mm=17.40234375 --set offset_dir_deg=180.0 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="5.980">
+    <testcase classname="requirements.test" name="OISI-005: Rotational tolerance (simulated docking)" time="12.728">
       <properties>
         <property name="uid" value="OISI-005" />
         <property name="verdict" value="FAIL" />
@@ -111,7 +111,7 @@ replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --se
 extent: yaw_tolerance_deg &gt;= 12 deg: value 5.0 deg, margin -7.0 deg over 27 runs
 replay: oisi-verif simulate scenarios/interface_rotation_passive.yml --json --set yaw_deg=5.0 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="54.012">
+    <testcase classname="requirements.test" name="OISI-006: Lower peak Z contact force with compliant docking" time="112.710">
       <properties>
         <property name="uid" value="OISI-006" />
         <property name="verdict" value="FAIL" />
@@ -135,7 +135,7 @@ paired_ratio: peak_fz_N &gt;= 20 %; both runs of a pair seated: value  %, margin
 replay: oisi-verif simulate scenarios/dock_impedance.yml --json --set x_error_mm=0.0 --set y_error_mm=0.0 --set yaw_error_deg=-5.0 --set seed=1767845015
 2 failed pair(s) (seated &lt; 0.5 in dock_impedance.yml at {'x_error_mm': 0.0, 'y_error_mm': 0.0, 'yaw_error_deg': -5.0}); over the 5 pair(s) where both runs succeeded the min is -48.6203 % (margin -68.6203)</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="0.978">
+    <testcase classname="requirements.test" name="OISI-007: Vision pose error over the operating envelope" time="1.477">
       <properties>
         <property name="uid" value="OISI-007" />
         <property name="verdict" value="PASS" />
@@ -155,7 +155,7 @@ replay: oisi-verif simulate scenarios/dock_impedance.yml --json --set x_error_mm
 forall: pos_error_mm &lt; 2 mm: value 0.20790078371740925 mm, margin 1.7920992162825908 mm over 15 runs
 replay: oisi-verif simulate scenarios/vision_envelope.yml --json --set lateral_dir_deg=283.58571020160406 --set tilt_deg=25.280093899299562 --set distance_m=0.5 --set tilt_axis_deg=268.4398821583146 --set lateral_mm=21.91234183869781 --set seed=1744475759</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-008: Lock sequence completes" time="0.282">
+    <testcase classname="requirements.test" name="OISI-008: Lock sequence completes" time="0.370">
       <properties>
         <property name="uid" value="OISI-008" />
         <property name="verdict" value="PASS" />
@@ -175,7 +175,7 @@ replay: oisi-verif simulate scenarios/vision_envelope.yml --json --set lateral_d
 value: lock_sequence_ok &gt;= 1 1: value 1.0 1, margin 0.0 1 over 1 runs
 replay: oisi-verif simulate scenarios/interface_lock.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-009: Unlock by the passive side after an active-side failure" time="0.000">
+    <testcase classname="requirements.test" name="OISI-009: Unlock by the passive side after an active-side failure" time="0.001">
       <properties>
         <property name="uid" value="OISI-009" />
         <property name="verdict" value="PASS" />
@@ -195,7 +195,7 @@ replay: oisi-verif simulate scenarios/interface_lock.yml --json --set seed=0</sy
 value: recovered &gt;= 1 1: value 1.0 1, margin 0.0 1 over 1 runs
 replay: oisi-verif simulate scenarios/interface_lock.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.inspection" name="OISI-010: Active interface diameter within Table II" time="0.000">
+    <testcase classname="requirements.inspection" name="OISI-010: Active interface diameter within Table II" time="0.001">
       <properties>
         <property name="uid" value="OISI-010" />
         <property name="verdict" value="PASS" />
@@ -215,7 +215,7 @@ replay: oisi-verif simulate scenarios/interface_lock.yml --json --set seed=0</sy
 value: diameter_mm &lt;= 95 mm: value 95.0 mm, margin 0.0 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.inspection" name="OISI-011: Active interface mass within Table II" time="0.000">
+    <testcase classname="requirements.inspection" name="OISI-011: Active interface mass within Table II" time="0.001">
       <properties>
         <property name="uid" value="OISI-011" />
         <property name="verdict" value="PASS" />
@@ -235,7 +235,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: m_active_kg &lt;= 1 kg: value 1.0 kg, margin 0.0 kg over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.inspection" name="OISI-012: Passive interface mass within Table II" time="0.000">
+    <testcase classname="requirements.inspection" name="OISI-012: Passive interface mass within Table II" time="0.001">
       <properties>
         <property name="uid" value="OISI-012" />
         <property name="verdict" value="PASS" />
@@ -255,7 +255,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: m_passive_kg &lt;= 0.35 kg: value 0.35 kg, margin 0.0 kg over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.inspection" name="OISI-013: Lightweight interface mass within Table II" time="0.000">
+    <testcase classname="requirements.inspection" name="OISI-013: Lightweight interface mass within Table II" time="0.001">
       <properties>
         <property name="uid" value="OISI-013" />
         <property name="verdict" value="PASS" />
@@ -275,7 +275,7 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: m_lightweight_kg &lt;= 0.08 kg: value 0.08 kg, margin 0.0 kg over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.inspection" name="OISI-014: Active interface height within Table II" time="0.000">
+    <testcase classname="requirements.inspection" name="OISI-014: Active interface height within Table II" time="0.001">
       <properties>
         <property name="uid" value="OISI-014" />
         <property name="verdict" value="PASS" />
@@ -295,49 +295,49 @@ replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</
 value: height_mm &lt;= 86 mm: value 86.0 mm, margin 0.0 mm over 1 runs
 replay: oisi-verif simulate scenarios/interface_design.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="161.335">
+    <testcase classname="requirements.analysis" name="OISI-015: Numerical convergence of the verified metrics" time="49.615">
       <properties>
         <property name="uid" value="OISI-015" />
         <property name="verdict" value="FAIL" />
-        <property name="margin" value="-10.534682593649142" />
-        <property name="value" value="11.534682593649142" />
+        <property name="margin" value="-99.0" />
+        <property name="value" value="100.0" />
         <property name="threshold" value="1.0" />
         <property name="comparator" value="&lt;" />
         <property name="unit" value="%" />
         <property name="method" value="analysis" />
         <property name="quantifier" value="convergence" />
-        <property name="runs" value="70" />
+        <property name="runs" value="74" />
         <property name="errors" value="0" />
         <property name="criterion" value="convergence: relative_change &lt; 1 %" />
         <property name="evidence" value="" />
       </properties>
-      <failure type="FAIL" message="margin -10.534682593649142 % &lt; 0">convergence: relative_change &lt; 1 %: value 11.534682593649142 %, margin -10.534682593649142 % over 70 runs
-replay: oisi-verif verify --req OISI-006 --req OISI-015
+      <failure type="FAIL" message="margin -99.0 % &lt; 0">convergence: relative_change &lt; 1 %: value 100.0 %, margin -99.0 % over 74 runs
+replay: oisi-verif verify --req OISI-005 --req OISI-015
 OISI-002@step: boundary along the worst ray 27.9575 mm, 27.9575 mm refined
 OISI-002@geometry: boundary along the worst ray 27.9575 mm, 27.9575 mm refined
 OISI-004@step: boundary along the worst ray 17.4559 mm, 17.5795 mm refined
 OISI-004@geometry: boundary along the worst ray 17.4559 mm, 17.4559 mm refined
-OISI-005: extent censored at the search range; convergence checked on nothing
-OISI-005: extent censored at the search range; convergence checked on nothing
+OISI-005@step: the failure inside the boundary at yaw_deg=5 fails refined too
+OISI-005@geometry: the failure inside the boundary at yaw_deg=5 fails at the base discretisation and docks refined: not converged
 OISI-006@step: peak_fz_N of dock_compliant.yml: 15.9069, 15.4666 refined
 OISI-006@step: peak_fz_N of dock_impedance.yml: 10.703, 10.1016 refined
 OISI-006@step: reduction -48.62 %, -53.11 % refined
 OISI-006@geometry: peak_fz_N of dock_compliant.yml: 15.9069, 15.9605 refined</failure>
       <system-out>Halving the co-simulation base step (with the contact substep), and separately halving every crest sample spacing of the contact geometry, shall each change each metric verified by simulation by less than 1 %, at the requirement's worst case.
-convergence: relative_change &lt; 1 %: value 11.534682593649142 %, margin -10.534682593649142 % over 70 runs
-replay: oisi-verif verify --req OISI-006 --req OISI-015
+convergence: relative_change &lt; 1 %: value 100.0 %, margin -99.0 % over 74 runs
+replay: oisi-verif verify --req OISI-005 --req OISI-015
 OISI-002@step: boundary along the worst ray 27.9575 mm, 27.9575 mm refined
 OISI-002@geometry: boundary along the worst ray 27.9575 mm, 27.9575 mm refined
 OISI-004@step: boundary along the worst ray 17.4559 mm, 17.5795 mm refined
 OISI-004@geometry: boundary along the worst ray 17.4559 mm, 17.4559 mm refined
-OISI-005: extent censored at the search range; convergence checked on nothing
-OISI-005: extent censored at the search range; convergence checked on nothing
+OISI-005@step: the failure inside the boundary at yaw_deg=5 fails refined too
+OISI-005@geometry: the failure inside the boundary at yaw_deg=5 fails at the base discretisation and docks refined: not converged
 OISI-006@step: peak_fz_N of dock_compliant.yml: 15.9069, 15.4666 refined
 OISI-006@step: peak_fz_N of dock_impedance.yml: 10.703, 10.1016 refined
 OISI-006@step: reduction -48.62 %, -53.11 % refined
 OISI-006@geometry: peak_fz_N of dock_compliant.yml: 15.9069, 15.9605 refined</system-out>
     </testcase>
-    <testcase classname="requirements.analysis" name="OISI-016: Compliant loop gain margin" time="0.761">
+    <testcase classname="requirements.analysis" name="OISI-016: Compliant loop gain margin" time="1.397">
       <properties>
         <property name="uid" value="OISI-016" />
         <property name="verdict" value="FAIL" />
@@ -379,7 +379,7 @@ replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed
 value: phase_margin_deg &gt;= 45 deg: value 54.589937906961396 deg, margin 9.589937906961396 deg over 1 runs
 replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="40.212">
+    <testcase classname="requirements.test" name="OISI-020: Crawling robot reaches its goal" time="86.055">
       <properties>
         <property name="uid" value="OISI-020" />
         <property name="verdict" value="PASS" />
@@ -399,7 +399,7 @@ replay: oisi-verif simulate scenarios/control_loop_margins.yml --json --set seed
 forall: reached &gt;= 1 1: value 1.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="8.115">
+    <testcase classname="requirements.test" name="OISI-021: Crawling clearance to the warehouse" time="22.896">
       <properties>
         <property name="uid" value="OISI-021" />
         <property name="verdict" value="PASS" />
@@ -419,7 +419,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_
 forall: min_clearance_m &gt;= 0 m: value 0.037262557001845664 m, margin 0.037262557001845664 m over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 --set warehouse_yaw_deg=0.2804881925948179 --set warehouse_y_m=3.70534836800509 --set warehouse_x_m=5.82544320493682 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="15.358">
+    <testcase classname="requirements.test" name="OISI-022: Three branches attached while crawling" time="16.394">
       <properties>
         <property name="uid" value="OISI-022" />
         <property name="verdict" value="PASS" />
@@ -439,7 +439,7 @@ replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set goal_i=20 
 forall: min_attached &gt;= 3 1: value 3.0 1, margin 0.0 1 over 15 runs
 replay: oisi-verif simulate scenarios/crawl_campaign.yml --json --set warehouse_x_m=5.75 --set warehouse_y_m=3.6 --set warehouse_yaw_deg=0.0 --set goal_i=20 --set goal_j=8 --set seed=0</system-out>
     </testcase>
-    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="32.155">
+    <testcase classname="requirements.test" name="OISI-023: Branch joints within their limits while crawling" time="12.370">
       <properties>
         <property name="uid" value="OISI-023" />
         <property name="verdict" value="PASS" />
