@@ -39,13 +39,17 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=10)
     args = ap.parse_args(argv)
-    models = {"rig": TrialParams(model="rig"),
-              "mount": TrialParams(model="mount", stop_at_rest=False)}
+    models = {
+        "rig": TrialParams(model="rig"),
+        "mount": TrialParams(model="mount", stop_at_rest=False),
+    }
     for name, p in models.items():
         # called at once, inside the iteration
         w, _, res = _one(lambda: run_trial(TABLE_III, 0.020, 0.0, 0.0, p))  # noqa: B023
-        print(f"{name}: first call (kernel load/compile + trial): {w * 1e3:.0f} ms; "
-              f"outcome {res.outcome}, t_end {res.t_end:.3f} s")
+        print(
+            f"{name}: first call (kernel load/compile + trial): {w * 1e3:.0f} ms; "
+            f"outcome {res.outcome}, t_end {res.t_end:.3f} s"
+        )
     times: dict[str, tuple[list, list]] = {n: ([], []) for n in models}
     for _ in range(args.repeat):
         for name, p in models.items():
@@ -53,9 +57,11 @@ def main(argv=None) -> int:
             times[name][0].append(w)
             times[name][1].append(c)
     for name, (wall, cpu) in times.items():
-        print(f"{name}: wall median {statistics.median(wall) * 1e3:.1f} ms "
-              f"(min {min(wall) * 1e3:.1f}), cpu median {statistics.median(cpu) * 1e3:.1f} ms "
-              f"(min {min(cpu) * 1e3:.1f}) over {args.repeat}")
+        print(
+            f"{name}: wall median {statistics.median(wall) * 1e3:.1f} ms "
+            f"(min {min(wall) * 1e3:.1f}), cpu median {statistics.median(cpu) * 1e3:.1f} ms "
+            f"(min {min(cpu) * 1e3:.1f}) over {args.repeat}"
+        )
     r = statistics.median(times["rig"][1]) / statistics.median(times["mount"][1])
     print(f"rig / mount CPU: {r:.2f}")
     return 0

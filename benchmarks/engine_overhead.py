@@ -75,18 +75,25 @@ class Stopwatch(Observer):
 def chain_scenario(unit_spec: dict, n: int, ticks: int, *, rollback) -> dict:
     units = {f"u{i}": dict(unit_spec) for i in range(n)}
     units["u0"] = {**unit_spec, "parameters": {"u": 1.0}}
-    return {"name": f"chain-{n}",
-            "system": {"step": STEP, "stop_time": (ticks + 1) * STEP, "units": units,
-                       "connections": [{"from": f"u{i}.y", "to": f"u{i + 1}.u"}
-                                       for i in range(n - 1)],
-                       "record": [f"u{n - 1}.y"], "rollback": rollback}}
+    return {
+        "name": f"chain-{n}",
+        "system": {
+            "step": STEP,
+            "stop_time": (ticks + 1) * STEP,
+            "units": units,
+            "connections": [{"from": f"u{i}.y", "to": f"u{i + 1}.u"} for i in range(n - 1)],
+            "record": [f"u{n - 1}.y"],
+            "rollback": rollback,
+        },
+    }
 
 
 def run_oisi(unit_spec: dict, n: int, ticks: int, *, rollback=False, profile=None):
     """(us per unit-step, final value of the last output)."""
     watch = Stopwatch()
-    _, master, rec = prepare(chain_scenario(unit_spec, n, ticks, rollback=rollback),
-                             observers=[watch])
+    _, master, rec = prepare(
+        chain_scenario(unit_spec, n, ticks, rollback=rollback), observers=[watch]
+    )
     master.initialize()
     if profile is not None:
         profile.enable()
@@ -141,22 +148,30 @@ def machine_info() -> list[str]:
         except metadata.PackageNotFoundError:
             versions.append(f"{pkg} -")
     load = os.getloadavg() if hasattr(os, "getloadavg") else ("?",) * 3
-    return [f"machine: {platform.platform()}; {cpu}; {os.cpu_count()} logical CPUs; "
-            f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}",
-            f"python {platform.python_version()} ({platform.python_implementation()}); "
-            + ", ".join(versions)]
+    return [
+        f"machine: {platform.platform()}; {cpu}; {os.cpu_count()} logical CPUs; "
+        f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}",
+        f"python {platform.python_version()} ({platform.python_implementation()}); "
+        + ", ".join(versions),
+    ]
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="a tenth of the steps")
     ap.add_argument("--repeat", type=int, default=3, help="runs per case, fastest kept")
-    ap.add_argument("--build-dir", default=str(Path(tempfile.gettempdir()) / "oisi-bench-fmus"),
-                    help="where the benchmark FMUs are built (reused when up to date)")
+    ap.add_argument(
+        "--build-dir",
+        default=str(Path(tempfile.gettempdir()) / "oisi-bench-fmus"),
+        help="where the benchmark FMUs are built (reused when up to date)",
+    )
     ap.add_argument("--no-libcosim", action="store_true")
-    ap.add_argument("--profile", metavar="KIND:N",
-                    help="cProfile the stepping of one case (native, native-ft, compiled-fmu, "
-                         "python-fmu) and print the top functions")
+    ap.add_argument(
+        "--profile",
+        metavar="KIND:N",
+        help="cProfile the stepping of one case (native, native-ft, compiled-fmu, "
+        "python-fmu) and print the top functions",
+    )
     args = ap.parse_args(argv)
 
     compiled = build.build_c_fmu("integrator2", args.build_dir)
@@ -168,9 +183,14 @@ def main(argv=None) -> int:
         "python-fmu": {"fmu": str(python_fmu)},
     }
     # total unit-steps per case: enough for a stable figure, small enough for 2 cores
-    budget = {"native": 400_000, "native-ft": 400_000, "compiled-fmu": 200_000,
-              "python-fmu": 20_000, "libcosim compiled-fmu": 100_000,
-              "libcosim python-fmu": 10_000}
+    budget = {
+        "native": 400_000,
+        "native-ft": 400_000,
+        "compiled-fmu": 200_000,
+        "python-fmu": 20_000,
+        "libcosim compiled-fmu": 100_000,
+        "libcosim python-fmu": 10_000,
+    }
     scale = 0.1 if args.quick else 1.0
 
     def ticks_for(kind, n):
@@ -208,11 +228,13 @@ def main(argv=None) -> int:
         state_rows[kind] = us
 
     print("\n".join(machine_info()))
-    print(f"step {STEP} s; fastest of {args.repeat} runs; {'quick' if args.quick else 'full'}"
-          " budget")
+    print(
+        f"step {STEP} s; fastest of {args.repeat} runs; {'quick' if args.quick else 'full'} budget"
+    )
     print()
-    head = f"{'us per unit-step':<28}" + "".join(f"{f'{n} unit' + ('s' if n > 1 else ''):>12}"
-                                                  for n in SIZES)
+    head = f"{'us per unit-step':<28}" + "".join(
+        f"{f'{n} unit' + ('s' if n > 1 else ''):>12}" for n in SIZES
+    )
     print(head)
     print("-" * len(head))
     for name, by_n in rows.items():
@@ -221,20 +243,35 @@ def main(argv=None) -> int:
     if not args.no_libcosim:
         for kind in ("compiled-fmu", "python-fmu"):
             ratio = [rows[f"libcosim {kind}"][n] / rows[f"oisi {kind}"][n] for n in SIZES]
-            print(f"libcosim / oisi, {kind}: " + ", ".join(f"{n}: {r:.1f}x"
-                                                           for n, r in zip(SIZES, ratio)))
+            print(
+                f"libcosim / oisi, {kind}: "
+                + ", ".join(f"{n}: {r:.1f}x" for n, r in zip(SIZES, ratio))
+            )
     for kind, us in state_rows.items():
-        print(f"oisi {kind}, 10 units, rollback auto (state saved every step): {us:.3f} us "
-              f"per unit-step (vs {rows[f'oisi {kind}'][10]:.3f} without)")
-    same = all(run_oisi(specs["native"], n, 1000)[1] == run_oisi(specs["compiled-fmu"], n, 1000)[1]
-               for n in SIZES)
+        print(
+            f"oisi {kind}, 10 units, rollback auto (state saved every step): {us:.3f} us "
+            f"per unit-step (vs {rows[f'oisi {kind}'][10]:.3f} without)"
+        )
+    same = all(
+        run_oisi(specs["native"], n, 1000)[1] == run_oisi(specs["compiled-fmu"], n, 1000)[1]
+        for n in SIZES
+    )
     print(f"native and compiled-FMU chains end on bit-identical outputs: {same}")
-    targets = [("native <= 1.5 us", max(rows["oisi native"].values()) <= 1.5),
-               ("compiled FMU <= 3 us", max(rows["oisi compiled-fmu"].values()) <= 3.0)]
+    targets = [
+        ("native <= 1.5 us", max(rows["oisi native"].values()) <= 1.5),
+        ("compiled FMU <= 3 us", max(rows["oisi compiled-fmu"].values()) <= 3.0),
+    ]
     if not args.no_libcosim:
-        targets.append(("faster than libcosim on the same FMUs",
-                        all(rows[f"oisi {k}"][n] < rows[f"libcosim {k}"][n]
-                            for k in ("compiled-fmu", "python-fmu") for n in SIZES)))
+        targets.append(
+            (
+                "faster than libcosim on the same FMUs",
+                all(
+                    rows[f"oisi {k}"][n] < rows[f"libcosim {k}"][n]
+                    for k in ("compiled-fmu", "python-fmu")
+                    for n in SIZES
+                ),
+            )
+        )
     print("targets: " + "; ".join(f"{t}: {'met' if ok else 'NOT met'}" for t, ok in targets))
     return 0
 

@@ -49,25 +49,44 @@ def main() -> int:
             _, sig, w = run_ssp_in_libcosim(ssp, reals, 0.005, n)
             walls.append(w)
     t_cos = min(walls)
-    d_fmu = max(float(np.max(np.abs(np.asarray(nat.signals[k]) - np.asarray(fmu.signals[k]))))
-                for k in nat.signals)
-    d_cos = max(float(np.max(np.abs(np.asarray(nat.signals[k])[1:] - sig[k][1:])
-                          / max(np.abs(np.asarray(nat.signals[k])).max(), 1e-9)))
-                for k in reals)
+    d_fmu = max(
+        float(np.max(np.abs(np.asarray(nat.signals[k]) - np.asarray(fmu.signals[k]))))
+        for k in nat.signals
+    )
+    d_cos = max(
+        float(
+            np.max(
+                np.abs(np.asarray(nat.signals[k])[1:] - sig[k][1:])
+                / max(np.abs(np.asarray(nat.signals[k])).max(), 1e-9)
+            )
+        )
+        for k in reals
+    )
     print(f"docking trial, {n} steps of 5 ms, Jacobi, best of {a.repeat}")
     print(f"  engine, native units       {t_nat:8.3f} s  {t_nat / n * 1e6:8.1f} us/step")
-    print(f"  engine, units as FMUs      {t_fmu:8.3f} s  {t_fmu / n * 1e6:8.1f} us/step"
-          f"   max |FMU - native| = {d_fmu:.3g}")
+    print(
+        f"  engine, units as FMUs      {t_fmu:8.3f} s  {t_fmu / n * 1e6:8.1f} us/step"
+        f"   max |FMU - native| = {d_fmu:.3g}"
+    )
     from oisi_verif.cosim.scenario import load_scenario
+
     scn = load_scenario(DOCK)
     scn.raw["system"]["step_convention"] = "endpoint"
     end = simulate(scn, algorithm="jacobi")
-    d_end = max(float(np.max(np.abs(np.asarray(end.signals[k])[1:] - sig[k][1:])
-                          / max(np.abs(np.asarray(end.signals[k])).max(), 1e-9)))
-                for k in reals)
-    print(f"  libcosim, exported SSP     {t_cos:8.3f} s  {t_cos / n * 1e6:8.1f} us/step"
-          f"   max rel. difference to the engine = {d_cos:.3g} (nominal step lengths), "
-          f"{d_end:.3g} (step_convention: endpoint, libcosim's)")
+    d_end = max(
+        float(
+            np.max(
+                np.abs(np.asarray(end.signals[k])[1:] - sig[k][1:])
+                / max(np.abs(np.asarray(end.signals[k])).max(), 1e-9)
+            )
+        )
+        for k in reals
+    )
+    print(
+        f"  libcosim, exported SSP     {t_cos:8.3f} s  {t_cos / n * 1e6:8.1f} us/step"
+        f"   max rel. difference to the engine = {d_cos:.3g} (nominal step lengths), "
+        f"{d_end:.3g} (step_convention: endpoint, libcosim's)"
+    )
     return 0
 
 

@@ -52,8 +52,9 @@ def main() -> int:
         cpu0, wall0 = time.process_time(), time.perf_counter()
         for k in range(args.frames):
             T_E_W = np.eye(4)
-            T_G_W = make_T(rot_x(np.pi) @ rot_y(np.radians(10.0 * np.sin(k))),
-                           [0.01 * np.cos(k), 0.0, d])
+            T_G_W = make_T(
+                rot_x(np.pi) @ rot_y(np.radians(10.0 * np.sin(k))), [0.01 * np.cos(k), 0.0, d]
+            )
             scene = Scene((Module("m", T_G_W, (marker,)),), Lighting())
             views = []
             for cam in rig:
@@ -76,25 +77,38 @@ def main() -> int:
         wall = time.perf_counter() - wall0
         n = args.frames
         base = (t_render + t_detect + t_pnp) / n
-        rows.append(dict(distance_m=d, render_ms=1e3 * t_render / n,
-                         detect_ms=1e3 * t_detect / n, pnp_ms=1e3 * t_pnp / n,
-                         fusion_ms=1e3 * t_fuse / n, fps_render_detect_pnp=1.0 / base,
-                         fps_with_fusion=1.0 / (base + t_fuse / n),
-                         fps_with_fusion_cpu_time=n / cpu,
-                         cpu_share=cpu / wall))
+        rows.append(
+            dict(
+                distance_m=d,
+                render_ms=1e3 * t_render / n,
+                detect_ms=1e3 * t_detect / n,
+                pnp_ms=1e3 * t_pnp / n,
+                fusion_ms=1e3 * t_fuse / n,
+                fps_render_detect_pnp=1.0 / base,
+                fps_with_fusion=1.0 / (base + t_fuse / n),
+                fps_with_fusion_cpu_time=n / cpu,
+                cpu_share=cpu / wall,
+            )
+        )
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
         print("stereo frames at 1280x720, one core, OpenCV", cv2.__version__)
-        print(f"{'d [m]':>6}{'render':>9}{'detect':>9}{'PnP':>8}{'fusion':>9}"
-              f"{'fps r+d+PnP':>13}{'fps +fusion':>13}{'fps CPU time':>14}{'CPU share':>11}")
+        print(
+            f"{'d [m]':>6}{'render':>9}{'detect':>9}{'PnP':>8}{'fusion':>9}"
+            f"{'fps r+d+PnP':>13}{'fps +fusion':>13}{'fps CPU time':>14}{'CPU share':>11}"
+        )
         for r in rows:
-            print(f"{r['distance_m']:>6.2f}{r['render_ms']:>9.2f}{r['detect_ms']:>9.2f}"
-                  f"{r['pnp_ms']:>8.2f}{r['fusion_ms']:>9.2f}{r['fps_render_detect_pnp']:>13.1f}"
-                  f"{r['fps_with_fusion']:>13.1f}{r['fps_with_fusion_cpu_time']:>14.1f}"
-                  f"{r['cpu_share']:>11.2f}")
-        print("(times in ms per stereo frame, wall clock; 'fps CPU time' counts only this "
-              "process's CPU time, for the whole pipeline with fusion)")
+            print(
+                f"{r['distance_m']:>6.2f}{r['render_ms']:>9.2f}{r['detect_ms']:>9.2f}"
+                f"{r['pnp_ms']:>8.2f}{r['fusion_ms']:>9.2f}{r['fps_render_detect_pnp']:>13.1f}"
+                f"{r['fps_with_fusion']:>13.1f}{r['fps_with_fusion_cpu_time']:>14.1f}"
+                f"{r['cpu_share']:>11.2f}"
+            )
+        print(
+            "(times in ms per stereo frame, wall clock; 'fps CPU time' counts only this "
+            "process's CPU time, for the whole pipeline with fusion)"
+        )
     return 0
 
 

@@ -57,6 +57,7 @@ class _RefreshKernelCacheOnFirstUse:
             except ValueError:
                 pass
             from ._kernel_cache import refresh
+
             refresh()
 
 

@@ -22,7 +22,7 @@ import os
 from pathlib import Path
 
 _ROOT = Path(__file__).resolve().parent
-_UNRESOLVED = os.path.abspath(os.path.dirname(__file__))   # as numba sees it
+_UNRESOLVED = os.path.abspath(os.path.dirname(__file__))  # as numba sees it
 
 
 def sources_digest() -> str:
@@ -84,5 +84,5 @@ def refresh() -> bool:
         tmp.write_text(digest)
         tmp.replace(stamp)
         return True
-    except OSError:          # a read-only installation: its sources do not change
+    except OSError:  # a read-only installation: its sources do not change
         return False

@@ -48,6 +48,7 @@ def command_modules() -> list[str]:
     points of ``oisi_verif.commands`` (value ``module``, or ``module:add_commands``)
     that are not built in."""
     from importlib.metadata import entry_points
+
     mods = list(COMMAND_MODULES)
     for ep in entry_points(group=ENTRY_POINT_GROUP):
         mod = ep.value.split(":")[0].strip()
@@ -60,8 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="oisi-verif",
         description="Co-simulation and requirement verification of the On-orbit Standard "
-                    "Interface (OISI). Exit codes: 0 ok, 1 a verification or gate failure, "
-                    "2 bad input, 3 a simulation that failed.")
+        "Interface (OISI). Exit codes: 0 ok, 1 a verification or gate failure, "
+        "2 bad input, 3 a simulation that failed.",
+    )
     p.add_argument("--version", action="version", version=f"oisi-verif {__version__}")
     p.add_argument("--debug", action="store_true", help="tracebacks and debug logging")
     p.add_argument("-v", "--verbose", action="store_true", help="info logging")
@@ -85,9 +87,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
-    logging.basicConfig(level=logging.DEBUG if debug else (
-        logging.INFO if ("-v" in argv or "--verbose" in argv) else logging.WARNING),
-        format="%(levelname)s %(name)s: %(message)s")
+    logging.basicConfig(
+        level=logging.DEBUG
+        if debug
+        else (logging.INFO if ("-v" in argv or "--verbose" in argv) else logging.WARNING),
+        format="%(levelname)s %(name)s: %(message)s",
+    )
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -115,6 +120,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:  # output piped into `head` and the like
         import os
+
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
 

@@ -64,7 +64,12 @@ class AlgebraicLoopError(ConfigError):
         self.units = units
         self.variables = variables
         super().__init__(
-            "algebraic loop through units " + " -> ".join(units)
-            + " (variables " + " -> ".join(variables) + "); break it with a unit "
+            "algebraic loop through units "
+            + " -> ".join(units)
+            + " (variables "
+            + " -> ".join(variables)
+            + "); break it with a unit "
             "without direct feed-through or a delay",
-            source=source, field="system.connections")
+            source=source,
+            field="system.connections",
+        )

@@ -38,14 +38,26 @@ NOMINAL_FILE = DATA / "reference_outputs.json"
 POINTS_FILE = DATA / "reference_points.json"
 
 #: Every docking and interface scenario (the ones whose units have kernels and run compiled).
-SCENARIOS = ("dock_compliant", "dock_impedance", "rig_docking_trial",
-             "interface_docking_trial", "interface_rotation_passive",
-             "interface_tolerance_passive", "interface_tolerance_lightweight",
-             "interface_lock")
+SCENARIOS = (
+    "dock_compliant",
+    "dock_impedance",
+    "rig_docking_trial",
+    "interface_docking_trial",
+    "interface_rotation_passive",
+    "interface_tolerance_passive",
+    "interface_tolerance_lightweight",
+    "interface_lock",
+)
 #: The docking scenarios of the 20-point set (those a campaign samples).
-DOCKING = ("dock_compliant", "dock_impedance", "rig_docking_trial",
-           "interface_docking_trial", "interface_rotation_passive",
-           "interface_tolerance_passive", "interface_tolerance_lightweight")
+DOCKING = (
+    "dock_compliant",
+    "dock_impedance",
+    "rig_docking_trial",
+    "interface_docking_trial",
+    "interface_rotation_passive",
+    "interface_tolerance_passive",
+    "interface_tolerance_lightweight",
+)
 N_POINTS = 20
 POINT_SEED = 20
 
@@ -58,9 +70,14 @@ def all_outputs(path: Path) -> list[str]:
     """Names of every output of every unit of the scenario's system."""
     from oisi_verif.cosim.simulate import prepare
     from oisi_verif.cosim.variables import Causality
+
     _, master, _ = prepare(path)
-    return [f"{n}.{v.name}" for n, e in master.system.entries.items()
-            for v in e.unit.variables if v.causality is Causality.OUTPUT]
+    return [
+        f"{n}.{v.name}"
+        for n, e in master.system.entries.items()
+        for v in e.unit.variables
+        if v.causality is Causality.OUTPUT
+    ]
 
 
 def _digest(a: np.ndarray) -> str:
@@ -71,21 +88,25 @@ def _digest(a: np.ndarray) -> str:
 def fingerprint(name: str, execution: str, overrides: dict[str, Any] | None = None) -> dict:
     """The run of scenario ``name`` in ``execution`` reduced to hashes (see the module)."""
     from oisi_verif.cosim.simulate import simulate
+
     path = scenario_path(name)
     names = all_outputs(path)
     res = simulate(path, record=names, execution=execution, overrides=overrides or None)
     last = {n: (float(s[-1]) if len(s) else None) for n, s in res.signals.items()}
-    return {"ticks": int(res.info.ticks), "stopped_by": str(res.info.stopped_by),
-            "time": _digest(res.time),
-            "signals": {n: _digest(s) for n, s in sorted(res.signals.items())},
-            "last": {n: (None if v is None or math.isnan(v) else v)
-                     for n, v in sorted(last.items())}}
+    return {
+        "ticks": int(res.info.ticks),
+        "stopped_by": str(res.info.stopped_by),
+        "time": _digest(res.time),
+        "signals": {n: _digest(s) for n, s in sorted(res.signals.items())},
+        "last": {n: (None if v is None or math.isnan(v) else v) for n, v in sorted(last.items())},
+    }
 
 
 def campaign_points(name: str, n: int = N_POINTS, seed: int = POINT_SEED) -> list[dict]:
     """``n`` points of the scenario's space (uniform in each range, a seeded generator;
     choices drawn among their values), each with a run seed, as campaign overrides."""
     from oisi_verif.verification.runner import prepared
+
     _, space, _ = prepared(str(scenario_path(name)))
     rng = np.random.default_rng([seed, sum(name.encode())])
     out = []
@@ -99,7 +120,7 @@ def campaign_points(name: str, n: int = N_POINTS, seed: int = POINT_SEED) -> lis
             else:
                 v = d.from_unit(float(rng.random()))
                 point[d.name] = int(round(v)) if d.integer else float(v)
-        point["seed"] = int(rng.integers(2 ** 31))
+        point["seed"] = int(rng.integers(2**31))
         out.append(point)
     return out
 
@@ -113,9 +134,11 @@ def differences(stored: dict, got: dict) -> list[str]:
     for n in sorted(set(stored["signals"]) | set(got["signals"])):
         a, b = stored["signals"].get(n), got["signals"].get(n)
         if a != b:
-            out.append(f"{n}: last value stored {stored['last'].get(n)!r}, "
-                       f"got {got['last'].get(n)!r}" if a and b else
-                       f"{n}: {'missing' if b is None else 'new'}")
+            out.append(
+                f"{n}: last value stored {stored['last'].get(n)!r}, got {got['last'].get(n)!r}"
+                if a and b
+                else f"{n}: {'missing' if b is None else 'new'}"
+            )
     return out
 
 
@@ -123,6 +146,7 @@ def compiled_fingerprint(name: str, overrides: dict[str, Any] | None = None) -> 
     """:func:`fingerprint` in the compiled execution, or None when the scenario's system
     is outside that execution's scope (e.g. a Jacobi system): it is checked in Python."""
     from oisi_verif.errors import ConfigError
+
     try:
         return fingerprint(name, "compiled", overrides)
     except ConfigError as exc:
@@ -140,8 +164,9 @@ def _write(points: bool) -> None:
             co = compiled_fingerprint(name)
             fp["compiled"] = co is not None
             if co is not None and differences(fp, co):
-                raise SystemExit(f"{name}: python and compiled differ:\n  "
-                                 + "\n  ".join(differences(fp, co)))
+                raise SystemExit(
+                    f"{name}: python and compiled differ:\n  " + "\n  ".join(differences(fp, co))
+                )
             ref[name] = fp
             print(name, "compiled" if fp["compiled"] else "python only", flush=True)
         NOMINAL_FILE.write_text(json.dumps(ref, indent=1, sort_keys=True) + "\n")

@@ -24,9 +24,9 @@ APP_MODULES = {"oisi_verif", "oisi_verif.cli"}
 #: when one of them is gone (then delete it from this list).
 KNOWN_CYCLE_EDGES: dict[tuple[str, str], str] = {
     ("cosim", "fmus"): "oisi_verif/cosim/scenario.py imports oisi_verif.fmus.backend for "
-                       "backend='fmu' while fmus builds on cosim (fmu, unit, registry); "
-                       "the fix, a backend found by name or entry point, belongs to the "
-                       "owner of cosim/scenario.py",
+    "backend='fmu' while fmus builds on cosim (fmu, unit, registry); "
+    "the fix, a backend found by name or entry point, belongs to the "
+    "owner of cosim/scenario.py",
 }
 
 
@@ -62,7 +62,7 @@ def import_edges() -> dict[tuple[str, str], list[str]]:
                 targets = [a.name for a in node.names]
             elif isinstance(node, ast.ImportFrom):
                 if node.level:
-                    base = here[:len(here) - (node.level - 1)]
+                    base = here[: len(here) - (node.level - 1)]
                     mod = ".".join(base + ([node.module] if node.module else []))
                 else:
                     mod = node.module or ""
@@ -123,8 +123,11 @@ def _describe(comp: list[str], edges) -> str:
     lines = [" <-> ".join(comp)]
     for (a, b), where in sorted(edges.items()):
         if a in comp and b in comp:
-            lines.append(f"  {a} -> {b}: " + "; ".join(where[:4])
-                         + (f"; ... ({len(where)} imports)" if len(where) > 4 else ""))
+            lines.append(
+                f"  {a} -> {b}: "
+                + "; ".join(where[:4])
+                + (f"; ... ({len(where)} imports)" if len(where) > 4 else "")
+            )
     return "\n".join(lines)
 
 
@@ -132,7 +135,8 @@ def test_no_cycle_between_packages():
     edges = {e: w for e, w in import_edges().items() if e not in KNOWN_CYCLE_EDGES}
     found = cycles(edges)
     assert not found, "import cycles between packages:\n" + "\n".join(
-        _describe(c, edges) for c in found)
+        _describe(c, edges) for c in found
+    )
 
 
 #: Imports of the app layer from below it (each closes a cycle as soon as the app imports
@@ -145,8 +149,12 @@ KNOWN_APP_IMPORTS = {
 
 
 def test_nothing_below_the_app_imports_it():
-    found = {w.split(" (line")[0] for (a, b), where in import_edges().items()
-             if b == "app" for w in where}
+    found = {
+        w.split(" (line")[0]
+        for (a, b), where in import_edges().items()
+        if b == "app"
+        for w in where
+    }
     assert found <= KNOWN_APP_IMPORTS, sorted(found - KNOWN_APP_IMPORTS)
 
 
@@ -159,31 +167,38 @@ def test_known_cycle_edges_still_exist():
 def test_the_graph_sees_function_level_and_relative_imports():
     edges = import_edges()
     # evidence reads verification's results (module level) and its runner (in functions)
-    assert any("oisi_verif.evidence.policy -> oisi_verif.verification.runner" in w
-               for w in edges[("evidence", "verification")])
+    assert any(
+        "oisi_verif.evidence.policy -> oisi_verif.verification.runner" in w
+        for w in edges[("evidence", "verification")]
+    )
     assert ("verification", "evidence") not in edges
     # the lazy exports of the package are imports of the app layer
     assert ("app", "verification") in edges and ("app", "cosim") in edges
     assert cycles({("a", "b"): [], ("b", "c"): [], ("c", "a"): [], ("c", "d"): []}) == [
-        ["a", "b", "c"]]
+        ["a", "b", "c"]
+    ]
 
 
 def test_import_oisi_verif_is_light_and_exports_the_entry_points(tmp_path):
     import os
     import subprocess
     import sys
-    code = ("import os, sys\n"
-            "import oisi_verif as ov\n"
-            "assert not os.listdir(os.environ['NUMBA_CACHE_DIR']), 'cache work at import'\n"
-            "heavy = [m for m in ('numba', 'pinocchio', 'oisi_verif.cosim', "
-            "'oisi_verif.verification') if m in sys.modules]\n"
-            "assert not heavy, heavy\n"
-            "assert callable(ov.verify) and callable(ov.simulate)\n"
-            "from oisi_verif.verification.api import verify\n"
-            "from oisi_verif.cosim.simulate import simulate\n"
-            "assert ov.verify is verify and ov.simulate is simulate\n"
-            "assert os.listdir(os.environ['NUMBA_CACHE_DIR']), 'cache not refreshed on use'\n")
+
+    code = (
+        "import os, sys\n"
+        "import oisi_verif as ov\n"
+        "assert not os.listdir(os.environ['NUMBA_CACHE_DIR']), 'cache work at import'\n"
+        "heavy = [m for m in ('numba', 'pinocchio', 'oisi_verif.cosim', "
+        "'oisi_verif.verification') if m in sys.modules]\n"
+        "assert not heavy, heavy\n"
+        "assert callable(ov.verify) and callable(ov.simulate)\n"
+        "from oisi_verif.verification.api import verify\n"
+        "from oisi_verif.cosim.simulate import simulate\n"
+        "assert ov.verify is verify and ov.simulate is simulate\n"
+        "assert os.listdir(os.environ['NUMBA_CACHE_DIR']), 'cache not refreshed on use'\n"
+    )
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                       cwd=PACKAGE.parent)
+    r = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=PACKAGE.parent
+    )
     assert r.returncode == 0, r.stderr

@@ -11,19 +11,20 @@ def test_a_changed_kernel_source_drops_the_cache_files(tmp_path, monkeypatch):
     (root / "plain.py").write_text("x = 1\n")
     monkeypatch.setattr(_kernel_cache, "_ROOT", root)
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
-    assert _kernel_cache.refresh() is True            # first time: stamp written
+    assert _kernel_cache.refresh() is True  # first time: stamp written
     cached = root / "__pycache__" / "k.f-3.py311.nbi"
     cached.write_text("index")
-    assert _kernel_cache.refresh() is False and cached.exists()   # unchanged sources
-    (root / "plain.py").write_text("x = 2\n")           # a file without kernels
+    assert _kernel_cache.refresh() is False and cached.exists()  # unchanged sources
+    (root / "plain.py").write_text("x = 2\n")  # a file without kernels
     assert _kernel_cache.refresh() is False and cached.exists()
-    src.write_text(src.read_text() + "\n# edited\n")    # a kernel file changed
+    src.write_text(src.read_text() + "\n# edited\n")  # a kernel file changed
     assert _kernel_cache.refresh() is True and not cached.exists()
 
 
 def _numba_subfolder(cache, src_dir):
     """The folder numba's UserProvidedCacheLocator uses for the sources in ``src_dir``."""
     from numba.core.caching import _CacheLocator
+
     return cache / _CacheLocator.get_suitable_cache_subpath(str(src_dir / "k.py"))
 
 
@@ -54,8 +55,7 @@ def test_with_numba_cache_dir_the_files_there_are_dropped(tmp_path, monkeypatch)
     assert not cached.exists() and not cached_sub.exists()
 
 
-def test_with_numba_cache_dir_foreign_caches_and_checkouts_are_left_alone(tmp_path,
-                                                                          monkeypatch):
+def test_with_numba_cache_dir_foreign_caches_and_checkouts_are_left_alone(tmp_path, monkeypatch):
     cache = tmp_path / "cache"
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(cache))
     foreign = _numba_subfolder(cache, tmp_path / "other_project") / "m.f-2.py311.nbi"
@@ -68,14 +68,14 @@ def test_with_numba_cache_dir_foreign_caches_and_checkouts_are_left_alone(tmp_pa
     cached_b.parent.mkdir(parents=True)
     cached_b.write_text("code")
     monkeypatch.setattr(_kernel_cache, "_ROOT", b)
-    assert _kernel_cache.refresh() is True           # b's first time: its files go
+    assert _kernel_cache.refresh() is True  # b's first time: its files go
     assert not cached_b.exists() and foreign.exists()
     cached_b.write_text("code")
     monkeypatch.setattr(_kernel_cache, "_ROOT", a)
-    assert _kernel_cache.refresh() is True           # a's first time: a's stamp
+    assert _kernel_cache.refresh() is True  # a's first time: a's stamp
     assert foreign.exists() and cached_b.exists()
     monkeypatch.setattr(_kernel_cache, "_ROOT", b)
-    assert _kernel_cache.refresh() is False and cached_b.exists()   # b's stamp kept
+    assert _kernel_cache.refresh() is False and cached_b.exists()  # b's stamp kept
     monkeypatch.setattr(_kernel_cache, "_ROOT", a)
     assert _kernel_cache.refresh() is False
     assert foreign.exists()

@@ -46,8 +46,13 @@ def test_campaign_points_give_the_stored_outputs(name, execution):
 
 
 def test_a_moved_output_is_reported_with_its_values():
-    a = {"ticks": 3, "stopped_by": "", "time": "t", "signals": {"u.y": "1", "u.z": "2"},
-         "last": {"u.y": 1.0, "u.z": 2.0}}
+    a = {
+        "ticks": 3,
+        "stopped_by": "",
+        "time": "t",
+        "signals": {"u.y": "1", "u.z": "2"},
+        "last": {"u.y": 1.0, "u.z": 2.0},
+    }
     b = {**a, "signals": {"u.y": "1", "u.z": "3"}, "last": {"u.y": 1.0, "u.z": 2.5}}
     assert ro.differences(a, a) == []
     assert ro.differences(a, b) == ["u.z: last value stored 2.0, got 2.5"]

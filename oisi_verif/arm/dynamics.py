@@ -77,8 +77,9 @@ class JointServo:
     gravity_ff: bool = True
 
     @classmethod
-    def from_bandwidth(cls, arm: ArmModel, q_ref: np.ndarray, omega: float, zeta: float,
-                       gravity_ff: bool = True) -> JointServo:
+    def from_bandwidth(
+        cls, arm: ArmModel, q_ref: np.ndarray, omega: float, zeta: float, gravity_ff: bool = True
+    ) -> JointServo:
         """K_p = omega^2 M(q_ref), K_d = 2 zeta omega M(q_ref): every joint-space mode at
         natural frequency ``omega`` [rad/s] with damping ratio ``zeta`` at ``q_ref``.
 
@@ -182,24 +183,57 @@ class ArmDynamics:
         saturation, viscous damping, aba with the external force. Writes ``tau``."""
         model, data = self.model, self.data
         if servo is not None:
-            g = (pin.computeGeneralizedGravity(model, data, q) if servo.gravity_ff
-                 else self._zeros)
-            mask = joint_torque(True, servo.kp, servo.kd, q_d, q, dq, g, self._zeros,
-                                self.tau_max, self.damping, tau, self._net)
+            g = pin.computeGeneralizedGravity(model, data, q) if servo.gravity_ff else self._zeros
+            mask = joint_torque(
+                True,
+                servo.kp,
+                servo.kd,
+                q_d,
+                q,
+                dq,
+                g,
+                self._zeros,
+                self.tau_max,
+                self.damping,
+                tau,
+                self._net,
+            )
         else:
-            mask = joint_torque(False, self._eye, self._eye, q, q, dq, self._zeros, tau_cmd,
-                                self.tau_max, self.damping, tau, self._net)
+            mask = joint_torque(
+                False,
+                self._eye,
+                self._eye,
+                q,
+                q,
+                dq,
+                self._zeros,
+                tau_cmd,
+                self.tau_max,
+                self.damping,
+                tau,
+                self._net,
+            )
         if mask and report is not None:
             report.saturated += 1
             report.saturated_mask |= mask
         return pin.aba(model, data, q, dq, self._net, self._fext)
 
-    def step(self, q: np.ndarray, dq: np.ndarray, h: float, n_substeps: int,
-             wrench: np.ndarray, R_tool: np.ndarray, tau_cmd: np.ndarray | None = None,
-             servo: JointServo | None = None, q_d: np.ndarray | None = None,
-             report: StepReport | None = None, integrator: str = "rk4",
-             wrench_offset: float = 0.0, coupling: tuple[np.ndarray, np.ndarray] | None = None
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def step(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        h: float,
+        n_substeps: int,
+        wrench: np.ndarray,
+        R_tool: np.ndarray,
+        tau_cmd: np.ndarray | None = None,
+        servo: JointServo | None = None,
+        q_d: np.ndarray | None = None,
+        report: StepReport | None = None,
+        integrator: str = "rk4",
+        wrench_offset: float = 0.0,
+        coupling: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Advance (q, dq) by ``h`` [s]; returns (q, dq, ddq, tau applied), the last two at
         the start of the last substep.
 
@@ -223,8 +257,20 @@ class ArmDynamics:
         stepped beside it stays stable at steps where the held wrench would not.
         """
         if integrator == "euler":
-            return self._step_euler_report(q, dq, h, n_substeps, wrench, R_tool, tau_cmd,
-                                           servo, q_d, report, wrench_offset, coupling)
+            return self._step_euler_report(
+                q,
+                dq,
+                h,
+                n_substeps,
+                wrench,
+                R_tool,
+                tau_cmd,
+                servo,
+                q_d,
+                report,
+                wrench_offset,
+                coupling,
+            )
         if coupling is not None:
             raise ValueError("wrench coupling needs the semi-implicit Euler integrator")
         hs = h / n_substeps
@@ -260,8 +306,9 @@ class ArmDynamics:
             report.overspeed_mask |= over_mask(dq, self.dq_max)
         return q, dq, ddq, tau
 
-    def step_euler(self, q, dq, h, n_substeps, wrench, R_tool, cmd, servo, k_d, c_d,
-                   t_s, tau, ddq, J_tool=None) -> int:
+    def step_euler(
+        self, q, dq, h, n_substeps, wrench, R_tool, cmd, servo, k_d, c_d, t_s, tau, ddq, J_tool=None
+    ) -> int:
         """Semi-implicit Euler over ``h`` [s] in ``n_substeps``, in place on ``q``, ``dq``
         (and ``tau``, ``ddq``: the applied torque and the acceleration of the last
         substep). ``cmd``: q_d [rad] for the ``servo`` (position mode) or the joint torques
@@ -278,12 +325,13 @@ class ArmDynamics:
         n = q.shape[0]
         position = servo is not None
         x = np.zeros(2 * n + 18)
-        x[n if position else 0:(2 * n) if position else n] = cmd
-        x[2 * n:2 * n + 6] = wrench
-        x[2 * n + 6:2 * n + 12] = k_d
-        x[2 * n + 12:2 * n + 18] = c_d
-        return self.step_unit_block(x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq,
-                                    J_tool) & ~(1 << 24)
+        x[n if position else 0 : (2 * n) if position else n] = cmd
+        x[2 * n : 2 * n + 6] = wrench
+        x[2 * n + 6 : 2 * n + 12] = k_d
+        x[2 * n + 12 : 2 * n + 18] = c_d
+        return self.step_unit_block(
+            x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq, J_tool
+        ) & ~(1 << 24)
 
     def _substep_terms(self, q, dq, gravity, J_tool):
         """Pinocchio's terms of one substep at (q [rad], dq [rad/s]): the gravity torque
@@ -294,13 +342,18 @@ class ArmDynamics:
         g = pin.computeGeneralizedGravity(model, data, q) if gravity else self._zeros
         Mu = pin.crba(model, data, q)
         nle = pin.nonLinearEffects(model, data, q, dq)
-        Jt = (J_tool if J_tool is not None else
-              pin.computeFrameJacobian(model, data, q, self._tool,
-                                       pin.ReferenceFrame.LOCAL_WORLD_ALIGNED))
+        Jt = (
+            J_tool
+            if J_tool is not None
+            else pin.computeFrameJacobian(
+                model, data, q, self._tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+            )
+        )
         return g, Mu, nle, Jt
 
-    def step_unit_block(self, x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq,
-                        J_tool) -> int:
+    def step_unit_block(
+        self, x, position, q, dq, h, n_substeps, R_tool, t_s, tau, ddq, J_tool
+    ) -> int:
         """``step_euler`` for the arm unit: ``x`` its input block (tau, q_d, wrench_ext and
         the wrench's stiffness and damping, contiguous), everything else as there. Returns
         the masks (1 << 24: the state is not finite)."""
@@ -311,19 +364,44 @@ class ArmDynamics:
         masks = 0
         for k in range(n_substeps):
             g, Mu, nle, Jt = self._substep_terms(q, dq, gff, J_tool if k == 0 else None)
-            m = arm_unit_substep(x, position, k == 0, q, dq, Mu, nle, g, P, Jt, R_tool, t_s,
-                                 hs, e, u, tau, ddq, self._js, self._A)
+            m = arm_unit_substep(
+                x,
+                position,
+                k == 0,
+                q,
+                dq,
+                Mu,
+                nle,
+                g,
+                P,
+                Jt,
+                R_tool,
+                t_s,
+                hs,
+                e,
+                u,
+                tau,
+                ddq,
+                self._js,
+                self._A,
+            )
             masks = (masks & 0x100FFFF) | m
         return masks
 
     def set_elastic(self, joints: ElasticJoints | None) -> None:
         """The elastic joints of :meth:`step_unit_block_elastic` (None: rigid joints)."""
         self.elastic = joints
-        self._E = (None if joints is None else joints.parameter_matrix(
-            self.tau_max, self.damping, self.q_min, self.q_max, self.dq_max))
+        self._E = (
+            None
+            if joints is None
+            else joints.parameter_matrix(
+                self.tau_max, self.damping, self.q_min, self.q_max, self.dq_max
+            )
+        )
 
-    def step_unit_block_elastic(self, x, position, q, dq, th, dth, h, n_substeps, R_tool,
-                                t_s, tau, tau_J, ddq, J_tool) -> int:
+    def step_unit_block_elastic(
+        self, x, position, q, dq, th, dth, h, n_substeps, R_tool, t_s, tau, tau_J, ddq, J_tool
+    ) -> int:
         """``step_unit_block`` for elastic joints (:meth:`set_elastic`): linearly implicit
         Euler on (q, dq, theta, dtheta) in place, ``n_substeps`` over ``h`` [s]; ``tau``
         the motor torque [N m, link side] and ``tau_J`` the spring torque of the last
@@ -336,14 +414,36 @@ class ArmDynamics:
         masks = 0
         for k in range(n_substeps):
             g, Mu, nle, Jt = self._substep_terms(q, dq, gc, J_tool if k == 0 else None)
-            m = arm_elastic_substep(x, position, k == 0, q, dq, th, dth, Mu, nle, g, E, Jt,
-                                    R_tool, t_s, hs, e, u, tau, tau_J, ddq, self._js,
-                                    self._A)
+            m = arm_elastic_substep(
+                x,
+                position,
+                k == 0,
+                q,
+                dq,
+                th,
+                dth,
+                Mu,
+                nle,
+                g,
+                E,
+                Jt,
+                R_tool,
+                t_s,
+                hs,
+                e,
+                u,
+                tau,
+                tau_J,
+                ddq,
+                self._js,
+                self._A,
+            )
             masks = (masks & 0x100FFFF) | m
         return masks
 
-    def _step_euler_report(self, q, dq, h, n_substeps, wrench, R_tool, tau_cmd, servo, q_d,
-                           report, t_s, coupling):
+    def _step_euler_report(
+        self, q, dq, h, n_substeps, wrench, R_tool, tau_cmd, servo, q_d, report, t_s, coupling
+    ):
         """``step`` for the Euler integrator, through ``step_euler``."""
         if servo is not None and servo is not self._servo:
             self.set_servo(servo)
@@ -353,9 +453,21 @@ class ArmDynamics:
         k_d, c_d = coupling if coupling is not None else (np.zeros(6), np.zeros(6))
         cmd = np.asarray(q_d if servo is not None else tau_cmd, dtype=float)
         tau, ddq = np.empty(n), np.empty(n)
-        masks = self.step_euler(q, dq, h, n_substeps, np.asarray(wrench, dtype=float),
-                                R_tool, cmd, servo, np.asarray(k_d, dtype=float),
-                                np.asarray(c_d, dtype=float), t_s, tau, ddq)
+        masks = self.step_euler(
+            q,
+            dq,
+            h,
+            n_substeps,
+            np.asarray(wrench, dtype=float),
+            R_tool,
+            cmd,
+            servo,
+            np.asarray(k_d, dtype=float),
+            np.asarray(c_d, dtype=float),
+            t_s,
+            tau,
+            ddq,
+        )
         if report is not None:
             report.add(masks, n_substeps)
         return q, dq, ddq, tau
@@ -363,12 +475,14 @@ class ArmDynamics:
     def set_servo(self, servo: JointServo | None) -> None:
         """Gains and limits of the compiled Euler step (see ``step_euler``)."""
         n = self.arm.nq
-        lim = np.column_stack([self.tau_max, self.damping, self.q_min, self.q_max,
-                               self.dq_max])
+        lim = np.column_stack([self.tau_max, self.damping, self.q_min, self.q_max, self.dq_max])
         z = np.zeros((n, n))
         self._P_torque = np.ascontiguousarray(np.hstack([z, z, lim]))
-        self._P_servo = (np.ascontiguousarray(np.hstack([servo.kp, servo.kd, lim]))
-                         if servo is not None else None)
+        self._P_servo = (
+            np.ascontiguousarray(np.hstack([servo.kp, servo.kd, lim]))
+            if servo is not None
+            else None
+        )
         self._gravity_ff = servo is not None and servo.gravity_ff
         self._servo = servo
 
@@ -391,7 +505,7 @@ class ArmDynamics:
         tool origin (twist = J dq)."""
         model, data, tool = self.model, self.data, self._tool
         J = pin.computeFrameJacobian(model, data, q, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        oMf = data.oMf[tool]          # placed by computeFrameJacobian
+        oMf = data.oMf[tool]  # placed by computeFrameJacobian
         return oMf.translation, oMf.rotation, J
 
     def tool_kinematics_pos_vel(self, q: np.ndarray, dq: np.ndarray):
@@ -399,12 +513,18 @@ class ArmDynamics:
         model, data, tool = self.model, self.data, self._tool
         pin.forwardKinematics(model, data, q, dq)
         oMf = pin.updateFramePlacement(model, data, tool)
-        twist = pin.getFrameVelocity(model, data, tool,
-                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).vector
+        twist = pin.getFrameVelocity(
+            model, data, tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        ).vector
         return oMf.translation, oMf.rotation, twist
 
-    def energy(self, q: np.ndarray, dq: np.ndarray, theta: np.ndarray | None = None,
-               dtheta: np.ndarray | None = None) -> tuple[float, float]:
+    def energy(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        theta: np.ndarray | None = None,
+        dtheta: np.ndarray | None = None,
+    ) -> tuple[float, float]:
         """(kinetic, potential) energy [J] for this model's gravity. With elastic joints
         (``theta``, ``dtheta`` given) the motors' kinetic energy 1/2 dtheta^T B dtheta and
         the springs' energy 1/2 (theta - q)^T K (theta - q) are included."""
@@ -420,8 +540,9 @@ class ArmDynamics:
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """3-vector cross product (``np.cross`` costs ~40 us per call on small arrays)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def _mask(flags: np.ndarray) -> int:

@@ -46,20 +46,20 @@ __all__ = ["FTSensorParams", "FTSensorModel", "payload_gravity_wrench", "shift_w
 class FTSensorParams:
     """Sensor and processing parameters (SI). Vectors are tuples (frozen)."""
 
-    rate: float = 1000.0                       # [Hz]
-    noise_force: float = 0.05                  # [N] sigma
-    noise_torque: float = 0.002                # [N m] sigma
+    rate: float = 1000.0  # [Hz]
+    noise_force: float = 0.05  # [N] sigma
+    noise_torque: float = 0.002  # [N m] sigma
     filter_order: int = 2
-    cutoff: float = 200.0                      # [Hz]
-    zero_shift: tuple = (0.0,) * 6             # [N, N m] in S
-    payload_mass: float = 1.0                  # [kg] true
-    payload_com: tuple = (0.0, 0.0, 0.043)     # [m] in S, true
-    payload_mass_est: float = 1.0              # [kg] used by the compensation
-    payload_com_est: tuple = (0.0, 0.0, 0.043) # [m] in S, used by the compensation
-    tool_offset: tuple = (0.0, 0.0, 0.086)     # [m] tool origin in S
-    gravity: tuple = (0.0, 0.0, -9.81)         # [m/s^2] world
+    cutoff: float = 200.0  # [Hz]
+    zero_shift: tuple = (0.0,) * 6  # [N, N m] in S
+    payload_mass: float = 1.0  # [kg] true
+    payload_com: tuple = (0.0, 0.0, 0.043)  # [m] in S, true
+    payload_mass_est: float = 1.0  # [kg] used by the compensation
+    payload_com_est: tuple = (0.0, 0.0, 0.043)  # [m] in S, used by the compensation
+    tool_offset: tuple = (0.0, 0.0, 0.086)  # [m] tool origin in S
+    gravity: tuple = (0.0, 0.0, -9.81)  # [m/s^2] world
     tare_samples: int = 20
-    tare_delay: int = 0                        # samples skipped before the tare
+    tare_delay: int = 0  # samples skipped before the tare
     zero_shift_est: tuple = (0.0,) * 6
 
     def __post_init__(self):
@@ -68,17 +68,21 @@ class FTSensorParams:
         if self.filter_order < 0:
             raise ValueError(f"filter_order = {self.filter_order}: expected >= 0")
         if self.filter_order and not 0 < self.cutoff < 0.5 * self.rate:
-            raise ValueError(f"cutoff = {self.cutoff} Hz: expected between 0 and the Nyquist "
-                             f"frequency {0.5 * self.rate} Hz")
+            raise ValueError(
+                f"cutoff = {self.cutoff} Hz: expected between 0 and the Nyquist "
+                f"frequency {0.5 * self.rate} Hz"
+            )
         if self.noise_force < 0 or self.noise_torque < 0:
             raise ValueError("noise sigmas must be >= 0")
         if self.tare_samples < 0 or self.tare_delay < 0:
-            raise ValueError(f"tare_samples = {self.tare_samples}, tare_delay = "
-                             f"{self.tare_delay}: expected >= 0")
+            raise ValueError(
+                f"tare_samples = {self.tare_samples}, tare_delay = {self.tare_delay}: expected >= 0"
+            )
 
 
-def payload_gravity_wrench(R: np.ndarray, mass: float, com_s: np.ndarray,
-                           g: np.ndarray) -> np.ndarray:
+def payload_gravity_wrench(
+    R: np.ndarray, mass: float, com_s: np.ndarray, g: np.ndarray
+) -> np.ndarray:
     """Wrench [N, N m] that a payload of ``mass`` with centre of mass ``com_s`` (sensor
     frame) exerts on the sensor under gravity ``g`` (world) at orientation ``R``: in S."""
     f_s = R.T @ (mass * g)
@@ -148,8 +152,9 @@ def _sample_kernel(flags, inp, noise, P, sos, zi, zi_unit, out):
     x = np.empty(6)
     for i in range(3):
         x[i] = R[0, i] * f[0] + R[1, i] * f[1] + R[2, i] * f[2] + shift[i] + noise[i]
-        x[3 + i] = (R[0, i] * tau[0] + R[1, i] * tau[1] + R[2, i] * tau[2] + shift[3 + i]
-                    + noise[3 + i])
+        x[3 + i] = (
+            R[0, i] * tau[0] + R[1, i] * tau[1] + R[2, i] * tau[2] + shift[3 + i] + noise[3 + i]
+        )
     ns = sos.shape[0]
     if ns > 0:
         if start:
@@ -196,8 +201,9 @@ _NOISE_BLOCK = 256
 
 
 @njit(cache=True)
-def sensor_unit_kernel(t, h, x, i_in, i_out, rate, noisy, flags, noise, kn, P, sos, zi,
-                       zi_unit, out, zero6):
+def sensor_unit_kernel(
+    t, h, x, i_in, i_out, rate, noisy, flags, noise, kn, P, sos, zi, zi_unit, out, zero6
+):
     """One sample of the F/T sensor unit over its value array ``x`` (the compiled
     execution, :mod:`oisi_verif.cosim.compiled`): :func:`_sample_kernel` on the input
     block ``x[i_in:i_in + 19]``, outputs into ``x[i_out:i_out + 18]``. Returns 1 (the
@@ -210,11 +216,11 @@ def sensor_unit_kernel(t, h, x, i_in, i_out, rate, noisy, flags, noise, kn, P, s
         if k >= noise.shape[0]:
             return FALLBACK
         kn[0] = k + 1
-        _sample_kernel(flags, x[i_in:i_in + 19], noise[k], P, sos, zi, zi_unit, out)
+        _sample_kernel(flags, x[i_in : i_in + 19], noise[k], P, sos, zi, zi_unit, out)
     else:
-        _sample_kernel(flags, x[i_in:i_in + 19], zero6, P, sos, zi, zi_unit, out)
+        _sample_kernel(flags, x[i_in : i_in + 19], zero6, P, sos, zi, zi_unit, out)
     flags[1] = False
-    x[i_out:i_out + 18] = out[:18]
+    x[i_out : i_out + 18] = out[:18]
     return OK
 
 
@@ -250,12 +256,22 @@ class FTSensorModel:
         self._n_tare = 0
         self._n_skip = 0
         self._tare_sum = np.zeros(6)
-        self.shift_est = (np.asarray(p.zero_shift_est, dtype=float) if p.tare_samples == 0
-                          else np.zeros(6))
+        self.shift_est = (
+            np.asarray(p.zero_shift_est, dtype=float) if p.tare_samples == 0 else np.zeros(6)
+        )
         self.out = np.zeros(24)
         self._zero6 = np.zeros(6)
-        self._P = np.concatenate([[p.payload_mass, p.payload_mass_est], self._g, self._com,
-                                  self._com_est, self._r_t, self._shift, self.shift_est])
+        self._P = np.concatenate(
+            [
+                [p.payload_mass, p.payload_mass_est],
+                self._g,
+                self._com,
+                self._com_est,
+                self._r_t,
+                self._shift,
+                self.shift_est,
+            ]
+        )
         # transmitted, filter start, tare running
         self._flags = np.array([self.transmitted, True, p.tare_samples > 0])
         # the noise block and the index of its next row (arrays: shared with the kernel)
@@ -264,8 +280,18 @@ class FTSensorModel:
 
     def kernel_args(self) -> tuple:
         """The model's arguments of :func:`sensor_unit_kernel` after ``rate``."""
-        return (self._noisy, self._flags, self._noise, self._kn, self._P, self._sos, self._zi,
-                self._zi_unit, self.out, self._zero6)
+        return (
+            self._noisy,
+            self._flags,
+            self._noise,
+            self._kn,
+            self._P,
+            self._sos,
+            self._zi,
+            self._zi_unit,
+            self.out,
+            self._zero6,
+        )
 
     #: the arrays the kernel changes: restored in place (the kernel keeps them)
     _STATE_ARRAYS = ("_flags", "_noise", "_kn", "_zi", "out", "_P", "_tare_sum")
@@ -274,13 +300,19 @@ class FTSensorModel:
         """A copy of the model's state: its arrays, the tare counts and estimate, the
         noise generator's state."""
         import copy
-        return ({a: getattr(self, a).copy() for a in self._STATE_ARRAYS},
-                self._n_tare, self._n_skip, self.shift_est.copy(),
-                copy.deepcopy(self.rng.bit_generator.state))
+
+        return (
+            {a: getattr(self, a).copy() for a in self._STATE_ARRAYS},
+            self._n_tare,
+            self._n_skip,
+            self.shift_est.copy(),
+            copy.deepcopy(self.rng.bit_generator.state),
+        )
 
     def set_state(self, state) -> None:
         """Restore :meth:`get_state`, the arrays in place."""
         import copy
+
         arrays, self._n_tare, self._n_skip, shift, rng = state
         for a, val in arrays.items():
             getattr(self, a)[...] = val
@@ -335,4 +367,5 @@ class FTSensorModel:
 
 def _quat_wxyz(R: np.ndarray) -> np.ndarray:
     from .model import quat_wxyz
+
     return quat_wxyz(np.asarray(R, dtype=float))

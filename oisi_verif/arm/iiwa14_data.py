@@ -39,12 +39,36 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 __all__ = [
-    "JOINT_OFFSETS", "FLANGE_OFFSET", "JOINT_AXES", "Q_LIMIT_DEG", "TAU_MAX", "DQ_MAX_DEG",
-    "MASS_SETS", "LINK_RADII", "Cylinder", "ToolStack", "ArmSpec", "DEFAULT_SPEC",
-    "GEAR_RATIO", "ROTOR_INERTIA", "ROTOR_INERTIA_RANGE", "HD_SIZE", "HD_STIFFNESS",
-    "GEAR_STIFFNESS", "GEAR_STIFFNESS_RANGE", "SENSOR_DEFLECTION", "SENSOR_DEFLECTION_RANGE",
-    "SENSOR_STIFFNESS", "JOINT_ZETA", "JOINT_ZETA_RANGE", "MOTOR_OMEGA", "MOTOR_OMEGA_RANGE",
-    "MOTOR_ZETA", "MOTOR_ZETA_RANGE", "JointDriveSpec", "DEFAULT_DRIVES",
+    "JOINT_OFFSETS",
+    "FLANGE_OFFSET",
+    "JOINT_AXES",
+    "Q_LIMIT_DEG",
+    "TAU_MAX",
+    "DQ_MAX_DEG",
+    "MASS_SETS",
+    "LINK_RADII",
+    "Cylinder",
+    "ToolStack",
+    "ArmSpec",
+    "DEFAULT_SPEC",
+    "GEAR_RATIO",
+    "ROTOR_INERTIA",
+    "ROTOR_INERTIA_RANGE",
+    "HD_SIZE",
+    "HD_STIFFNESS",
+    "GEAR_STIFFNESS",
+    "GEAR_STIFFNESS_RANGE",
+    "SENSOR_DEFLECTION",
+    "SENSOR_DEFLECTION_RANGE",
+    "SENSOR_STIFFNESS",
+    "JOINT_ZETA",
+    "JOINT_ZETA_RANGE",
+    "MOTOR_OMEGA",
+    "MOTOR_OMEGA_RANGE",
+    "MOTOR_ZETA",
+    "MOTOR_ZETA_RANGE",
+    "JointDriveSpec",
+    "DEFAULT_DRIVES",
 ]
 
 #: Joint origins along the arm axis [m]: base -> A1, A1 -> A2, ..., A6 -> A7 (REFERENCES.md,
@@ -55,8 +79,13 @@ JOINT_OFFSETS: tuple[float, ...] = (0.1575, 0.2025, 0.2045, 0.2155, 0.1845, 0.21
 FLANGE_OFFSET: float = 0.045
 #: Joint axes in the link frames (= world axes at q = 0), from the modified DH alphas.
 JOINT_AXES: tuple[tuple[float, float, float], ...] = (
-    (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (0.0, -1.0, 0.0),
-    (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0),
+    (0.0, 0.0, 1.0),
+    (0.0, 1.0, 0.0),
+    (0.0, 0.0, 1.0),
+    (0.0, -1.0, 0.0),
+    (0.0, 0.0, 1.0),
+    (0.0, 1.0, 0.0),
+    (0.0, 0.0, 1.0),
 )
 #: Symmetric joint position limits [deg] (KUKA data sheet, REFERENCES.md).
 Q_LIMIT_DEG: tuple[float, ...] = (170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 175.0)
@@ -66,10 +95,12 @@ TAU_MAX: tuple[float, ...] = (320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0)
 DQ_MAX_DEG: tuple[float, ...] = (85.0, 85.0, 100.0, 75.0, 130.0, 135.0, 135.0)
 
 #: Link masses [kg] for links 1..7 (REFERENCES.md). See the module docstring for the choice.
-MASS_SETS: Mapping[str, tuple[float, ...]] = MappingProxyType({
-    "identified": (3.948, 4.503, 2.455, 2.612, 3.410, 3.388, 0.354),  # Stuerz et al. 2017
-    "tuned": (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2),                    # iiwa_stack / Drake
-})
+MASS_SETS: Mapping[str, tuple[float, ...]] = MappingProxyType(
+    {
+        "identified": (3.948, 4.503, 2.455, 2.612, 3.410, 3.388, 0.354),  # Stuerz et al. 2017
+        "tuned": (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2),  # iiwa_stack / Drake
+    }
+)
 
 #: Assumed link-housing radii [m] for the cylinder inertias (the iiwa's links are about
 #: 0.12-0.14 m across; the wrist is slimmer and link 7 is the flange disc). Assumption.
@@ -152,8 +183,9 @@ class ArmSpec:
     def link_cylinders(self) -> tuple[Cylinder, ...]:
         """Link i spans A_i -> A_{i+1} (link 7: A7 -> flange)."""
         lengths = JOINT_OFFSETS[1:] + (FLANGE_OFFSET,)
-        return tuple(Cylinder(m, r, L) for m, r, L in
-                     zip(self.link_masses, self.link_radii, lengths))
+        return tuple(
+            Cylinder(m, r, L) for m, r, L in zip(self.link_masses, self.link_radii, lengths)
+        )
 
     @property
     def q_min(self) -> tuple[float, ...]:
@@ -193,8 +225,7 @@ GEAR_RATIO: tuple[float, ...] = (160.0,) * 7
 #: between for A3-A4 (a motor size between the two), because the motors' torques scale
 #: with the joints' torque limits. Reflected B = J_m N^2: 4.45, 4.45, 2.56, 2.56, 1.16,
 #: 1.16, 1.16 kg m^2.
-ROTOR_INERTIA: tuple[float, ...] = (1.737e-4, 1.737e-4, 1.0e-4, 1.0e-4, 4.54e-5, 4.54e-5,
-                                    4.54e-5)
+ROTOR_INERTIA: tuple[float, ...] = (1.737e-4, 1.737e-4, 1.0e-4, 1.0e-4, 4.54e-5, 4.54e-5, 4.54e-5)
 #: Range of ROTOR_INERTIA [kg m^2] per joint (*assumed*; e_s = 4.54e-5, e_l = 1.737e-4 the
 #: two estimates above, each a single value for all seven joints). A3-A4: [e_s, e_l]
 #: (rounded to 0.45e-4, 1.74e-4), the nominal 1.0e-4 between. A1-A2: [e_s, 1.44 e_l],
@@ -203,8 +234,14 @@ ROTOR_INERTIA: tuple[float, ...] = (1.737e-4, 1.737e-4, 1.0e-4, 1.0e-4, 4.54e-5,
 #: [0.22 e_s, 1.32 e_s], widened below the smaller estimate (a factor 4.5) since their
 #: 110 N m and 40 N m are 1/3 and 1/8 of the shoulders' torque, and not reaching e_l.
 ROTOR_INERTIA_RANGE: tuple[tuple[float, float], ...] = (
-    (0.45e-4, 2.5e-4), (0.45e-4, 2.5e-4), (0.45e-4, 1.74e-4), (0.45e-4, 1.74e-4),
-    (0.1e-4, 0.6e-4), (0.1e-4, 0.6e-4), (0.1e-4, 0.6e-4))
+    (0.45e-4, 2.5e-4),
+    (0.45e-4, 2.5e-4),
+    (0.45e-4, 1.74e-4),
+    (0.45e-4, 1.74e-4),
+    (0.1e-4, 0.6e-4),
+    (0.1e-4, 0.6e-4),
+    (0.1e-4, 0.6e-4),
+)
 
 #: Harmonic Drive size of each joint (*assumed*: KUKA does not publish its gears). The
 #: smallest CSG size whose repeated-peak torque rating reaches the joint's data-sheet
@@ -231,7 +268,7 @@ def _gear_stiffness() -> tuple[tuple[float, ...], tuple[tuple[float, float], ...
     torque at the docking pose (A2: 53 N m on size 32, A4: 31 N m on size 25, in T1..T2;
     the other joints carry less than T1 there), i.e. the tangent stiffness about the
     static load. Range: [K1, K3] of the size (the whole torque-torsion curve)."""
-    docking_torque = (0.0, 53.2, 0.0, 30.9, 0.0, 0.0, 0.0)   # |g(q)| [N m], docking pose
+    docking_torque = (0.0, 53.2, 0.0, 30.9, 0.0, 0.0, 0.0)  # |g(q)| [N m], docking pose
     nominal, ranges = [], []
     for size, t in zip(HD_SIZE, docking_torque):
         t1, t2, k1, k2, k3 = HD_STIFFNESS[size]
@@ -300,8 +337,10 @@ class JointDriveSpec:
     @property
     def joint_stiffness(self) -> tuple[float, ...]:
         """K_j,i = (1/K_gear,i + 1/K_sensor,i)^-1 [N m/rad]: gear and sensor in series."""
-        return tuple(1.0 / (1.0 / kg + 1.0 / ks)
-                     for kg, ks in zip(self.gear_stiffness, self.sensor_stiffness))
+        return tuple(
+            1.0 / (1.0 / kg + 1.0 / ks)
+            for kg, ks in zip(self.gear_stiffness, self.sensor_stiffness)
+        )
 
 
 DEFAULT_DRIVES = JointDriveSpec()

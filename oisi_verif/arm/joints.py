@@ -64,8 +64,9 @@ def _check_vector(name: str, values, *, allow_zero: bool = False) -> None:
         ok = math.isfinite(v) and (v >= 0.0 if allow_zero else v > 0.0)
         if not ok:
             want = ">= 0" if allow_zero else "> 0"
-            raise JointParameterError(f"{name}.a{i + 1}", f"{name}.a{i + 1} = {v!r}: "
-                                      f"expected a finite value {want}")
+            raise JointParameterError(
+                f"{name}.a{i + 1}", f"{name}.a{i + 1} = {v!r}: expected a finite value {want}"
+            )
 
 
 def check_drive_spec(spec: JointDriveSpec) -> None:
@@ -76,12 +77,15 @@ def check_drive_spec(spec: JointDriveSpec) -> None:
     _check_vector("rotor_inertia", spec.rotor_inertia)
     _check_vector("gear_stiffness", spec.gear_stiffness)
     _check_vector("sensor_stiffness", spec.sensor_stiffness)
-    for name, v, zero in (("joint_zeta", spec.joint_zeta, True),
-                          ("motor_omega", spec.motor_omega, False),
-                          ("motor_zeta", spec.motor_zeta, True)):
+    for name, v, zero in (
+        ("joint_zeta", spec.joint_zeta, True),
+        ("motor_omega", spec.motor_omega, False),
+        ("motor_zeta", spec.motor_zeta, True),
+    ):
         if not (math.isfinite(v) and (v >= 0.0 if zero else v > 0.0)):
-            raise JointParameterError(name, f"{name} = {v!r}: expected a finite value "
-                                      + (">= 0" if zero else "> 0"))
+            raise JointParameterError(
+                name, f"{name} = {v!r}: expected a finite value " + (">= 0" if zero else "> 0")
+            )
 
 
 @dataclass(frozen=True)
@@ -101,8 +105,9 @@ class ElasticJoints:
     gravity_comp: bool = True
 
     @classmethod
-    def from_spec(cls, arm: ArmModel, q_ref, spec: JointDriveSpec = DEFAULT_DRIVES,
-                  gravity_comp: bool = True) -> ElasticJoints:
+    def from_spec(
+        cls, arm: ArmModel, q_ref, spec: JointDriveSpec = DEFAULT_DRIVES, gravity_comp: bool = True
+    ) -> ElasticJoints:
         """The arrays of ``spec`` (validated by :func:`check_drive_spec`).
 
         D_j,i = 2 zeta_j sqrt(K_j,i m_i), m_i = B_i M_ii / (B_i + M_ii) the reduced inertia
@@ -116,15 +121,35 @@ class ElasticJoints:
         m = B * Mii / (B + Mii)
         D = 2.0 * spec.joint_zeta * np.sqrt(K * m)
         w = spec.motor_omega
-        return cls(K=K, D=D, B=B, K_pm=w * w * B, K_dm=2.0 * spec.motor_zeta * w * B,
-                   gravity_comp=gravity_comp)
+        return cls(
+            K=K,
+            D=D,
+            B=B,
+            K_pm=w * w * B,
+            K_dm=2.0 * spec.motor_zeta * w * B,
+            gravity_comp=gravity_comp,
+        )
 
     def parameter_matrix(self, tau_max, damping, q_min, q_max, dq_max) -> np.ndarray:
         """The compiled step's parameters (:func:`.kernels.elastic_substep`): one row per
         joint, columns K, D, B, K_pm, K_dm, tau_max, b, q_min, q_max, dq_max."""
-        return np.ascontiguousarray(np.column_stack(
-            [self.K, self.D, self.B, self.K_pm, self.K_dm, tau_max, damping, q_min, q_max,
-             dq_max]), dtype=float)
+        return np.ascontiguousarray(
+            np.column_stack(
+                [
+                    self.K,
+                    self.D,
+                    self.B,
+                    self.K_pm,
+                    self.K_dm,
+                    tau_max,
+                    damping,
+                    q_min,
+                    q_max,
+                    dq_max,
+                ]
+            ),
+            dtype=float,
+        )
 
     def natural_frequency_free(self, M_ii) -> np.ndarray:
         """sqrt(K_j (1/B + 1/M_ii)) [rad/s]: joint i's two-inertia mode with the motor

@@ -130,8 +130,10 @@ def dls_step(q, J, p, R, p_d, R_d, lam2, q_min, q_max, q_out, e):
         for a in range(6):
             s += J[a, i] * y[a]
         q_out[i] = min(q_max[i], max(q_min[i], s))
-    return (math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]),
-            math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]))
+    return (
+        math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]),
+        math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]),
+    )
 
 
 # ------------------------------------------------------------- arm integration glue
@@ -254,8 +256,9 @@ def pack_arm_outputs_jac(q, dq, tau, p, R, J, t_s, out):
 
 
 @njit(cache=True)
-def arm_unit_substep(x, position, first, q, dq, Mu, nle, g, P, Jt, R, t_s, hs, e, u, tau,
-                     ddq, Js, A):
+def arm_unit_substep(
+    x, position, first, q, dq, Mu, nle, g, P, Jt, R, t_s, hs, e, u, tau, ddq, Js, A
+):
     """:func:`euler_substep` on the arm unit's input block ``x`` = tau (n), q_d (n),
     wrench_ext (6), its stiffness (6) and damping (6); ``first``: the first substep of a
     step (the departures e, u start from zero). Returns the masks of ``euler_substep``,
@@ -265,10 +268,30 @@ def arm_unit_substep(x, position, first, q, dq, Mu, nle, g, P, Jt, R, t_s, hs, e
         for a in range(6):
             e[a] = 0.0
             u[a] = 0.0
-    cmd = x[n:2 * n] if position else x[0:n]
-    m = euler_substep(q, dq, Mu, nle, g, cmd, position, P, Jt, R, t_s, x[2 * n:2 * n + 6],
-                      x[2 * n + 6:2 * n + 12], x[2 * n + 12:2 * n + 18], hs, e, u, tau, ddq,
-                      Js, A)
+    cmd = x[n : 2 * n] if position else x[0:n]
+    m = euler_substep(
+        q,
+        dq,
+        Mu,
+        nle,
+        g,
+        cmd,
+        position,
+        P,
+        Jt,
+        R,
+        t_s,
+        x[2 * n : 2 * n + 6],
+        x[2 * n + 6 : 2 * n + 12],
+        x[2 * n + 12 : 2 * n + 18],
+        hs,
+        e,
+        u,
+        tau,
+        ddq,
+        Js,
+        A,
+    )
     for i in range(n):
         if not (math.isfinite(q[i]) and math.isfinite(dq[i])):
             m |= 1 << 24
@@ -317,7 +340,7 @@ def _sensor_jacobian(Jt, R, t_s, Js):
     r0, r1, r2 = t_s * R[0, 2], t_s * R[1, 2], t_s * R[2, 2]
     for j in range(n):
         wx, wy, wz = Jt[3, j], Jt[4, j], Jt[5, j]
-        Js[0, j] = Jt[0, j] + wy * r2 - wz * r1          # v_s = v + w x r
+        Js[0, j] = Jt[0, j] + wy * r2 - wz * r1  # v_s = v + w x r
         Js[1, j] = Jt[1, j] + wz * r0 - wx * r2
         Js[2, j] = Jt[2, j] + wx * r1 - wy * r0
         Js[3, j] = wx
@@ -417,8 +440,9 @@ def _substep_end(coupled, Js, ddq, hs, e, u, q, dq, q_min, q_max, dq_max):
 
 
 @njit(cache=True)
-def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs, e, u,
-                  tau, ddq, Js, A):
+def euler_substep(
+    q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs, e, u, tau, ddq, Js, A
+):
     """One semi-implicit Euler substep of the arm, in place on q, dq, e, u, tau, ddq.
 
     Joint torque: ``servo`` -> tau = K_p (q_d - q) - K_d dq + g with q_d = ``cmd``, else
@@ -448,8 +472,20 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
     stop, joints above dq_max after the substep)."""
     n = q.shape[0]
     net = np.empty(n)
-    sat = joint_torque(servo, P[:, 0:n], P[:, n:2 * n], cmd, q, dq, g, cmd, P[:, 2 * n],
-                       P[:, 2 * n + 1], tau, net)
+    sat = joint_torque(
+        servo,
+        P[:, 0:n],
+        P[:, n : 2 * n],
+        cmd,
+        q,
+        dq,
+        g,
+        cmd,
+        P[:, 2 * n],
+        P[:, 2 * n + 1],
+        tau,
+        net,
+    )
     rhs = np.empty(n)
     for i in range(n):
         rhs[i] = net[i] - nle[i]
@@ -461,13 +497,38 @@ def euler_substep(q, dq, Mu, nle, g, cmd, servo, P, Jt, R, t_s, W, k_d, c_d, hs,
         ddq[i] = rhs[i]
         dq[i] += hs * rhs[i]
         q[i] += hs * dq[i]
-    return sat | _substep_end(coupled, Js, rhs, hs, e, u, q, dq, P[:, 2 * n + 2],
-                              P[:, 2 * n + 3], P[:, 2 * n + 4])
+    return sat | _substep_end(
+        coupled, Js, rhs, hs, e, u, q, dq, P[:, 2 * n + 2], P[:, 2 * n + 3], P[:, 2 * n + 4]
+    )
 
 
 @njit(cache=True)
-def elastic_substep(q, dq, th, dth, Mu, nle, g, cmd, position, E, Jt, R, t_s, W, k_d, c_d,
-                    hs, e, u, tau, tau_J, ddq, Js, A):
+def elastic_substep(
+    q,
+    dq,
+    th,
+    dth,
+    Mu,
+    nle,
+    g,
+    cmd,
+    position,
+    E,
+    Jt,
+    R,
+    t_s,
+    W,
+    k_d,
+    c_d,
+    hs,
+    e,
+    u,
+    tau,
+    tau_J,
+    ddq,
+    Js,
+    A,
+):
     """One linearly implicit Euler substep of the arm with elastic joints (Spong's reduced
     model, :mod:`oisi_verif.arm.joints`), in place on q, dq, theta ``th``, dtheta ``dth``,
     e, u, tau (motor torque), tau_J (spring torque at the substep's end), ddq.
@@ -548,8 +609,9 @@ def elastic_substep(q, dq, th, dth, Mu, nle, g, cmd, position, E, Jt, R, t_s, W,
 
 
 @njit(cache=True)
-def arm_elastic_substep(x, position, first, q, dq, th, dth, Mu, nle, g, E, Jt, R, t_s, hs,
-                        e, u, tau, tau_J, ddq, Js, A):
+def arm_elastic_substep(
+    x, position, first, q, dq, th, dth, Mu, nle, g, E, Jt, R, t_s, hs, e, u, tau, tau_J, ddq, Js, A
+):
     """:func:`elastic_substep` on the arm unit's input block ``x`` (as
     :func:`arm_unit_substep`). Returns its masks, plus 1 << 24 when the new state is not
     finite."""
@@ -558,13 +620,40 @@ def arm_elastic_substep(x, position, first, q, dq, th, dth, Mu, nle, g, E, Jt, R
         for a in range(6):
             e[a] = 0.0
             u[a] = 0.0
-    cmd = x[n:2 * n] if position else x[0:n]
-    m = elastic_substep(q, dq, th, dth, Mu, nle, g, cmd, position, E, Jt, R, t_s,
-                        x[2 * n:2 * n + 6], x[2 * n + 6:2 * n + 12], x[2 * n + 12:2 * n + 18],
-                        hs, e, u, tau, tau_J, ddq, Js, A)
+    cmd = x[n : 2 * n] if position else x[0:n]
+    m = elastic_substep(
+        q,
+        dq,
+        th,
+        dth,
+        Mu,
+        nle,
+        g,
+        cmd,
+        position,
+        E,
+        Jt,
+        R,
+        t_s,
+        x[2 * n : 2 * n + 6],
+        x[2 * n + 6 : 2 * n + 12],
+        x[2 * n + 12 : 2 * n + 18],
+        hs,
+        e,
+        u,
+        tau,
+        tau_J,
+        ddq,
+        Js,
+        A,
+    )
     for i in range(n):
-        if not (math.isfinite(q[i]) and math.isfinite(dq[i]) and math.isfinite(th[i])
-                and math.isfinite(dth[i])):
+        if not (
+            math.isfinite(q[i])
+            and math.isfinite(dq[i])
+            and math.isfinite(th[i])
+            and math.isfinite(dth[i])
+        ):
             m |= 1 << 24
     return m
 
@@ -579,26 +668,49 @@ def report_masks(m):
 
 
 @njit(cache=True)
-def arm_unit_kernel(t, h, x, i_in, position, q, dq, Mu, nle, g, P, Jt, R, t_s, e, u, tau,
-                    ddq, Js, A):
+def arm_unit_kernel(
+    t, h, x, i_in, position, q, dq, Mu, nle, g, P, Jt, R, t_s, e, u, tau, ddq, Js, A
+):
     """One step of the arm unit over its value array ``x`` (the compiled execution,
     :mod:`oisi_verif.cosim.compiled`): :func:`arm_unit_substep` on the input block
     ``x[i_in:i_in + 32]``, with M (upper triangle), nle and g at the step's start computed
     by Pinocchio beforehand. Returns OK, or REPORT with the substep's masks as payload
     (:func:`report_masks`)."""
-    return report_masks(arm_unit_substep(x[i_in:i_in + 32], position, True, q, dq, Mu, nle,
-                                         g, P, Jt, R, t_s, h, e, u, tau, ddq, Js, A))
+    return report_masks(
+        arm_unit_substep(
+            x[i_in : i_in + 32],
+            position,
+            True,
+            q,
+            dq,
+            Mu,
+            nle,
+            g,
+            P,
+            Jt,
+            R,
+            t_s,
+            h,
+            e,
+            u,
+            tau,
+            ddq,
+            Js,
+            A,
+        )
+    )
 
 
 @njit(cache=True)
-def arm_unit_outputs(t, h, x, i_q, i_sat, i_stop, i_th, q, dq, tau, p, R, J, t_s, out,
-                     counts, th, tau_J):
+def arm_unit_outputs(
+    t, h, x, i_q, i_sat, i_stop, i_th, q, dq, tau, p, R, J, t_s, out, counts, th, tau_J
+):
     """The arm unit's outputs into its value array ``x`` after a step (the compiled
     execution): :func:`pack_arm_outputs_jac` at the new state (tool placement p, R and
     Jacobian J from Pinocchio), the saturation and joint-stop counters, then the motor
     positions ``th`` and joint torques ``tau_J`` (the rigid model passes q and tau)."""
     pack_arm_outputs_jac(q, dq, tau, p, R, J, t_s, out)
-    x[i_q:i_q + 53] = out
+    x[i_q : i_q + 53] = out
     x[i_sat] = counts[0]
     x[i_stop] = counts[1]
     n = q.shape[0]
@@ -609,10 +721,34 @@ def arm_unit_outputs(t, h, x, i_q, i_sat, i_stop, i_th, q, dq, tau, p, R, J, t_s
 
 
 @njit(cache=True)
-def arm_elastic_kernel(t, h, x, i_in, position, q, dq, th, dth, Mu, nle, g, E, Jt, R, t_s,
-                       e, u, tau, tau_J, ddq, Js, A):
+def arm_elastic_kernel(
+    t, h, x, i_in, position, q, dq, th, dth, Mu, nle, g, E, Jt, R, t_s, e, u, tau, tau_J, ddq, Js, A
+):
     """:func:`arm_unit_kernel` for the elastic joints: :func:`arm_elastic_substep` on the
     input block ``x[i_in:i_in + 32]``. Returns OK, or REPORT with its masks."""
-    return report_masks(arm_elastic_substep(x[i_in:i_in + 32], position, True, q, dq, th,
-                                            dth, Mu, nle, g, E, Jt, R, t_s, h, e, u, tau,
-                                            tau_J, ddq, Js, A))
+    return report_masks(
+        arm_elastic_substep(
+            x[i_in : i_in + 32],
+            position,
+            True,
+            q,
+            dq,
+            th,
+            dth,
+            Mu,
+            nle,
+            g,
+            E,
+            Jt,
+            R,
+            t_s,
+            h,
+            e,
+            u,
+            tau,
+            tau_J,
+            ddq,
+            Js,
+            A,
+        )
+    )

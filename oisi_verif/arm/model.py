@@ -60,7 +60,8 @@ class ArmModel:
     def tool_in_sensor(self) -> pin.SE3:
         """Pose of ``tool`` in ``ft_sensor`` (constant)."""
         return self.model.frames[self.sensor_id].placement.actInv(
-            self.model.frames[self.tool_id].placement)
+            self.model.frames[self.tool_id].placement
+        )
 
     def data(self) -> pin.Data:
         return self.model.createData()
@@ -87,10 +88,16 @@ def load_arm(spec: ArmSpec | None = None, *, urdf: str | Path | None = None) -> 
             raise ValueError(f"URDF has no frame '{name}'")
         ids[name] = model.getFrameId(name)
     return ArmModel(
-        model=model, spec=spec, tool_id=ids["tool"], sensor_id=ids["ft_sensor"],
+        model=model,
+        spec=spec,
+        tool_id=ids["tool"],
+        sensor_id=ids["ft_sensor"],
         flange_id=ids["flange"],
-        q_min=np.array(model.lowerPositionLimit), q_max=np.array(model.upperPositionLimit),
-        dq_max=np.array(model.velocityLimit), tau_max=np.array(TAU_MAX, dtype=float))
+        q_min=np.array(model.lowerPositionLimit),
+        q_max=np.array(model.upperPositionLimit),
+        dq_max=np.array(model.velocityLimit),
+        tau_max=np.array(TAU_MAX, dtype=float),
+    )
 
 
 def quat_wxyz(R: np.ndarray) -> np.ndarray:
@@ -103,11 +110,13 @@ def quat_wxyz(R: np.ndarray) -> np.ndarray:
 def rotation_from_quat_wxyz(q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a quaternion (w, x, y, z); normalised first."""
     w, x, y, z = q / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def orientation_error(R_d: np.ndarray, R: np.ndarray) -> np.ndarray:

@@ -29,8 +29,13 @@ from .iiwa14_data import DEFAULT_DRIVES, JointDriveSpec
 from .joints import ElasticJoints
 from .model import ArmModel, load_arm
 
-__all__ = ["ToolStiffness", "joint_compliance", "tool_stiffness", "natural_frequencies",
-           "DOCKING_Q"]
+__all__ = [
+    "ToolStiffness",
+    "joint_compliance",
+    "tool_stiffness",
+    "natural_frequencies",
+    "DOCKING_Q",
+]
 
 #: The docking pose of ``scenarios/dock_compliant.yml`` (its ``q0``) [rad].
 DOCKING_Q = (0.0, 0.3979, 0.0, -1.426, 0.0, 1.3176, 0.785398163)
@@ -66,9 +71,16 @@ class ToolStiffness:
         return T @ self.C @ T.T
 
 
-def joint_compliance(joint_model: str, arm: ArmModel, q_ref, *, drives: JointDriveSpec =
-                     DEFAULT_DRIVES, servo_omega: float = SERVO_OMEGA,
-                     servo_zeta: float = 1.0, motor_stiff: bool = False) -> np.ndarray:
+def joint_compliance(
+    joint_model: str,
+    arm: ArmModel,
+    q_ref,
+    *,
+    drives: JointDriveSpec = DEFAULT_DRIVES,
+    servo_omega: float = SERVO_OMEGA,
+    servo_zeta: float = 1.0,
+    motor_stiff: bool = False,
+) -> np.ndarray:
     """C_q [rad/(N m)], 7 x 7: ``"elastic"`` diag(1/K_j + 1/K_pm) (``motor_stiff``: the
     motor loop with integral action, 1/K_pm -> 0); ``"rigid"`` K_p^-1 with the servo gains
     K_p = servo_omega^2 M(q_ref) of :class:`~oisi_verif.arm.dynamics.JointServo`."""
@@ -82,29 +94,47 @@ def joint_compliance(joint_model: str, arm: ArmModel, q_ref, *, drives: JointDri
     raise ValueError(f"joint_model '{joint_model}': expected 'rigid' or 'elastic'")
 
 
-def tool_stiffness(q, joint_model: str = "elastic", *, arm: ArmModel | None = None,
-                   drives: JointDriveSpec = DEFAULT_DRIVES, servo_omega: float =
-                   SERVO_OMEGA, servo_zeta: float = 1.0, motor_stiff: bool = False
-                   ) -> ToolStiffness:
+def tool_stiffness(
+    q,
+    joint_model: str = "elastic",
+    *,
+    arm: ArmModel | None = None,
+    drives: JointDriveSpec = DEFAULT_DRIVES,
+    servo_omega: float = SERVO_OMEGA,
+    servo_zeta: float = 1.0,
+    motor_stiff: bool = False,
+) -> ToolStiffness:
     """K_x = (J C_q J^T)^-1 at joint positions ``q`` [rad] (the servo's reference pose
     too), tool axes at the tool origin; see :func:`joint_compliance` for C_q."""
     arm = arm or load_arm()
     q = np.asarray(q, dtype=float)
-    C_q = joint_compliance(joint_model, arm, q, drives=drives, servo_omega=servo_omega,
-                           servo_zeta=servo_zeta, motor_stiff=motor_stiff)
+    C_q = joint_compliance(
+        joint_model,
+        arm,
+        q,
+        drives=drives,
+        servo_omega=servo_omega,
+        servo_zeta=servo_zeta,
+        motor_stiff=motor_stiff,
+    )
     data = arm.model.createData()
     J = pin.computeFrameJacobian(arm.model, data, q, arm.tool_id, pin.ReferenceFrame.LOCAL)
     # the LOCAL Jacobian does not place the frame: its orientation from the kinematics
     pin.framesForwardKinematics(arm.model, data, q)
     C = J @ C_q @ J.T
     C = 0.5 * (C + C.T)
-    return ToolStiffness(K=np.linalg.inv(C), C=C, C_q=C_q,
-                         R=data.oMf[arm.tool_id].rotation.copy())
+    return ToolStiffness(K=np.linalg.inv(C), C=C, C_q=C_q, R=data.oMf[arm.tool_id].rotation.copy())
 
 
-def natural_frequencies(q, joint_model: str = "elastic", *, arm: ArmModel | None = None,
-                        drives: JointDriveSpec = DEFAULT_DRIVES, servo_omega: float =
-                        SERVO_OMEGA, gravity=(0.0, 0.0, -9.81)) -> np.ndarray:
+def natural_frequencies(
+    q,
+    joint_model: str = "elastic",
+    *,
+    arm: ArmModel | None = None,
+    drives: JointDriveSpec = DEFAULT_DRIVES,
+    servo_omega: float = SERVO_OMEGA,
+    gravity=(0.0, 0.0, -9.81),
+) -> np.ndarray:
     """Undamped natural frequencies [rad/s], ascending, of the position-controlled arm
     linearised at rest at ``q`` = q_d [rad].
 

@@ -36,32 +36,38 @@ def _f(x: float) -> str:
 
 def _inertial(c: Cylinder, z0: float = 0.0) -> str:
     if c.mass == 0.0:
-        return ""   # a massless link (e.g. the interface when a contact model carries it)
+        return ""  # a massless link (e.g. the interface when a contact model carries it)
     ixx, iyy, izz = c.inertia_com
-    return (f'    <inertial>\n'
-            f'      <origin xyz="0 0 {_f(z0 + c.com_z)}" rpy="0 0 0"/>\n'
-            f'      <mass value="{_f(c.mass)}"/>\n'
-            f'      <inertia ixx="{_f(ixx)}" ixy="0" ixz="0" iyy="{_f(iyy)}" iyz="0" '
-            f'izz="{_f(izz)}"/>\n'
-            f'    </inertial>\n')
+    return (
+        f"    <inertial>\n"
+        f'      <origin xyz="0 0 {_f(z0 + c.com_z)}" rpy="0 0 0"/>\n'
+        f'      <mass value="{_f(c.mass)}"/>\n'
+        f'      <inertia ixx="{_f(ixx)}" ixy="0" ixz="0" iyy="{_f(iyy)}" iyz="0" '
+        f'izz="{_f(izz)}"/>\n'
+        f"    </inertial>\n"
+    )
 
 
 def _fixed(name: str, parent: str, child: str, z: float) -> str:
-    return (f'  <joint name="{name}" type="fixed">\n'
-            f'    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
-            f'    <origin xyz="0 0 {_f(z)}" rpy="0 0 0"/>\n  </joint>\n')
+    return (
+        f'  <joint name="{name}" type="fixed">\n'
+        f'    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
+        f'    <origin xyz="0 0 {_f(z)}" rpy="0 0 0"/>\n  </joint>\n'
+    )
 
 
 def urdf_xml(spec: ArmSpec = DEFAULT_SPEC) -> str:
     """The URDF text for ``spec`` (SI units, angles in rad)."""
     cyl = spec.link_cylinders()
-    out = ['<?xml version="1.0"?>\n',
-           '<!-- KUKA LBR iiwa 14 R820 + 6-axis F/T sensor + OISI active interface.\n'
-           '     Written by oisi_verif.arm.urdf from oisi_verif.arm.iiwa14_data (published\n'
-           f'     kinematics and limits; link masses: "{spec.mass_set}" set; inertias ASSUMED:\n'
-           '     solid cylinders of the link size on the arm axis, see iiwa14_data). -->\n',
-           '<robot name="iiwa14_oisi">\n',
-           '  <link name="link_0"/>  <!-- base, fixed to the floor: no dynamics -->\n']
+    out = [
+        '<?xml version="1.0"?>\n',
+        "<!-- KUKA LBR iiwa 14 R820 + 6-axis F/T sensor + OISI active interface.\n"
+        "     Written by oisi_verif.arm.urdf from oisi_verif.arm.iiwa14_data (published\n"
+        f'     kinematics and limits; link masses: "{spec.mass_set}" set; inertias ASSUMED:\n'
+        "     solid cylinders of the link size on the arm axis, see iiwa14_data). -->\n",
+        '<robot name="iiwa14_oisi">\n',
+        '  <link name="link_0"/>  <!-- base, fixed to the floor: no dynamics -->\n',
+    ]
     parent = "link_0"
     for i in range(7):
         link = f"link_{i + 1}"
@@ -73,7 +79,8 @@ def urdf_xml(spec: ArmSpec = DEFAULT_SPEC) -> str:
             f'    <axis xyz="{ax}"/>\n'
             f'    <limit lower="{_f(spec.q_min[i])}" upper="{_f(spec.q_max[i])}" '
             f'effort="{_f(TAU_MAX[i])}" velocity="{_f(spec.dq_max[i])}"/>\n'
-            f'  </joint>\n')
+            f"  </joint>\n"
+        )
         out.append(f'  <link name="{link}">\n{_inertial(cyl[i])}  </link>\n')
         parent = link
     tool = spec.tool
@@ -87,7 +94,7 @@ def urdf_xml(spec: ArmSpec = DEFAULT_SPEC) -> str:
     out.append(f'  <link name="active_interface">\n{_inertial(tool.interface)}  </link>\n')
     out.append(_fixed("tool_joint", "active_interface", "tool", tool.tool_offset))
     out.append('  <link name="tool"/>  <!-- mating face of the active interface, z out -->\n')
-    out.append('</robot>\n')
+    out.append("</robot>\n")
     return "".join(out)
 
 

@@ -105,8 +105,9 @@ class Calibration:
         raise KeyError(x)
 
 
-def _bisect(f: Callable[[float], float], a: float, fa: float, b: float, fb: float,
-            x_tol: float) -> tuple[float, float, float, float]:
+def _bisect(
+    f: Callable[[float], float], a: float, fa: float, b: float, fb: float, x_tol: float
+) -> tuple[float, float, float, float]:
     """Shrink the bracket [a, b] (f(a), f(b) of opposite signs or zero) to width x_tol;
     returns the final (a, f(a), b, f(b))."""
     while b - a > x_tol and fa != 0.0 and fb != 0.0:
@@ -119,10 +120,18 @@ def _bisect(f: Callable[[float], float], a: float, fa: float, b: float, fb: floa
     return a, fa, b, fb
 
 
-def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: float,
-              hi: float, *, parameter: str = "x", target: float = 1.0,
-              tolerance: float = 0.25, x_tol: float | None = None, levels: int = 7,
-              prefer: int = +1) -> Calibration:
+def calibrate(
+    evaluate: Callable[[float], tuple[float, Mapping[str, Any]]],
+    lo: float,
+    hi: float,
+    *,
+    parameter: str = "x",
+    target: float = 1.0,
+    tolerance: float = 0.25,
+    x_tol: float | None = None,
+    levels: int = 7,
+    prefer: int = +1,
+) -> Calibration:
     """Calibrate a parameter on a ratio observable (module docstring).
 
     ``evaluate(x) -> (ratio, data)``; ``[lo, hi]`` the admissible range; ``x_tol`` the
@@ -133,8 +142,7 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise ValueError(f"expected a range lo < hi, got [{lo}, {hi}]")
     if not (target > 0.0 and 0.0 <= tolerance < 1.0):
-        raise ValueError(f"expected target > 0 and 0 <= tolerance < 1, got {target}, "
-                         f"{tolerance}")
+        raise ValueError(f"expected target > 0 and 0 <= tolerance < 1, got {target}, {tolerance}")
     x_tol = (hi - lo) / 1024.0 if x_tol is None else float(x_tol)
     seen: dict[float, Evaluation] = {}
     order: list[Evaluation] = []
@@ -147,7 +155,7 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
             order.append(e)
         return seen[x].ratio
 
-    grid = [lo] + [lo + (hi - lo) / 2.0 ** k for k in range(levels, -1, -1)]
+    grid = [lo] + [lo + (hi - lo) / 2.0**k for k in range(levels, -1, -1)]
     rs = [ratio(x) for x in grid]
     crossings: list[tuple[float, int]] = []  # (x, direction)
     for (a, ra), (b, rb) in zip(zip(grid, rs), zip(grid[1:], rs[1:])):
@@ -167,7 +175,8 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
             raise CalibrationError(
                 f"{parameter}: the ratio ranges over {min(rs):.4g} .. {max(rs):.4g} on the scan "
                 f"of [{lo:g}, {hi:g}]: it neither crosses the target {target:g} nor comes "
-                f"within {100 * tolerance:g} % of it")
+                f"within {100 * tolerance:g} % of it"
+            )
 
     def inside(x: float) -> bool:
         return abs(ratio(x) / target - 1.0) <= tolerance
@@ -182,10 +191,10 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
         if not 0 <= i + step < len(pts):
             return pts[i], True
         a, b = sorted((pts[i], pts[i + step]))
-        level = target * (1.0 + tolerance if ratio(pts[i + step]) > target else
-                          1.0 - tolerance)
-        a, fa, b, fb = _bisect(lambda x: ratio(x) - level, a, ratio(a) - level, b,
-                               ratio(b) - level, x_tol)
+        level = target * (1.0 + tolerance if ratio(pts[i + step]) > target else 1.0 - tolerance)
+        a, fa, b, fb = _bisect(
+            lambda x: ratio(x) - level, a, ratio(a) - level, b, ratio(b) - level, x_tol
+        )
         ins = [x for x in (a, b) if inside(x)]
         return (min(ins, key=lambda x: abs(x - pts[i + step])) if ins else pts[i]), False
 
@@ -193,7 +202,17 @@ def calibrate(evaluate: Callable[[float], tuple[float, Mapping[str, Any]]], lo: 
         (b_lo, c_lo), (b_hi, c_hi) = edge(-1), edge(+1)
     else:
         (b_lo, c_lo), (b_hi, c_hi) = (value, False), (value, False)
-    return Calibration(parameter, float(value), ratio(value), float(target), float(tolerance),
-                       float(lo), float(hi), x_tol,
-                       tuple((float(x), d) for x, d in sorted(crossings)),
-                       (float(b_lo), float(b_hi)), (bool(c_lo), bool(c_hi)), tuple(order))
+    return Calibration(
+        parameter,
+        float(value),
+        ratio(value),
+        float(target),
+        float(tolerance),
+        float(lo),
+        float(hi),
+        x_tol,
+        tuple((float(x), d) for x, d in sorted(crossings)),
+        (float(b_lo), float(b_hi)),
+        (bool(c_lo), bool(c_hi)),
+        tuple(order),
+    )

@@ -44,14 +44,15 @@ class IKParams:
 class DampedLeastSquaresIK:
     """Tool-frame IK for one :class:`ArmModel`; owns its Pinocchio ``Data``."""
 
-    def __init__(self, arm: ArmModel, params: IKParams = IKParams(),
-                 q_rest: np.ndarray | None = None):
+    def __init__(
+        self, arm: ArmModel, params: IKParams = IKParams(), q_rest: np.ndarray | None = None
+    ):
         self.arm = arm
         self.p = params
         self.model = arm.model
         self.data = arm.model.createData()
         self.q_rest = None if q_rest is None else np.asarray(q_rest, dtype=float)
-        self._lam2s = params.damping ** 2
+        self._lam2s = params.damping**2
         self._e = np.zeros(6)
 
     def tool_pose(self, q: np.ndarray) -> pin.SE3:
@@ -74,12 +75,22 @@ class DampedLeastSquaresIK:
         The hot path: one Pinocchio call (Jacobian and tool placement) and one compiled
         kernel (:func:`oisi_verif.arm.kernels.dls_step`)."""
         model, data, fid = self.model, self.data, self.arm.tool_id
-        J = pin.computeFrameJacobian(model, data, q, fid,
-                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         oMf = data.oMf[fid]
         q_new = np.empty(model.nv)
-        ep, er = dls_step(q, J, oMf.translation, oMf.rotation, p_d, R_d, self._lam2s,
-                          self.arm.q_min, self.arm.q_max, q_new, self._e)
+        ep, er = dls_step(
+            q,
+            J,
+            oMf.translation,
+            oMf.rotation,
+            p_d,
+            R_d,
+            self._lam2s,
+            self.arm.q_min,
+            self.arm.q_max,
+            q_new,
+            self._e,
+        )
         if self.p.nullspace_gain and self.q_rest is not None:
             Jpinv = J.T @ np.linalg.inv(J @ J.T + 1e-9 * np.eye(6))
             dqn = (np.eye(model.nv) - Jpinv @ J) @ (self.p.nullspace_gain * (self.q_rest - q))
@@ -87,12 +98,18 @@ class DampedLeastSquaresIK:
         return q_new, ep, er
 
     def converged(self, e: np.ndarray) -> bool:
-        return (np.linalg.norm(e[:3]) <= self.p.tol_pos
-                and np.linalg.norm(e[3:]) <= self.p.tol_rot)
+        return np.linalg.norm(e[:3]) <= self.p.tol_pos and np.linalg.norm(e[3:]) <= self.p.tol_rot
 
-    def solve(self, q_init: np.ndarray, p_d: np.ndarray, R_d: np.ndarray, *,
-              max_iter: int | None = None, where: str = "IK",
-              time: float | None = None) -> np.ndarray:
+    def solve(
+        self,
+        q_init: np.ndarray,
+        p_d: np.ndarray,
+        R_d: np.ndarray,
+        *,
+        max_iter: int | None = None,
+        where: str = "IK",
+        time: float | None = None,
+    ) -> np.ndarray:
         """Joint positions [rad] putting the tool at (p_d [m], R_d), starting from q_init.
 
         Raises ``SimulationError`` if the tolerance is not met within ``max_iter``.
@@ -113,7 +130,9 @@ class DampedLeastSquaresIK:
             f"{np.round(p_d, 4).tolist()} m (distance from the shoulder A2: {reach:.3f} m; "
             f"the wrist centre reaches 0.82 m) after {n} iterations: residual "
             f"{np.linalg.norm(e[:3]) * 1e3:.3f} mm, {np.degrees(np.linalg.norm(e[3:])):.3f} deg;"
-            " the target is out of reach or beyond a joint limit", time=time)
+            " the target is out of reach or beyond a joint limit",
+            time=time,
+        )
 
     def _shoulder(self) -> np.ndarray:
         pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))

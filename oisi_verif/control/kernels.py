@@ -14,8 +14,17 @@ from ..arm.kernels import dls_step, log3, quat_wxyz_of
 from ..cosim.kernel import CONTINUE, OK
 from ..linalg import cholesky, cholesky_solve
 
-__all__ = ["impedance_torque", "impedance_feed", "compliant_cycle", "compliant_update", "exp3",
-           "feed_state", "ik_cycle", "compliant_unit_kernel", "impedance_unit_kernel"]
+__all__ = [
+    "impedance_torque",
+    "impedance_feed",
+    "compliant_cycle",
+    "compliant_update",
+    "exp3",
+    "feed_state",
+    "ik_cycle",
+    "compliant_unit_kernel",
+    "impedance_unit_kernel",
+]
 
 
 @njit(cache=True)
@@ -54,8 +63,7 @@ def _spd_inverse(A, out):
 
 
 @njit(cache=True)
-def impedance_torque(J, Minv, p, R, ref, q, dq, q_rest, K, zeta, k_null, d_null, g, tau,
-                     D):
+def impedance_torque(J, Minv, p, R, ref, q, dq, q_rest, K, zeta, k_null, d_null, g, tau, D):
     """tau = J^T (K e + D (v_d - J dq)) + g + N (k_null (q_rest - q) - d_null dq).
 
     ``ref`` = p_d (3), R_d row-major (9), v_d (3), w_d (3); ``Minv`` the inverse inertia
@@ -65,7 +73,7 @@ def impedance_torque(J, Minv, p, R, ref, q, dq, q_rest, K, zeta, k_null, d_null,
     (no temporaries from ``@``): this runs at every 1 ms control cycle.
     """
     n = q.shape[0]
-    JM = np.empty((6, n))                 # J M^-1
+    JM = np.empty((6, n))  # J M^-1
     for a in range(6):
         for j in range(n):
             s = 0.0
@@ -169,8 +177,9 @@ def pose_out(p, R, out):
 
 
 @njit(cache=True)
-def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_null, g, tau,
-                   D, out):
+def impedance_feed(
+    J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_null, g, tau, D, out
+):
     """One impedance cycle in the feed phase of the approach plan.
 
     ``x``: the controller's input block, q at 0 and dq at ``i_dq``; ``plan`` = t_feed,
@@ -186,8 +195,9 @@ def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_n
         ref[12 + i] = -speed * plan[7 + i]
     for k in range(9):
         ref[3 + k] = plan[10 + k]
-    impedance_torque(J, Minv, p, R, ref, x[0:n], x[i_dq:i_dq + n], q_rest, K, zeta, k_null,
-                     d_null, g, tau, D)
+    impedance_torque(
+        J, Minv, p, R, ref, x[0:n], x[i_dq : i_dq + n], q_rest, K, zeta, k_null, d_null, g, tau, D
+    )
     Rd = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
@@ -196,19 +206,37 @@ def impedance_feed(J, Minv, p, R, x, i_dq, t, plan, q_rest, K, zeta, k_null, d_n
 
 
 @njit(cache=True)
-def compliant_cycle(F_r, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J, p, R, lam2, q_min,
-                    q_max, tol_pos, tol_rot, q_new, e, out):
+def compliant_cycle(
+    F_r,
+    scale,
+    K_f,
+    K_c,
+    K_c_rot,
+    F_d,
+    p_d,
+    R_d,
+    q,
+    J,
+    p,
+    R,
+    lam2,
+    q_min,
+    q_max,
+    tol_pos,
+    tol_rot,
+    q_new,
+    e,
+    out,
+):
     """One cycle of the compliant controller in the docking phase: eqs 6-7
     (:func:`compliant_update`) on the set-point (p_d, R_d), then :func:`ik_cycle` with
     phase 1. Returns 0 (``out`` filled) or 1 (more IK iterations needed from ``q_new``)."""
     compliant_update(p_d, R_d, F_r, scale, K_f, K_c, K_c_rot, F_d)
-    return ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
-                    1.0, out)
+    return ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, 1.0, out)
 
 
 @njit(cache=True)
-def ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, phase,
-             out):
+def ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, phase, out):
     """One damped-least-squares IK step towards (p_d, R_d) from the previous joint
     set-point ``q`` (J, p, R: the tool Jacobian and pose at q;
     :func:`~oisi_verif.arm.kernels.dls_step`), accepted as in
@@ -253,8 +281,33 @@ def compliant_update(p_d, R_d, F_r, scale, K_f, K_c, K_c_rot, F_d):
 
 
 @njit(cache=True)
-def compliant_unit_kernel(t, h, x, i_F, i_xd, flag, scale, K_f, K_c, K_c_rot, F_d, p_d, R_d,
-                          q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out):
+def compliant_unit_kernel(
+    t,
+    h,
+    x,
+    i_F,
+    i_xd,
+    flag,
+    scale,
+    K_f,
+    K_c,
+    K_c_rot,
+    F_d,
+    p_d,
+    R_d,
+    q,
+    J,
+    p,
+    R,
+    lam2,
+    q_min,
+    q_max,
+    tol_pos,
+    tol_rot,
+    q_new,
+    e,
+    out,
+):
     """A cycle of the compliant controller over its value array ``x`` (both executions,
     :mod:`oisi_verif.cosim.kernel`), by ``flag[0]``: 1 docking phase,
     :func:`compliant_cycle` on F_r = ``x[i_F:i_F + 6]``; 2 transfer, :func:`ik_cycle`
@@ -262,34 +315,80 @@ def compliant_unit_kernel(t, h, x, i_F, i_xd, flag, scale, K_f, K_c, K_c_rot, F_
     ``x[i_xd:i_xd + 15]``. Returns CONTINUE when the IK step needs more iterations (they
     run in Python), else OK."""
     if flag[0] == 1:
-        c = compliant_cycle(x[i_F:i_F + 6], scale[0], K_f, K_c, K_c_rot, F_d, p_d, R_d, q, J,
-                            p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out)
+        c = compliant_cycle(
+            x[i_F : i_F + 6],
+            scale[0],
+            K_f,
+            K_c,
+            K_c_rot,
+            F_d,
+            p_d,
+            R_d,
+            q,
+            J,
+            p,
+            R,
+            lam2,
+            q_min,
+            q_max,
+            tol_pos,
+            tol_rot,
+            q_new,
+            e,
+            out,
+        )
     else:
-        c = ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
-                     0.0, out)
+        c = ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, 0.0, out)
     if c:
         return CONTINUE
-    x[i_xd:i_xd + 15] = out
+    x[i_xd : i_xd + 15] = out
     return OK
 
 
 @njit(cache=True)
-def position_unit_kernel(t, h, x, i_xd, phase, p_d, R_d, q, J, p, R, lam2, q_min, q_max,
-                         tol_pos, tol_rot, q_new, e, out):
+def position_unit_kernel(
+    t, h, x, i_xd, phase, p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, out
+):
     """A cycle of the position controller over its value array ``x`` (both executions):
     one :func:`ik_cycle` towards the plan's (p_d, R_d) set beforehand, ``phase[0]`` the
     phase. Outputs x_d, phase and q_d into ``x[i_xd:i_xd + 15]``. Returns CONTINUE when
     the IK step needs more iterations (they run in Python), else OK."""
-    if ik_cycle(p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e,
-                float(phase[0]), out):
+    if ik_cycle(
+        p_d, R_d, q, J, p, R, lam2, q_min, q_max, tol_pos, tol_rot, q_new, e, float(phase[0]), out
+    ):
         return CONTINUE
-    x[i_xd:i_xd + 15] = out
+    x[i_xd : i_xd + 15] = out
     return OK
 
 
 @njit(cache=True)
-def impedance_unit_kernel(t, h, x, i_xd, i_tau, i_phase, flag, xq, i_dq, J, Minv, p, R, plan,
-                          ref, R_ref, q_rest, K, zeta, k_null, d_null, g, tau, last_D, xd):
+def impedance_unit_kernel(
+    t,
+    h,
+    x,
+    i_xd,
+    i_tau,
+    i_phase,
+    flag,
+    xq,
+    i_dq,
+    J,
+    Minv,
+    p,
+    R,
+    plan,
+    ref,
+    R_ref,
+    q_rest,
+    K,
+    zeta,
+    k_null,
+    d_null,
+    g,
+    tau,
+    last_D,
+    xd,
+):
     """A cycle of the impedance controller over its value array ``x`` (both executions,
     :mod:`oisi_verif.cosim.kernel`), from the measured (q, dq) ``xq`` and Pinocchio's
     terms at q computed beforehand, by ``flag[0]``: 1 feed phase, :func:`impedance_feed`;
@@ -298,14 +397,46 @@ def impedance_unit_kernel(t, h, x, i_xd, i_tau, i_phase, flag, xq, i_dq, J, Minv
     returns OK."""
     n = tau.shape[0]
     if flag[0] == 1:
-        impedance_feed(J, Minv, p, R, xq, i_dq, t + h, plan, q_rest, K, zeta, k_null, d_null,
-                       g, tau, last_D, xd)
+        impedance_feed(
+            J,
+            Minv,
+            p,
+            R,
+            xq,
+            i_dq,
+            t + h,
+            plan,
+            q_rest,
+            K,
+            zeta,
+            k_null,
+            d_null,
+            g,
+            tau,
+            last_D,
+            xd,
+        )
         x[i_phase] = 1.0
     else:
-        impedance_torque(J, Minv, p, R, ref, xq[0:n], xq[i_dq:i_dq + n], q_rest, K, zeta,
-                         k_null, d_null, g, tau, last_D)
+        impedance_torque(
+            J,
+            Minv,
+            p,
+            R,
+            ref,
+            xq[0:n],
+            xq[i_dq : i_dq + n],
+            q_rest,
+            K,
+            zeta,
+            k_null,
+            d_null,
+            g,
+            tau,
+            last_D,
+        )
         pose_out(ref, R_ref, xd)
         x[i_phase] = 0.0
-    x[i_xd:i_xd + 7] = xd
-    x[i_tau:i_tau + 7] = tau
+    x[i_xd : i_xd + 7] = xd
+    x[i_tau : i_tau + 7] = tau
     return OK

@@ -86,14 +86,15 @@ class ImpedanceGains:
     zeta: float = 0.7
     k_null: float = 10.0
     d_null: float = 2.0
-    K_lat: float | None = None   # [N/m] along world x and y, if not K_t (KUKA sets per axis)
+    K_lat: float | None = None  # [N/m] along world x and y, if not K_t (KUKA sets per axis)
 
     def __post_init__(self):
         k_lat = self.K_t if self.K_lat is None else self.K_lat
-        if not (0.0 <= self.K_t <= 5000.0 and 0.0 <= k_lat <= 5000.0
-                and 0.0 <= self.K_r <= 300.0):
-            raise ValueError(f"KUKA's impedance ranges are K_t in [0, 5000] N/m and K_r in "
-                             f"[0, 300] N m/rad (got {self.K_t}, {self.K_r})")
+        if not (0.0 <= self.K_t <= 5000.0 and 0.0 <= k_lat <= 5000.0 and 0.0 <= self.K_r <= 300.0):
+            raise ValueError(
+                f"KUKA's impedance ranges are K_t in [0, 5000] N/m and K_r in "
+                f"[0, 300] N m/rad (got {self.K_t}, {self.K_r})"
+            )
         if not 0.1 <= self.zeta <= 1.0:
             raise ValueError(f"KUKA's damping ratio range is [0.1, 1.0] (got {self.zeta})")
 
@@ -107,8 +108,13 @@ class ImpedanceGains:
 class CartesianImpedance:
     """The impedance law for one arm model (own Pinocchio ``Data``)."""
 
-    def __init__(self, arm: ArmModel, gains: ImpedanceGains, gravity=(0.0, 0.0, -9.81),
-                 q_rest: np.ndarray | None = None):
+    def __init__(
+        self,
+        arm: ArmModel,
+        gains: ImpedanceGains,
+        gravity=(0.0, 0.0, -9.81),
+        q_rest: np.ndarray | None = None,
+    ):
         self.arm = arm
         self.g = gains
         self.model = pin.Model(arm.model)
@@ -123,15 +129,21 @@ class CartesianImpedance:
         """What the law needs from Pinocchio at q: the tool Jacobian (LOCAL_WORLD_ALIGNED),
         the tool position and rotation, M^-1 (upper triangle filled) and g(q)."""
         model, data, tid = self.model, self.data, self.arm.tool_id
-        J = pin.computeFrameJacobian(model, data, q, tid,
-                                     pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        oMf = data.oMf[tid]                            # placed by computeFrameJacobian
+        J = pin.computeFrameJacobian(model, data, q, tid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        oMf = data.oMf[tid]  # placed by computeFrameJacobian
         Minv = pin.computeMinverse(model, data, q)
         g = pin.computeGeneralizedGravity(model, data, q)
         return J, oMf.translation, oMf.rotation, Minv, g
 
-    def torque(self, q: np.ndarray, dq: np.ndarray, p_d: np.ndarray, R_d: np.ndarray,
-               v_d: np.ndarray, w_d: np.ndarray) -> np.ndarray:
+    def torque(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        p_d: np.ndarray,
+        R_d: np.ndarray,
+        v_d: np.ndarray,
+        w_d: np.ndarray,
+    ) -> np.ndarray:
         """Joint torques [N m] at (q [rad], dq [rad/s]) for the desired pose (p_d [m], R_d)
         and twist (v_d [m/s], w_d [rad/s]), world axes at the tool origin.
 
@@ -146,10 +158,23 @@ class CartesianImpedance:
         ref[15:18] = w_d
         tau = np.empty(self.model.nv)
         use_null = self.q_rest is not None
-        impedance_torque(J, Minv, p, R, ref, q, dq,
-                         self.q_rest if use_null else q, self.K, self.g.zeta,
-                         self.g.k_null if use_null else 0.0,
-                         self.g.d_null if use_null else 0.0, g, tau, self.last_D)
+        impedance_torque(
+            J,
+            Minv,
+            p,
+            R,
+            ref,
+            q,
+            dq,
+            self.q_rest if use_null else q,
+            self.K,
+            self.g.zeta,
+            self.g.k_null if use_null else 0.0,
+            self.g.d_null if use_null else 0.0,
+            g,
+            tau,
+            self.last_D,
+        )
         return tau
 
     def torque_reference(self, q, dq, p_d, R_d, v_d, w_d) -> np.ndarray:

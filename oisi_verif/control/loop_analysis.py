@@ -43,8 +43,17 @@ import control
 import numpy as np
 from scipy.signal import butter
 
-__all__ = ["LoopModel", "LoopMargins", "loop_transfer", "frequency_margins", "margins", "sweep",
-           "stiffness_limit", "model_from_arm", "plot_sweep"]
+__all__ = [
+    "LoopModel",
+    "LoopMargins",
+    "loop_transfer",
+    "frequency_margins",
+    "margins",
+    "sweep",
+    "stiffness_limit",
+    "model_from_arm",
+    "plot_sweep",
+]
 
 
 @dataclass(frozen=True)
@@ -71,7 +80,7 @@ class LoopModel:
     @property
     def k_s(self) -> float:
         """Servo (position-loop) stiffness at the tool [N/m]."""
-        return self.omega_s ** 2 * self.m
+        return self.omega_s**2 * self.m
 
     def k_e(self, k_c: float) -> float:
         """Contact in series with the structure [N/m]."""
@@ -103,8 +112,7 @@ class LoopMargins:
 
     @property
     def gain_margin_db(self) -> float:
-        return 20.0 * math.log10(self.gain_margin) if math.isfinite(self.gain_margin) \
-            else math.inf
+        return 20.0 * math.log10(self.gain_margin) if math.isfinite(self.gain_margin) else math.inf
 
 
 def loop_transfer(lm: LoopModel, k_c: float) -> control.TransferFunction:
@@ -161,10 +169,16 @@ def margins(lm: LoopModel, k_c: float) -> LoopMargins:
     gm, pm, wgc, wpc = frequency_margins(L)
     poles = np.asarray(control.poles(control.feedback(L, 1)))
     maxp = float(np.abs(poles).max()) if poles.size else 0.0
-    return LoopMargins(k_c=float(k_c), gain_margin=float(gm), phase_margin_deg=float(pm),
-                       w_gain_crossover=float(wgc), w_phase_crossover=float(wpc),
-                       stable=maxp < 1.0, max_pole=maxp,
-                       loop_gain_per_cycle=lm.K * lm.k_ss(k_c))
+    return LoopMargins(
+        k_c=float(k_c),
+        gain_margin=float(gm),
+        phase_margin_deg=float(pm),
+        w_gain_crossover=float(wgc),
+        w_phase_crossover=float(wpc),
+        stable=maxp < 1.0,
+        max_pole=maxp,
+        loop_gain_per_cycle=lm.K * lm.k_ss(k_c),
+    )
 
 
 def sweep(lm: LoopModel, k_values=None) -> list[LoopMargins]:
@@ -187,15 +201,16 @@ def stiffness_limit(lm: LoopModel, k_lo: float = 1e2, k_hi: float = 1e12) -> flo
     a, b = math.log10(k_lo), math.log10(k_hi)
     for _ in range(40):
         c = 0.5 * (a + b)
-        if margins(lm, 10 ** c).stable:
+        if margins(lm, 10**c).stable:
             a = c
         else:
             b = c
-    return 10 ** b
+    return 10**b
 
 
-def model_from_arm(K: float, axis: int = 2, q=None, omega_s: float = 2 * math.pi * 20.0,
-                   zeta_s: float = 1.0, **kw) -> LoopModel:
+def model_from_arm(
+    K: float, axis: int = 2, q=None, omega_s: float = 2 * math.pi * 20.0, zeta_s: float = 1.0, **kw
+) -> LoopModel:
     """A :class:`LoopModel` whose mass is the iiwa's effective Cartesian mass at the tool
     along world ``axis`` (0, 1, 2) at ``q`` (default: the arm's default start pose)."""
     import pinocchio as pin
@@ -208,8 +223,9 @@ def model_from_arm(K: float, axis: int = 2, q=None, omega_s: float = 2 * math.pi
     d = arm.model.createData()
     M = pin.crba(arm.model, d, q)
     M = np.triu(M) + np.triu(M, 1).T
-    J = pin.computeFrameJacobian(arm.model, d, q, arm.tool_id,
-                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    J = pin.computeFrameJacobian(
+        arm.model, d, q, arm.tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )
     Lam_inv = J @ np.linalg.solve(M, J.T)
     m = 1.0 / Lam_inv[axis, axis]
     return LoopModel(K=K, m=float(m), omega_s=omega_s, zeta_s=zeta_s, **kw)
@@ -218,6 +234,7 @@ def model_from_arm(K: float, axis: int = 2, q=None, omega_s: float = 2 * math.pi
 def plot_sweep(results: dict[str, list[LoopMargins]], path) -> None:
     """Gain margin, phase margin and largest closed-loop pole against contact stiffness."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -249,28 +266,36 @@ def main(argv=None) -> int:
     ap.add_argument("--plot", default=None)
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
-    loops = {"z (K_f)": model_from_arm(a.K_f, axis=2, k_str=a.k_str),
-             "x (K_c)": model_from_arm(a.K_c, axis=0, k_str=a.k_str)}
+    loops = {
+        "z (K_f)": model_from_arm(a.K_f, axis=2, k_str=a.k_str),
+        "x (K_c)": model_from_arm(a.K_c, axis=0, k_str=a.k_str),
+    }
     res = {name: sweep(lm) for name, lm in loops.items()}
     out = {}
     for name, lm in loops.items():
         worst = min(res[name], key=lambda r: r.gain_margin)
-        out[name] = {"model": asdict(lm), "k_s_N_per_m": lm.k_s,
-                     "min_gain_margin_db": worst.gain_margin_db,
-                     "at_k_c_N_per_m": worst.k_c,
-                     "min_phase_margin_deg": min(r.phase_margin_deg for r in res[name]
-                                                 if math.isfinite(r.phase_margin_deg)),
-                     "all_stable": all(r.stable for r in res[name]),
-                     "K_max_rigid_contact": _k_max(lm)}
+        out[name] = {
+            "model": asdict(lm),
+            "k_s_N_per_m": lm.k_s,
+            "min_gain_margin_db": worst.gain_margin_db,
+            "at_k_c_N_per_m": worst.k_c,
+            "min_phase_margin_deg": min(
+                r.phase_margin_deg for r in res[name] if math.isfinite(r.phase_margin_deg)
+            ),
+            "all_stable": all(r.stable for r in res[name]),
+            "K_max_rigid_contact": _k_max(lm),
+        }
     if a.json:
         print(json.dumps(out, indent=2, default=float))
     else:
         for name, o in out.items():
-            print(f"{name}: m = {o['model']['m']:.2f} kg, k_s = {o['k_s_N_per_m']:.3g} N/m, "
-                  f"min GM = {o['min_gain_margin_db']:.1f} dB at k_c = "
-                  f"{o['at_k_c_N_per_m']:.3g} N/m, min PM = {o['min_phase_margin_deg']:.1f} "
-                  f"deg, stable over 1e3..1e9 N/m: {o['all_stable']}, largest stable K "
-                  f"(rigid contact): {o['K_max_rigid_contact']:.3g} m/N")
+            print(
+                f"{name}: m = {o['model']['m']:.2f} kg, k_s = {o['k_s_N_per_m']:.3g} N/m, "
+                f"min GM = {o['min_gain_margin_db']:.1f} dB at k_c = "
+                f"{o['at_k_c_N_per_m']:.3g} N/m, min PM = {o['min_phase_margin_deg']:.1f} "
+                f"deg, stable over 1e3..1e9 N/m: {o['all_stable']}, largest stable K "
+                f"(rigid contact): {o['K_max_rigid_contact']:.3g} m/N"
+            )
     if a.plot:
         plot_sweep(res, a.plot)
     return 0

@@ -60,15 +60,23 @@ class LoopMarginsUnit(Unit):
         if self.axis not in (0, 1, 2):
             raise ConfigError(f"axis = {self.axis}: expected 0, 1 or 2", field="axis")
         if not 0 < self.k_c_min < self.k_c_max or self.n_points < 2:
-            raise ConfigError("expected 0 < k_c_min < k_c_max and n_points >= 2",
-                              field="k_c_min")
+            raise ConfigError("expected 0 < k_c_min < k_c_max and n_points >= 2", field="k_c_min")
 
     def initialize(self, t0):
-        lm = model_from_arm(self.K, axis=self.axis, omega_s=self.omega_s, zeta_s=self.zeta_s,
-                            k_str=self.k_str, c_e=self.c_e, delay=self.delay,
-                            filter_order=self.filter_order, cutoff=self.cutoff)
-        res = sweep(lm, np.logspace(math.log10(self.k_c_min), math.log10(self.k_c_max),
-                                    self.n_points))
+        lm = model_from_arm(
+            self.K,
+            axis=self.axis,
+            omega_s=self.omega_s,
+            zeta_s=self.zeta_s,
+            k_str=self.k_str,
+            c_e=self.c_e,
+            delay=self.delay,
+            filter_order=self.filter_order,
+            cutoff=self.cutoff,
+        )
+        res = sweep(
+            lm, np.logspace(math.log10(self.k_c_min), math.log10(self.k_c_max), self.n_points)
+        )
         worst = min(res, key=lambda r: r.gain_margin)
         pms = [r.phase_margin_deg for r in res if math.isfinite(r.phase_margin_deg)]
         self.gain_margin_min_db = worst.gain_margin_db

@@ -65,33 +65,54 @@ class DockingMonitor(Unit):
     lateral_tol = Parameter(2.0e-4, unit="m", description="seated: lateral_error at most this")
     settle_time = Parameter(0.05, unit="s", description="seated: both held this long")
 
-    F_r = Vector(Causality.INPUT, "F_r", WRENCH, 0.0, unit="N|N.m",
-                 description="processed contact wrench, world axes at the tool origin")
+    F_r = Vector(
+        Causality.INPUT,
+        "F_r",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="processed contact wrench, world axes at the tool origin",
+    )
 
     n_contacts = Input(0.0, unit="1", description="contacts carrying force (contact model)")
-    seat_depth = Input(unit="m", description="height of the active interface above its seat "
-                       "(contact model's seat_depth)")
-    lateral_error = Input(unit="m", description="lateral offset from the seated pose "
-                          "(contact model's lateral_error)")
+    seat_depth = Input(
+        unit="m",
+        description="height of the active interface above its seat (contact model's seat_depth)",
+    )
+    lateral_error = Input(
+        unit="m", description="lateral offset from the seated pose (contact model's lateral_error)"
+    )
 
-    F_qs = Vector(Causality.OUTPUT, "F_qs", WRENCH, 0.0, unit="N|N.m",
-                  description="F_r averaged over the window")
+    F_qs = Vector(
+        Causality.OUTPUT,
+        "F_qs",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="F_r averaged over the window",
+    )
     in_contact = Output(False, type="boolean", description="latched: contact has begun")
     t_contact = Output(0.0, unit="s", description="time since the first contact")
-    seated = Output(False, type="boolean", description="seat depth and lateral error within "
-                    "their tolerances for the settle time")
+    seated = Output(
+        False,
+        type="boolean",
+        description="seat depth and lateral error within their tolerances for the settle time",
+    )
 
     def setup(self, parameters):
         super().setup(parameters)
         n = int(round(self.window * self.rate))
         if n < 1:
-            raise ConfigError(f"window = {self.window} s is shorter than one sample at "
-                              f"{self.rate} Hz", field="window")
+            raise ConfigError(
+                f"window = {self.window} s is shorter than one sample at {self.rate} Hz",
+                field="window",
+            )
         self._n = n
         for name in ("seat_tol", "lateral_tol", "settle_time"):
             if not getattr(self, name) >= 0.0:
-                raise ConfigError(f"expected a non-negative number, got {getattr(self, name)}",
-                                  field=name)
+                raise ConfigError(
+                    f"expected a non-negative number, got {getattr(self, name)}", field=name
+                )
         # the settle time in samples; a zero settle time still needs the one sample that
         # meets the tolerances
         self._n_settle = max(1, int(round(self.settle_time * self.rate)))
@@ -100,9 +121,9 @@ class DockingMonitor(Unit):
         # declared state (the kernel's arrays, restored in place by set_state)
         self._buf = np.zeros((self._n, 6))
         self._sum = np.zeros(6)
-        self._k = np.zeros(1, dtype=np.int64)     # samples taken (ring index = k mod n)
+        self._k = np.zeros(1, dtype=np.int64)  # samples taken (ring index = k mod n)
         self._out = np.zeros(6)
-        self._tf = np.array([math.nan])        # time of the first contact [s]
+        self._tf = np.array([math.nan])  # time of the first contact [s]
         self._hold = np.zeros(1, dtype=np.int64)  # consecutive samples within the seat tolerances
         self.F_qs = np.zeros(6)
         self._i_in = DockingMonitor.F_r.index
@@ -113,28 +134,66 @@ class DockingMonitor(Unit):
         buffer, its sum and count, the first contact time and the hold count are the
         declared state."""
         cls = type(self)
-        return KernelStep(_monitor_kernel, (
-            self._i_in, self._i_out, cls.n_contacts.index, cls.in_contact.index,
-            cls.t_contact.index, cls.seat_depth.index, cls.lateral_error.index,
-            cls.seated.index, self._buf, self._sum, self._k, self._out, self._tf, self._hold,
-            float(self.seat_tol), float(self.lateral_tol), int(self._n_settle)))
+        return KernelStep(
+            _monitor_kernel,
+            (
+                self._i_in,
+                self._i_out,
+                cls.n_contacts.index,
+                cls.in_contact.index,
+                cls.t_contact.index,
+                cls.seat_depth.index,
+                cls.lateral_error.index,
+                cls.seated.index,
+                self._buf,
+                self._sum,
+                self._k,
+                self._out,
+                self._tf,
+                self._hold,
+                float(self.seat_tol),
+                float(self.lateral_tol),
+                int(self._n_settle),
+            ),
+        )
 
 
 @njit(cache=True)
-def _monitor_kernel(t, h, x, i_in, i_out, i_n, i_in_contact, i_t_contact, i_depth, i_lat,
-                    i_seated, buf, acc, k, out, tf, hold, seat_tol, lateral_tol, n_settle):
+def _monitor_kernel(
+    t,
+    h,
+    x,
+    i_in,
+    i_out,
+    i_n,
+    i_in_contact,
+    i_t_contact,
+    i_depth,
+    i_lat,
+    i_seated,
+    buf,
+    acc,
+    k,
+    out,
+    tf,
+    hold,
+    seat_tol,
+    lateral_tol,
+    n_settle,
+):
     """The docking monitor's step over the unit's value array ``x``: the boxcar mean of
     F_r, the latched contact time, the seat hold count."""
-    _boxcar(buf, acc, k, x[i_in:i_in + 6], out)
-    x[i_out:i_out + 6] = out
+    _boxcar(buf, acc, k, x[i_in : i_in + 6], out)
+    x[i_out : i_out + 6] = out
     tn = t + h
     if math.isnan(tf[0]) and x[i_n] > 0.5:
         tf[0] = tn
     if not math.isnan(tf[0]):
         x[i_in_contact] = 1.0
         x[i_t_contact] = tn - tf[0]
-    x[i_seated] = 1.0 if _seat_hold(hold, x[i_depth], x[i_lat], seat_tol, lateral_tol,
-                                    n_settle) else 0.0
+    x[i_seated] = (
+        1.0 if _seat_hold(hold, x[i_depth], x[i_lat], seat_tol, lateral_tol, n_settle) else 0.0
+    )
     return 0
 
 

@@ -44,8 +44,11 @@ def min_jerk(tau: float) -> tuple[float, float, float]:
         return 1.0, 0.0, 0.0
     t2 = tau * tau
     t3 = t2 * tau
-    return (10 * t3 - 15 * t3 * tau + 6 * t3 * t2, 30 * t2 - 60 * t3 + 30 * t3 * tau,
-            60 * tau - 180 * t2 + 120 * t3)
+    return (
+        10 * t3 - 15 * t3 * tau + 6 * t3 * t2,
+        30 * t2 - 60 * t3 + 30 * t3 * tau,
+        60 * tau - 180 * t2 + 120 * t3,
+    )
 
 
 def R_flip(yaw: float = 0.0) -> np.ndarray:
@@ -87,20 +90,24 @@ class ApproachPlan:
     t_start: float = 0.0
 
     def __post_init__(self):
-        if self.d_standoff < 0 or self.v <= 0 or self.t_acc < 0 or self.T1 < 0 \
-                or self.t_start < 0:
-            raise ValueError("ApproachPlan: d_standoff >= 0, v > 0, t_acc >= 0, T1 >= 0 "
-                             f"expected (got {self.d_standoff}, {self.v}, {self.t_acc}, "
-                             f"{self.T1})")
+        if self.d_standoff < 0 or self.v <= 0 or self.t_acc < 0 or self.T1 < 0 or self.t_start < 0:
+            raise ValueError(
+                "ApproachPlan: d_standoff >= 0, v > 0, t_acc >= 0, T1 >= 0 "
+                f"expected (got {self.d_standoff}, {self.v}, {self.t_acc}, "
+                f"{self.T1})"
+            )
         if self.d_standoff + self.d_over < self.v * self.t_acc:
-            raise ValueError("ApproachPlan: the feed distance d_standoff + d_over is shorter "
-                             "than the speed ramps need (v t_acc)")
+            raise ValueError(
+                "ApproachPlan: the feed distance d_standoff + d_over is shorter "
+                "than the speed ramps need (v t_acc)"
+            )
         # derived poses, computed once (at() runs every control cycle)
         z_T = np.asarray(self.R_T, dtype=float)[:, 2].copy()
         object.__setattr__(self, "z_T", z_T)
         object.__setattr__(self, "R_dock", np.asarray(self.R_T, dtype=float) @ R_flip(self.yaw))
-        object.__setattr__(self, "p_standoff", np.asarray(self.p_T, dtype=float)
-                           + self.d_standoff * z_T)
+        object.__setattr__(
+            self, "p_standoff", np.asarray(self.p_T, dtype=float) + self.d_standoff * z_T
+        )
         object.__setattr__(self, "_zero3", np.zeros(3))
         object.__setattr__(self, "t_feed", self.t_start + self.T1)
 
@@ -144,16 +151,21 @@ class ApproachPlan:
     def at(self, t: float) -> PoseRef:
         """Reference pose and velocity at time t [s]."""
         if t < self.t_start:
-            return PoseRef(np.array(self.p0, dtype=float), np.array(self.R0, dtype=float),
-                           self._zero3, self._zero3)
+            return PoseRef(
+                np.array(self.p0, dtype=float),
+                np.array(self.R0, dtype=float),
+                self._zero3,
+                self._zero3,
+            )
         if t < self.t_feed:
             s, ds, _ = min_jerk((t - self.t_start) / self.T1)
             sd = ds / self.T1
             dp = self.p_standoff - np.asarray(self.p0)
-            rv = pin.log3(self.R_dock @ np.asarray(self.R0).T)   # world axes
+            rv = pin.log3(self.R_dock @ np.asarray(self.R0).T)  # world axes
             R = pin.exp3(s * rv) @ np.asarray(self.R0)
             return PoseRef(np.asarray(self.p0) + s * dp, R, sd * dp, sd * rv)
         depth = self.feed_depth(t)
         speed = self.feed_speed(t)
-        return PoseRef(self.p_standoff - depth * self.z_T, self.R_dock,
-                       -speed * self.z_T, self._zero3)
+        return PoseRef(
+            self.p_standoff - depth * self.z_T, self.R_dock, -speed * self.z_T, self._zero3
+        )

@@ -49,8 +49,13 @@ from .loop_unit import LoopMarginsUnit  # noqa: F401  (registers oisi.control.lo
 from .monitor import DockingMonitor  # noqa: F401  (registers oisi.control.docking_monitor)
 from .trajectory import ApproachPlan
 
-__all__ = ["PositionController", "CompliantController", "ImpedanceController",
-           "DockingMonitor", "LoopMarginsUnit"]
+__all__ = [
+    "PositionController",
+    "CompliantController",
+    "ImpedanceController",
+    "DockingMonitor",
+    "LoopMarginsUnit",
+]
 
 log = logging.getLogger(__name__)
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -70,17 +75,42 @@ class _DockingController(Unit):
 
     feedthrough = {}
 
-    q0 = Vector(Causality.PARAMETER, "q0", JOINTS, DEFAULT_Q0, unit="rad",
-                description="initial joint positions (the arm's q0)")
+    q0 = Vector(
+        Causality.PARAMETER,
+        "q0",
+        JOINTS,
+        DEFAULT_Q0,
+        unit="rad",
+        description="initial joint positions (the arm's q0)",
+    )
     mass_set = Parameter("identified", type="string", description="model link-mass set")
-    target_pos = Vector(Causality.PARAMETER, "target.pos", XYZ, (0.55, 0.0, 0.30), unit="m",
-                        description="believed target face origin, world")
-    target_quat = Vector(Causality.PARAMETER, "target.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
-                         unit="1", description="believed target face orientation, world")
-    pose_error = Vector(Causality.PARAMETER, "pose_error", XYZ, 0.0, unit="m",
-                        description="error of the believed target position (world axes)")
-    pose_error_yaw = Parameter(0.0, unit="rad", description="error of the believed target "
-                               "orientation about world z")
+    target_pos = Vector(
+        Causality.PARAMETER,
+        "target.pos",
+        XYZ,
+        (0.55, 0.0, 0.30),
+        unit="m",
+        description="believed target face origin, world",
+    )
+    target_quat = Vector(
+        Causality.PARAMETER,
+        "target.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="believed target face orientation, world",
+    )
+    pose_error = Vector(
+        Causality.PARAMETER,
+        "pose_error",
+        XYZ,
+        0.0,
+        unit="m",
+        description="error of the believed target position (world axes)",
+    )
+    pose_error_yaw = Parameter(
+        0.0, unit="rad", description="error of the believed target orientation about world z"
+    )
     yaw = Parameter(0.0, unit="rad", description="tool turn about the approach axis")
     d_standoff = Parameter(0.02, unit="m", description="stand-off distance above the face")
     T1 = Parameter(1.0, unit="s", description="duration of the transfer to the stand-off")
@@ -92,10 +122,17 @@ class _DockingController(Unit):
 
     q = Vector(Causality.INPUT, "q", JOINTS, 0.0, unit="rad", description="measured joints")
 
-    xd_pos = Vector(Causality.OUTPUT, "x_d.pos", XYZ, 0.0, unit="m",
-                    description="desired tool position, world")
-    xd_quat = Vector(Causality.OUTPUT, "x_d.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
-                     description="desired tool orientation, world")
+    xd_pos = Vector(
+        Causality.OUTPUT, "x_d.pos", XYZ, 0.0, unit="m", description="desired tool position, world"
+    )
+    xd_quat = Vector(
+        Causality.OUTPUT,
+        "x_d.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="desired tool orientation, world",
+    )
     phase = Output(0, type="integer", description="0 transfer, 1 feed/docking")
 
     #: overtravel of the feed beyond the docked pose [m] (subclasses decide)
@@ -108,8 +145,9 @@ class _DockingController(Unit):
             self.arm = load_arm(ArmSpec(mass_set=self.mass_set))
         except ValueError as exc:
             raise ConfigError(str(exc), field="mass_set") from None
-        self.ik = DampedLeastSquaresIK(self.arm, IKParams(damping=self.ik_damping,
-                                                          tol_pos=1e-7, tol_rot=1e-6))
+        self.ik = DampedLeastSquaresIK(
+            self.arm, IKParams(damping=self.ik_damping, tol_pos=1e-7, tol_rot=1e-6)
+        )
         self._quat = np.zeros(4)
         d = self.arm.model.createData()
         pin.framesForwardKinematics(self.arm.model, d, self.q0)
@@ -119,11 +157,18 @@ class _DockingController(Unit):
         Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         try:
             self.plan = ApproachPlan(
-                p0=oMf.translation.copy(), R0=oMf.rotation.copy(),
+                p0=oMf.translation.copy(),
+                R0=oMf.rotation.copy(),
                 p_T=self.target_pos + self.pose_error,
-                R_T=Rz @ rotation_from_quat_wxyz(self.target_quat), yaw=self.yaw,
-                d_standoff=self.d_standoff, T1=self.T1, v=self.v_feed, t_acc=self.t_acc,
-                d_over=self._d_over(), t_start=self.t_start)
+                R_T=Rz @ rotation_from_quat_wxyz(self.target_quat),
+                yaw=self.yaw,
+                d_standoff=self.d_standoff,
+                T1=self.T1,
+                v=self.v_feed,
+                t_acc=self.t_acc,
+                d_over=self._d_over(),
+                t_start=self.t_start,
+            )
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
         if self.T1 == 0.0:
@@ -135,22 +180,27 @@ class _DockingController(Unit):
                 raise ConfigError(
                     f"T1 = 0 (no transfer) but q0 puts the tool {dp * 1e3:.2f} mm and "
                     f"{math.degrees(dr):.2f} deg from the plan's stand-off pose: give T1 > 0, "
-                    f"or q0 at the stand-off pose (its IK)", field="q0")
+                    f"or q0 at the stand-off pose (its IK)",
+                    field="q0",
+                )
 
     def _check_reachable(self, t0: float) -> None:
         """Solve the plan's key poses from q0 (raises SimulationError if out of reach)."""
         pl = self.plan
         q = self.q0
-        for what, p in (("stand-off pose", pl.p_standoff), ("docked pose", pl.p_T),
-                        ("end of the feed", pl.p_T - pl.d_over * pl.z_T)):
+        for what, p in (
+            ("stand-off pose", pl.p_standoff),
+            ("docked pose", pl.p_T),
+            ("end of the feed", pl.p_T - pl.d_over * pl.z_T),
+        ):
             q = self.ik.solve(q, p, pl.R_dock, where=f"{self.name}: {what}", time=t0)
 
     def _publish_xd(self, p, R):
         i = _DockingController.xd_pos.index
-        self.v[i:i + 3] = p.tolist()
+        self.v[i : i + 3] = p.tolist()
         i = _DockingController.xd_quat.index
         quat_wxyz_of(R, self._quat)
-        self.v[i:i + 4] = self._quat.tolist()
+        self.v[i : i + 4] = self._quat.tolist()
 
 
 class _JointSetpointController(_DockingController):
@@ -162,8 +212,14 @@ class _JointSetpointController(_DockingController):
 
     state_attributes = ("_q_d", "_p_d", "_R_d")
 
-    q_d = Vector(Causality.OUTPUT, "q_d", JOINTS, 0.0, unit="rad",
-                 description="joint position set-points (arm position mode)")
+    q_d = Vector(
+        Causality.OUTPUT,
+        "q_d",
+        JOINTS,
+        0.0,
+        unit="rad",
+        description="joint position set-points (arm position mode)",
+    )
 
     def initialize(self, t0):
         self._check_reachable(t0)
@@ -182,15 +238,18 @@ class _JointSetpointController(_DockingController):
         p = stable_view(lambda: data.oMf[tid].translation)
         R = stable_view(lambda: data.oMf[tid].rotation)
         if p is None or R is None:
-            raise RuntimeError(f"{self.name}: Pinocchio's frame placements are copies here; "
-                               "the controller's kernel reads them in place")
+            raise RuntimeError(
+                f"{self.name}: Pinocchio's frame placements are copies here; "
+                "the controller's kernel reads them in place"
+            )
         return p, R
 
     def _tool_jacobian(self) -> None:
         """Pinocchio's tool Jacobian (LOCAL_WORLD_ALIGNED) at the previous joint
         set-point, into ``_J_tool`` (it also places the tool frame)."""
-        self._J_tool[:] = pin.computeFrameJacobian(self.ik.model, self.ik.data, self._q_d,
-                                                   self.arm.tool_id, _LWA)
+        self._J_tool[:] = pin.computeFrameJacobian(
+            self.ik.model, self.ik.data, self._q_d, self.arm.tool_id, _LWA
+        )
 
     def _continue_ik(self, code, t, h):
         """``on_code`` (CONTINUE): the IK step goes on iterating in Python from the
@@ -203,8 +262,18 @@ class _JointSetpointController(_DockingController):
         """The arguments of :func:`~.kernels.ik_cycle` after the Jacobian."""
         ik = self.ik
         p, R = self._tool_views()
-        return (p, R, float(ik._lam2s), self.arm.q_min, self.arm.q_max, float(ik.p.tol_pos),
-                float(ik.p.tol_rot), self._qn, self._e, self._out)
+        return (
+            p,
+            R,
+            float(ik._lam2s),
+            self.arm.q_min,
+            self.arm.q_max,
+            float(ik.p.tol_pos),
+            float(ik.p.tol_rot),
+            self._qn,
+            self._e,
+            self._out,
+        )
 
     def _solve(self, t, q=None, done=0):
         """Joint set-point for the current x_d, warm-started from the previous one.
@@ -229,7 +298,7 @@ class _JointSetpointController(_DockingController):
 
     def _publish(self, t):
         i = _JointSetpointController.q_d.index
-        self.v[i:i + 7] = self._q_d.tolist()
+        self.v[i : i + 7] = self._q_d.tolist()
         self._publish_xd(self._p_d, self._R_d)
 
 
@@ -268,10 +337,14 @@ class PositionController(_JointSetpointController):
         """The controller's cycle (:func:`~.kernels.position_unit_kernel`): ``_prepare``,
         then one IK step in compiled code; an IK step that needs more iterations goes on
         in Python (``_continue_ik``)."""
-        return KernelStep(position_unit_kernel, (
-            self._i_xd, self._flag, self._p_d, self._R_d, self._q_d, self._J_tool)
-            + self._ik_args(), prepare=self._prepare, prepare_reads_inputs=False,
-            on_code=self._continue_ik)
+        return KernelStep(
+            position_unit_kernel,
+            (self._i_xd, self._flag, self._p_d, self._R_d, self._q_d, self._J_tool)
+            + self._ik_args(),
+            prepare=self._prepare,
+            prepare_reads_inputs=False,
+            on_code=self._continue_ik,
+        )
 
 
 @register_unit
@@ -302,8 +375,14 @@ class CompliantController(_JointSetpointController):
     F_d = Parameter(10.0, unit="N", description="desired pressing force along the approach")
     control_period = Parameter(1e-3, unit="s", description="control cycle T")
 
-    F_r = Vector(Causality.INPUT, "F_r", WRENCH, 0.0, unit="N|N.m",
-                 description="processed contact wrench, tool axes at tool origin")
+    F_r = Vector(
+        Causality.INPUT,
+        "F_r",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="processed contact wrench, tool axes at tool origin",
+    )
 
     def initialize(self, t0):
         super().initialize(t0)
@@ -316,8 +395,9 @@ class CompliantController(_JointSetpointController):
     def setup(self, parameters):
         super().setup(parameters)
         try:
-            self.law = CompliantDocking(CompliantGains(K_f=self.K_f, K_c=self.K_c,
-                                                       K_c_rot=self.K_c_rot, F_d=self.F_d))
+            self.law = CompliantDocking(
+                CompliantGains(K_f=self.K_f, K_c=self.K_c, K_c_rot=self.K_c_rot, F_d=self.F_d)
+            )
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
 
@@ -326,9 +406,12 @@ class CompliantController(_JointSetpointController):
         the plan's set-point (flag 2), in the docking phase the feed-force ramp ``scale``
         (flag 1); then the tool Jacobian at the previous joint set-point."""
         if abs(h - self.control_period) > 1e-9:
-            raise SimulationError(f"step h = {h:.6g} s differs from control_period = "
-                                  f"{self.control_period:.6g} s: eq 6 gains are per cycle",
-                                  unit=self.name, time=t)
+            raise SimulationError(
+                f"step h = {h:.6g} s differs from control_period = "
+                f"{self.control_period:.6g} s: eq 6 gains are per cycle",
+                unit=self.name,
+                time=t,
+            )
         tn = t + h
         pl = self.plan
         if tn < pl.t_feed:
@@ -347,11 +430,27 @@ class CompliantController(_JointSetpointController):
         IK step (:func:`~.kernels.compliant_cycle`) on the set-point, updated in place; an
         IK step that needs more iterations goes on in Python (``_continue_ik``)."""
         g = self.law.g
-        return KernelStep(compliant_unit_kernel, (
-            self._i_F, self._i_xd, self._flag, self._scale, float(g.K_f), float(g.K_c),
-            float(g.K_c_rot), float(g.F_d), self._p_d, self._R_d, self._q_d, self._J_tool)
-            + self._ik_args(), prepare=self._prepare, prepare_reads_inputs=False,
-            on_code=self._continue_ik)
+        return KernelStep(
+            compliant_unit_kernel,
+            (
+                self._i_F,
+                self._i_xd,
+                self._flag,
+                self._scale,
+                float(g.K_f),
+                float(g.K_c),
+                float(g.K_c_rot),
+                float(g.F_d),
+                self._p_d,
+                self._R_d,
+                self._q_d,
+                self._J_tool,
+            )
+            + self._ik_args(),
+            prepare=self._prepare,
+            prepare_reads_inputs=False,
+            on_code=self._continue_ik,
+        )
 
 
 @register_unit
@@ -370,22 +469,33 @@ class ImpedanceController(_DockingController):
     state_attributes = ()
 
     K_t = Parameter(2000.0, unit="N/m", description="translational stiffness")
-    K_lat = Parameter(-1.0, unit="N/m", description="stiffness along world x and y "
-                      "(< 0: K_t)")
+    K_lat = Parameter(-1.0, unit="N/m", description="stiffness along world x and y (< 0: K_t)")
     K_r = Parameter(200.0, unit="N.m/rad", description="rotational stiffness")
     zeta = Parameter(0.7, unit="1", description="damping ratio")
     k_null = Parameter(10.0, unit="N.m/rad", description="null-space stiffness")
     d_null = Parameter(2.0, unit="N.m.s/rad", description="null-space damping")
-    d_over = Parameter(0.005, unit="m", description="reference overtravel beyond the docked "
-                       "pose")
+    d_over = Parameter(0.005, unit="m", description="reference overtravel beyond the docked pose")
     gravity = Parameter(True, type="boolean", description="compensate gravity (ground)")
-    g_world = Vector(Causality.PARAMETER, "g_world", XYZ, (0.0, 0.0, -9.81), unit="m/s2",
-                     description="gravity vector in world axes when gravity is on")
+    g_world = Vector(
+        Causality.PARAMETER,
+        "g_world",
+        XYZ,
+        (0.0, 0.0, -9.81),
+        unit="m/s2",
+        description="gravity vector in world axes when gravity is on",
+    )
 
-    dq = Vector(Causality.INPUT, "dq", JOINTS, 0.0, unit="rad/s",
-                description="measured joint velocities")
-    tau = Vector(Causality.OUTPUT, "tau", JOINTS, 0.0, unit="N.m",
-                 description="joint torque command (arm torque mode)")
+    dq = Vector(
+        Causality.INPUT, "dq", JOINTS, 0.0, unit="rad/s", description="measured joint velocities"
+    )
+    tau = Vector(
+        Causality.OUTPUT,
+        "tau",
+        JOINTS,
+        0.0,
+        unit="N.m",
+        description="joint torque command (arm torque mode)",
+    )
 
     def _d_over(self):
         return self.d_over
@@ -393,16 +503,27 @@ class ImpedanceController(_DockingController):
     def setup(self, parameters):
         super().setup(parameters)
         try:
-            gains = ImpedanceGains(K_t=self.K_t, K_r=self.K_r, zeta=self.zeta,
-                                   k_null=self.k_null, d_null=self.d_null,
-                                   K_lat=None if self.K_lat < 0 else self.K_lat)
+            gains = ImpedanceGains(
+                K_t=self.K_t,
+                K_r=self.K_r,
+                zeta=self.zeta,
+                k_null=self.k_null,
+                d_null=self.d_null,
+                K_lat=None if self.K_lat < 0 else self.K_lat,
+            )
         except ValueError as exc:
             raise ConfigError(str(exc), field=self.name) from None
         g = self.g_world if self.gravity else np.zeros(3)
         self.law = CartesianImpedance(self.arm, gains, gravity=g, q_rest=self.q0)
         pl = self.plan
-        self._plan_vec = np.concatenate([[pl.t_feed, pl.v, pl.t_acc, pl.feed_duration],
-                                         pl.p_standoff, pl.z_T, np.asarray(pl.R_dock).ravel()])
+        self._plan_vec = np.concatenate(
+            [
+                [pl.t_feed, pl.v, pl.t_acc, pl.feed_duration],
+                pl.p_standoff,
+                pl.z_T,
+                np.asarray(pl.R_dock).ravel(),
+            ]
+        )
         cls = type(self)
         self._i_q, self._i_dq = cls.q.index, cls.dq.index
         self._i_xd, self._i_tau = cls.xd_pos.index, cls.tau.index
@@ -422,12 +543,17 @@ class ImpedanceController(_DockingController):
         the law's ``Data``), and in the transfer the plan's reference."""
         law = self.law
         model, data, tid = law.model, law.data, law.arm.tool_id
-        views = [stable_view(lambda: data.oMf[tid].translation),
-                 stable_view(lambda: data.oMf[tid].rotation), stable_view(lambda: data.Minv),
-                 stable_view(lambda: data.g)]
+        views = [
+            stable_view(lambda: data.oMf[tid].translation),
+            stable_view(lambda: data.oMf[tid].rotation),
+            stable_view(lambda: data.Minv),
+            stable_view(lambda: data.g),
+        ]
         if any(v is None for v in views):
-            raise RuntimeError(f"{self.name}: Pinocchio's results are copies here; the "
-                               "controller's kernel reads them in place")
+            raise RuntimeError(
+                f"{self.name}: Pinocchio's results are copies here; the "
+                "controller's kernel reads them in place"
+            )
         kp, kR, kMinv, kg = views
         i, j = self._i_q, self._i_dq
         xq, kJ, ref, R_ref, flag = self._xq, self._J_tool, self._ref, self._R_ref, self._flag
@@ -437,7 +563,7 @@ class ImpedanceController(_DockingController):
 
         def prepare(t, h):
             tn = t + h
-            xq[:] = x[i:j + 7]
+            xq[:] = x[i : j + 7]
             kJ[:] = pin.computeFrameJacobian(model, data, q, tid, _LWA)
             pin.computeMinverse(model, data, q)
             pin.computeGeneralizedGravity(model, data, q)
@@ -453,11 +579,34 @@ class ImpedanceController(_DockingController):
             flag[0] = 2
 
         gains = law.g
-        return KernelStep(impedance_unit_kernel, (
-            self._i_xd, self._i_tau, self._i_phase, flag, xq, j - i, kJ, kMinv, kp, kR,
-            self._plan_vec, ref, R_ref, law.q_rest, law.K, float(gains.zeta),
-            float(gains.k_null), float(gains.d_null), kg, self._tau_buf, law.last_D,
-            self._xd_buf), prepare=prepare)
+        return KernelStep(
+            impedance_unit_kernel,
+            (
+                self._i_xd,
+                self._i_tau,
+                self._i_phase,
+                flag,
+                xq,
+                j - i,
+                kJ,
+                kMinv,
+                kp,
+                kR,
+                self._plan_vec,
+                ref,
+                R_ref,
+                law.q_rest,
+                law.K,
+                float(gains.zeta),
+                float(gains.k_null),
+                float(gains.d_null),
+                kg,
+                self._tau_buf,
+                law.last_D,
+                self._xd_buf,
+            ),
+            prepare=prepare,
+        )
 
     def initialize(self, t0):
         self._check_reachable(t0)

@@ -14,8 +14,15 @@ from __future__ import annotations
 
 from ..errors import SimulationError
 
-__all__ = ["Algorithm", "GaussSeidel", "Jacobi", "ALGORITHM_CLASSES", "StepPolicy", "Strict",
-           "Rollback"]
+__all__ = [
+    "Algorithm",
+    "GaussSeidel",
+    "Jacobi",
+    "ALGORITHM_CLASSES",
+    "StepPolicy",
+    "Strict",
+    "Rollback",
+]
 
 
 class Algorithm:
@@ -55,8 +62,9 @@ class GaussSeidel(Algorithm):
         except SimulationError:
             raise
         except Exception as exc:
-            raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}", unit=name,
-                                  time=t) from exc
+            raise SimulationError(
+                f"do_step failed: {type(exc).__name__}: {exc}", unit=name, time=t
+            ) from exc
         return None
 
 
@@ -85,8 +93,9 @@ class Jacobi(Algorithm):
         except SimulationError:
             raise
         except Exception as exc:
-            raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}", unit=name,
-                                  time=t) from exc
+            raise SimulationError(
+                f"do_step failed: {type(exc).__name__}: {exc}", unit=name, time=t
+            ) from exc
         return None
 
 
@@ -115,7 +124,10 @@ class Strict(StepPolicy):
             raise SimulationError(
                 "discarded the step and rollback is off (it needs every unit to "
                 "support get_state/set_state, and a unit that may discard to "
-                "declare may_discard, or system.rollback: true)", unit=bad, time=t)
+                "declare may_discard, or system.rollback: true)",
+                unit=bad,
+                time=t,
+            )
         self.counts.unit_steps += len(steps)
 
 
@@ -141,7 +153,9 @@ class Rollback(StepPolicy):
         if depth >= self.max_halvings:
             raise SimulationError(
                 f"discarded the step even after {depth} halvings (step {b * H:.3g} s)",
-                unit=bad, time=t + a * H)
+                unit=bad,
+                time=t + a * H,
+            )
         for u, s in zip(units, states):
             u.set_state(s)
         half = b * 0.5

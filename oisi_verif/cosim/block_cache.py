@@ -46,6 +46,7 @@ _DIGEST: list[str] = []
 def _kernels_digest() -> str:
     if not _DIGEST:
         from .._kernel_cache import sources_digest
+
         _DIGEST.append(sources_digest())
     return _DIGEST[0]
 
@@ -59,8 +60,12 @@ def _digest_dir() -> Path:
         d.mkdir(parents=True, exist_ok=True)
         for old in base.iterdir():
             try:
-                if old.is_dir() and old != d and old.name != "__pycache__" \
-                        and time.time() - old.stat().st_mtime > 86400.0:
+                if (
+                    old.is_dir()
+                    and old != d
+                    and old.name != "__pycache__"
+                    and time.time() - old.stat().st_mtime > 86400.0
+                ):
                     shutil.rmtree(old, ignore_errors=True)
             except OSError:
                 pass

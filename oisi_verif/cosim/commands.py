@@ -25,6 +25,7 @@ if TYPE_CHECKING:  # pragma: no cover
 def parse_sets(items: Sequence[str] | None, *, field: str = "--set") -> dict[str, Any]:
     """``["a.b=1", "c=true"]`` -> ``{"a.b": 1, "c": True}`` (values as YAML scalars)."""
     from .scenario import parse_cli_value
+
     out: dict[str, Any] = {}
     for item in items or []:
         if "=" not in item:
@@ -39,6 +40,7 @@ def parse_sets(items: Sequence[str] | None, *, field: str = "--set") -> dict[str
 
 def _json_default(o: Any):
     import numpy as np
+
     if isinstance(o, np.generic):
         return o.item()
     if isinstance(o, np.ndarray):
@@ -55,6 +57,7 @@ def print_json(obj: Any) -> None:
 def cmd_simulate(args) -> int:
     from .observers import write_csv
     from .simulate import simulate
+
     path = Path(args.scenario)
     if path.suffix.lower() == ".ssp":
         # the FMU packaging layer, found by name (it builds on the engine, not under it)
@@ -63,9 +66,15 @@ def cmd_simulate(args) -> int:
         scenario = str(path)
     overrides = parse_sets(args.set)
     try:
-        res = simulate(scenario, overrides=overrides, stop_time=args.stop_time,
-                       algorithm=args.algorithm, backend=args.backend,
-                       extra_record=_metric_signals(scenario), execution=args.execution)
+        res = simulate(
+            scenario,
+            overrides=overrides,
+            stop_time=args.stop_time,
+            algorithm=args.algorithm,
+            backend=args.backend,
+            extra_record=_metric_signals(scenario),
+            execution=args.execution,
+        )
     except SimulationError as exc:
         partial = getattr(exc, "result", None)
         if args.csv and partial is not None:
@@ -75,19 +84,26 @@ def cmd_simulate(args) -> int:
         write_csv(args.csv, res.time, res.signals)
     metrics = _metrics_for(scenario, res)
     if args.json:
-        out = {"scenario": res.scenario, "sim_time_s": res.sim_time_s,
-               "wall_time_s": res.wall_time_s, "steps": res.steps,
-               "stopped_by": res.info.stopped_by, "execution": res.info.execution,
-               "final": res.final}
+        out = {
+            "scenario": res.scenario,
+            "sim_time_s": res.sim_time_s,
+            "wall_time_s": res.wall_time_s,
+            "steps": res.steps,
+            "stopped_by": res.info.stopped_by,
+            "execution": res.info.execution,
+            "final": res.final,
+        }
         if res.info.execution_note:
             out["execution_note"] = res.info.execution_note
         if metrics is not None:
             out["metrics"] = metrics
         print_json(out)
     else:
-        print(f"{res.scenario}: {res.steps} steps to t = {res.sim_time_s:.6g} s in "
-              f"{res.wall_time_s:.3f} s wall ({res.info.execution} execution)"
-              + (f" (stopped: {res.info.stopped_by})" if res.info.stopped_by else ""))
+        print(
+            f"{res.scenario}: {res.steps} steps to t = {res.sim_time_s:.6g} s in "
+            f"{res.wall_time_s:.3f} s wall ({res.info.execution} execution)"
+            + (f" (stopped: {res.info.stopped_by})" if res.info.stopped_by else "")
+        )
         for k, v in res.final.items():
             print(f"  {k:40s} {v: .9g}")
         for k, v in (metrics or {}).items():
@@ -117,61 +133,86 @@ def _metrics_for(scenario, res):
 # ------------------------------------------------------------------- inspect
 def cmd_inspect(args) -> int:
     from .unit import unit_variables_table
+
     path = Path(args.target)
     rows_by_unit: dict[str, list[dict]] = {}
     extra: dict[str, dict[str, Any]]
     u: Unit
     if path.suffix.lower() == ".fmu":
         from .fmu import FmuUnit
+
         u = FmuUnit(path.stem, str(path))
         rows_by_unit[u.name] = unit_variables_table(u)
         extra = {u.name: getattr(u, "describe", dict)()}
     elif path.suffix.lower() in (".yml", ".yaml"):
         from .scenario import build_system, load_scenario
+
         scn = load_scenario(path)
         system = build_system(scn)
         for n, e in system.entries.items():
             rows_by_unit[n] = unit_variables_table(e.unit)
-        extra = {n: {"type": e.unit.type_name, "step_multiple": e.step_multiple,
-                     "feedthrough": {o: list(i) for o, i in e.unit.feedthrough_map().items()
-                                     if i}}
-                 for n, e in system.entries.items()}
+        extra = {
+            n: {
+                "type": e.unit.type_name,
+                "step_multiple": e.step_multiple,
+                "feedthrough": {o: list(i) for o, i in e.unit.feedthrough_map().items() if i},
+            }
+            for n, e in system.entries.items()
+        }
     else:
         from .registry import REGISTRY
+
         if args.target in REGISTRY.names():
             u = REGISTRY.get(args.target)("unit")
             rows_by_unit[args.target] = unit_variables_table(u)
             extra = {args.target: {"type": args.target}}
         else:
-            raise ConfigError("expected an .fmu, a scenario .yml or a registered unit type "
-                              f"(known: {', '.join(REGISTRY.names())})", source=str(path))
+            raise ConfigError(
+                "expected an .fmu, a scenario .yml or a registered unit type "
+                f"(known: {', '.join(REGISTRY.names())})",
+                source=str(path),
+            )
     if args.json:
-        print_json({n: {"variables": rows, **extra.get(n, {})}
-                    for n, rows in rows_by_unit.items()})
+        print_json({n: {"variables": rows, **extra.get(n, {})} for n, rows in rows_by_unit.items()})
         return 0
     for n, rows in rows_by_unit.items():
         meta = extra.get(n, {})
         print(f"{n}" + (f"  [{meta.get('type')}]" if meta.get("type") else ""))
-        print(f"  {'name':32s} {'causality':10s} {'type':8s} {'unit':8s} {'start':>12s}  description")
+        print(
+            f"  {'name':32s} {'causality':10s} {'type':8s} {'unit':8s} {'start':>12s}  description"
+        )
         for r in rows:
             start = "" if r["start"] is None else str(r["start"])
-            print(f"  {r['name']:32s} {r['causality']:10s} {r['type']:8s} {r['unit']:8s} "
-                  f"{start:>12s}  {r['description']}")
+            print(
+                f"  {r['name']:32s} {r['causality']:10s} {r['type']:8s} {r['unit']:8s} "
+                f"{start:>12s}  {r['description']}"
+            )
     return 0
 
 
 def add_commands(sub) -> None:
     s = sub.add_parser("simulate", help="run one scenario (.yml, or .ssp)")
     s.add_argument("scenario")
-    s.add_argument("--set", action="append", metavar="UNIT.PARAM=VALUE",
-                   help="override a unit parameter (repeatable)")
+    s.add_argument(
+        "--set",
+        action="append",
+        metavar="UNIT.PARAM=VALUE",
+        help="override a unit parameter (repeatable)",
+    )
     s.add_argument("--stop-time", type=float, metavar="T", help="[s]")
     s.add_argument("--algorithm", choices=["jacobi", "gauss-seidel"])
-    s.add_argument("--backend", choices=["native", "fmu"], default="native",
-                   help="run the native units, or each as its FMU")
-    s.add_argument("--execution", choices=["python", "compiled", "auto"],
-                   help="replace the scenario's system.execution (default auto: compiled "
-                   "when every unit has a kernel step)")
+    s.add_argument(
+        "--backend",
+        choices=["native", "fmu"],
+        default="native",
+        help="run the native units, or each as its FMU",
+    )
+    s.add_argument(
+        "--execution",
+        choices=["python", "compiled", "auto"],
+        help="replace the scenario's system.execution (default auto: compiled "
+        "when every unit has a kernel step)",
+    )
     s.add_argument("--csv", metavar="FILE", help="write the recorded signals")
     s.add_argument("--json", action="store_true", help="print a JSON summary")
     s.set_defaults(func=cmd_simulate)

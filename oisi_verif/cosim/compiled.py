@@ -74,8 +74,17 @@ from .kernel import (
 from .pointers import PTR as _PTR
 from .record_sink import RecordSink
 
-__all__ = ["KernelStep", "StepCode", "FALLBACK", "CompiledTick", "EXECUTIONS", "RecordSink",
-           "cache_dir", "stable_view", "values_to_x"]
+__all__ = [
+    "KernelStep",
+    "StepCode",
+    "FALLBACK",
+    "CompiledTick",
+    "EXECUTIONS",
+    "RecordSink",
+    "cache_dir",
+    "stable_view",
+    "values_to_x",
+]
 
 #: ``execution`` settings of a master: the reference Python loop, compiled blocks (an
 #: error if the system cannot be compiled), or compiled when possible.
@@ -84,8 +93,12 @@ EXECUTIONS = ("python", "compiled", "auto")
 # ------------------------------------------------------------- the tick plan
 #: block(start, tick, t, hk, P, S, SF, SI, ST) -> position of the entry that returned a
 #: code, or -1
-_BLOCK_SIGNATURE = ("int64(int64, int64, float64, float64[::1], int64[::1], int64[::1], "
-                    "float64[::1], int64[::1], int64[::1])")
+_BLOCK_SIGNATURE = (
+    "int64(int64, int64, float64, float64[::1], int64[::1], int64[::1], "
+    "float64[::1], int64[::1], int64[::1])"
+)
+
+
 class _Args:
     """Collects a block's arguments: array addresses and shapes, scalars."""
 
@@ -103,11 +116,17 @@ class _Args:
         """The expression that rebuilds ``a`` in a block: C-contiguous arrays as they
         are, Fortran-contiguous ones (views into Eigen matrices, such as Pinocchio's
         ``data.M``) as the transpose of their C-ordered reverse."""
-        if not isinstance(a, np.ndarray) or a.dtype not in _PTR or a.size == 0 or not (
-                a.flags.c_contiguous or a.flags.f_contiguous):
-            raise TypeError(f"{what}: expected a contiguous, non-empty float64, int64 or "
-                            f"bool array, got {type(a).__name__} "
-                            f"{getattr(a, 'dtype', '')}{getattr(a, 'shape', '')}")
+        if (
+            not isinstance(a, np.ndarray)
+            or a.dtype not in _PTR
+            or a.size == 0
+            or not (a.flags.c_contiguous or a.flags.f_contiguous)
+        ):
+            raise TypeError(
+                f"{what}: expected a contiguous, non-empty float64, int64 or "
+                f"bool array, got {type(a).__name__} "
+                f"{getattr(a, 'dtype', '')}{getattr(a, 'shape', '')}"
+            )
         known = self._seen.get(id(a))
         if known is not None:
             return known
@@ -118,7 +137,7 @@ class _Args:
         fortran = a.ndim > 1 and not a.flags.c_contiguous
         dims = []
         self.where[id(a)] = (j, len(self.shapes))
-        for n in (a.shape[::-1] if fortran else a.shape):
+        for n in a.shape[::-1] if fortran else a.shape:
             dims.append(f"S[{len(self.shapes)}]")
             self.shapes.append(int(n))
         shape = "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
@@ -136,16 +155,21 @@ class _Args:
         if isinstance(s, (float, np.floating)):
             self.floats.append(float(s))
             return f"SF[{len(self.floats) - 1}]"
-        raise TypeError(f"{what}: a kernel argument must be an array, a float, an int or a "
-                        f"bool, got {type(s).__name__}")
+        raise TypeError(
+            f"{what}: a kernel argument must be an array, a float, an int or a "
+            f"bool, got {type(s).__name__}"
+        )
 
     def value(self, s, what: str) -> str:
         return self.array(s, what) if isinstance(s, np.ndarray) else self.scalar(s, what)
 
     def vectors(self):
-        return (np.array(self.ptrs, dtype=np.int64), np.array(self.shapes, dtype=np.int64),
-                np.array(self.floats + [0.0], dtype=float),
-                np.array(self.ints + [0], dtype=np.int64))
+        return (
+            np.array(self.ptrs, dtype=np.int64),
+            np.array(self.shapes, dtype=np.int64),
+            np.array(self.floats + [0.0], dtype=float),
+            np.array(self.ints + [0], dtype=np.int64),
+        )
 
 
 @dataclass
@@ -156,7 +180,7 @@ class _Member:
     ks: KernelStep
     x: np.ndarray
     sync: ValueSync
-    copies: list          # (src x, si, dst x, di, gain, offset), slices where consecutive
+    copies: list  # (src x, si, dst x, di, gain, offset), slices where consecutive
 
 
 class CompiledTick:
@@ -166,8 +190,9 @@ class CompiledTick:
     ``connections``: (src name, src index, dst name, dst index, gain, offset).
     """
 
-    def __init__(self, members, connections, step_lengths: dict[int, float],
-                 sinks: Sequence[RecordSink] = ()):
+    def __init__(
+        self, members, connections, step_lengths: dict[int, float], sinks: Sequence[RecordSink] = ()
+    ):
         self.members: list[_Member] = []
         xs = {}
         for name, unit, k, ks, x in members:
@@ -191,8 +216,9 @@ class CompiledTick:
         # stages: ("block", [(member, "step" | "post")]) | ("prepare", m) | ("finish", m)
         stages: list = []
         cur: list = []
-        self.hoisted = [m for m in self.members
-                        if m.ks.prepare is not None and not m.ks.prepare_reads_inputs]
+        self.hoisted = [
+            m for m in self.members if m.ks.prepare is not None and not m.ks.prepare_reads_inputs
+        ]
         for m in self.members:
             if m.ks.prepare is not None and m.ks.prepare_reads_inputs:
                 if cur:
@@ -213,8 +239,7 @@ class CompiledTick:
             if kind != "block":
                 continue
             args = _Args()
-            lines = ["@njit(cache=True)",
-                     f"def block{s}(start, tick, t, hk, P, S, SF, SI, ST):"]
+            lines = ["@njit(cache=True)", f"def block{s}(start, tick, t, hk, P, S, SF, SI, ST):"]
             for pos, (m, what) in enumerate(entries):
                 kern = m.ks.kernel if what == "step" else m.ks.post
                 py = getattr(kern, "py_func", kern)
@@ -241,8 +266,9 @@ class CompiledTick:
                             rhs = f"{rhs} * {args.scalar(g, 'gain')} + {args.scalar(o, 'offset')}"
                         lines.append(f"        {lhs} = {rhs}")
                 kargs = m.ks.args if what == "step" else m.ks.post_args
-                vals = [args.value(a, f"{m.name}: {what} argument {j}")
-                        for j, a in enumerate(kargs)]
+                vals = [
+                    args.value(a, f"{m.name}: {what} argument {j}") for j, a in enumerate(kargs)
+                ]
                 lines.append(f"        c = {alias}({', '.join(['t', h, 'x'] + vals)})")
                 lines.append("        if c != 0:")
                 lines.append("            ST[0] = c")
@@ -252,9 +278,11 @@ class CompiledTick:
             lines.append("    return -1")
             bodies.append("\n".join(lines))
             blocks[s] = args
-        head = ["# generated by oisi_verif.cosim.compiled: one tick's compiled blocks",
-                "from numba import njit, carray, float64, int64, boolean",
-                "from oisi_verif.cosim.pointers import f64p, i64p, b1p"]
+        head = [
+            "# generated by oisi_verif.cosim.compiled: one tick's compiled blocks",
+            "from numba import njit, carray, float64, int64, boolean",
+            "from oisi_verif.cosim.pointers import f64p, i64p, b1p",
+        ]
         for key, alias in imports.items():
             mod, qual = key.split(":")
             head.append(f"from {mod} import {qual} as {alias}")
@@ -267,9 +295,8 @@ class CompiledTick:
                 args = blocks[s]
                 P, S, SF, SI = args.vectors()
                 fn = getattr(mod, f"block{s}")
-                fn.compile(_BLOCK_SIGNATURE)      # now (or from numba's cache), not mid-run
-                self.stages.append(("block", fn, obj, (P, S, SF, SI, self.status),
-                                    args.keep))
+                fn.compile(_BLOCK_SIGNATURE)  # now (or from numba's cache), not mid-run
+                self.stages.append(("block", fn, obj, (P, S, SF, SI, self.status), args.keep))
             else:
                 self.stages.append((kind, obj))
         self._plan()
@@ -281,23 +308,27 @@ class CompiledTick:
             buf, tb = args.array(sk.buf, "sink"), args.array(sk.tbuf, "sink time")
             rk = args.array(sk.k, "sink count")
             sk.slots = (args.where[id(sk.buf)], args.where[id(sk.tbuf)])
-            lines += [f"    if start <= {n_entries + j} and tn % {sk.decimation} == 0:",
-                      f"            k = {rk}[0]",
-                      f"            if k >= {tb}.shape[0]:",
-                      "                ST[0] = 0",
-                      f"                return {n_entries + j}",
-                      f"            row = {buf}[k]",
-                      f"            {tb}[k] = ({sk.t0_ns} + tn * {sk.h_ns}) / 1e9"]
+            lines += [
+                f"    if start <= {n_entries + j} and tn % {sk.decimation} == 0:",
+                f"            k = {rk}[0]",
+                f"            if k >= {tb}.shape[0]:",
+                "                ST[0] = 0",
+                f"                return {n_entries + j}",
+                f"            row = {buf}[k]",
+                f"            {tb}[k] = ({sk.t0_ns} + tn * {sk.h_ns}) / 1e9",
+            ]
             for c, (x, i) in enumerate(sk.sources):
                 lines.append(f"            row[{c}] = {args.array(x, 'sink source')}[{i}]")
             lines.append(f"            {rk}[0] = k + 1")
             if sk.check_finite:
-                lines += ["            s = 0.0",
-                          f"            for c in range({len(sk.sources)}):",
-                          "                s += row[c]",
-                          "            if s - s != 0.0:",
-                          "                ST[0] = 1",
-                          f"                return {n_entries + j}"]
+                lines += [
+                    "            s = 0.0",
+                    f"            for c in range({len(sk.sources)}):",
+                    "                s += row[c]",
+                    "            if s - s != 0.0:",
+                    "                ST[0] = 1",
+                    f"                return {n_entries + j}",
+                ]
         return lines
 
     def _sink_event(self, j: int, code: int, vecs) -> None:
@@ -319,14 +350,17 @@ class CompiledTick:
         j = self.ks_list.index
         # m.ks.prepare is not None for the hoisted members
         self.hoisted_plan: list[tuple[_Member, Any, int]] = [
-            (m, m.ks.prepare, j(m.k)) for m in self.hoisted]
+            (m, m.ks.prepare, j(m.k)) for m in self.hoisted
+        ]
         self.plan: list[tuple[int, Any, Any, Any]] = []
         for st in self.stages:
             if st[0] == "block":
                 _, fn, entries, vecs, _ = st
                 names = [m.name for m, _ in entries]
-                flat = [(m, what, j(m.k), ", ".join(dict.fromkeys(names[i:])))
-                        for i, (m, what) in enumerate(entries)]
+                flat = [
+                    (m, what, j(m.k), ", ".join(dict.fromkeys(names[i:])))
+                    for i, (m, what) in enumerate(entries)
+                ]
                 self.plan.append((0, fn, vecs, flat))
             elif st[0] == "prepare":
                 self.plan.append((1, st[1], st[1].ks.prepare, j(st[1].k)))
@@ -347,7 +381,7 @@ class CompiledTick:
                 self.current = m.name
                 prepare(t, hk[j])
         for kind, a, b, c in self.plan:
-            if kind == 0:                       # a compiled block
+            if kind == 0:  # a compiled block
                 fn, (P, S, SF, SI, ST), entries = a, b, c
                 start, n_entries = 0, len(entries)
                 while True:
@@ -356,7 +390,7 @@ class CompiledTick:
                     pos = fn(start, tick, t, hv, P, S, SF, SI, ST)
                     if pos < 0:
                         break
-                    if pos >= n_entries:            # a sink of the last block
+                    if pos >= n_entries:  # a sink of the last block
                         self._sink_event(pos - n_entries, int(ST[0]), b)
                         start = pos
                         continue
@@ -368,14 +402,15 @@ class CompiledTick:
                         return m.name
                     if what == "post" or c != FALLBACK:
                         if m.ks.on_code is None:
-                            raise RuntimeError(f"kernel returned code {code} and the unit "
-                                               "has no on_code")
+                            raise RuntimeError(
+                                f"kernel returned code {code} and the unit has no on_code"
+                            )
                         if self._on_code(m, code, t, hk[j]) is False:
                             return m.name
                     elif self._fallback(m, t, hk[j]) is False:
                         return m.name
                     start = pos + 1
-            elif tick % a.k == 0:               # a hook: 1 prepare, 2 finish
+            elif tick % a.k == 0:  # a hook: 1 prepare, 2 finish
                 self.current = a.name
                 if kind == 1:
                     for sv, si, dv, di, g, o in a.copies:
@@ -414,6 +449,7 @@ def _merged(copies):
     """Scalar copies merged into slices where consecutive (``master._runs``); scaled
     copies stay scalar."""
     from .master import _runs
+
     plain = [(s, si, d, di) for s, si, d, di, g, o in copies if g == 1.0 and o == 0.0]
     out = [(s, si, d, di, 1.0, 0.0) for s, si, d, di in _runs(plain)]
     out += [c for c in copies if not (c[4] == 1.0 and c[5] == 0.0)]

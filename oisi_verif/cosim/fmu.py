@@ -162,8 +162,9 @@ class FmuArchive:
         if self.path.is_dir():
             raise _fmu_error("expected an .fmu file (a zip archive), got a directory", src)
         if not zipfile.is_zipfile(self.path):
-            raise _fmu_error("not an FMU: the file is not a zip archive (corrupt or "
-                             "truncated?)", src)
+            raise _fmu_error(
+                "not an FMU: the file is not a zip archive (corrupt or truncated?)", src
+            )
         try:
             with zipfile.ZipFile(self.path) as zf:
                 names = zf.namelist()
@@ -175,27 +176,47 @@ class FmuArchive:
         md = self.model_description
         major = md.fmiMajorVersion
         if major not in (2, 3):
-            raise _fmu_error(f"FMI {md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)",
-                             src)
+            raise _fmu_error(f"FMI {md.fmiVersion} is not supported (FMI 2.0 and 3.0 are)", src)
         if md.coSimulation is None:
-            kinds = [k for k, i in (("model exchange", md.modelExchange),
-                                    ("scheduled execution", md.scheduledExecution)) if i]
-            raise _fmu_error("the FMU does not support co-simulation (it offers "
-                             f"{' and '.join(kinds) or 'no interface'}); oisi-verif runs "
-                             "co-simulation FMUs only", src)
+            kinds = [
+                k
+                for k, i in (
+                    ("model exchange", md.modelExchange),
+                    ("scheduled execution", md.scheduledExecution),
+                )
+                if i
+            ]
+            raise _fmu_error(
+                "the FMU does not support co-simulation (it offers "
+                f"{' and '.join(kinds) or 'no interface'}); oisi-verif runs "
+                "co-simulation FMUs only",
+                src,
+            )
         self.fmi_version = major
         self.model_identifier = md.coSimulation.modelIdentifier
         platform = fmpy.platform if major == 2 else fmpy.platform_tuple
-        self.library_member = (f"binaries/{platform}/{self.model_identifier}"
-                               f"{fmpy.sharedLibraryExtension}")
+        self.library_member = (
+            f"binaries/{platform}/{self.model_identifier}{fmpy.sharedLibraryExtension}"
+        )
         if self.library_member not in names:
-            have = sorted({n.split("/")[1] for n in names
-                           if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[1]})
-            extra = " and ships sources only" if any(n.startswith("sources/") for n in names) \
-                and not have else ""
-            raise _fmu_error(f"no binary for this platform: expected {self.library_member}; "
-                             f"the FMU has binaries for {', '.join(have) or 'no platform'}"
-                             f"{extra}", src)
+            have = sorted(
+                {
+                    n.split("/")[1]
+                    for n in names
+                    if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[1]
+                }
+            )
+            extra = (
+                " and ships sources only"
+                if any(n.startswith("sources/") for n in names) and not have
+                else ""
+            )
+            raise _fmu_error(
+                f"no binary for this platform: expected {self.library_member}; "
+                f"the FMU has binaries for {', '.join(have) or 'no platform'}"
+                f"{extra}",
+                src,
+            )
         self.unzip_dir = Path(tempfile.mkdtemp(prefix=f"oisi-fmu-{self.model_identifier}-"))
         self._cleanup = weakref.finalize(self, shutil.rmtree, str(self.unzip_dir), True)
         try:
@@ -218,8 +239,12 @@ def _read_model_description(path: Path, validate: bool) -> ModelDescription:
         return read_model_description(src, validate=validate)
     except ValidationError as exc:
         # be lenient with other tools: report, then read without the schema check
-        log.warning("%s: modelDescription.xml does not validate against the FMI schema; "
-                    "reading it anyway: %s", src, "; ".join(map(str, exc.problems[:5])))
+        log.warning(
+            "%s: modelDescription.xml does not validate against the FMI schema; "
+            "reading it anyway: %s",
+            src,
+            "; ".join(map(str, exc.problems[:5])),
+        )
         try:
             return read_model_description(src, validate=False)
         except Exception as exc2:
@@ -233,11 +258,11 @@ def _read_model_description(path: Path, validate: bool) -> ModelDescription:
 class _Slot:
     """Where one exposed scalar lives in the FMU."""
 
-    vr: int             # value reference
-    fmi_type: str       # suffix of the Get/Set functions (Real, Float64, Int32, ...)
-    element: int        # position inside an FMI 3.0 array (0 for a scalar)
-    size: int           # number of elements of the variable (1 for a scalar)
-    settable: bool      # may be set before initialization (parameter or initial exact/approx)
+    vr: int  # value reference
+    fmi_type: str  # suffix of the Get/Set functions (Real, Float64, Int32, ...)
+    element: int  # position inside an FMI 3.0 array (0 for a scalar)
+    size: int  # number of elements of the variable (1 for a scalar)
+    settable: bool  # may be set before initialization (parameter or initial exact/approx)
     fmi_causality: str
 
 
@@ -292,8 +317,9 @@ def _shape(mv) -> tuple[int, ...]:
     return tuple(int(s) for s in shape)
 
 
-def describe_fmu(md: ModelDescription, *, source: str | None = None,
-                 locals: bool | Iterable[str] = True) -> FmuInterface:
+def describe_fmu(
+    md: ModelDescription, *, source: str | None = None, locals: bool | Iterable[str] = True
+) -> FmuInterface:
     """The exposed variables of a model description, ordered for the value buffers.
 
     Order: parameters, inputs, outputs, locals; inside each block 64-bit reals first
@@ -318,13 +344,17 @@ def describe_fmu(md: ModelDescription, *, source: str | None = None,
         causality = _CAUSALITY.get(caus)
         if causality is None:
             continue
-        if causality is Causality.LOCAL and wanted_locals is not None \
-                and mv.name not in wanted_locals:
+        if (
+            causality is Causality.LOCAL
+            and wanted_locals is not None
+            and mv.name not in wanted_locals
+        ):
             continue
         fmi_type, _, vtype = types[mv.type]
         key = (fmi_type, int(mv.valueReference))
-        if mv.name in seen_names or (causality in (Causality.INPUT, Causality.PARAMETER)
-                                     and key in settable_refs):
+        if mv.name in seen_names or (
+            causality in (Causality.INPUT, Causality.PARAMETER) and key in settable_refs
+        ):
             # an alias of an input or parameter: one writer per value reference
             log.debug("%s: alias %s is not exposed", source, mv.name)
             continue
@@ -332,13 +362,21 @@ def describe_fmu(md: ModelDescription, *, source: str | None = None,
         if causality in (Causality.INPUT, Causality.PARAMETER):
             settable_refs.add(key)
         type_rank.setdefault(fmi_type, len(type_rank))
-        variability = mv.variability or ("fixed" if caus == "parameter" else
-                                         "continuous" if vtype is VarType.REAL else "discrete")
+        variability = mv.variability or (
+            "fixed"
+            if caus == "parameter"
+            else "continuous"
+            if vtype is VarType.REAL
+            else "discrete"
+        )
         initial = mv.initial or _default_initial(caus, variability)
         settable = variability != "constant" and (
-            caus == "parameter" or (caus not in ("input", "calculatedParameter",
-                                                 "structuralParameter")
-                                    and initial in ("exact", "approx")))
+            caus == "parameter"
+            or (
+                caus not in ("input", "calculatedParameter", "structuralParameter")
+                and initial in ("exact", "approx")
+            )
+        )
         unit = mv.unit or (mv.declaredType.unit if mv.declaredType is not None else None) or ""
         shape = _shape(mv)
         size = math.prod(shape) if shape else 1
@@ -349,15 +387,25 @@ def describe_fmu(md: ModelDescription, *, source: str | None = None,
             raise (_fmu_error(msg, source) if source else FmuError(msg)) from None
         desc = mv.description or ""
         if shape:
-            element_names = [f"{mv.name}[{','.join(map(str, idx))}]"
-                             for idx in itertools.product(*(range(s) for s in shape))]
+            element_names = [
+                f"{mv.name}[{','.join(map(str, idx))}]"
+                for idx in itertools.product(*(range(s) for s in shape))
+            ]
         else:
             element_names = [mv.name]
         for e, (ename, start) in enumerate(zip(element_names, starts)):
             var = Variable(ename, causality, vtype, unit, start, desc, variability)
             slot = _Slot(int(mv.valueReference), fmi_type, e, size, settable, caus)
-            entries.append((_BLOCK_ORDER.index(causality), type_rank[fmi_type],
-                            order * 1_000_000 + e, var, slot, mv))
+            entries.append(
+                (
+                    _BLOCK_ORDER.index(causality),
+                    type_rank[fmi_type],
+                    order * 1_000_000 + e,
+                    var,
+                    slot,
+                    mv,
+                )
+            )
     entries.sort(key=lambda t: (t[0], t[1], t[2]))
     variables = tuple(var.with_index(i) for i, (_, _, _, var, _, _) in enumerate(entries))
     slots = tuple(slot for _, _, _, _, slot, _ in entries)
@@ -394,11 +442,23 @@ class _FmuLog:
         self.last = ""
 
     def message(self, status: int, category: str, text: str) -> None:
-        level = (logging.DEBUG if status == 0 else logging.WARNING if status == 1
-                 else logging.INFO if status == 2 else logging.ERROR)
-        log.log(level, "FMU %s [%s%s]: %s", self.unit_name,
-                _STATUS[status] if 0 <= status < len(_STATUS) else status,
-                f", {category}" if category else "", text)
+        level = (
+            logging.DEBUG
+            if status == 0
+            else logging.WARNING
+            if status == 1
+            else logging.INFO
+            if status == 2
+            else logging.ERROR
+        )
+        log.log(
+            level,
+            "FMU %s [%s%s]: %s",
+            self.unit_name,
+            _STATUS[status] if 0 <= status < len(_STATUS) else status,
+            f", {category}" if category else "",
+            text,
+        )
         if status >= 1:
             self.last = text
 
@@ -425,8 +485,12 @@ def _on_fmi2_log(env, instance_name, status, category, message):
         if sink is not None:
             sink.message(int(status), _text(category), _text(message))
         else:
-            log.info("FMU %s [%s]: %s", _text(instance_name),
-                     _STATUS[status] if 0 <= status < len(_STATUS) else status, _text(message))
+            log.info(
+                "FMU %s [%s]: %s",
+                _text(instance_name),
+                _STATUS[status] if 0 <= status < len(_STATUS) else status,
+                _text(message),
+            )
     except Exception:  # never let an exception cross into the FMU  # pragma: no cover
         pass
 
@@ -471,6 +535,7 @@ def _native_module():
     """``fmu_native`` when numba can provide it, else None (the ctypes path is used)."""
     try:
         from . import fmu_native
+
         return fmu_native
     except Exception as exc:  # numba missing, 32-bit host, or a compile failure
         log.debug("native FMU stepping unavailable (%s); using ctypes", exc)
@@ -479,6 +544,7 @@ def _native_module():
 
 def _native_slot(name: str) -> int:
     from . import fmu_native
+
     return getattr(fmu_native, name)
 
 
@@ -499,8 +565,9 @@ class _Group:
     copy from/to ``v`` with one slice assignment.
     """
 
-    def __init__(self, unit: FmuUnit, fmi_type: str, indices: Sequence[int],
-                 slots: Sequence[_Slot]):
+    def __init__(
+        self, unit: FmuUnit, fmi_type: str, indices: Sequence[int], slots: Sequence[_Slot]
+    ):
         self.fmi_type = fmi_type
         self.ctype = ctype = unit._ctype(fmi_type)
         self.start = indices[0]
@@ -521,15 +588,14 @@ class _Group:
         self.setter, self.getter = unit._accessors(fmi_type)
         self.args: tuple[Any, ...]
         if unit._fmi3:
-            self.args = (unit._comp, self.vr, c_size_t(self.nvr), self.buf,
-                         c_size_t(self.nvalues))
+            self.args = (unit._comp, self.vr, c_size_t(self.nvr), self.buf, c_size_t(self.nvalues))
         else:
             self.args = (unit._comp, self.vr, c_size_t(self.nvr), self.buf)
         self.bool2 = fmi_type == "Boolean" and not unit._fmi3  # FMI 2.0 boolean is an int
 
     def load(self, v) -> None:
         """``v`` -> C buffer (before a Set call)."""
-        vals = v[self.start:self.stop]
+        vals = v[self.start : self.stop]
         if self.ctype is c_char_p:
             self.buf[:] = [str(s).encode("utf-8") for s in vals]
         else:
@@ -538,11 +604,11 @@ class _Group:
     def store(self, v) -> None:
         """C buffer -> ``v`` (after a Get call)."""
         if self.ctype is c_char_p:
-            v[self.start:self.stop] = [_text(s) for s in self.buf]
+            v[self.start : self.stop] = [_text(s) for s in self.buf]
         elif self.bool2:
-            v[self.start:self.stop] = [x != 0 for x in self.buf]
+            v[self.start : self.stop] = [x != 0 for x in self.buf]
         else:
-            v[self.start:self.stop] = self.buf[:]
+            v[self.start : self.stop] = self.buf[:]
 
 
 class _SavedState:
@@ -581,10 +647,16 @@ class FmuUnit(Unit):
     type_name = "oisi.cosim.fmu"
     v: Any  # a ctypes c_double array in the all-real layout, else a list
 
-
-    def __init__(self, name: str, fmu: str | Path | FmuArchive, *,
-                 locals: bool | Iterable[str] = True, logging_on: bool = False,
-                 validate: bool = True, native: bool | None = None):
+    def __init__(
+        self,
+        name: str,
+        fmu: str | Path | FmuArchive,
+        *,
+        locals: bool | Iterable[str] = True,
+        logging_on: bool = False,
+        validate: bool = True,
+        native: bool | None = None,
+    ):
         if isinstance(fmu, FmuArchive):
             archive, self._owns_archive = fmu, False
         else:
@@ -615,23 +687,29 @@ class FmuUnit(Unit):
         self._instantiated = False
         self._initialized = False
         self._terminated = False
-        self._broken = 0         # worst error status returned so far (3 error, 4 fatal)
+        self._broken = 0  # worst error status returned so far (3 error, 4 fatal)
         self._live: dict[int, int | None] = {}  # id of a live _SavedState -> its FMU state
         self._callbacks = None
         self._native_p = None
         self._state_functions = None
         self._pythonfmu_release: weakref.finalize | None = None
-        self._want_native = (os.environ.get("OISI_FMU_NATIVE", "1") != "0") if native is None \
-            else bool(native)
+        self._want_native = (
+            (os.environ.get("OISI_FMU_NATIVE", "1") != "0") if native is None else bool(native)
+        )
 
         slave_cls = _fmi3.FMU3Slave if self._fmi3 else _fmi2.FMU2Slave
         try:
-            self._slave = slave_cls(guid=md.guid, modelIdentifier=archive.model_identifier,
-                                    unzipDirectory=str(archive.unzip_dir), instanceName=name)
+            self._slave = slave_cls(
+                guid=md.guid,
+                modelIdentifier=archive.model_identifier,
+                unzipDirectory=str(archive.unzip_dir),
+                instanceName=name,
+            )
         except Exception as exc:
             self._close_archive()
-            raise _fmu_error(f"cannot load the FMU's binary {archive.library_member}: {exc}",
-                             src) from None
+            raise _fmu_error(
+                f"cannot load the FMU's binary {archive.library_member}: {exc}", src
+            ) from None
         self._build_buffers()
         self._bind_hot_path()
 
@@ -677,9 +755,17 @@ class FmuUnit(Unit):
                 v[var.index] = var.start if var.start is not None else 0.0
             self.v = v
         else:
-            self.v = [var.start if var.start is not None
-                      else {VarType.REAL: 0.0, VarType.INTEGER: 0, VarType.BOOLEAN: False,
-                            VarType.STRING: ""}[var.type] for var in self.variables]
+            self.v = [
+                var.start
+                if var.start is not None
+                else {
+                    VarType.REAL: 0.0,
+                    VarType.INTEGER: 0,
+                    VarType.BOOLEAN: False,
+                    VarType.STRING: "",
+                }[var.type]
+                for var in self.variables
+            ]
         self._setters: dict[str, Any] = {}
         self._getters: dict[str, Any] = {}
         self._in_groups = self._groups(by[Causality.INPUT])
@@ -725,8 +811,16 @@ class FmuUnit(Unit):
         step_args: tuple[Any, ...]
         if fmi3:
             event, terminate, early, last = c_bool(), c_bool(), c_bool(), c_double()
-            step_args = (comp, ct, ch, no_prior, byref(event), byref(terminate), byref(early),
-                         byref(last))
+            step_args = (
+                comp,
+                ct,
+                ch,
+                no_prior,
+                byref(event),
+                byref(terminate),
+                byref(early),
+                byref(last),
+            )
         else:
             step_args = (comp, ct, ch, no_prior)
 
@@ -748,13 +842,17 @@ class FmuUnit(Unit):
             set_name = "fmi3SetFloat64" if fmi3 else "fmi2SetReal"
             get_name = "fmi3GetFloat64" if fmi3 else "fmi2GetReal"
             if gi is None:
+
                 def set_fn(*_):  # noqa: F811 - no input to set
                     return 0
+
             if go is None:
+
                 def get_fn(*_):  # noqa: F811 - no output to get
                     return 0
 
             if fmi3:
+
                 def do_step(t, h):
                     st = set_fn(*set_args)
                     if st > 1:
@@ -771,6 +869,7 @@ class FmuUnit(Unit):
                         fail(get_name, st, t)
                     return True
             else:
+
                 def do_step(t, h):
                     st = set_fn(*set_args)
                     if st > 1:
@@ -798,6 +897,7 @@ class FmuUnit(Unit):
             push, pull = self._push, self._pull
 
             if fmi3:
+
                 def do_step(t, h):
                     push(in_groups, t)
                     ct.value = t
@@ -810,6 +910,7 @@ class FmuUnit(Unit):
                     pull(out_groups, t)
                     return True
             else:
+
                 def do_step(t, h):
                     push(in_groups, t)
                     ct.value = t
@@ -851,7 +952,7 @@ class FmuUnit(Unit):
             p[native.P_OUT_VALUES], p[native.P_OUT_NVALUES] = addr(go.buf), go.nvalues
         p[native.P_NO_PRIOR] = 0 if self._can_state else 1
         flags = (ctypes.c_uint8 * 3)()  # eventHandlingNeeded, terminateSimulation, earlyReturn
-        last = c_double()                # lastSuccessfulTime
+        last = c_double()  # lastSuccessfulTime
         p[native.P_FLAGS] = addr(flags)
         p[native.P_LAST] = addr(last)
         self._native_p = p
@@ -860,15 +961,22 @@ class FmuUnit(Unit):
         step, refresh = native.step, native.refresh
         discarded = native.DISCARDED
         fail = self._fail
-        names = {1: "fmi3SetFloat64" if fmi3 else "fmi2SetReal", 2: step_name,
-                 3: "fmi3GetFloat64" if fmi3 else "fmi2GetReal"}
+        names = {
+            1: "fmi3SetFloat64" if fmi3 else "fmi2SetReal",
+            2: step_name,
+            3: "fmi3GetFloat64" if fmi3 else "fmi2GetReal",
+        }
 
         def failed(rc, t):
             if rc == native.TERMINATE:
                 fail(step_name, -1, t)
             if rc == native.NO_INSTANCE:
-                raise SimulationError(f"FMU {self.path.name} is not instantiated (step before "
-                                      "setup or after terminate)", unit=self.name, time=t)
+                raise SimulationError(
+                    f"FMU {self.path.name} is not instantiated (step before "
+                    "setup or after terminate)",
+                    unit=self.name,
+                    time=t,
+                )
             fail(names[rc // 100], rc % 100, t)
 
         def do_step(t, h):
@@ -913,16 +1021,19 @@ class FmuUnit(Unit):
         for name, value in parameters.items():
             i = self._index.get(name)
             if i is None:
-                raise FmuError(f"FMU {self.path.name} has no variable '{name}'",
-                               field=f"parameters.{name}")
+                raise FmuError(
+                    f"FMU {self.path.name} has no variable '{name}'", field=f"parameters.{name}"
+                )
             var, slot = self.variables[i], self._slots[i]
             if var.causality is Causality.INPUT:
                 self.v[i] = value  # set in initialization mode
                 continue
             if not slot.settable:
-                raise FmuError(f"'{name}' of FMU {self.path.name} cannot be set (causality "
-                               f"{slot.fmi_causality}, variability {var.default_variability})",
-                               field=f"parameters.{name}")
+                raise FmuError(
+                    f"'{name}' of FMU {self.path.name} cannot be set (causality "
+                    f"{slot.fmi_causality}, variability {var.default_variability})",
+                    field=f"parameters.{name}",
+                )
             self.v[i] = value
             pending.setdefault(slot.vr, i - slot.element)
         for first in pending.values():
@@ -930,8 +1041,10 @@ class FmuUnit(Unit):
                 self._set_variable(first, None)
             except SimulationError as exc:
                 name = self.variables[first].name.split("[")[0]
-                raise FmuError(f"FMU {self.path.name} refused the value of '{name}': "
-                               f"{exc}", field=f"parameters.{name}") from None
+                raise FmuError(
+                    f"FMU {self.path.name} refused the value of '{name}': {exc}",
+                    field=f"parameters.{name}",
+                ) from None
 
     def _instantiate(self) -> None:
         if self._instantiated:
@@ -939,9 +1052,13 @@ class FmuUnit(Unit):
         md = self.model_description
         try:
             if self._fmi3:
-                self._slave.instantiate(visible=False, loggingOn=self._logging_on,
-                                        eventModeUsed=False, earlyReturnAllowed=False,
-                                        logMessage=self._log.fmi3)
+                self._slave.instantiate(
+                    visible=False,
+                    loggingOn=self._logging_on,
+                    eventModeUsed=False,
+                    earlyReturnAllowed=False,
+                    logMessage=self._log.fmi3,
+                )
             else:
                 cb = _fmi2.fmi2CallbackFunctions()
                 cb.logger = _FMI2_LOGGER
@@ -952,6 +1069,7 @@ class FmuUnit(Unit):
                 cb.componentEnvironment = id(self._log)  # see _on_fmi2_log
                 try:  # fmpy's native proxy formats variadic messages
                     from fmpy.logging import addLoggerProxy
+
                     addLoggerProxy(byref(cb))
                 except Exception:  # pragma: no cover - no proxy on this platform
                     pass
@@ -959,13 +1077,16 @@ class FmuUnit(Unit):
                 self._slave.instantiate(visible=False, callbacks=cb, loggingOn=self._logging_on)
         except Exception as exc:
             detail = self._log.take()
-            raise _fmu_error(f"instantiating {md.modelName} failed: {exc}"
-                             + (f" ({detail})" if detail else ""), str(self.path)) from None
+            raise _fmu_error(
+                f"instantiating {md.modelName} failed: {exc}" + (f" ({detail})" if detail else ""),
+                str(self.path),
+            ) from None
         self._comp.value = self._slave.component
         if (md.generationTool or "").startswith("PythonFMU"):
             # also when terminate is never called: at exit, before the library unloads
-            self._pythonfmu_release = weakref.finalize(self, release_pythonfmu_state,
-                                                       self._slave.dll, md)
+            self._pythonfmu_release = weakref.finalize(
+                self, release_pythonfmu_state, self._slave.dll, md
+            )
         if self._native_p is not None:
             self._native_p[_native_slot("P_INSTANCE")] = self._comp.value
         self._instantiated = True
@@ -1016,8 +1137,12 @@ class FmuUnit(Unit):
                 if self._initialized and self._broken < 3:
                     st = (s.dll.fmi3Terminate if self._fmi3 else s.dll.fmi2Terminate)(self._comp)
                     if st > 1:
-                        log.warning("unit %s: terminate returned %s %s", self.name,
-                                    _STATUS[st] if st < len(_STATUS) else st, self._log.take())
+                        log.warning(
+                            "unit %s: terminate returned %s %s",
+                            self.name,
+                            _STATUS[st] if st < len(_STATUS) else st,
+                            self._log.take(),
+                        )
                 self._free_states()
                 (s.dll.fmi3FreeInstance if self._fmi3 else s.dll.fmi2FreeInstance)(self._comp)
         finally:
@@ -1048,12 +1173,16 @@ class FmuUnit(Unit):
             self.v[i] = value
             return
         if var.causality is not Causality.PARAMETER or not slot.settable:
-            raise FmuError(f"'{name}' of FMU {self.path.name} is a {slot.fmi_causality} "
-                           "and cannot be set", field=name)
+            raise FmuError(
+                f"'{name}' of FMU {self.path.name} is a {slot.fmi_causality} and cannot be set",
+                field=name,
+            )
         if self._initialized and var.default_variability != "tunable":
-            raise FmuError(f"parameter '{name}' of FMU {self.path.name} is "
-                           f"{var.default_variability}; it cannot change during a run",
-                           field=name)
+            raise FmuError(
+                f"parameter '{name}' of FMU {self.path.name} is "
+                f"{var.default_variability}; it cannot change during a run",
+                field=name,
+            )
         self.v[i] = value
         if self._instantiated:
             self._set_variable(i - slot.element, None)
@@ -1087,16 +1216,20 @@ class FmuUnit(Unit):
     def _state_fns(self):
         """Raw (get, set, free) FMU-state functions, looked up once."""
         if self._state_functions is None:
-            names = (("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState") if self._fmi3
-                     else ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate"))
+            names = (
+                ("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState")
+                if self._fmi3
+                else ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate")
+            )
             self._state_functions = tuple(self._raw(n) for n in names)
         return self._state_functions
 
     def get_state(self) -> _SavedState:
         """Save the FMU state (fmi2GetFMUstate/fmi3GetFMUState) and a copy of ``v``."""
         if not self._can_state:
-            raise NotImplementedError(f"FMU {self.path.name} cannot save its state "
-                                      "(canGetAndSetFMUstate is false)")
+            raise NotImplementedError(
+                f"FMU {self.path.name} cannot save its state (canGetAndSetFMUstate is false)"
+            )
         ptr = c_void_p()
         st = self._state_fns()[0](self._comp, byref(ptr))
         if st > 1:
@@ -1107,8 +1240,12 @@ class FmuUnit(Unit):
 
     def set_state(self, state: _SavedState) -> None:
         """Restore a state saved by ``get_state`` of this unit."""
-        if not isinstance(state, _SavedState) or state.owner is not self or not state.ptr \
-                or id(state) not in self._live:
+        if (
+            not isinstance(state, _SavedState)
+            or state.owner is not self
+            or not state.ptr
+            or id(state) not in self._live
+        ):
             raise SimulationError("set_state: not a live state of this unit", unit=self.name)
         st = self._state_fns()[1](self._comp, c_void_p(state.ptr))
         if st > 1:

@@ -43,8 +43,24 @@ from numba.extending import intrinsic
 if ctypes.sizeof(ctypes.c_void_p) != 8:  # pragma: no cover - 32-bit host
     raise ImportError("native FMU stepping needs a 64-bit host")
 
-(P_VERSION, P_SET, P_STEP, P_GET, P_INSTANCE, P_IN_VR, P_IN_N, P_IN_VALUES, P_IN_NVALUES,
- P_OUT_VR, P_OUT_N, P_OUT_VALUES, P_OUT_NVALUES, P_NO_PRIOR, P_FLAGS, P_LAST) = range(16)
+(
+    P_VERSION,
+    P_SET,
+    P_STEP,
+    P_GET,
+    P_INSTANCE,
+    P_IN_VR,
+    P_IN_N,
+    P_IN_VALUES,
+    P_IN_NVALUES,
+    P_OUT_VR,
+    P_OUT_N,
+    P_OUT_VALUES,
+    P_OUT_NVALUES,
+    P_NO_PRIOR,
+    P_FLAGS,
+    P_LAST,
+) = range(16)
 P_SIZE = 16
 DISCARDED = 2
 TERMINATE = 299
@@ -58,58 +74,72 @@ _t64 = types.int64
 @intrinsic
 def _call4(typingctx, fn, a, b, c, d):
     """status = fn(a, b, c, d): fmi2SetReal/fmi2GetReal(instance, vr, nvr, values)."""
+
     def codegen(context, builder, sig, args):
         f = builder.inttoptr(args[0], ir.FunctionType(_i32, [_i64] * 4).as_pointer())
         return builder.call(f, args[1:])
+
     return types.int32(_t64, _t64, _t64, _t64, _t64), codegen
 
 
 @intrinsic
 def _call5(typingctx, fn, a, b, c, d, e):
     """status = fn(a, b, c, d, e): fmi3SetFloat64/fmi3GetFloat64(..., values, nValues)."""
+
     def codegen(context, builder, sig, args):
         f = builder.inttoptr(args[0], ir.FunctionType(_i32, [_i64] * 5).as_pointer())
         return builder.call(f, args[1:])
+
     return types.int32(_t64, _t64, _t64, _t64, _t64, _t64), codegen
 
 
 @intrinsic
 def _step2(typingctx, fn, inst, t, h, no_prior):
     """status = fmi2DoStep(instance, t, h, noSetFMUStatePriorToCurrentPoint)."""
+
     def codegen(context, builder, sig, args):
         fnty = ir.FunctionType(_i32, [_i64, _dbl, _dbl, _i32])
         f = builder.inttoptr(args[0], fnty.as_pointer())
         return builder.call(f, [args[1], args[2], args[3], builder.trunc(args[4], _i32)])
+
     return types.int32(_t64, _t64, types.float64, types.float64, _t64), codegen
 
 
 @intrinsic
 def _step3(typingctx, fn, inst, t, h, no_prior, p_event, p_term, p_early, p_last):
     """status = fmi3DoStep(instance, t, h, noSetPrior, &event, &terminate, &early, &last)."""
+
     def codegen(context, builder, sig, args):
         fnty = ir.FunctionType(_i32, [_i64, _dbl, _dbl, _i32, _i64, _i64, _i64, _i64])
         f = builder.inttoptr(args[0], fnty.as_pointer())
-        return builder.call(f, [args[1], args[2], args[3], builder.trunc(args[4], _i32)]
-                            + list(args[5:]))
-    return types.int32(_t64, _t64, types.float64, types.float64, _t64, _t64, _t64, _t64,
-                       _t64), codegen
+        return builder.call(
+            f, [args[1], args[2], args[3], builder.trunc(args[4], _i32)] + list(args[5:])
+        )
+
+    return types.int32(
+        _t64, _t64, types.float64, types.float64, _t64, _t64, _t64, _t64, _t64
+    ), codegen
 
 
 @intrinsic
 def _load_u8(typingctx, addr):
     """The byte at ``addr`` (an fmi3Boolean flag), as 0/1."""
+
     def codegen(context, builder, sig, args):
         ptr = builder.inttoptr(args[0], ir.IntType(8).as_pointer())
         return builder.zext(builder.load(ptr), _i32)
+
     return types.int32(_t64), codegen
 
 
 @intrinsic
 def _load(typingctx, addr, k):
     """The int64 at ``addr + 8 k`` (a field of the parameter block)."""
+
     def codegen(context, builder, sig, args):
         ptr = builder.inttoptr(args[0], _i64.as_pointer())
         return builder.load(builder.gep(ptr, [args[1]]))
+
     return types.int64(_t64, _t64), codegen
 
 
@@ -121,8 +151,9 @@ def _exchange(p, inst, fmi3, f_fn, f_n, f_vr, f_values, f_nvalues, fail):
     n = _load(p, f_n)
     if n > 0:
         if fmi3:
-            st = _call5(_load(p, f_fn), inst, _load(p, f_vr), n, _load(p, f_values),
-                        _load(p, f_nvalues))
+            st = _call5(
+                _load(p, f_fn), inst, _load(p, f_vr), n, _load(p, f_values), _load(p, f_nvalues)
+            )
         else:
             st = _call4(_load(p, f_fn), inst, _load(p, f_vr), n, _load(p, f_values))
         if st > 1:
@@ -139,8 +170,7 @@ def _set_inputs(p, inst, fmi3):
 @njit(types.int32(types.int64, types.int64, types.boolean), cache=True)
 def _get_outputs(p, inst, fmi3):
     """One Get call for all outputs; 0, or 300 + the FMI status of a failure."""
-    return _exchange(p, inst, fmi3, P_GET, P_OUT_N, P_OUT_VR, P_OUT_VALUES, P_OUT_NVALUES,
-                     300)
+    return _exchange(p, inst, fmi3, P_GET, P_OUT_N, P_OUT_VR, P_OUT_VALUES, P_OUT_NVALUES, 300)
 
 
 # Called from Python through numba's dispatcher (three scalars: cheaper than a ctypes
@@ -157,8 +187,17 @@ def step(p, t, h):
         return code
     if fmi3:
         flags = _load(p, P_FLAGS)
-        st = _step3(_load(p, P_STEP), inst, t, h, _load(p, P_NO_PRIOR), flags, flags + 1,
-                    flags + 2, _load(p, P_LAST))
+        st = _step3(
+            _load(p, P_STEP),
+            inst,
+            t,
+            h,
+            _load(p, P_NO_PRIOR),
+            flags,
+            flags + 1,
+            flags + 2,
+            _load(p, P_LAST),
+        )
         if st == 2 or (st < 2 and _load_u8(flags + 2) != 0):
             return DISCARDED
         if st > 1:

@@ -20,8 +20,9 @@ from typing import TypeVar
 Node = TypeVar("Node", bound=Hashable)
 
 
-def strongly_connected_components(nodes: Sequence[Node], edges: Mapping[Node, list[Node]]
-                                  ) -> list[list[Node]]:
+def strongly_connected_components(
+    nodes: Sequence[Node], edges: Mapping[Node, list[Node]]
+) -> list[list[Node]]:
     """Tarjan's SCCs, iteratively; components come in *reverse* topological order."""
     index: dict[Node, int] = {}
     low: dict[Node, int] = {}
@@ -79,7 +80,7 @@ def find_cycle(component: Sequence[Node], edges: Mapping[Node, list[Node]]) -> l
     while True:
         nxt = next(n for n in edges.get(node, ()) if n in members)
         if nxt in seen:
-            return path[seen[nxt]:] + [nxt]
+            return path[seen[nxt] :] + [nxt]
         seen[nxt] = len(path)
         path.append(nxt)
         node = nxt
@@ -109,8 +110,9 @@ def topological_order(nodes: Sequence[Node], edges: Mapping[Node, list[Node]]) -
     return order
 
 
-def stepping_order(units: Sequence[str], soft: Iterable[tuple[str, str]],
-                   hard: Iterable[tuple[str, str]]) -> list[str]:
+def stepping_order(
+    units: Sequence[str], soft: Iterable[tuple[str, str]], hard: Iterable[tuple[str, str]]
+) -> list[str]:
     """Gauss-Seidel order of units.
 
     ``hard`` edges (producer -> consumer whose input feeds an output directly) must be

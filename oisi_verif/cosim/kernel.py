@@ -32,9 +32,24 @@ import numpy as np
 
 from .variables import Causality, VarType
 
-__all__ = ["StepCode", "OK", "FALLBACK", "DISCARD", "INVALID", "CONTINUE", "REPORT",
-           "CODE_BITS", "KernelStep", "KernelRunner", "ValueSync", "values_to_x",
-           "code_of", "payload_of", "stable_view", "fallback_of"]
+__all__ = [
+    "StepCode",
+    "OK",
+    "FALLBACK",
+    "DISCARD",
+    "INVALID",
+    "CONTINUE",
+    "REPORT",
+    "CODE_BITS",
+    "KernelStep",
+    "KernelRunner",
+    "ValueSync",
+    "values_to_x",
+    "code_of",
+    "payload_of",
+    "stable_view",
+    "fallback_of",
+]
 
 
 class StepCode(IntEnum):
@@ -134,13 +149,16 @@ class ValueSync:
 
     def __init__(self, unit, x):
         self.v, self.x = unit.v, x
-        keep = [var.causality in _SYNCED and var.type is not VarType.STRING
-                for var in unit.variables]
+        keep = [
+            var.causality in _SYNCED and var.type is not VarType.STRING for var in unit.variables
+        ]
         self.runs = _runs_of(keep)
-        self.ints = [var.index for var in unit.variables
-                     if keep[var.index] and var.type is VarType.INTEGER]
-        self.bools = [var.index for var in unit.variables
-                      if keep[var.index] and var.type is VarType.BOOLEAN]
+        self.ints = [
+            var.index for var in unit.variables if keep[var.index] and var.type is VarType.INTEGER
+        ]
+        self.bools = [
+            var.index for var in unit.variables if keep[var.index] and var.type is VarType.BOOLEAN
+        ]
 
     def to_values(self) -> None:
         v, x = self.v, self.x
@@ -170,8 +188,7 @@ def stable_view(get: Callable[[], np.ndarray]) -> np.ndarray | None:
     """``get()`` when it returns a view whose memory stays put (two calls, same address),
     such as a Pinocchio ``Data`` field; None when it returns fresh copies."""
     a, b = get(), get()
-    if isinstance(a, np.ndarray) and isinstance(b, np.ndarray) \
-            and a.ctypes.data == b.ctypes.data:
+    if isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.ctypes.data == b.ctypes.data:
         return a
     return None
 
@@ -183,6 +200,7 @@ def fallback_of(unit, ks: KernelStep):
     if ks.fallback is not None:
         return ks.fallback
     from .unit import Unit
+
     if type(unit).do_step is not Unit.do_step:
         return unit.do_step
     return None
@@ -199,7 +217,8 @@ class KernelRunner:
         if ks is None:
             raise NotImplementedError(
                 f"{type(unit).__name__}: no do_step, and kernel_step() gave no KernelStep "
-                "for this configuration")
+                "for this configuration"
+            )
         self.ks = ks
         self.sync = ValueSync(unit, self.x)
         self.fallback = fallback_of(unit, ks)
@@ -214,14 +233,18 @@ class KernelRunner:
         if c == FALLBACK and fallback_ok:
             hook = self.fallback
             if hook is None:
-                raise RuntimeError(f"{type(self.unit).__name__}: kernel returned FALLBACK "
-                                   "and the unit has no fallback")
+                raise RuntimeError(
+                    f"{type(self.unit).__name__}: kernel returned FALLBACK "
+                    "and the unit has no fallback"
+                )
             sync.to_values()
             ok = hook(t, h)
         else:
             if self.ks.on_code is None:
-                raise RuntimeError(f"{type(self.unit).__name__}: kernel returned code "
-                                   f"{code} and the unit has no on_code")
+                raise RuntimeError(
+                    f"{type(self.unit).__name__}: kernel returned code "
+                    f"{code} and the unit has no on_code"
+                )
             sync.to_values()
             ok = self.ks.on_code(code, t, h)
         sync.to_x()

@@ -96,26 +96,55 @@ class Master:
     ``Strict`` / ``Rollback``) in the Python execution, or the compiled tick
     (:mod:`.compiled`) in the compiled one."""
 
-    def __init__(self, system: System, *, step: float, stop_time: float, start_time: float = 0.0,
-                 algorithm: str = "gauss-seidel", events: Iterable[Event] = (),
-                 stop_conditions: Iterable[StopCondition] = (),
-                 observers: Iterable[Observer] = (), rollback: str | bool = "auto",
-                 max_halvings: int = 10, source: str | None = None,
-                 order: Sequence[str] | None = None, step_convention: str = "nominal",
-                 max_wall_time: float | None = None, execution: str = "auto"):
+    def __init__(
+        self,
+        system: System,
+        *,
+        step: float,
+        stop_time: float,
+        start_time: float = 0.0,
+        algorithm: str = "gauss-seidel",
+        events: Iterable[Event] = (),
+        stop_conditions: Iterable[StopCondition] = (),
+        observers: Iterable[Observer] = (),
+        rollback: str | bool = "auto",
+        max_halvings: int = 10,
+        source: str | None = None,
+        order: Sequence[str] | None = None,
+        step_convention: str = "nominal",
+        max_wall_time: float | None = None,
+        execution: str = "auto",
+    ):
         self.source = source or system.source
         src = self.source
-        if isinstance(step, bool) or not isinstance(step, (int, float)) or not math.isfinite(step) \
-                or step <= 0:
-            raise ConfigError(f"step must be a positive number of seconds, got {step!r}",
-                              source=src, field="system.step")
-        if isinstance(stop_time, bool) or not isinstance(stop_time, (int, float)) \
-                or not math.isfinite(stop_time) or stop_time < start_time:
-            raise ConfigError(f"stop_time must be a number >= start_time ({start_time}), got "
-                              f"{stop_time!r}", source=src, field="system.stop_time")
+        if (
+            isinstance(step, bool)
+            or not isinstance(step, (int, float))
+            or not math.isfinite(step)
+            or step <= 0
+        ):
+            raise ConfigError(
+                f"step must be a positive number of seconds, got {step!r}",
+                source=src,
+                field="system.step",
+            )
+        if (
+            isinstance(stop_time, bool)
+            or not isinstance(stop_time, (int, float))
+            or not math.isfinite(stop_time)
+            or stop_time < start_time
+        ):
+            raise ConfigError(
+                f"stop_time must be a number >= start_time ({start_time}), got {stop_time!r}",
+                source=src,
+                field="system.stop_time",
+            )
         if algorithm not in ALGORITHMS:
-            raise ConfigError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got "
-                              f"{algorithm!r}", source=src, field="system.algorithm")
+            raise ConfigError(
+                f"algorithm must be one of {', '.join(ALGORITHMS)}, got {algorithm!r}",
+                source=src,
+                field="system.algorithm",
+            )
         self.system = system
         if not system.validated:
             system.validate()
@@ -125,29 +154,46 @@ class Master:
         self.step_ns = int(round(self.step * 1e9))
         self.start_ns = int(round(self.start_time * 1e9))
         if self.step_ns < 1 or abs(self.step_ns - self.step * 1e9) > 1e-6 * self.step_ns:
-            raise ConfigError(f"step must be a whole number of nanoseconds, got {step!r} s",
-                              source=src, field="system.step")
+            raise ConfigError(
+                f"step must be a whole number of nanoseconds, got {step!r} s",
+                source=src,
+                field="system.step",
+            )
         if abs(self.start_ns - self.start_time * 1e9) > 1e-3:
-            raise ConfigError(f"start_time must be a whole number of nanoseconds, got "
-                              f"{start_time!r} s", source=src, field="system.start_time")
+            raise ConfigError(
+                f"start_time must be a whole number of nanoseconds, got {start_time!r} s",
+                source=src,
+                field="system.start_time",
+            )
         n = (stop_time - start_time) / self.step
         self.n_ticks = int(math.floor(n + 1e-9))
         self.stop_time = self.time_of(self.n_ticks)
         self.algorithm = algorithm
         if step_convention not in STEP_CONVENTIONS:
-            raise ConfigError(f"step_convention must be one of {', '.join(STEP_CONVENTIONS)}, "
-                              f"got {step_convention!r}", source=src,
-                              field="system.step_convention")
+            raise ConfigError(
+                f"step_convention must be one of {', '.join(STEP_CONVENTIONS)}, "
+                f"got {step_convention!r}",
+                source=src,
+                field="system.step_convention",
+            )
         self.step_convention = step_convention
-        if max_wall_time is not None and not (isinstance(max_wall_time, (int, float))
-                                              and not isinstance(max_wall_time, bool)
-                                              and max_wall_time > 0):
-            raise ConfigError(f"max_wall_time_s must be a positive number, got {max_wall_time!r}",
-                              source=src, field="system.max_wall_time_s")
+        if max_wall_time is not None and not (
+            isinstance(max_wall_time, (int, float))
+            and not isinstance(max_wall_time, bool)
+            and max_wall_time > 0
+        ):
+            raise ConfigError(
+                f"max_wall_time_s must be a positive number, got {max_wall_time!r}",
+                source=src,
+                field="system.max_wall_time_s",
+            )
         self.max_wall_time = max_wall_time
         if execution not in EXECUTIONS:
-            raise ConfigError(f"execution must be one of {', '.join(EXECUTIONS)}, got "
-                              f"{execution!r}", source=src, field="system.execution")
+            raise ConfigError(
+                f"execution must be one of {', '.join(EXECUTIONS)}, got {execution!r}",
+                source=src,
+                field="system.execution",
+            )
         self.execution = execution
         #: the compiled tick in use (None: the reference Python execution); see run()
         self.compiled: CompiledTick | None = None
@@ -156,27 +202,38 @@ class Master:
         self.observers = list(observers)
         self.stop_conditions = list(stop_conditions)
         self.max_halvings = int(max_halvings)
-        self._order = list(order) if order else (
-            system.stepping_order() if algorithm == "gauss-seidel" else list(system.entries))
+        self._order = (
+            list(order)
+            if order
+            else (system.stepping_order() if algorithm == "gauss-seidel" else list(system.entries))
+        )
         if sorted(self._order) != sorted(system.entries):
-            raise ConfigError("order must list every unit exactly once", source=src,
-                              field="system.order")
+            raise ConfigError(
+                "order must list every unit exactly once", source=src, field="system.order"
+            )
         all_state = all(e.unit.supports_state for e in system.entries.values())
         if rollback == "auto":
             # saving every state every step costs; do it when some unit may discard
-            self.rollback = all_state and any(getattr(e.unit, "may_discard", False)
-                                              for e in system.entries.values())
+            self.rollback = all_state and any(
+                getattr(e.unit, "may_discard", False) for e in system.entries.values()
+            )
         else:
             self.rollback = bool(rollback)
             if self.rollback and not all_state:
                 no = [n for n, e in system.entries.items() if not e.unit.supports_state]
-                raise ConfigError(f"rollback needs every unit to save its state; these cannot: "
-                                  f"{', '.join(no)}", source=src, field="system.rollback")
+                raise ConfigError(
+                    f"rollback needs every unit to save its state; these cannot: {', '.join(no)}",
+                    source=src,
+                    field="system.rollback",
+                )
         #: the algorithm (Gauss-Seidel, Jacobi) and the step policy (rollback or strict):
         #: strategies of the Python execution (:mod:`.algorithms`)
         self._algorithm = ALGORITHM_CLASSES[algorithm]()
-        self._policy = (Rollback(self._algorithm, self, self.max_halvings) if self.rollback
-                        else Strict(self._algorithm, self))
+        self._policy = (
+            Rollback(self._algorithm, self, self.max_halvings)
+            if self.rollback
+            else Strict(self._algorithm, self)
+        )
         self._events: dict[int, list[Event]] = {}
         for ev in events:
             self._check_event(ev)
@@ -185,8 +242,9 @@ class Master:
         for sc in self.stop_conditions:
             u, i = system.resolve(sc.signal, field=sc.field or "system.stop_when.signal")
             if u.variables[i].type is VarType.STRING:
-                raise ConfigError(f"stop signal '{sc.signal}' is a string", source=src,
-                                  field=sc.field)
+                raise ConfigError(
+                    f"stop signal '{sc.signal}' is a string", source=src, field=sc.field
+                )
             self._stop_sources.append((sc, u.v, i))
         self._forced: dict[str, Any] = {}
         self._bias: dict[str, float] = {}
@@ -209,33 +267,45 @@ class Master:
     def _check_event(self, ev: Event) -> None:
         src = self.source
         if ev.kind not in EVENT_KINDS:
-            raise ConfigError(f"event kind must be one of {', '.join(EVENT_KINDS)}",
-                              source=src, field=ev.field)
+            raise ConfigError(
+                f"event kind must be one of {', '.join(EVENT_KINDS)}", source=src, field=ev.field
+            )
         if ev.tick < 0 or ev.tick > self.n_ticks:
-            raise ConfigError("event time is outside [start_time, stop_time]", source=src,
-                              field=ev.field)
+            raise ConfigError(
+                "event time is outside [start_time, stop_time]", source=src, field=ev.field
+            )
         u, i = self.system.resolve(ev.target, field=ev.field)
         var = u.variables[i]
         if ev.kind == "set":
             if var.causality is Causality.PARAMETER:
                 if var.default_variability != "tunable":
-                    raise ConfigError(f"parameter '{ev.target}' is not tunable; it cannot change "
-                                      "during a run", source=src, field=ev.field)
+                    raise ConfigError(
+                        f"parameter '{ev.target}' is not tunable; it cannot change during a run",
+                        source=src,
+                        field=ev.field,
+                    )
             elif var.causality is not Causality.INPUT:
-                raise ConfigError(f"'{ev.target}' is an {var.causality.value}; events write "
-                                  "inputs and tunable parameters only", source=src,
-                                  field=ev.field)
+                raise ConfigError(
+                    f"'{ev.target}' is an {var.causality.value}; events write "
+                    "inputs and tunable parameters only",
+                    source=src,
+                    field=ev.field,
+                )
             try:
                 coerce(var, ev.value)
             except ValueError as exc:
                 raise ConfigError(str(exc), source=src, field=ev.field) from None
         else:
             if var.causality is not Causality.INPUT or var.type is not VarType.REAL:
-                raise ConfigError(f"'{ev.kind}' acts on real inputs; '{ev.target}' is a "
-                                  f"{var.type.value} {var.causality.value}", source=src,
-                                  field=ev.field)
-            if ev.kind == "bias" and (isinstance(ev.value, bool)
-                                      or not isinstance(ev.value, (int, float))):
+                raise ConfigError(
+                    f"'{ev.kind}' acts on real inputs; '{ev.target}' is a "
+                    f"{var.type.value} {var.causality.value}",
+                    source=src,
+                    field=ev.field,
+                )
+            if ev.kind == "bias" and (
+                isinstance(ev.value, bool) or not isinstance(ev.value, (int, float))
+            ):
                 raise ConfigError("bias needs a number", source=src, field=ev.field)
 
     # ------------------------------------------------------------- compiling
@@ -277,8 +347,11 @@ class Master:
             due = [e for e in self._entries if phase is None or phase % e.k == 0]
             steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
             due_names = {e.name for e in due}
-            updates = [(entries[n].unit.update_outputs, entries[n].plain, entries[n].scaled, n)
-                       for n in update_order if n in due_names]
+            updates = [
+                (entries[n].unit.update_outputs, entries[n].plain, entries[n].scaled, n)
+                for n in update_order
+                if n in due_names
+            ]
             return steps, updates, [e.unit for e in due], tuple(sorted({e.k for e in due}))
 
         if self._period:
@@ -293,8 +366,11 @@ class Master:
         steps = [(e.unit.do_step, e.plain, e.scaled, e.k, e.name) for e in due]
         names = {e.name for e in due}
         by = self._by_name
-        updates = [(by[n].unit.update_outputs, by[n].plain, by[n].scaled, n)
-                   for n in self._update_units if n in names]
+        updates = [
+            (by[n].unit.update_outputs, by[n].plain, by[n].scaled, n)
+            for n in self._update_units
+            if n in names
+        ]
         return steps, updates, [e.unit for e in due], tuple(sorted({e.k for e in due}))
 
     # ---------------------------------------------------------------- events
@@ -325,8 +401,7 @@ class Master:
                     entry = self.system.entries[u.name]
                     start = entry.parameters.get(var.name, start)
                     u.set_value(var.name, start if start is not None else 0.0)
-            log.debug("t = %.9g s: %s %s %r", self.time_of(self.tick), ev.kind, ev.target,
-                      ev.value)
+            log.debug("t = %.9g s: %s %s %r", self.time_of(self.tick), ev.kind, ev.target, ev.value)
         if recompile:
             self._compile()
 
@@ -345,8 +420,9 @@ class Master:
             except SimulationError:
                 raise
             except Exception as exc:
-                raise SimulationError(f"setup failed: {type(exc).__name__}: {exc}",
-                                      unit=name, time=t0) from exc
+                raise SimulationError(
+                    f"setup failed: {type(exc).__name__}: {exc}", unit=name, time=t0
+                ) from exc
         for name in self._order:
             u = self.system.entries[name].unit
             try:
@@ -354,8 +430,9 @@ class Master:
             except (ConfigError, SimulationError):
                 raise
             except Exception as exc:
-                raise SimulationError(f"initialize failed: {type(exc).__name__}: {exc}",
-                                      unit=name, time=t0) from exc
+                raise SimulationError(
+                    f"initialize failed: {type(exc).__name__}: {exc}", unit=name, time=t0
+                ) from exc
         # consistent outputs at t0: transfer everything, refresh feed-through outputs
         if 0 in self._events:
             self._apply_events(self._events.pop(0))
@@ -377,8 +454,9 @@ class Master:
             try:
                 update(t)
             except Exception as exc:
-                raise SimulationError(f"update_outputs failed: {type(exc).__name__}: {exc}",
-                                      unit=name, time=t) from exc
+                raise SimulationError(
+                    f"update_outputs failed: {type(exc).__name__}: {exc}", unit=name, time=t
+                ) from exc
 
     def _advance(self, steps, t: float, hk: dict, a: float, b: float) -> str | None:
         """Step every entry over the fraction [a, a + b) of its macro step through the
@@ -417,14 +495,23 @@ class Master:
                 members.append((name, e.unit, e.step_multiple, ks, x))
         if not why:
             sysm = self.system
-            conns = [(c.src_unit, sysm.entries[c.src_unit].unit.index_of(c.src_var),
-                      c.dst_unit, sysm.entries[c.dst_unit].unit.index_of(c.dst_var),
-                      c.gain, c.offset) for c in sysm.connections]
+            conns = [
+                (
+                    c.src_unit,
+                    sysm.entries[c.src_unit].unit.index_of(c.src_var),
+                    c.dst_unit,
+                    sysm.entries[c.dst_unit].unit.index_of(c.dst_var),
+                    c.gain,
+                    c.offset,
+                )
+                for c in sysm.connections
+            ]
             xs = {name: x for name, _, _, _, x in members}
 
             def lookup(name):
                 u, i = sysm.resolve(name)
                 return xs[u.name], i
+
             # stop conditions read the arrays; observers sample in compiled code when
             # they can (a sink), else the values are copied into the value lists
             sinks, tick_observers, sinking = [], [], []
@@ -437,28 +524,37 @@ class Master:
                     tick_observers.append(ob)
             ks = {e.k for e in self._entries}
             try:
-                self.compiled = CompiledTick(members, conns,
-                                             {k: self.step_of(k) for k in ks}, sinks)
+                self.compiled = CompiledTick(
+                    members, conns, {k: self.step_of(k) for k in ks}, sinks
+                )
             except Exception as exc:  # a kernel numba cannot compile with these arguments
                 for ob in sinking:
                     ob.release_sink()
                 why = f"compiling the units' kernels failed: {type(exc).__name__}: {exc}"
                 if self.execution == "compiled":
-                    raise ConfigError(f"the compiled execution cannot run this system: {why}",
-                                      source=self.source, field="system.execution") from exc
+                    raise ConfigError(
+                        f"the compiled execution cannot run this system: {why}",
+                        source=self.source,
+                        field="system.execution",
+                    ) from exc
                 _warn_fallback(self.source, why)
                 self.compiled_why = why
                 return
             self._tick_observers = tick_observers
             self._stop_sources = [(sc, *lookup(sc.signal)) for sc, _, _ in self._stop_sources]
             self.compiled_why = ""
-            log.debug("compiled execution: %d blocks", sum(
-                1 for s in self.compiled.stages if s[0] == "block"))
+            log.debug(
+                "compiled execution: %d blocks",
+                sum(1 for s in self.compiled.stages if s[0] == "block"),
+            )
             return
         self.compiled_why = why
         if self.execution == "compiled":
-            raise ConfigError(f"the compiled execution cannot run this system: {why}",
-                              source=self.source, field="system.execution")
+            raise ConfigError(
+                f"the compiled execution cannot run this system: {why}",
+                source=self.source,
+                field="system.execution",
+            )
         _warn_fallback(self.source, why)
 
     def _run_compiled(self, n: int, n_end: int, observers, deadline) -> str | None:
@@ -484,14 +580,15 @@ class Master:
             except SimulationError:
                 raise
             except Exception as exc:
-                raise SimulationError(f"do_step failed: {type(exc).__name__}: {exc}",
-                                      unit=ct.current, time=t) from exc
+                raise SimulationError(
+                    f"do_step failed: {type(exc).__name__}: {exc}", unit=ct.current, time=t
+                ) from exc
             if bad is not None:
                 self.rejected_steps += 1
-                raise SimulationError("discarded the step and rollback is off", unit=bad,
-                                      time=t)
-            self.unit_steps += per_tick if per_tick is not None else sum(
-                1 for e in entries if n % e.k == 0)
+                raise SimulationError("discarded the step and rollback is off", unit=bad, time=t)
+            self.unit_steps += (
+                per_tick if per_tick is not None else sum(1 for e in entries if n % e.k == 0)
+            )
             n += 1
             self.tick = n
             t = (t0_ns + n * h_ns) / 1e9
@@ -506,7 +603,9 @@ class Master:
             if deadline is not None and not n & 1023 and _time.perf_counter() > deadline:
                 raise SimulationError(
                     f"wall-clock limit of {self.max_wall_time:g} s exceeded at tick {n} "
-                    f"(a hung or far too slow run)", time=t)
+                    f"(a hung or far too slow run)",
+                    time=t,
+                )
         return None
 
     def _run_python(self, n: int, n_end: int, deadline) -> str | None:
@@ -526,8 +625,7 @@ class Master:
             if n in events:
                 self._apply_events(events[n])
                 plans, period = self._plans, self._period
-            steps, updates, units, ks = plans[n % period] if period else \
-                self._plan_manual(n)
+            steps, updates, units, ks = plans[n % period] if period else self._plan_manual(n)
             t = (t0_ns + n * h_ns) / 1e9
             t_next = (t0_ns + (n + 1) * h_ns) / 1e9
             if endpoint:
@@ -547,7 +645,9 @@ class Master:
             if deadline is not None and not n & 1023 and _time.perf_counter() > deadline:
                 raise SimulationError(
                     f"wall-clock limit of {self.max_wall_time:g} s exceeded at tick {n} "
-                    f"(a hung or far too slow run)", time=t)
+                    f"(a hung or far too slow run)",
+                    time=t,
+                )
         return stopped_by
 
     def run(self) -> RunInfo:
@@ -560,8 +660,11 @@ class Master:
                 self.initialize()
             if self.compiled is None and self.tick == 0:
                 self._setup_compiled()
-            execution = (CompiledExecution(self._tick_observers) if self.compiled is not None
-                         else PythonExecution())
+            execution = (
+                CompiledExecution(self._tick_observers)
+                if self.compiled is not None
+                else PythonExecution()
+            )
             stopped_by = self._check_stop()
             if stopped_by is None:
                 deadline = (wall0 + self.max_wall_time) if self.max_wall_time else None
@@ -581,11 +684,18 @@ class Master:
                     ob.finish(self, error)
                 except Exception as exc:  # pragma: no cover
                     log.warning("observer %r: finish failed: %s", ob, exc)
-        info = RunInfo(self.tick, self.time_of(self.tick), stopped_by,
-                       _time.perf_counter() - wall0, self.unit_steps, self.rejected_steps,
-                       error, self.tick if stopped_by else None,
-                       "compiled" if self.compiled is not None else "python",
-                       self.compiled_why)
+        info = RunInfo(
+            self.tick,
+            self.time_of(self.tick),
+            stopped_by,
+            _time.perf_counter() - wall0,
+            self.unit_steps,
+            self.rejected_steps,
+            error,
+            self.tick if stopped_by else None,
+            "compiled" if self.compiled is not None else "python",
+            self.compiled_why,
+        )
         if error is not None:
             if isinstance(error, KeyboardInterrupt):
                 raise error
@@ -612,8 +722,9 @@ def _warn_fallback(source: str | None, why: str) -> None:
         log.debug("%s: Python execution: %s", source or "system", why)
         return
     _warned_fallbacks.add(key)
-    log.warning("%s: running the Python execution, not the compiled one: %s",
-                source or "system", why)
+    log.warning(
+        "%s: running the Python execution, not the compiled one: %s", source or "system", why
+    )
 
 
 class Execution:
@@ -665,11 +776,15 @@ def _runs(plain: list) -> list:
         pairs.sort()
         start = 0
         for j in range(1, len(pairs) + 1):
-            if j < len(pairs) and pairs[j][0] == pairs[j - 1][0] + 1 \
-                    and pairs[j][1] == pairs[j - 1][1] + 1:
+            if (
+                j < len(pairs)
+                and pairs[j][0] == pairs[j - 1][0] + 1
+                and pairs[j][1] == pairs[j - 1][1] + 1
+            ):
                 continue
             (s0, d0), n = pairs[start], j - start
-            out.append((sv, s0, dv, d0) if n == 1 else
-                       (sv, slice(s0, s0 + n), dv, slice(d0, d0 + n)))
+            out.append(
+                (sv, s0, dv, d0) if n == 1 else (sv, slice(s0, s0 + n), dv, slice(d0, d0 + n))
+            )
             start = j
     return out

@@ -75,8 +75,15 @@ class Recorder(Observer):
         (:class:`~oisi_verif.cosim.compiled.RecordSink`); they join the recorded data
         when the run ends (:meth:`finish`)."""
         from .compiled import RecordSink
-        self._sink = RecordSink([lookup(n) for n in self.names], self.names,
-                                self.decimation, t0_ns, h_ns, self.check_finite)
+
+        self._sink = RecordSink(
+            [lookup(n) for n in self.names],
+            self.names,
+            self.decimation,
+            t0_ns,
+            h_ns,
+            self.check_finite,
+        )
         return self._sink
 
     def release_sink(self) -> None:
@@ -93,12 +100,16 @@ class Recorder(Observer):
     def start(self, master: Master) -> None:
         from ..errors import ConfigError
         from .variables import VarType
+
         sources = []
         for n in self.names:
             u, i = master.system.resolve(n, field="system.record")
             if u.variables[i].type is VarType.STRING:
-                raise ConfigError(f"'{n}' is a string; only numbers can be recorded",
-                                  source=master.source, field="system.record")
+                raise ConfigError(
+                    f"'{n}' is a string; only numbers can be recorded",
+                    source=master.source,
+                    field="system.record",
+                )
             sources.append((u.v, i))
         self._data = array("d")
         self._time = array("d")
@@ -114,7 +125,7 @@ class Recorder(Observer):
             raise SimulationError(f"diverged: non-finite value in {', '.join(bad)}", time=t)
 
         if len(sources) == 1:
-            (v0, i0), = sources
+            ((v0, i0),) = sources
             add = data.append
 
             def observe(tick: int, t: float) -> None:
@@ -125,6 +136,7 @@ class Recorder(Observer):
                 add_t(t)
                 if check and x - x:
                     diverged([x], t)
+
             return observe
 
         def observe(tick: int, t: float) -> None:
@@ -137,6 +149,7 @@ class Recorder(Observer):
                 s = sum(row)
                 if s - s:  # NaN when any value is NaN or infinite
                     diverged(row, t)
+
         return observe
 
     @property
@@ -145,8 +158,11 @@ class Recorder(Observer):
 
     def array(self) -> np.ndarray:
         a = np.array(self._data, dtype=float)
-        return a.reshape(len(self._time), len(self.names)) if self.names else \
-            np.empty((len(self._time), 0))
+        return (
+            a.reshape(len(self._time), len(self.names))
+            if self.names
+            else np.empty((len(self._time), 0))
+        )
 
     @property
     def signals(self) -> dict[str, np.ndarray]:

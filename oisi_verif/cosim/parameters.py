@@ -84,6 +84,7 @@ class Dimension:
             x = lo + u * (hi - lo)
             return int(round(x)) if self.integer else float(x)
         from scipy.stats import norm
+
         mean, std, lo, hi = self.args
         # truncated normal on [lo, hi]
         a, b = norm.cdf((lo - mean) / std), norm.cdf((hi - mean) / std)
@@ -125,10 +126,12 @@ class TiltBinding:
         q2 = (c, s * math.cos(azimuth), s * math.sin(azimuth), 0.0)
         w1, x1, y1, z1 = self.base
         w2, x2, y2, z2 = q2
-        return (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-                w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-                w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
+        return (
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        )
 
 
 @dataclass
@@ -168,9 +171,12 @@ class ScenarioSpace:
         out: dict[str, Any] = {}
         for name, val in values.items():
             if not self.knows(name):
-                raise ConfigError(f"unknown scenario parameter '{name}' (known: "
-                                  f"{', '.join(sorted(set(self.parameters) | set(self.space)))})",
-                                  source=self.source, field="parameters")
+                raise ConfigError(
+                    f"unknown scenario parameter '{name}' (known: "
+                    f"{', '.join(sorted(set(self.parameters) | set(self.space)))})",
+                    source=self.source,
+                    field="parameters",
+                )
             d = self.dimension(name)
             for target in d.to:
                 out[target] = self._convert(val, d.unit, target, d.field)
@@ -182,8 +188,11 @@ class ScenarioSpace:
             out[b.to_y] = self._convert(r_si * math.sin(a_si), "m", b.to_y, b.field)
         for tb in self.tilt:
             ang = values[tb.angle] * to_si(self.dimension(tb.angle).unit)[0]
-            az = (values[tb.azimuth] * to_si(self.dimension(tb.azimuth).unit)[0]
-                  if tb.azimuth else 0.0)
+            az = (
+                values[tb.azimuth] * to_si(self.dimension(tb.azimuth).unit)[0]
+                if tb.azimuth
+                else 0.0
+            )
             for target, q in zip(tb.to_quat, tb.quaternion(ang, az)):
                 out[target] = float(q)
         if seed is not None:
@@ -200,20 +209,24 @@ class ScenarioSpace:
                 return float(value) * factor(unit, tu)
             return float(value) * to_si(unit)[0]
         except ValueError as exc:
-            raise ConfigError(f"{exc} (binding to {target}, declared in {tu})",
-                              source=self.source, field=fld) from None
+            raise ConfigError(
+                f"{exc} (binding to {target}, declared in {tu})", source=self.source, field=fld
+            ) from None
+
 
 def _dimension(name: str, spec: Any, source: str, fld: str, base: Dimension | None) -> Dimension:
     if not isinstance(spec, dict):
-        raise ConfigError("expected a mapping with one of range, choice, normal, value",
-                          source=source, field=fld)
+        raise ConfigError(
+            "expected a mapping with one of range, choice, normal, value", source=source, field=fld
+        )
     kinds = [k for k in KINDS if k in spec]
     bad = set(spec) - set(KINDS) - {"unit", "to", "integer", "clip"}
     if bad:
         raise ConfigError(f"unknown key(s) {', '.join(sorted(bad))}", source=source, field=fld)
     if len(kinds) != 1:
-        raise ConfigError("expected exactly one of range, choice, normal, value", source=source,
-                          field=fld)
+        raise ConfigError(
+            "expected exactly one of range, choice, normal, value", source=source, field=fld
+        )
     kind = kinds[0]
     raw = spec[kind]
     unit = spec.get("unit", base.unit if base else "")
@@ -223,14 +236,16 @@ def _dimension(name: str, spec: Any, source: str, fld: str, base: Dimension | No
     if isinstance(to, str):
         to = [to]
     if not isinstance(to, list) or not all(isinstance(x, str) and "." in x for x in to):
-        raise ConfigError("expected a list of unit.parameter targets", source=source,
-                          field=f"{fld}.to")
+        raise ConfigError(
+            "expected a list of unit.parameter targets", source=source, field=f"{fld}.to"
+        )
     integer = bool(spec.get("integer", False))
 
     def num(x, what):
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            raise ConfigError(f"expected a finite number, got {x!r}", source=source,
-                              field=f"{fld}.{what}")
+            raise ConfigError(
+                f"expected a finite number, got {x!r}", source=source, field=f"{fld}.{what}"
+            )
         return float(x)
 
     if kind == "range":
@@ -264,29 +279,44 @@ def _dimension(name: str, spec: Any, source: str, fld: str, base: Dimension | No
 def _tilt_binding(b, sp, source, fld) -> TiltBinding:
     t = b["tilt"]
     if not isinstance(t, dict) or not isinstance(t.get("angle"), str):
-        raise ConfigError("expected tilt: {angle: NAME[, azimuth: NAME]}", source=source,
-                          field=f"{fld}.tilt")
+        raise ConfigError(
+            "expected tilt: {angle: NAME[, azimuth: NAME]}", source=source, field=f"{fld}.tilt"
+        )
     for key in ("angle", "azimuth"):
         n = t.get(key)
         if n is not None and not sp.knows(n):
-            raise ConfigError(f"'{n}' is neither a parameter nor a space dimension",
-                              source=source, field=f"{fld}.tilt.{key}")
+            raise ConfigError(
+                f"'{n}' is neither a parameter nor a space dimension",
+                source=source,
+                field=f"{fld}.tilt.{key}",
+            )
     base = b.get("base", [1.0, 0.0, 0.0, 0.0])
-    if (not isinstance(base, list) or len(base) != 4
-            or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in base)):
+    if (
+        not isinstance(base, list)
+        or len(base) != 4
+        or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in base)
+    ):
         raise ConfigError("expected a quaternion [w, x, y, z]", source=source, field=f"{fld}.base")
     norm = math.sqrt(sum(x * x for x in base))
     if abs(norm - 1.0) > 1e-6:
-        raise ConfigError(f"base quaternion has norm {norm:.6g}, expected 1", source=source,
-                          field=f"{fld}.base")
+        raise ConfigError(
+            f"base quaternion has norm {norm:.6g}, expected 1", source=source, field=f"{fld}.base"
+        )
     to = b.get("to_quat")
-    if not isinstance(to, list) or len(to) != 4 or not all(isinstance(x, str) and "." in x
-                                                            for x in to):
-        raise ConfigError("expected 4 targets unit.w, unit.x, unit.y, unit.z", source=source,
-                          field=f"{fld}.to_quat")
+    if (
+        not isinstance(to, list)
+        or len(to) != 4
+        or not all(isinstance(x, str) and "." in x for x in to)
+    ):
+        raise ConfigError(
+            "expected 4 targets unit.w, unit.x, unit.y, unit.z",
+            source=source,
+            field=f"{fld}.to_quat",
+        )
     w, x, y, z = (float(c) for c in base)
-    return TiltBinding(t["angle"], t.get("azimuth"), (w, x, y, z), (to[0], to[1], to[2], to[3]),
-                       fld)
+    return TiltBinding(
+        t["angle"], t.get("azimuth"), (w, x, y, z), (to[0], to[1], to[2], to[3]), fld
+    )
 
 
 def parse_parameters(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
@@ -294,8 +324,9 @@ def parse_parameters(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
     sp = ScenarioSpace(source)
     params = raw.get("parameters") or {}
     if not isinstance(params, dict):
-        raise ConfigError("expected a mapping name -> {value, unit, to}", source=source,
-                          field="parameters")
+        raise ConfigError(
+            "expected a mapping name -> {value, unit, to}", source=source, field="parameters"
+        )
     for name, spec in params.items():
         fld = f"parameters.{name}"
         if isinstance(spec, dict) and "value" not in spec:
@@ -303,8 +334,11 @@ def parse_parameters(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
         sp.parameters[name] = _dimension(name, spec, source, fld, None)
     space = raw.get("space") or {}
     if not isinstance(space, dict):
-        raise ConfigError("expected a mapping name -> {range|choice|normal|value, unit, to}",
-                          source=source, field="space")
+        raise ConfigError(
+            "expected a mapping name -> {range|choice|normal|value, unit, to}",
+            source=source,
+            field="space",
+        )
     for name, spec in space.items():
         fld = f"space.{name}"
         sp.space[name] = _dimension(name, spec, source, fld, sp.parameters.get(name))
@@ -314,19 +348,26 @@ def parse_parameters(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
             sp.tilt.append(_tilt_binding(b, sp, source, fld))
             continue
         if not isinstance(b, dict) or "polar" not in b:
-            raise ConfigError("expected {polar: {r, angle}, to_x, to_y} or "
-                              "{tilt: {angle[, azimuth]}, base: [w, x, y, z], to_quat: [4 targets]}",
-                              source=source, field=fld)
+            raise ConfigError(
+                "expected {polar: {r, angle}, to_x, to_y} or "
+                "{tilt: {angle[, azimuth]}, base: [w, x, y, z], to_quat: [4 targets]}",
+                source=source,
+                field=fld,
+            )
         pol = b["polar"]
         try:
             pb = PolarBinding(pol["r"], pol["angle"], b["to_x"], b["to_y"], fld)
         except (KeyError, TypeError):
-            raise ConfigError("expected {polar: {r, angle}, to_x, to_y}", source=source,
-                              field=fld) from None
+            raise ConfigError(
+                "expected {polar: {r, angle}, to_x, to_y}", source=source, field=fld
+            ) from None
         for n in (pb.r, pb.angle):
             if not sp.knows(n):
-                raise ConfigError(f"'{n}' is neither a parameter nor a space dimension",
-                                  source=source, field=f"{fld}.polar")
+                raise ConfigError(
+                    f"'{n}' is neither a parameter nor a space dimension",
+                    source=source,
+                    field=f"{fld}.polar",
+                )
         sp.polar.append(pb)
     seed_to = raw.get("seed_to") or []
     if isinstance(seed_to, str):
@@ -353,20 +394,27 @@ def _resolve_targets(sp: ScenarioSpace, raw: Mapping[str, Any], source: str) -> 
         un, pn = target.split(".", 1)
         spec = units.get(un)
         if not isinstance(spec, dict):
-            raise ConfigError(f"binding target '{target}': no unit '{un}' in system.units",
-                              source=source, field=fld)
+            raise ConfigError(
+                f"binding target '{target}': no unit '{un}' in system.units",
+                source=source,
+                field=fld,
+            )
         if "type" not in spec:
             continue  # an FMU: checked when the system is built
         cls = get_unit_class(spec["type"], source=source, field=f"system.units.{un}.type")
         var = next((v for v in cls.variables if v.name == pn), None)
         if var is None:
-            raise ConfigError(f"binding target '{target}': {spec['type']} has no parameter "
-                              f"'{pn}'", source=source, field=fld)
+            raise ConfigError(
+                f"binding target '{target}': {spec['type']} has no parameter '{pn}'",
+                source=source,
+                field=fld,
+            )
         sp.target_units[target] = var.unit
 
 
-def split_overrides(scn, space: ScenarioSpace, values: Mapping[str, Any],
-                    seed: int | None = None) -> dict[str, Any]:
+def split_overrides(
+    scn, space: ScenarioSpace, values: Mapping[str, Any], seed: int | None = None
+) -> dict[str, Any]:
     """Named scenario parameters and ``unit.param`` values -> ``{unit.param: SI value}``.
 
     The nominal value of every declared parameter is applied, then the named values,
@@ -374,8 +422,11 @@ def split_overrides(scn, space: ScenarioSpace, values: Mapping[str, Any],
     campaign-wide ``--set R_o_mm=40`` applies to the scenarios that have ``R_o_mm``).
     """
     named = {k: v for k, v in values.items() if "." not in k and space.knows(k)}
-    direct = {k: v for k, v in values.items()
-              if "." in k and k.split(".", 1)[0] in scn.system_spec["units"]}
+    direct = {
+        k: v
+        for k, v in values.items()
+        if "." in k and k.split(".", 1)[0] in scn.system_spec["units"]
+    }
     out = space.overrides(named, seed=seed)
     out.update(direct)
     return out

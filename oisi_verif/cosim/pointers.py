@@ -18,7 +18,9 @@ def _ptr_intrinsic(dtype):
 
         def codegen(context, builder, signature, args):
             return builder.inttoptr(args[0], context.get_value_type(types.CPointer(dtype)))
+
         return sig, codegen
+
     return ptr
 
 
@@ -27,5 +29,8 @@ f64p = _ptr_intrinsic(types.float64)
 i64p = _ptr_intrinsic(types.int64)
 b1p = _ptr_intrinsic(types.boolean)
 #: dtype -> (pointer intrinsic, numba type name) in the generated source
-PTR = {np.dtype(np.float64): ("f64p", "float64"), np.dtype(np.int64): ("i64p", "int64"),
-        np.dtype(np.bool_): ("b1p", "boolean")}
+PTR = {
+    np.dtype(np.float64): ("f64p", "float64"),
+    np.dtype(np.int64): ("i64p", "int64"),
+    np.dtype(np.bool_): ("b1p", "boolean"),
+}

@@ -19,8 +19,16 @@ class RecordSink:
     ``sources``, into buffers that grow by doubling. ``names`` name the sources (for the
     divergence error)."""
 
-    def __init__(self, sources, names, decimation: int, t0_ns: int, h_ns: int,
-                 check_finite: bool = True, rows: int = 4096):
+    def __init__(
+        self,
+        sources,
+        names,
+        decimation: int,
+        t0_ns: int,
+        h_ns: int,
+        check_finite: bool = True,
+        rows: int = 4096,
+    ):
         self.sources = [(x, int(i)) for x, i in sources]
         self.names = list(names)
         self.decimation = int(decimation)
@@ -48,7 +56,7 @@ class RecordSink:
 
     def diverged(self) -> None:
         from ..errors import SimulationError
+
         t, rows = self.rows()
         bad = [n for n, v in zip(self.names, rows[-1]) if not math.isfinite(v)]
-        raise SimulationError(f"diverged: non-finite value in {', '.join(bad)}",
-                              time=float(t[-1]))
+        raise SimulationError(f"diverged: non-finite value in {', '.join(bad)}", time=float(t[-1]))

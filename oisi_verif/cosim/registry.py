@@ -46,8 +46,9 @@ class _Registry:
             raise TypeError(f"{cls.__name__} has no type_name to register under")
         prev = self._classes.get(name)
         if prev is not None and prev is not cls and prev.__qualname__ != cls.__qualname__:
-            raise TypeError(f"unit type '{name}' registered twice ({prev.__qualname__}, "
-                            f"{cls.__qualname__})")
+            raise TypeError(
+                f"unit type '{name}' registered twice ({prev.__qualname__}, {cls.__qualname__})"
+            )
         self._classes[name] = cls
         return cls
 
@@ -93,8 +94,9 @@ class _Registry:
             try:
                 obj = ep.load()
             except Exception as exc:  # a broken plug-in must not break the others
-                log.warning("entry point %s of group %s failed to load: %s", ep.name,
-                            ENTRY_POINT_GROUP, exc)
+                log.warning(
+                    "entry point %s of group %s failed to load: %s", ep.name, ENTRY_POINT_GROUP, exc
+                )
                 continue
             if isinstance(obj, type) and issubclass(obj, Unit):
                 if not obj.type_name:
@@ -112,8 +114,9 @@ class _Registry:
             return self._classes[name]
         except KeyError:
             known = ", ".join(sorted(self._classes)) or "none"
-            raise ConfigError(f"unknown unit type '{name}' (registered: {known})",
-                              source=source, field=field) from None
+            raise ConfigError(
+                f"unknown unit type '{name}' (registered: {known})", source=source, field=field
+            ) from None
 
     def names(self) -> list[str]:
         self.load()

@@ -58,9 +58,24 @@ from .variables import Causality
 if TYPE_CHECKING:  # pragma: no cover
     from .unit import Unit
 
-SYSTEM_KEYS = {"step", "stop_time", "start_time", "algorithm", "rollback", "max_halvings",
-               "units", "connections", "record", "record_every", "events", "stop_when",
-               "order", "step_convention", "max_wall_time_s", "execution"}
+SYSTEM_KEYS = {
+    "step",
+    "stop_time",
+    "start_time",
+    "algorithm",
+    "rollback",
+    "max_halvings",
+    "units",
+    "connections",
+    "record",
+    "record_every",
+    "events",
+    "stop_when",
+    "order",
+    "step_convention",
+    "max_wall_time_s",
+    "execution",
+}
 UNIT_KEYS = {"type", "fmu", "step_multiple", "period", "parameters"}
 
 
@@ -72,12 +87,18 @@ def unit_step_multiple(spec: Mapping, step: float, src: str, fld: str) -> int:
         return spec.get("step_multiple", 1)
     per = spec["period"]
     if isinstance(per, bool) or not isinstance(per, (int, float)) or not per > 0:
-        raise ConfigError(f"period must be a positive number of seconds, got {per!r}",
-                          source=src, field=f"{fld}.period")
+        raise ConfigError(
+            f"period must be a positive number of seconds, got {per!r}",
+            source=src,
+            field=f"{fld}.period",
+        )
     k = round(per / step)
     if k < 1 or abs(k * step - per) > 1e-9 * per:
-        raise ConfigError(f"period {per!r} s is not a whole multiple of the base step "
-                          f"{step!r} s", source=src, field=f"{fld}.period")
+        raise ConfigError(
+            f"period {per!r} s is not a whole multiple of the base step {step!r} s",
+            source=src,
+            field=f"{fld}.period",
+        )
     return int(k)
 
 
@@ -102,12 +123,16 @@ class _Loader(yaml.SafeLoader):
 
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    __import__("re").compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    __import__("re").compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
         |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
         |\.[0-9_]+(?:[eE][-+][0-9]+)?
         |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""", __import__("re").X),
-    list("-+0123456789."))
+        |\.(?:nan|NaN|NAN))$""",
+        __import__("re").X,
+    ),
+    list("-+0123456789."),
+)
 
 
 def load_yaml(path: str | Path) -> Any:
@@ -151,21 +176,27 @@ def _walk_extends(path: str | Path, parse: Callable[[Path], Any]) -> list[tuple[
     p = Path(path).resolve()
     while True:
         if any(p == c for c, _ in chain):
-            raise ConfigError("'extends' makes a cycle: "
-                              + " -> ".join(str(c) for c, _ in chain) + f" -> {p}",
-                              source=str(path), field="extends")
+            raise ConfigError(
+                "'extends' makes a cycle: " + " -> ".join(str(c) for c, _ in chain) + f" -> {p}",
+                source=str(path),
+                field="extends",
+            )
         raw = parse(p)
         chain.append((p, raw))
         ext = raw.get("extends") if isinstance(raw, dict) else None
         if ext is None:
             return chain
         if not isinstance(ext, str) or not ext:
-            raise ConfigError(f"expected the path of a scenario file, got {ext!r}",
-                              source=str(p), field="extends")
+            raise ConfigError(
+                f"expected the path of a scenario file, got {ext!r}", source=str(p), field="extends"
+            )
         p = (p.parent / ext).resolve()
         if not p.exists():
-            raise ConfigError(f"'{ext}': no such scenario file (relative to the file)",
-                              source=str(chain[-1][0]), field="extends")
+            raise ConfigError(
+                f"'{ext}': no such scenario file (relative to the file)",
+                source=str(chain[-1][0]),
+                field="extends",
+            )
 
 
 @lru_cache(maxsize=256)
@@ -179,12 +210,14 @@ def scenario_files(path: str | Path) -> list[Path]:
     """The scenario file and the files it extends, in order (resolved paths). Each file
     version is parsed once per process (keyed by its modification time and size): the
     chain is looked up for every campaign task's digest."""
+
     def extends(p: Path) -> Any:
         try:
             st = p.stat()
         except OSError:
-            return load_yaml(p)            # its error names the file
+            return load_yaml(p)  # its error names the file
         return _extends_of(p, st.st_mtime_ns, st.st_size)
+
     return [p for p, _ in _walk_extends(path, extends)]
 
 
@@ -202,8 +235,12 @@ def _load_raw(p: Path) -> Any:
     return merged
 
 
-def load_scenario(path_or_mapping: str | Path | Mapping, *, source: str | None = None,
-                  base_dir: str | Path | None = None) -> Scenario:
+def load_scenario(
+    path_or_mapping: str | Path | Mapping,
+    *,
+    source: str | None = None,
+    base_dir: str | Path | None = None,
+) -> Scenario:
     """Read and check the shape of a scenario (file path or already-parsed mapping; a
     file's ``extends`` chain is merged in)."""
     if isinstance(path_or_mapping, Mapping):
@@ -222,39 +259,57 @@ def load_scenario(path_or_mapping: str | Path | Mapping, *, source: str | None =
         raise ConfigError("missing 'system' mapping", source=src, field="system")
     unknown = set(sysm) - SYSTEM_KEYS
     if unknown:
-        raise ConfigError(f"unknown key(s) {', '.join(sorted(unknown))}; expected "
-                          f"{', '.join(sorted(SYSTEM_KEYS))}", source=src, field="system")
+        raise ConfigError(
+            f"unknown key(s) {', '.join(sorted(unknown))}; expected "
+            f"{', '.join(sorted(SYSTEM_KEYS))}",
+            source=src,
+            field="system",
+        )
     for key in ("step", "stop_time", "units"):
         if key not in sysm:
             raise ConfigError("required field is missing", source=src, field=f"system.{key}")
     _number(sysm["step"], src, "system.step", positive=True)
     _number(sysm["stop_time"], src, "system.stop_time")
     if not isinstance(sysm["units"], dict) or not sysm["units"]:
-        raise ConfigError("expected a non-empty mapping of unit name -> {type|fmu, ...}",
-                          source=src, field="system.units")
+        raise ConfigError(
+            "expected a non-empty mapping of unit name -> {type|fmu, ...}",
+            source=src,
+            field="system.units",
+        )
     for uname, spec in sysm["units"].items():
         fld = f"system.units.{uname}"
         if not isinstance(spec, dict):
             raise ConfigError("expected a mapping with 'type' or 'fmu'", source=src, field=fld)
         bad = set(spec) - UNIT_KEYS
         if bad:
-            raise ConfigError(f"unknown key(s) {', '.join(sorted(bad))}; expected "
-                              f"{', '.join(sorted(UNIT_KEYS))}", source=src, field=fld)
+            raise ConfigError(
+                f"unknown key(s) {', '.join(sorted(bad))}; expected {', '.join(sorted(UNIT_KEYS))}",
+                source=src,
+                field=fld,
+            )
         if ("type" in spec) == ("fmu" in spec):
-            raise ConfigError("give exactly one of 'type' (a registered unit) or 'fmu' (a path)",
-                              source=src, field=fld)
+            raise ConfigError(
+                "give exactly one of 'type' (a registered unit) or 'fmu' (a path)",
+                source=src,
+                field=fld,
+            )
         sm = spec.get("step_multiple", 1)
         if isinstance(sm, bool) or not isinstance(sm, int) or sm < 1:
-            raise ConfigError(f"step_multiple must be a positive integer, got {sm!r}",
-                              source=src, field=f"{fld}.step_multiple")
+            raise ConfigError(
+                f"step_multiple must be a positive integer, got {sm!r}",
+                source=src,
+                field=f"{fld}.step_multiple",
+            )
         if "period" in spec:
             if "step_multiple" in spec:
-                raise ConfigError("give 'period' or 'step_multiple', not both", source=src,
-                                  field=fld)
+                raise ConfigError(
+                    "give 'period' or 'step_multiple', not both", source=src, field=fld
+                )
             unit_step_multiple(spec, float(sysm["step"]), src, fld)
         if not isinstance(spec.get("parameters", {}) or {}, dict):
-            raise ConfigError("expected a mapping name -> value", source=src,
-                              field=f"{fld}.parameters")
+            raise ConfigError(
+                "expected a mapping name -> value", source=src, field=f"{fld}.parameters"
+            )
     name = raw.get("name", Path(src).stem)
     if not isinstance(name, str):
         raise ConfigError("expected a string", source=src, field="name")
@@ -269,12 +324,16 @@ def apply_overrides(scn: Scenario, overrides: Mapping[str, Any] | None) -> Scena
     units = raw["system"]["units"]
     for key, value in overrides.items():
         if "." not in key:
-            raise ConfigError(f"'{key}' is not of the form unit.parameter", source="<cli>",
-                              field="--set")
+            raise ConfigError(
+                f"'{key}' is not of the form unit.parameter", source="<cli>", field="--set"
+            )
         un, pn = key.split(".", 1)
         if un not in units:
-            raise ConfigError(f"unknown unit '{un}' (units: {', '.join(units)})",
-                              source="<cli>", field=f"--set {key}")
+            raise ConfigError(
+                f"unknown unit '{un}' (units: {', '.join(units)})",
+                source="<cli>",
+                field=f"--set {key}",
+            )
         spec = units[un]
         spec.setdefault("parameters", {})
         if spec["parameters"] is None:
@@ -303,6 +362,7 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
         unit: Unit
         if "fmu" in spec:
             from .fmu import FmuUnit  # fmpy is only needed when FMUs are used
+
             path = Path(spec["fmu"])
             if not path.is_absolute():
                 path = scn.base_dir / path
@@ -314,21 +374,23 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
         else:
             tname = spec["type"]
             if not isinstance(tname, str):
-                raise ConfigError("expected a registered unit name", source=src,
-                                  field=f"{fld}.type")
+                raise ConfigError(
+                    "expected a registered unit name", source=src, field=f"{fld}.type"
+                )
             cls = get_unit_class(tname, source=src, field=f"{fld}.type")
             if backend == "fmu":
                 from ..fmus.backend import fmu_unit_for  # noqa: WPS433 (optional layer)
+
                 unit = fmu_unit_for(cls, uname)
             else:
                 unit = cls(uname)
         k = unit_step_multiple(spec, float(sysm["step"]), src, fld)
-        system.add_unit(unit, step_multiple=k,
-                        parameters=spec.get("parameters") or {}, field=fld)
+        system.add_unit(unit, step_multiple=k, parameters=spec.get("parameters") or {}, field=fld)
     conns = sysm.get("connections") or []
     if not isinstance(conns, list):
-        raise ConfigError("expected a list of {from, to[, gain, offset]}", source=src,
-                          field="system.connections")
+        raise ConfigError(
+            "expected a list of {from, to[, gain, offset]}", source=src, field="system.connections"
+        )
     for k, c in enumerate(conns):
         fld = f"system.connections[{k}]"
         if not isinstance(c, dict) or "from" not in c or "to" not in c:
@@ -339,18 +401,25 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
         for key in ("from", "to"):
             if not isinstance(c[key], str):
                 raise ConfigError("expected 'unit.variable'", source=src, field=f"{fld}.{key}")
-        system.connect(c["from"], c["to"], gain=c.get("gain", 1.0), offset=c.get("offset", 0.0),
-                       field=fld)
+        system.connect(
+            c["from"], c["to"], gain=c.get("gain", 1.0), offset=c.get("offset", 0.0), field=fld
+        )
     system.validate()
     return system
 
 
-def build_master(scn: Scenario, system: System, *, stop_time: float | None = None,
-                 algorithm: str | None = None, record: list[str] | None = None,
-                 record_every: int | None = None,
-                 observers: list[Observer] | None = None,
-                 extra_record: Sequence[str] = (),
-                 execution: str | None = None) -> tuple[Master, Recorder]:
+def build_master(
+    scn: Scenario,
+    system: System,
+    *,
+    stop_time: float | None = None,
+    algorithm: str | None = None,
+    record: list[str] | None = None,
+    record_every: int | None = None,
+    observers: list[Observer] | None = None,
+    extra_record: Sequence[str] = (),
+    execution: str | None = None,
+) -> tuple[Master, Recorder]:
     """The master for a scenario's system, with its recorder as the first observer.
 
     ``record`` replaces the scenario's record list; ``extra_record`` adds signals to
@@ -360,20 +429,25 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
     sysm = scn.system_spec
     step = float(sysm["step"])
     t0 = _number(sysm.get("start_time", 0.0), src, "system.start_time")
-    t_stop = stop_time if stop_time is not None else _number(sysm["stop_time"], src,
-                                                            "system.stop_time")
+    t_stop = (
+        stop_time if stop_time is not None else _number(sysm["stop_time"], src, "system.stop_time")
+    )
     algo = algorithm or sysm.get("algorithm", "gauss-seidel")
     if algo not in ALGORITHMS:
-        raise ConfigError(f"expected one of {', '.join(ALGORITHMS)}, got {algo!r}", source=src,
-                          field="system.algorithm")
+        raise ConfigError(
+            f"expected one of {', '.join(ALGORITHMS)}, got {algo!r}",
+            source=src,
+            field="system.algorithm",
+        )
     events = _events(sysm.get("events") or [], step, t0, src)
     stops = _stops(sysm.get("stop_when"), src)
     names = record if record is not None else _record_list(sysm.get("record"), system, src)
     names = list(names) + [n for n in dict.fromkeys(extra_record) if n not in names]
     every = record_every if record_every is not None else sysm.get("record_every", 1)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
-        raise ConfigError(f"expected a positive integer, got {every!r}", source=src,
-                          field="system.record_every")
+        raise ConfigError(
+            f"expected a positive integer, got {every!r}", source=src, field="system.record_every"
+        )
     for k, n in enumerate(names):
         system.resolve(n, field=f"system.record[{k}]")
     rec = Recorder(names, every)
@@ -381,15 +455,27 @@ def build_master(scn: Scenario, system: System, *, stop_time: float | None = Non
     if rollback not in ("auto", True, False):
         raise ConfigError("expected auto, true or false", source=src, field="system.rollback")
     order = sysm.get("order")
-    if order is not None and (not isinstance(order, list)
-                              or not all(isinstance(x, str) for x in order)):
+    if order is not None and (
+        not isinstance(order, list) or not all(isinstance(x, str) for x in order)
+    ):
         raise ConfigError("expected a list of unit names", source=src, field="system.order")
-    master = Master(system, step=step, stop_time=t_stop, start_time=t0, algorithm=algo,
-                    events=events, stop_conditions=stops, observers=[rec] + list(observers or []),
-                    rollback=rollback, max_halvings=sysm.get("max_halvings", 10), source=src,
-                    order=order, step_convention=sysm.get("step_convention", "nominal"),
-                    max_wall_time=sysm.get("max_wall_time_s"),
-                    execution=execution or sysm.get("execution", "auto"))
+    master = Master(
+        system,
+        step=step,
+        stop_time=t_stop,
+        start_time=t0,
+        algorithm=algo,
+        events=events,
+        stop_conditions=stops,
+        observers=[rec] + list(observers or []),
+        rollback=rollback,
+        max_halvings=sysm.get("max_halvings", 10),
+        source=src,
+        order=order,
+        step_convention=sysm.get("step_convention", "nominal"),
+        max_wall_time=sysm.get("max_wall_time_s"),
+        execution=execution or sysm.get("execution", "auto"),
+    )
     return master, rec
 
 
@@ -403,14 +489,24 @@ def _number(x: Any, src: str, fld: str, *, positive: bool = False) -> float:
 
 def _record_list(spec: Any, system: System, src: str) -> list[str]:
     if spec is None or spec == "outputs":
-        return [f"{n}.{v.name}" for n, e in system.entries.items()
-                for v in e.unit.variables_of(Causality.OUTPUT)]
+        return [
+            f"{n}.{v.name}"
+            for n, e in system.entries.items()
+            for v in e.unit.variables_of(Causality.OUTPUT)
+        ]
     if spec == "all":
-        return [f"{n}.{v.name}" for n, e in system.entries.items() for v in e.unit.variables
-                if v.type.value != "string" and v.causality is not Causality.PARAMETER]
+        return [
+            f"{n}.{v.name}"
+            for n, e in system.entries.items()
+            for v in e.unit.variables
+            if v.type.value != "string" and v.causality is not Causality.PARAMETER
+        ]
     if not isinstance(spec, list) or not all(isinstance(x, str) for x in spec):
-        raise ConfigError("expected a list of 'unit.variable', 'outputs' or 'all'", source=src,
-                          field="system.record")
+        raise ConfigError(
+            "expected a list of 'unit.variable', 'outputs' or 'all'",
+            source=src,
+            field="system.record",
+        )
     out = []
     for k, name in enumerate(spec):
         if name.endswith(".*"):  # every output of one unit
@@ -426,20 +522,23 @@ def _record_list(spec: Any, system: System, src: str) -> list[str]:
 
 def _events(spec: Any, step: float, t0: float, src: str) -> list[Event]:
     if not isinstance(spec, list):
-        raise ConfigError("expected a list of {at, set|bias|reset}", source=src,
-                          field="system.events")
+        raise ConfigError(
+            "expected a list of {at, set|bias|reset}", source=src, field="system.events"
+        )
     out = []
     for k, ev in enumerate(spec):
         fld = f"system.events[{k}]"
         if not isinstance(ev, dict) or "at" not in ev:
-            raise ConfigError("expected a mapping with 'at' and one of set/bias/reset",
-                              source=src, field=fld)
+            raise ConfigError(
+                "expected a mapping with 'at' and one of set/bias/reset", source=src, field=fld
+            )
         at = _number(ev["at"], src, f"{fld}.at")
         kinds = [kk for kk in ("set", "bias", "reset") if kk in ev]
         bad = set(ev) - {"at", "set", "bias", "reset"}
         if len(kinds) != 1 or bad:
-            raise ConfigError("expected 'at' and exactly one of set, bias, reset", source=src,
-                              field=fld)
+            raise ConfigError(
+                "expected 'at' and exactly one of set, bias, reset", source=src, field=fld
+            )
         kind = kinds[0]
         try:
             tick = time_to_tick(at - t0, step, what="event time")
@@ -449,13 +548,15 @@ def _events(spec: Any, step: float, t0: float, src: str) -> list[Event]:
         if kind == "reset":
             targets = [body] if isinstance(body, str) else body
             if not isinstance(targets, list) or not all(isinstance(x, str) for x in targets):
-                raise ConfigError("expected a variable name or a list of them", source=src,
-                                  field=f"{fld}.reset")
+                raise ConfigError(
+                    "expected a variable name or a list of them", source=src, field=f"{fld}.reset"
+                )
             out += [Event(tick, "reset", x, None, f"{fld}.reset") for x in targets]
         else:
             if not isinstance(body, dict) or not body:
-                raise ConfigError("expected a mapping unit.variable -> value", source=src,
-                                  field=f"{fld}.{kind}")
+                raise ConfigError(
+                    "expected a mapping unit.variable -> value", source=src, field=f"{fld}.{kind}"
+                )
             out += [Event(tick, kind, x, v, f"{fld}.{kind}.{x}") for x, v in body.items()]
     return out
 
@@ -468,13 +569,13 @@ def _stops(spec: Any, src: str) -> list[StopCondition]:
     for k, s in enumerate(items):
         fld = "system.stop_when" + (f"[{k}]" if isinstance(spec, list) else "")
         if not isinstance(s, dict) or "signal" not in s:
-            raise ConfigError("expected {signal, above|below|equals[, tol]}", source=src,
-                              field=fld)
+            raise ConfigError("expected {signal, above|below|equals[, tol]}", source=src, field=fld)
         rel = [r for r in ("above", "below", "equals") if r in s]
         bad = set(s) - {"signal", "above", "below", "equals", "tol"}
         if len(rel) != 1 or bad:
-            raise ConfigError("expected 'signal' and exactly one of above, below, equals",
-                              source=src, field=fld)
+            raise ConfigError(
+                "expected 'signal' and exactly one of above, below, equals", source=src, field=fld
+            )
         thr = s[rel[0]]
         if isinstance(thr, bool):
             thr = float(thr)

@@ -19,21 +19,32 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 LINE_STRIP, LINE_LOOP, LINE_LIST = 0, 1, 2
-_PRIMITIVE_KEYS = ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts",
-                   "models")
+_PRIMITIVE_KEYS = (
+    "arrows",
+    "cubes",
+    "spheres",
+    "cylinders",
+    "lines",
+    "triangles",
+    "texts",
+    "models",
+)
 
 
 def rgba(r: float, g: float, b: float, a: float = 1.0) -> dict:
     return {"r": float(r), "g": float(g), "b": float(b), "a": float(a)}
 
 
-def pose(position: Sequence[float] = (0.0, 0.0, 0.0),
-         quat_wxyz: Sequence[float] = (1.0, 0.0, 0.0, 0.0)) -> dict:
+def pose(
+    position: Sequence[float] = (0.0, 0.0, 0.0), quat_wxyz: Sequence[float] = (1.0, 0.0, 0.0, 0.0)
+) -> dict:
     """A ``foxglove.Pose`` from a position [m] and a scalar-first quaternion."""
     w, x, y, z = (float(q) for q in quat_wxyz)
     px, py, pz = (float(p) for p in position)
-    return {"position": {"x": px, "y": py, "z": pz},
-            "orientation": {"x": x, "y": y, "z": z, "w": w}}
+    return {
+        "position": {"x": px, "y": py, "z": pz},
+        "orientation": {"x": x, "y": y, "z": z, "w": w},
+    }
 
 
 def _points(points: Iterable[Sequence[float]]) -> list[dict]:
@@ -45,22 +56,35 @@ def _points(points: Iterable[Sequence[float]]) -> list[dict]:
     return [{"x": x, "y": y, "z": z} for x, y, z in arr.tolist()]
 
 
-def line(points, color: dict, *, kind: int = LINE_STRIP, thickness: float = 0.001,
-         scale_invariant: bool = False, at: dict | None = None) -> dict:
+def line(
+    points,
+    color: dict,
+    *,
+    kind: int = LINE_STRIP,
+    thickness: float = 0.001,
+    scale_invariant: bool = False,
+    at: dict | None = None,
+) -> dict:
     """A ``foxglove.LinePrimitive``; ``thickness`` in m (or px with ``scale_invariant``)."""
     if kind not in (LINE_STRIP, LINE_LOOP, LINE_LIST):
         raise ValueError(f"line kind must be LINE_STRIP, LINE_LOOP or LINE_LIST, got {kind}")
-    return {"type": kind, "pose": at or pose(), "thickness": float(thickness),
-            "scale_invariant": bool(scale_invariant), "points": _points(points),
-            "color": color, "colors": [], "indices": []}
+    return {
+        "type": kind,
+        "pose": at or pose(),
+        "thickness": float(thickness),
+        "scale_invariant": bool(scale_invariant),
+        "points": _points(points),
+        "color": color,
+        "colors": [],
+        "indices": [],
+    }
 
 
 def line_loop(points, color: dict, **kw) -> dict:
     return line(points, color, kind=LINE_LOOP, **kw)
 
 
-def triangles(points, color: dict, *, indices: Sequence[int] = (), at: dict | None = None
-              ) -> dict:
+def triangles(points, color: dict, *, indices: Sequence[int] = (), at: dict | None = None) -> dict:
     """A ``foxglove.TriangleListPrimitive``: vertices as triples, or indexed by ``indices``."""
     pts = _points(points)
     idx = [int(i) for i in indices]
@@ -87,41 +111,83 @@ def sphere(diameter: float, color: dict, *, at: dict | None = None) -> dict:
     return {"pose": at or pose(), "size": {"x": d, "y": d, "z": d}, "color": color}
 
 
-def cylinder(diameter: float, height: float, color: dict, *, top_scale: float = 1.0,
-             bottom_scale: float = 1.0, at: dict | None = None) -> dict:
+def cylinder(
+    diameter: float,
+    height: float,
+    color: dict,
+    *,
+    top_scale: float = 1.0,
+    bottom_scale: float = 1.0,
+    at: dict | None = None,
+) -> dict:
     """A cylinder (or truncated cone with ``top_scale`` < 1) along the pose's z axis."""
     d = float(diameter)
-    return {"pose": at or pose(), "size": {"x": d, "y": d, "z": float(height)},
-            "bottom_scale": float(bottom_scale), "top_scale": float(top_scale),
-            "color": color}
+    return {
+        "pose": at or pose(),
+        "size": {"x": d, "y": d, "z": float(height)},
+        "bottom_scale": float(bottom_scale),
+        "top_scale": float(top_scale),
+        "color": color,
+    }
 
 
-def arrow(length: float, color: dict, *, at: dict | None = None,
-          shaft_diameter: float | None = None) -> dict:
+def arrow(
+    length: float, color: dict, *, at: dict | None = None, shaft_diameter: float | None = None
+) -> dict:
     """An arrow along the pose's +x axis (e.g. a force, length in m)."""
     L = float(length)
     sd = float(shaft_diameter if shaft_diameter is not None else max(L * 0.05, 1e-4))
-    return {"pose": at or pose(), "shaft_length": 0.8 * L, "shaft_diameter": sd,
-            "head_length": 0.2 * L, "head_diameter": 2.0 * sd, "color": color}
+    return {
+        "pose": at or pose(),
+        "shaft_length": 0.8 * L,
+        "shaft_diameter": sd,
+        "head_length": 0.2 * L,
+        "head_diameter": 2.0 * sd,
+        "color": color,
+    }
 
 
-def text(label: str, color: dict, *, font_size: float = 0.01, at: dict | None = None,
-         billboard: bool = True) -> dict:
-    return {"pose": at or pose(), "billboard": bool(billboard), "font_size": float(font_size),
-            "scale_invariant": False, "color": color, "text": str(label)}
+def text(
+    label: str,
+    color: dict,
+    *,
+    font_size: float = 0.01,
+    at: dict | None = None,
+    billboard: bool = True,
+) -> dict:
+    return {
+        "pose": at or pose(),
+        "billboard": bool(billboard),
+        "font_size": float(font_size),
+        "scale_invariant": False,
+        "color": color,
+        "text": str(label),
+    }
 
 
-def entity(frame_id: str, id: str, *, frame_locked: bool = True,
-           metadata: dict[str, str] | None = None, **primitives: list[dict]) -> dict:
+def entity(
+    frame_id: str,
+    id: str,
+    *,
+    frame_locked: bool = True,
+    metadata: dict[str, str] | None = None,
+    **primitives: list[dict],
+) -> dict:
     """A ``foxglove.SceneEntity``: primitives (``lines=[...]``, ``cubes=[...]``, ...) in
     ``frame_id``. The timestamp is filled in by the observer."""
     bad = set(primitives) - set(_PRIMITIVE_KEYS)
     if bad:
-        raise ValueError(f"unknown primitive list(s) {sorted(bad)}; expected "
-                         f"{', '.join(_PRIMITIVE_KEYS)}")
-    ent = {"timestamp": {"sec": 0, "nsec": 0}, "frame_id": str(frame_id), "id": str(id),
-           "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": bool(frame_locked),
-           "metadata": [{"key": str(k), "value": str(v)} for k, v in (metadata or {}).items()]}
+        raise ValueError(
+            f"unknown primitive list(s) {sorted(bad)}; expected {', '.join(_PRIMITIVE_KEYS)}"
+        )
+    ent = {
+        "timestamp": {"sec": 0, "nsec": 0},
+        "frame_id": str(frame_id),
+        "id": str(id),
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": bool(frame_locked),
+        "metadata": [{"key": str(k), "value": str(v)} for k, v in (metadata or {}).items()],
+    }
     for key in _PRIMITIVE_KEYS:
         ent[key] = list(primitives.get(key, []))
     return ent
@@ -129,8 +195,14 @@ def entity(frame_id: str, id: str, *, frame_locked: bool = True,
 
 def complete(ent: dict) -> dict:
     """A copy of a SceneEntity dict given by a unit with every missing field defaulted."""
-    out = {"timestamp": {"sec": 0, "nsec": 0}, "frame_id": "world", "id": "",
-           "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": True, "metadata": []}
+    out = {
+        "timestamp": {"sec": 0, "nsec": 0},
+        "frame_id": "world",
+        "id": "",
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": True,
+        "metadata": [],
+    }
     out.update(ent)
     for key in _PRIMITIVE_KEYS:
         out.setdefault(key, [])

@@ -54,13 +54,20 @@ class SimulationResult:
         return self.signals[name]
 
 
-def prepare(scenario: str | Path | Mapping | Scenario, *,
-            overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
-            algorithm: str | None = None, record: list[str] | None = None,
-            record_every: int | None = None, observers: list[Observer] | None = None,
-            backend: str = "native", strict: bool = True,
-            extra_record: Sequence[str] = (),
-            execution: str | None = None) -> tuple[Scenario, Master, Recorder]:
+def prepare(
+    scenario: str | Path | Mapping | Scenario,
+    *,
+    overrides: Mapping[str, Any] | None = None,
+    stop_time: float | None = None,
+    algorithm: str | None = None,
+    record: list[str] | None = None,
+    record_every: int | None = None,
+    observers: list[Observer] | None = None,
+    backend: str = "native",
+    strict: bool = True,
+    extra_record: Sequence[str] = (),
+    execution: str | None = None,
+) -> tuple[Scenario, Master, Recorder]:
     """Load, override, build and validate; return the scenario, master and recorder.
 
     ``overrides`` holds ``unit.param`` values (SI) and named scenario parameters
@@ -70,17 +77,27 @@ def prepare(scenario: str | Path | Mapping | Scenario, *,
     scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     scn = apply_overrides(scn, resolve_overrides(scn, overrides or {}, strict=strict))
     system = build_system(scn, backend=backend)
-    master, rec = build_master(scn, system, stop_time=stop_time, algorithm=algorithm,
-                               record=record, record_every=record_every, observers=observers,
-                               extra_record=extra_record, execution=execution)
+    master, rec = build_master(
+        scn,
+        system,
+        stop_time=stop_time,
+        algorithm=algorithm,
+        record=record,
+        record_every=record_every,
+        observers=observers,
+        extra_record=extra_record,
+        execution=execution,
+    )
     return scn, master, rec
 
 
-def resolve_overrides(scn: Scenario, overrides: Mapping[str, Any], *, strict: bool = True
-                      ) -> dict[str, Any]:
+def resolve_overrides(
+    scn: Scenario, overrides: Mapping[str, Any], *, strict: bool = True
+) -> dict[str, Any]:
     """Nominal scenario parameters plus overrides, as ``{unit.param: SI value}``."""
     from ..errors import ConfigError
     from .parameters import parse_parameters, split_overrides
+
     space = parse_parameters(scn.raw, scn.source)
     values = dict(overrides)
     seed = values.pop("seed", None)
@@ -88,35 +105,61 @@ def resolve_overrides(scn: Scenario, overrides: Mapping[str, Any], *, strict: bo
         units = scn.system_spec["units"]
         for k in values:
             if "." in k and k.split(".", 1)[0] not in units:
-                raise ConfigError(f"unknown unit '{k.split('.', 1)[0]}' (units: "
-                                  f"{', '.join(units)})", source="<cli>", field=f"--set {k}")
+                raise ConfigError(
+                    f"unknown unit '{k.split('.', 1)[0]}' (units: {', '.join(units)})",
+                    source="<cli>",
+                    field=f"--set {k}",
+                )
             if "." not in k and not space.knows(k):
                 known = sorted(set(space.parameters) | set(space.space))
-                raise ConfigError(f"unknown scenario parameter '{k}' (known: "
-                                  f"{', '.join(known) or 'none'}; unit parameters are "
-                                  "written unit.parameter)", source="<cli>", field=f"--set {k}")
+                raise ConfigError(
+                    f"unknown scenario parameter '{k}' (known: "
+                    f"{', '.join(known) or 'none'}; unit parameters are "
+                    "written unit.parameter)",
+                    source="<cli>",
+                    field=f"--set {k}",
+                )
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
-        raise ConfigError(f"seed must be an integer, got {seed!r}", source="<cli>",
-                          field="--set seed")
+        raise ConfigError(
+            f"seed must be an integer, got {seed!r}", source="<cli>", field="--set seed"
+        )
     return split_overrides(scn, space, values, seed=seed)
 
 
-def simulate(scenario: str | Path | Mapping | Scenario, *,
-             overrides: Mapping[str, Any] | None = None, stop_time: float | None = None,
-             algorithm: str | None = None, record: list[str] | None = None,
-             record_every: int | None = None, observers: list[Observer] | None = None,
-             backend: str = "native", strict: bool = True,
-             extra_record: Sequence[str] = (), execution: str | None = None) -> SimulationResult:
+def simulate(
+    scenario: str | Path | Mapping | Scenario,
+    *,
+    overrides: Mapping[str, Any] | None = None,
+    stop_time: float | None = None,
+    algorithm: str | None = None,
+    record: list[str] | None = None,
+    record_every: int | None = None,
+    observers: list[Observer] | None = None,
+    backend: str = "native",
+    strict: bool = True,
+    extra_record: Sequence[str] = (),
+    execution: str | None = None,
+) -> SimulationResult:
     """Run one scenario (a file, a mapping or a ``Scenario``) and return its signals.
 
     ``record`` replaces the scenario's record list, ``extra_record`` adds to it;
     ``execution`` (python, compiled, auto) replaces the scenario's."""
-    scn, master, rec = prepare(scenario, overrides=overrides, stop_time=stop_time,
-                               algorithm=algorithm, record=record, record_every=record_every,
-                               observers=observers, backend=backend, strict=strict,
-                               extra_record=extra_record, execution=execution)
-    params = {f"{n}.{k}": v for n, e in master.system.entries.items()
-              for k, v in e.parameters.items()}
+    scn, master, rec = prepare(
+        scenario,
+        overrides=overrides,
+        stop_time=stop_time,
+        algorithm=algorithm,
+        record=record,
+        record_every=record_every,
+        observers=observers,
+        backend=backend,
+        strict=strict,
+        extra_record=extra_record,
+        execution=execution,
+    )
+    params = {
+        f"{n}.{k}": v for n, e in master.system.entries.items() for k, v in e.parameters.items()
+    }
     units = {}
     for name in rec.names:
         u, i = master.system.resolve(name)
@@ -125,8 +168,13 @@ def simulate(scenario: str | Path | Mapping | Scenario, *,
         info = master.run()
     except SimulationError as exc:
         # the partial result of a failed run: the master's RunInfo, None if it has none
-        exc.result = SimulationResult(scn.name, rec.time, rec.signals,
-                                      getattr(exc, "run_info", None),  # type: ignore[arg-type]
-                                      params, units)
+        exc.result = SimulationResult(
+            scn.name,
+            rec.time,
+            rec.signals,
+            getattr(exc, "run_info", None),  # type: ignore[arg-type]
+            params,
+            units,
+        )
         raise
     return SimulationResult(scn.name, rec.time, rec.signals, info, params, units)

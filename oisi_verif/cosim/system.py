@@ -69,24 +69,40 @@ class System:
         self.validated = False
 
     # ---------------------------------------------------------------- building
-    def add_unit(self, unit: Unit, *, step_multiple: int = 1,
-                 parameters: Mapping[str, Any] | None = None, field: str = "") -> Unit:
+    def add_unit(
+        self,
+        unit: Unit,
+        *,
+        step_multiple: int = 1,
+        parameters: Mapping[str, Any] | None = None,
+        field: str = "",
+    ) -> Unit:
         fld = field or f"system.units.{unit.name}"
         if not unit.name or "." in unit.name:
-            raise ConfigError(f"unit name '{unit.name}' must be non-empty and contain no '.'",
-                              source=self.source, field=fld)
+            raise ConfigError(
+                f"unit name '{unit.name}' must be non-empty and contain no '.'",
+                source=self.source,
+                field=fld,
+            )
         if unit.name in self.entries:
             raise ConfigError(f"unit '{unit.name}' defined twice", source=self.source, field=fld)
-        if isinstance(step_multiple, bool) or not isinstance(step_multiple, int) \
-                or step_multiple < 1:
-            raise ConfigError(f"step_multiple must be a positive integer, got {step_multiple!r}",
-                              source=self.source, field=f"{fld}.step_multiple")
+        if (
+            isinstance(step_multiple, bool)
+            or not isinstance(step_multiple, int)
+            or step_multiple < 1
+        ):
+            raise ConfigError(
+                f"step_multiple must be a positive integer, got {step_multiple!r}",
+                source=self.source,
+                field=f"{fld}.step_multiple",
+            )
         self.entries[unit.name] = UnitEntry(unit, step_multiple, dict(parameters or {}), fld)
         self.validated = False
         return unit
 
-    def connect(self, src: str, dst: str, *, gain: float = 1.0, offset: float = 0.0,
-                field: str = "") -> Connection:
+    def connect(
+        self, src: str, dst: str, *, gain: float = 1.0, offset: float = 0.0, field: str = ""
+    ) -> Connection:
         fld = field or f"system.connections[{len(self.connections)}]"
         try:
             su, sv = split_name(src)
@@ -98,8 +114,11 @@ class System:
             raise ConfigError(str(exc), source=self.source, field=f"{fld}.to") from None
         for name, what in ((gain, "gain"), (offset, "offset")):
             if isinstance(name, bool) or not isinstance(name, (int, float)):
-                raise ConfigError(f"{what} must be a number, got {name!r}", source=self.source,
-                                  field=f"{fld}.{what}")
+                raise ConfigError(
+                    f"{what} must be a number, got {name!r}",
+                    source=self.source,
+                    field=f"{fld}.{what}",
+                )
         c = Connection(su, sv, du, dv, float(gain), float(offset), fld)
         self.connections.append(c)
         self.validated = False
@@ -120,14 +139,19 @@ class System:
         except ValueError as exc:
             raise ConfigError(str(exc), source=self.source, field=field) from None
         if un not in self.entries:
-            raise ConfigError(f"unknown unit '{un}' in '{full}' (units: "
-                              f"{', '.join(self.entries) or 'none'})",
-                              source=self.source, field=field)
+            raise ConfigError(
+                f"unknown unit '{un}' in '{full}' (units: {', '.join(self.entries) or 'none'})",
+                source=self.source,
+                field=field,
+            )
         u = self.entries[un].unit
         if not u.has_variable(vn):
-            raise ConfigError(f"unit '{un}' ({u.type_name}) has no variable '{vn}'"
-                              + _suggest(vn, [v.name for v in u.variables]),
-                              source=self.source, field=field)
+            raise ConfigError(
+                f"unit '{un}' ({u.type_name}) has no variable '{vn}'"
+                + _suggest(vn, [v.name for v in u.variables]),
+                source=self.source,
+                field=field,
+            )
         return u, u.index_of(vn)
 
     # ------------------------------------------------------------- validation
@@ -140,25 +164,42 @@ class System:
             du, di = self.resolve(c.dst, field=f"{c.field}.to")
             sv, dv = su.variables[si], du.variables[di]
             if sv.causality is not Causality.OUTPUT:
-                raise ConfigError(f"'{c.src}' is a {sv.causality.value}, a connection must "
-                                  "start at an output", source=src, field=f"{c.field}.from")
+                raise ConfigError(
+                    f"'{c.src}' is a {sv.causality.value}, a connection must start at an output",
+                    source=src,
+                    field=f"{c.field}.from",
+                )
             if dv.causality is not Causality.INPUT:
-                raise ConfigError(f"'{c.dst}' is a {dv.causality.value}, a connection must "
-                                  "end at an input", source=src, field=f"{c.field}.to")
+                raise ConfigError(
+                    f"'{c.dst}' is a {dv.causality.value}, a connection must end at an input",
+                    source=src,
+                    field=f"{c.field}.to",
+                )
             if not _types_compatible(sv.type, dv.type):
-                raise ConfigError(f"type mismatch: '{c.src}' is {sv.type.value}, '{c.dst}' is "
-                                  f"{dv.type.value}", source=src, field=c.field)
-            if (c.gain != 1.0 or c.offset != 0.0) and (sv.type not in _NUMERIC
-                                                       or dv.type is not VarType.REAL):
-                raise ConfigError("gain/offset need a numeric source and a real input",
-                                  source=src, field=c.field)
+                raise ConfigError(
+                    f"type mismatch: '{c.src}' is {sv.type.value}, '{c.dst}' is {dv.type.value}",
+                    source=src,
+                    field=c.field,
+                )
+            if (c.gain != 1.0 or c.offset != 0.0) and (
+                sv.type not in _NUMERIC or dv.type is not VarType.REAL
+            ):
+                raise ConfigError(
+                    "gain/offset need a numeric source and a real input", source=src, field=c.field
+                )
             if sv.unit and dv.unit and sv.unit != dv.unit and c.gain == 1.0:
-                raise ConfigError(f"unit mismatch: '{c.src}' is in {sv.unit}, '{c.dst}' in "
-                                  f"{dv.unit} (give a gain to convert)", source=src,
-                                  field=c.field)
+                raise ConfigError(
+                    f"unit mismatch: '{c.src}' is in {sv.unit}, '{c.dst}' in "
+                    f"{dv.unit} (give a gain to convert)",
+                    source=src,
+                    field=c.field,
+                )
             if c.dst in fed:
-                raise ConfigError(f"input '{c.dst}' is fed twice (also by {fed[c.dst].field}: "
-                                  f"{fed[c.dst].src})", source=src, field=f"{c.field}.to")
+                raise ConfigError(
+                    f"input '{c.dst}' is fed twice (also by {fed[c.dst].field}: {fed[c.dst].src})",
+                    source=src,
+                    field=f"{c.field}.to",
+                )
             fed[c.dst] = c
         for name, e in self.entries.items():
             u = e.unit
@@ -166,19 +207,31 @@ class System:
             for pname, value in e.parameters.items():
                 fld = f"{e.field}.parameters.{pname}"
                 if not u.has_variable(pname):
-                    params = [v.name for v in u.variables
-                              if v.causality in (Causality.PARAMETER, Causality.INPUT)]
-                    raise ConfigError(f"unit '{name}' ({u.type_name}) has no parameter "
-                                      f"'{pname}'" + _suggest(pname, params),
-                                      source=src, field=fld)
+                    params = [
+                        v.name
+                        for v in u.variables
+                        if v.causality in (Causality.PARAMETER, Causality.INPUT)
+                    ]
+                    raise ConfigError(
+                        f"unit '{name}' ({u.type_name}) has no parameter "
+                        f"'{pname}'" + _suggest(pname, params),
+                        source=src,
+                        field=fld,
+                    )
                 var = u.variable(pname)
                 if var.causality not in (Causality.PARAMETER, Causality.INPUT):
-                    raise ConfigError(f"'{name}.{pname}' is an {var.causality.value}; only "
-                                      "parameters and input start values can be set",
-                                      source=src, field=fld)
+                    raise ConfigError(
+                        f"'{name}.{pname}' is an {var.causality.value}; only "
+                        "parameters and input start values can be set",
+                        source=src,
+                        field=fld,
+                    )
                 if var.causality is Causality.INPUT and f"{name}.{pname}" in fed:
-                    raise ConfigError(f"'{name}.{pname}' is connected; its start value would be "
-                                      "overwritten", source=src, field=fld)
+                    raise ConfigError(
+                        f"'{name}.{pname}' is connected; its start value would be overwritten",
+                        source=src,
+                        field=fld,
+                    )
                 try:
                     checked[pname] = coerce(var, value)
                 except ValueError as exc:
@@ -187,8 +240,11 @@ class System:
             for var in u.variables_of(Causality.INPUT):
                 full = f"{name}.{var.name}"
                 if var.start is None and full not in fed and var.name not in checked:
-                    raise ConfigError(f"input '{full}' is not connected and has no start value",
-                                      source=src, field=f"{e.field}.parameters.{var.name}")
+                    raise ConfigError(
+                        f"input '{full}' is not connected and has no start value",
+                        source=src,
+                        field=f"{e.field}.parameters.{var.name}",
+                    )
         self._check_algebraic_loops()
         self.validated = True
 
@@ -216,8 +272,7 @@ class System:
                 for u, _ in cyc:
                     if not units or units[-1] != u:
                         units.append(u)
-                raise AlgebraicLoopError(units, [f"{u}.{v}" for u, v in cyc],
-                                         source=self.source)
+                raise AlgebraicLoopError(units, [f"{u}.{v}" for u, v in cyc], source=self.source)
 
     def feeds_through(self, unit: str, var: str) -> bool:
         """True when input ``var`` of ``unit`` feeds some output directly."""
@@ -228,7 +283,8 @@ class System:
         hard: list[tuple[str, str]] = []
         for c in self.connections:
             (hard if self.feeds_through(c.dst_unit, c.dst_var) else soft).append(
-                (c.src_unit, c.dst_unit))
+                (c.src_unit, c.dst_unit)
+            )
         return stepping_order(list(self.entries), soft, hard)
 
     def output_update_order(self) -> list[str]:
@@ -239,6 +295,7 @@ class System:
         """
         nodes, edges = self._variable_graph()
         from .graph import topological_order
+
         order = topological_order(nodes, edges)
         seq: list[str] = []
         for u, var in order:
@@ -259,6 +316,7 @@ def _types_compatible(src: VarType, dst: VarType) -> bool:
 
 def _suggest(name: str, options: list[str]) -> str:
     import difflib
+
     close = difflib.get_close_matches(name, options, n=3)
     if close:
         return f"; did you mean {', '.join(repr(c) for c in close)}?"

@@ -44,7 +44,14 @@ import numpy as np
 from .variables import Causality, Variable, VarType, coerce, default_start
 
 __all__ = [
-    "Unit", "Parameter", "Input", "Output", "Local", "Vector", "Causality", "VarType",
+    "Unit",
+    "Parameter",
+    "Input",
+    "Output",
+    "Local",
+    "Vector",
+    "Causality",
+    "VarType",
 ]
 
 
@@ -53,9 +60,16 @@ class _Decl:
 
     causality: Causality = Causality.LOCAL
 
-    def __init__(self, start: Any = None, *, unit: str = "", description: str = "",
-                 name: str | None = None, type: VarType | str = VarType.REAL,
-                 variability: str = ""):
+    def __init__(
+        self,
+        start: Any = None,
+        *,
+        unit: str = "",
+        description: str = "",
+        name: str | None = None,
+        type: VarType | str = VarType.REAL,
+        variability: str = "",
+    ):
         self.type = VarType(type)
         # An input declared without start must be connected or given a start value.
         self.required = start is None and self.causality is Causality.INPUT
@@ -74,10 +88,22 @@ class _Decl:
             self.name = attr
 
     def variables(self) -> list[Variable]:
-        start = None if self.required else coerce(
-            Variable(self.name, self.causality, self.type), self.start)
-        return [Variable(self.name, self.causality, self.type, self.unit, start,
-                         self.description, self.variability)]
+        start = (
+            None
+            if self.required
+            else coerce(Variable(self.name, self.causality, self.type), self.start)
+        )
+        return [
+            Variable(
+                self.name,
+                self.causality,
+                self.type,
+                self.unit,
+                start,
+                self.description,
+                self.variability,
+            )
+        ]
 
     @property
     def width(self) -> int:
@@ -126,11 +152,26 @@ class Vector(_Decl):
     a wrench (fx, fy, fz in N; tx, ty, tz in N.m).
     """
 
-    def __init__(self, causality: Causality | str, prefix: str, components: Sequence[str],
-                 start: Any = 0.0, *, unit: str = "", description: str = "",
-                 type: VarType | str = VarType.REAL, variability: str = ""):
-        super().__init__(None, unit=unit, description=description, name=prefix, type=type,
-                         variability=variability)
+    def __init__(
+        self,
+        causality: Causality | str,
+        prefix: str,
+        components: Sequence[str],
+        start: Any = 0.0,
+        *,
+        unit: str = "",
+        description: str = "",
+        type: VarType | str = VarType.REAL,
+        variability: str = "",
+    ):
+        super().__init__(
+            None,
+            unit=unit,
+            description=description,
+            name=prefix,
+            type=type,
+            variability=variability,
+        )
         self.causality = Causality(causality)
         self.components = tuple(components)
         self.required = start is None and self.causality is Causality.INPUT
@@ -140,8 +181,10 @@ class Vector(_Decl):
             self.starts = [start] * len(self.components)
         else:
             if len(start) != len(self.components):
-                raise ValueError(f"Vector {prefix}: start has {len(start)} values, "
-                                 f"expected {len(self.components)}")
+                raise ValueError(
+                    f"Vector {prefix}: start has {len(start)} values, "
+                    f"expected {len(self.components)}"
+                )
             self.starts = list(start)
 
     def __set_name__(self, owner, attr):
@@ -174,18 +217,24 @@ class Vector(_Decl):
         out = []
         for c, s, unit in zip(self.components, self.starts, self.component_units()):
             n = f"{self.name}.{c}"
-            out.append(Variable(n, self.causality, self.type, unit,
-                                None if self.required
-                                else coerce(Variable(n, self.causality, self.type), s),
-                                f"{self.description} ({c})" if self.description else "",
-                                self.variability))
+            out.append(
+                Variable(
+                    n,
+                    self.causality,
+                    self.type,
+                    unit,
+                    None if self.required else coerce(Variable(n, self.causality, self.type), s),
+                    f"{self.description} ({c})" if self.description else "",
+                    self.variability,
+                )
+            )
         return out
 
     def __get__(self, obj, objtype=None):
         if obj is None:
             return self
         i = self.index
-        return np.array(obj.v[i:i + len(self.components)], dtype=float)
+        return np.array(obj.v[i : i + len(self.components)], dtype=float)
 
     def __set__(self, obj, value):
         i = self.index
@@ -193,7 +242,7 @@ class Vector(_Decl):
         vals = value.tolist() if isinstance(value, np.ndarray) else list(value)
         if len(vals) != n:
             raise ValueError(f"{self.name}: expected {n} values, got {len(vals)}")
-        obj.v[i:i + n] = vals
+        obj.v[i : i + n] = vals
 
 
 class Unit:
@@ -237,8 +286,10 @@ class Unit:
         variables: list[Variable] = []
         for attr, d in decls.items():
             if d.index not in (-1, len(variables)):
-                raise TypeError(f"{cls.__name__}.{attr}: an override must keep the width "
-                                "and position of the variable it replaces")
+                raise TypeError(
+                    f"{cls.__name__}.{attr}: an override must keep the width "
+                    "and position of the variable it replaces"
+                )
             d.index = len(variables)
             for k, var in enumerate(d.variables()):
                 variables.append(var.with_index(d.index + k))
@@ -256,8 +307,9 @@ class Unit:
 
     def __init__(self, name: str):
         self.name = name
-        self.v: list[Any] = [default_start(var.type) if var.start is None else var.start
-                             for var in self.variables]
+        self.v: list[Any] = [
+            default_start(var.type) if var.start is None else var.start for var in self.variables
+        ]
         self._index = {var.name: var.index for var in self.variables}
 
     # ------------------------------------------------------------------ lookup
@@ -311,7 +363,8 @@ class Unit:
         """Recompute direct feed-through outputs from the current inputs (same instant ``t``)."""
         if self.has_feedthrough:
             raise NotImplementedError(
-                f"{type(self).__name__} declares direct feed-through but no update_outputs()")
+                f"{type(self).__name__} declares direct feed-through but no update_outputs()"
+            )
 
     def do_step(self, t: float, h: float) -> bool | None:
         """Advance from ``t`` to ``t + h`` [s], inputs held. Return ``False`` to discard.
@@ -324,6 +377,7 @@ class Unit:
         run = self.__dict__.get("_kernel_runner")
         if run is None:
             from .kernel import KernelRunner
+
             run = self._kernel_runner = KernelRunner(self)
         return run.step(t, h)
 
@@ -356,10 +410,14 @@ class Unit:
         self.v[:] = values
         for a, val in attrs.items():
             cur = getattr(self, a, None)
-            if isinstance(cur, np.ndarray) and isinstance(val, np.ndarray) \
-                    and cur.shape == val.shape and cur.dtype == val.dtype \
-                    and cur.flags.writeable:
-                cur[...] = val        # in place: a kernel's arguments stay valid
+            if (
+                isinstance(cur, np.ndarray)
+                and isinstance(val, np.ndarray)
+                and cur.shape == val.shape
+                and cur.dtype == val.dtype
+                and cur.flags.writeable
+            ):
+                cur[...] = val  # in place: a kernel's arguments stay valid
             else:
                 setattr(self, a, _copy(val))
 
@@ -382,6 +440,7 @@ def _dropping_runner(fn):
     def wrapped(self, *args, **kwargs):
         self.__dict__.pop("_kernel_runner", None)
         return fn(self, *args, **kwargs)
+
     wrapped._drops_runner = True
     return wrapped
 
@@ -397,8 +456,17 @@ def _copy(value: Any) -> Any:
 
 def unit_variables_table(unit: Unit) -> list[dict[str, Any]]:
     """Rows (name, causality, type, unit, start, description) for ``inspect``."""
-    return [dict(name=v.name, causality=v.causality.value, type=v.type.value, unit=v.unit,
-                 start=v.start, description=v.description) for v in unit.variables]
+    return [
+        dict(
+            name=v.name,
+            causality=v.causality.value,
+            type=v.type.value,
+            unit=v.unit,
+            start=v.start,
+            description=v.description,
+        )
+        for v in unit.variables
+    ]
 
 
 def iter_decls(cls: type[Unit]) -> Iterable[_Decl]:

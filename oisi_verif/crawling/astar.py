@@ -47,13 +47,13 @@ def allowed_moves(free: np.ndarray, edge_ok: np.ndarray | None = None) -> np.nda
     pad[1:-1, 1:-1] = free
 
     def shifted(di: int, dj: int) -> np.ndarray:
-        return pad[1 + di:1 + di + nx, 1 + dj:1 + dj + ny]
+        return pad[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny]
 
     out = np.zeros((nx, ny, 8), dtype=bool)
     for k, (di, dj) in enumerate(MOVES):
         ok = free & shifted(di, dj)
         if di and dj:
-            ok &= shifted(di, 0) & shifted(0, dj)   # no corner cutting past a removed node
+            ok &= shifted(di, 0) & shifted(0, dj)  # no corner cutting past a removed node
         out[:, :, k] = ok
     if edge_ok is not None:
         out &= np.asarray(edge_ok, dtype=bool)
@@ -72,8 +72,14 @@ class PathResult:
     reason: str = ""
 
 
-def astar(free: np.ndarray, start: Node, goal: Node, *, edge_ok: np.ndarray | None = None,
-          allowed: np.ndarray | None = None) -> PathResult:
+def astar(
+    free: np.ndarray,
+    start: Node,
+    goal: Node,
+    *,
+    edge_ok: np.ndarray | None = None,
+    allowed: np.ndarray | None = None,
+) -> PathResult:
     """Least-cost 8-connected path over ``free`` nodes from ``start`` to ``goal``."""
     free = np.asarray(free, dtype=bool)
     nx, ny = free.shape
@@ -117,6 +123,11 @@ def astar(free: np.ndarray, start: Node, goal: Node, *, edge_ok: np.ndarray | No
                 g[nb] = ng
                 parent[nb] = i * ny + j
                 heapq.heappush(heap, (ng + octile(nb, goal), ng, nb))
-    return PathResult(False, (), math.inf, expanded,
-                      f"goal {goal} is not connected to start {start}: {expanded} nodes "
-                      "reachable in the free map")
+    return PathResult(
+        False,
+        (),
+        math.inf,
+        expanded,
+        f"goal {goal} is not connected to start {start}: {expanded} nodes "
+        "reachable in the free map",
+    )

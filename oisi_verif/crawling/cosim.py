@@ -18,8 +18,17 @@ from .units import unit_parameters
 
 __all__ = ["crawl_system", "CrawlRun", "run_crawl", "RECORD"]
 
-RECORD = ["gait.reached", "gait.done", "gait.period", "gait.clearance", "body.pos.x",
-          "body.pos.y", "monitor.n_attached", "monitor.limit_margin", "monitor.ik_error"]
+RECORD = [
+    "gait.reached",
+    "gait.done",
+    "gait.period",
+    "gait.clearance",
+    "body.pos.x",
+    "body.pos.y",
+    "monitor.n_attached",
+    "monitor.limit_margin",
+    "monitor.ik_error",
+]
 
 
 def crawl_system(spec: CrawlSpec, *, stop_time: float = 3600.0, name: str = "crawl") -> dict:
@@ -28,8 +37,7 @@ def crawl_system(spec: CrawlSpec, *, stop_time: float = 3600.0, name: str = "cra
     gait_p, robot_p = unit_parameters(spec)
     units: dict[str, Any] = {
         "gait": {"type": "oisi.crawling.gait", "parameters": gait_p},
-        "body": {"type": "oisi.crawling.body",
-                 "parameters": {"height": spec.robot.body_height}},
+        "body": {"type": "oisi.crawling.body", "parameters": {"height": spec.robot.body_height}},
         "monitor": {"type": "oisi.crawling.monitor"},
     }
     conns = [{"from": f"gait.body.cmd.{c}", "to": f"body.cmd.{c}"} for c in ("x", "y", "yaw")]
@@ -37,16 +45,28 @@ def crawl_system(spec: CrawlSpec, *, stop_time: float = 3600.0, name: str = "cra
         units[b] = {"type": "oisi.crawling.branch", "parameters": {**robot_p, "branch": b}}
         conns += [{"from": f"body.pos.{c}", "to": f"{b}.body.{c}"} for c in ("x", "y")]
         conns.append({"from": "body.yaw", "to": f"{b}.body.yaw"})
-        conns += [{"from": f"gait.{b}.target.{c}", "to": f"{b}.target.{c}"}
-                  for c in ("x", "y", "z", "yaw")]
+        conns += [
+            {"from": f"gait.{b}.target.{c}", "to": f"{b}.target.{c}"}
+            for c in ("x", "y", "z", "yaw")
+        ]
         conns.append({"from": f"gait.{b}.stance", "to": f"{b}.stance"})
-        conns += [{"from": f"{b}.{v}", "to": f"monitor.{b}.{v}"}
-                  for v in ("attached", "limit_margin", "ik_error")]
+        conns += [
+            {"from": f"{b}.{v}", "to": f"monitor.{b}.{v}"}
+            for v in ("attached", "limit_margin", "ik_error")
+        ]
     record = RECORD + [f"{b}.attached" for b in BRANCHES]
-    return {"name": name, "system": {
-        "step": spec.timing.step, "stop_time": stop_time, "algorithm": "gauss-seidel",
-        "units": units, "connections": conns, "record": record,
-        "stop_when": {"signal": "gait.done", "above": 0.5}}}
+    return {
+        "name": name,
+        "system": {
+            "step": spec.timing.step,
+            "stop_time": stop_time,
+            "algorithm": "gauss-seidel",
+            "units": units,
+            "connections": conns,
+            "record": record,
+            "stop_when": {"signal": "gait.done", "above": 0.5},
+        },
+    }
 
 
 @dataclass(frozen=True)
@@ -66,6 +86,7 @@ class CrawlRun:
 def run_crawl(spec: CrawlSpec, *, stop_time: float = 3600.0, observers=None) -> CrawlRun:
     """Run the co-simulation of ``spec`` and reduce its signals."""
     from ..cosim.simulate import simulate
+
     res = simulate(crawl_system(spec, stop_time=stop_time), observers=observers)
     s = res.signals
     clear = s["gait.clearance"]
@@ -76,4 +97,6 @@ def run_crawl(spec: CrawlSpec, *, stop_time: float = 3600.0, observers=None) -> 
         min_clearance_m=float(np.min(clear)) if spec.obstacles else None,
         min_limit_margin_rad=float(np.min(s["monitor.limit_margin"])),
         max_ik_error_m=float(np.max(s["monitor.ik_error"])),
-        steps=int(res.steps), wall_time_s=float(res.wall_time_s))
+        steps=int(res.steps),
+        wall_time_s=float(res.wall_time_s),
+    )

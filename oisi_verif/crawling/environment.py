@@ -94,7 +94,7 @@ class CrawlMap:
     envelope: Superellipse
     workspaces: Mapping[str, tuple[Node, ...]]
     interface_radius: float
-    support: np.ndarray        # available support points
+    support: np.ndarray  # available support points
     colliding: np.ndarray
     suspending: np.ndarray
     clearance: np.ndarray
@@ -119,18 +119,33 @@ class CrawlMap:
         xy = np.atleast_2d(np.asarray(xy, dtype=float))
         if not self.obstacles:
             return np.full(len(xy), math.inf)
-        return np.min([configuration_obstacle(o, self.envelope).signed_distance(xy, **search)
-                       for o in self.obstacles], axis=0)
+        return np.min(
+            [
+                configuration_obstacle(o, self.envelope).signed_distance(xy, **search)
+                for o in self.obstacles
+            ],
+            axis=0,
+        )
 
     def stats(self) -> dict[str, int]:
-        return dict(nodes=int(self.support.size), colliding=int(self.colliding.sum()),
-                    suspending=int(self.suspending.sum()), free=int(self.free.sum()),
-                    support_points=int(self.support.sum()))
+        return dict(
+            nodes=int(self.support.size),
+            colliding=int(self.colliding.sum()),
+            suspending=int(self.suspending.sum()),
+            free=int(self.free.sum()),
+            support_points=int(self.support.sum()),
+        )
 
 
-def build_map(truss: Truss, obstacles: Iterable[Superellipse], envelope: Superellipse,
-              workspaces: Mapping[str, Iterable[Node]], *, interface_radius: float = 0.0475,
-              clearance_margin: float = 0.0) -> CrawlMap:
+def build_map(
+    truss: Truss,
+    obstacles: Iterable[Superellipse],
+    envelope: Superellipse,
+    workspaces: Mapping[str, Iterable[Node]],
+    *,
+    interface_radius: float = 0.0475,
+    clearance_margin: float = 0.0,
+) -> CrawlMap:
     """Classify every node of ``truss`` (paper Fig. 7).
 
     ``envelope`` is posed relative to the robot centre; ``interface_radius`` [m] (47.5 mm,
@@ -149,8 +164,10 @@ def build_map(truss: Truss, obstacles: Iterable[Superellipse], envelope: Superel
     # ``far`` can neither collide nor have its interface covered.
     far = 2.0 * truss.pitch + max(clearance_margin, 0.0)
     for o in obstacles:
-        for body, kind in ((configuration_obstacle(o, envelope), "clear"),
-                           (MinkowskiSum((o, disc)) if disc else MinkowskiSum((o,)), "cover")):
+        for body, kind in (
+            (configuration_obstacle(o, envelope), "clear"),
+            (MinkowskiSum((o, disc)) if disc else MinkowskiSum((o,)), "cover"),
+        ):
             bound = np.linalg.norm(xy - body.center, axis=1) - body.bounding_radius
             near = bound <= far
             gap = bound.copy()
@@ -168,8 +185,17 @@ def build_map(truss: Truss, obstacles: Iterable[Superellipse], envelope: Superel
     for b in BRANCHES:
         unsupported |= support_count(support, workspaces[b]) == 0
     suspending = unsupported & ~colliding
-    return CrawlMap(truss, obstacles, envelope, workspaces, interface_radius, support,
-                    colliding, suspending, clearance)
+    return CrawlMap(
+        truss,
+        obstacles,
+        envelope,
+        workspaces,
+        interface_radius,
+        support,
+        colliding,
+        suspending,
+        clearance,
+    )
 
 
 def support_count(support: np.ndarray, offsets: Iterable[Node]) -> np.ndarray:
@@ -181,7 +207,7 @@ def support_count(support: np.ndarray, offsets: Iterable[Node]) -> np.ndarray:
         i0, i1 = max(0, -di), min(nx, nx - di)
         j0, j1 = max(0, -dj), min(ny, ny - dj)
         if i0 < i1 and j0 < j1:
-            count[i0:i1, j0:j1] += support[i0 + di:i1 + di, j0 + dj:j1 + dj]
+            count[i0:i1, j0:j1] += support[i0 + di : i1 + di, j0 + dj : j1 + dj]
     return count
 
 

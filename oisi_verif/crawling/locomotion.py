@@ -33,9 +33,19 @@ from .environment import CrawlMap, Node, support_count
 from .robot import BRANCHES, RobotParameters
 
 __all__ = [
-    "transition_offsets", "transition_table", "point_labels", "format_transition_table",
-    "PAPER_TABLE_IV", "compare_with_table_iv", "locomotion_mask", "Period", "GaitStep", "Gait",
-    "plan_gait", "swing_point", "footprint_points",
+    "transition_offsets",
+    "transition_table",
+    "point_labels",
+    "format_transition_table",
+    "PAPER_TABLE_IV",
+    "compare_with_table_iv",
+    "locomotion_mask",
+    "Period",
+    "GaitStep",
+    "Gait",
+    "plan_gait",
+    "swing_point",
+    "footprint_points",
 ]
 
 #: The paper's Table IV, transcribed for comparison only (never used to plan):
@@ -59,15 +69,19 @@ def transition_offsets(workspace: Iterable[Node], move: Node) -> tuple[Node, ...
     return tuple(sorted(p for p in w if (p[0] - move[0], p[1] - move[1]) in w))
 
 
-def transition_table(workspaces: Mapping[str, Iterable[Node]]
-                     ) -> dict[int, dict[str, tuple[Node, ...]]]:
+def transition_table(
+    workspaces: Mapping[str, Iterable[Node]],
+) -> dict[int, dict[str, tuple[Node, ...]]]:
     """Direction number (1-8) -> branch -> transition offsets, from the geometry only."""
-    return {k + 1: {b: transition_offsets(workspaces[b], m) for b in BRANCHES}
-            for k, m in enumerate(MOVES)}
+    return {
+        k + 1: {b: transition_offsets(workspaces[b], m) for b in BRANCHES}
+        for k, m in enumerate(MOVES)
+    }
 
 
-def point_labels(params: RobotParameters, workspaces: Mapping[str, Iterable[Node]],
-                 pitch: float) -> dict[str, dict[Node, int]]:
+def point_labels(
+    params: RobotParameters, workspaces: Mapping[str, Iterable[Node]], pitch: float
+) -> dict[str, dict[Node, int]]:
     """Number each branch's workspace points 1..n clockwise around its shoulder, starting
     90 deg counter-clockwise of the branch's outward direction (Fig. 9b reading)."""
     out = {}
@@ -86,9 +100,12 @@ def point_labels(params: RobotParameters, workspaces: Mapping[str, Iterable[Node
     return out
 
 
-def format_transition_table(table: Mapping[int, Mapping[str, Sequence[Node]]],
-                            labels: Mapping[str, Mapping[Node, int]] | None = None) -> str:
+def format_transition_table(
+    table: Mapping[int, Mapping[str, Sequence[Node]]],
+    labels: Mapping[str, Mapping[Node, int]] | None = None,
+) -> str:
     """Text table in the form of the paper's Table IV (labels ``A_2``; offsets if no labels)."""
+
     def cell(b: str, pts: Sequence[Node]) -> str:
         if not pts:
             return "-"
@@ -105,8 +122,9 @@ def format_transition_table(table: Mapping[int, Mapping[str, Sequence[Node]]],
     return "\n".join(lines)
 
 
-def compare_with_table_iv(table: Mapping[int, Mapping[str, Sequence[Node]]],
-                          labels: Mapping[str, Mapping[Node, int]]) -> dict:
+def compare_with_table_iv(
+    table: Mapping[int, Mapping[str, Sequence[Node]]], labels: Mapping[str, Mapping[Node, int]]
+) -> dict:
     """Compare a computed table with the paper's Table IV.
 
     Returns ``structure_match`` (same number of transition points per branch and direction:
@@ -121,9 +139,13 @@ def compare_with_table_iv(table: Mapping[int, Mapping[str, Sequence[Node]]],
         for b in BRANCHES:
             mine = tuple(sorted(labels[b][p] for p in table[d][b])) if d in table else ()
             same_cells += mine == PAPER_TABLE_IV[d][b]
-    return dict(structure_match=counts == paper_counts, cell_matches=same_cells,
-                cells=len(PAPER_TABLE_IV) * len(BRANCHES), counts=counts,
-                paper_counts=paper_counts)
+    return dict(
+        structure_match=counts == paper_counts,
+        cell_matches=same_cells,
+        cells=len(PAPER_TABLE_IV) * len(BRANCHES),
+        counts=counts,
+        paper_counts=paper_counts,
+    )
 
 
 # ---------------------------------------------------------------------- feasibility mask
@@ -140,8 +162,7 @@ def locomotion_mask(cmap: CrawlMap) -> np.ndarray:
         if all(not (p & q) for p, q in itertools.combinations(sets, 2)):
             continue  # disjoint offset sets: distinct nodes come for free
         for i, j in zip(*np.nonzero(out[:, :, k])):
-            choices = [[o for o in offs[b] if _avail(cmap, (i + o[0], j + o[1]))]
-                       for b in BRANCHES]
+            choices = [[o for o in offs[b] if _avail(cmap, (i + o[0], j + o[1]))] for b in BRANCHES]
             out[i, j, k] = any(len(set(c)) == len(c) for c in itertools.product(*choices))
     return out
 
@@ -233,8 +254,13 @@ def plan_gait(cmap: CrawlMap, path: Sequence[Node]) -> Gait:
     for b in BRANCHES:
         avail = [n for n in cmap.available(start, b) if n not in foot.values()]
         if not avail:
-            return Gait({}, periods, (), False, f"branch {b} has no available support point at "
-                        f"the start node {start}")
+            return Gait(
+                {},
+                periods,
+                (),
+                False,
+                f"branch {b} has no available support point at the start node {start}",
+            )
         pref = [n for n in avail if first and n in first[b]]
         foot[b] = min(pref or avail, key=lambda n: _dist(n, start))
     initial = dict(foot)
@@ -243,17 +269,27 @@ def plan_gait(cmap: CrawlMap, path: Sequence[Node]) -> Gait:
         nxt = periods[per.index + 1].transition if per.index + 1 < len(periods) else None
         for b in BRANCHES:
             if not per.transition[b]:
-                return Gait(initial, periods, tuple(steps), False,
-                            f"period {per.index} ({per.start} -> {per.goal}, direction "
-                            f"{per.direction}): branch {b} has no transition support point")
+                return Gait(
+                    initial,
+                    periods,
+                    tuple(steps),
+                    False,
+                    f"period {per.index} ({per.start} -> {per.goal}, direction "
+                    f"{per.direction}): branch {b} has no transition support point",
+                )
         pending = [b for b in BRANCHES if foot[b] not in per.transition[b]]
         guard = 0
         while pending:
             guard += 1
             if guard > 4 * len(BRANCHES):
-                return Gait(initial, periods, tuple(steps), False,
-                            f"period {per.index} ({per.start} -> {per.goal}): the branches "
-                            f"{', '.join(pending)} block each other's transition points")
+                return Gait(
+                    initial,
+                    periods,
+                    tuple(steps),
+                    False,
+                    f"period {per.index} ({per.start} -> {per.goal}): the branches "
+                    f"{', '.join(pending)} block each other's transition points",
+                )
             progressed = False
             for b in list(pending):
                 held = {foot[o] for o in BRANCHES if o != b}
@@ -263,8 +299,7 @@ def plan_gait(cmap: CrawlMap, path: Sequence[Node]) -> Gait:
                     continue
                 pref = [n for n in cand if nxt and n in nxt[b]]
                 target = min(pref or cand, key=lambda n: _dist(n, foot[b]))
-                steps.append(GaitStep(per.index, "branch", b, foot[b], target,
-                                      len(BRANCHES) - 1))
+                steps.append(GaitStep(per.index, "branch", b, foot[b], target, len(BRANCHES) - 1))
                 foot[b] = target
                 pending.remove(b)
                 progressed = True
@@ -279,22 +314,29 @@ def plan_gait(cmap: CrawlMap, path: Sequence[Node]) -> Gait:
                 spare = [n for n in per.current[o] if n not in held]
                 if spare:
                     target = min(spare, key=lambda n: _dist(n, foot[o]))
-                    steps.append(GaitStep(per.index, "branch", o, foot[o], target,
-                                          len(BRANCHES) - 1))
+                    steps.append(
+                        GaitStep(per.index, "branch", o, foot[o], target, len(BRANCHES) - 1)
+                    )
                     foot[o] = target
                     moved = True
                     break
             if not moved:
-                return Gait(initial, periods, tuple(steps), False,
-                            f"period {per.index} ({per.start} -> {per.goal}): branches "
-                            f"{', '.join(pending)} have no free transition support point")
+                return Gait(
+                    initial,
+                    periods,
+                    tuple(steps),
+                    False,
+                    f"period {per.index} ({per.start} -> {per.goal}): branches "
+                    f"{', '.join(pending)} have no free transition support point",
+                )
         steps.append(GaitStep(per.index, "body", None, per.start, per.goal, len(BRANCHES)))
     return Gait(initial, periods, tuple(steps), True, "", dict(foot))
 
 
 # ------------------------------------------------------------------- swing geometry
-def swing_point(shoulder: np.ndarray, a: np.ndarray, b: np.ndarray, s: float,
-                lift: float) -> np.ndarray:
+def swing_point(
+    shoulder: np.ndarray, a: np.ndarray, b: np.ndarray, s: float, lift: float
+) -> np.ndarray:
     """Interface position [m] at phase ``s`` in [0, 1] of a swing from ``a`` to ``b``
     (truss-plane points): radius and angle about the shoulder axis interpolated (the arm
     never passes under its own shoulder, where it cannot reach), height
@@ -304,12 +346,22 @@ def swing_point(shoulder: np.ndarray, a: np.ndarray, b: np.ndarray, s: float,
     dphi = (pb - pa + math.pi) % (2 * math.pi) - math.pi
     r = (1 - s) * math.hypot(*ra) + s * math.hypot(*rb)
     phi = pa + s * dphi
-    return np.array([shoulder[0] + r * math.cos(phi), shoulder[1] + r * math.sin(phi),
-                     lift * math.sin(math.pi * s)])
+    return np.array(
+        [
+            shoulder[0] + r * math.cos(phi),
+            shoulder[1] + r * math.sin(phi),
+            lift * math.sin(math.pi * s),
+        ]
+    )
 
 
-def footprint_points(params: RobotParameters, workspaces: Mapping[str, Iterable[Node]],
-                     pitch: float, interface_radius: float, samples: int = 33) -> np.ndarray:
+def footprint_points(
+    params: RobotParameters,
+    workspaces: Mapping[str, Iterable[Node]],
+    pitch: float,
+    interface_radius: float,
+    samples: int = 33,
+) -> np.ndarray:
     """Points [m] (robot frame, centre at the origin) the robot covers in plan view: the body
     square, every support point of every branch inflated by the interface radius, every swing
     arc between two of a branch's points and every foothold path during a body move (the

@@ -93,7 +93,7 @@ def segment_mask(cmap: CrawlMap, margin: float = 0.0, samples: int = 7) -> np.nd
         i0, i1 = max(0, -di), min(nx, nx - di)
         j0, j1 = max(0, -dj), min(ny, ny - dj)
         ga = g[i0:i1, j0:j1]
-        gb = g[i0 + di:i1 + di, j0 + dj:j1 + dj]
+        gb = g[i0 + di : i1 + di, j0 + dj : j1 + dj]
         doubt = (ga > 0) & (gb > 0) & (ga + gb <= length)
         for i, j in zip(*np.nonzero(doubt)):
             a = (int(i) + i0, int(j) + j0)
@@ -101,8 +101,11 @@ def segment_mask(cmap: CrawlMap, margin: float = 0.0, samples: int = 7) -> np.nd
             moves.append((a[0], a[1], k))
             pts.append(pa + s[:, None] * (pb - pa))
     if moves:
-        gap = cmap.clearance_at(np.concatenate(pts), refine=1, iterations=16
-                                ).reshape(len(moves), samples).min(axis=1)
+        gap = (
+            cmap.clearance_at(np.concatenate(pts), refine=1, iterations=16)
+            .reshape(len(moves), samples)
+            .min(axis=1)
+        )
         for (i, j, k), gm in zip(moves, gap):
             if gm <= margin:
                 out[i, j, k] = False
@@ -111,14 +114,24 @@ def segment_mask(cmap: CrawlMap, margin: float = 0.0, samples: int = 7) -> np.nd
 
 def _why_removed(cmap: CrawlMap, spec: CrawlSpec, node: Node, what: str) -> str:
     if cmap.colliding[node]:
-        gaps = [float(configuration_obstacle(o, cmap.envelope).signed_distance(
-            spec.truss.xy(node)[None])[0]) for o in cmap.obstacles]
+        gaps = [
+            float(
+                configuration_obstacle(o, cmap.envelope).signed_distance(spec.truss.xy(node)[None])[
+                    0
+                ]
+            )
+            for o in cmap.obstacles
+        ]
         k = int(np.argmin(gaps))
-        return (f"{what} node {node} is colliding: the robot envelope there overlaps "
-                f"'{spec.obstacle_names[k]}' (clearance {gaps[k]:.3f} m)")
+        return (
+            f"{what} node {node} is colliding: the robot envelope there overlaps "
+            f"'{spec.obstacle_names[k]}' (clearance {gaps[k]:.3f} m)"
+        )
     lacking = [b for b in BRANCHES if not cmap.available(node, b)]
-    return (f"{what} node {node} is suspending: branch {', '.join(lacking)} has no available "
-            "support point in its workspace")
+    return (
+        f"{what} node {node} is suspending: branch {', '.join(lacking)} has no available "
+        "support point in its workspace"
+    )
 
 
 def plan_crawl(spec: CrawlSpec, model: CrawlerModel | None = None) -> CrawlPlan:
@@ -131,9 +144,14 @@ def plan_crawl(spec: CrawlSpec, model: CrawlerModel | None = None) -> CrawlPlan:
     t["robot_workspace"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    cmap = build_map(spec.truss, spec.obstacles, envelope, ws,
-                     interface_radius=spec.interface_radius,
-                     clearance_margin=spec.clearance_margin)
+    cmap = build_map(
+        spec.truss,
+        spec.obstacles,
+        envelope,
+        ws,
+        interface_radius=spec.interface_radius,
+        clearance_margin=spec.clearance_margin,
+    )
     mask = locomotion_mask(cmap) & segment_mask(cmap, spec.clearance_margin)
     t["map"] = time.perf_counter() - t0
 
@@ -154,8 +172,10 @@ def plan_crawl(spec: CrawlSpec, model: CrawlerModel | None = None) -> CrawlPlan:
         elif not cmap.free[spec.goal]:
             reason = _why_removed(cmap, spec, spec.goal, "goal")
         else:
-            reason = (f"no path: {res.reason} (removed nodes and moves without transition "
-                      "support points wall the goal off)")
+            reason = (
+                f"no path: {res.reason} (removed nodes and moves without transition "
+                "support points wall the goal off)"
+            )
     elif not gait.feasible:
         reason = gait.reason
     reached = res.reached and gait is not None and gait.feasible
@@ -163,8 +183,11 @@ def plan_crawl(spec: CrawlSpec, model: CrawlerModel | None = None) -> CrawlPlan:
     if spec.obstacles and res.reached:
         # sample the straight body moves between nodes, not only the nodes
         s = np.linspace(0.0, 1.0, 9)
-        pts = [spec.truss.xy(a) + s[:, None] * (spec.truss.xy(b) - spec.truss.xy(a))
-               for a, b in zip(res.path, res.path[1:])] or [spec.truss.xy(res.path[0])[None]]
+        pts = [
+            spec.truss.xy(a) + s[:, None] * (spec.truss.xy(b) - spec.truss.xy(a))
+            for a, b in zip(res.path, res.path[1:])
+        ] or [spec.truss.xy(res.path[0])[None]]
         min_clear = float(cmap.clearance_at(np.concatenate(pts)).min())
-    return CrawlPlan(spec, ws, envelope, cmap, mask, res, gait, table, labels, reached, reason,
-                     min_clear, t)
+    return CrawlPlan(
+        spec, ws, envelope, cmap, mask, res, gait, table, labels, reached, reason, min_clear, t
+    )

@@ -32,7 +32,11 @@ import numpy as np
 import pinocchio as pin
 
 __all__ = [
-    "BRANCHES", "BranchParameters", "RobotParameters", "IKResult", "CrawlerModel",
+    "BRANCHES",
+    "BranchParameters",
+    "RobotParameters",
+    "IKResult",
+    "CrawlerModel",
     "attach_rotation",
 ]
 
@@ -108,8 +112,8 @@ class IKResult:
 
     q: np.ndarray
     success: bool
-    position_error: float      # m
-    rotation_error: float      # rad
+    position_error: float  # m
+    rotation_error: float  # rad
     iterations: int
 
 
@@ -123,7 +127,7 @@ def attach_rotation(yaw: float) -> np.ndarray:
 def _rod_inertia(mass: float, length: float, axis: np.ndarray) -> pin.Inertia:
     """Uniform thin rod of ``length`` [m] along ``axis`` from the joint (documented assumption)."""
     com = 0.5 * length * axis
-    i_t = mass * length ** 2 / 12.0
+    i_t = mass * length**2 / 12.0
     I = i_t * (np.eye(3) - np.outer(axis, axis)) + 1e-6 * np.eye(3)
     return pin.Inertia(mass, com, I)
 
@@ -154,30 +158,50 @@ class CrawlerModel:
         p, br = self.params, self.params.branch
         model = pin.Model()
         model.name = "oisi_crawler"
-        body = model.addJoint(0, pin.JointModelPlanar(),
-                              pin.SE3(np.eye(3), np.array([0.0, 0.0, p.body_height])), "body")
+        body = model.addJoint(
+            0,
+            pin.JointModelPlanar(),
+            pin.SE3(np.eye(3), np.array([0.0, 0.0, p.body_height])),
+            "body",
+        )
         hw = p.body_half_width
-        model.appendBodyToJoint(body, pin.Inertia.FromBox(p.body_mass, 2 * hw, 2 * hw, 0.1),
-                                pin.SE3.Identity())
+        model.appendBodyToJoint(
+            body, pin.Inertia.FromBox(p.body_mass, 2 * hw, 2 * hw, 0.1), pin.SE3.Identity()
+        )
         ex = np.array([1.0, 0.0, 0.0])
-        offset = (0.0, 0.0, br.l1, br.l2, 0.0)    # of each joint from the previous one
-        carried = (0.0, br.l1, br.l2, 0.0, br.l3)   # rod carried by each joint
-        axes = (pin.JointModelRZ, pin.JointModelRY, pin.JointModelRY, pin.JointModelRY,
-                pin.JointModelRX)
+        offset = (0.0, 0.0, br.l1, br.l2, 0.0)  # of each joint from the previous one
+        carried = (0.0, br.l1, br.l2, 0.0, br.l3)  # rod carried by each joint
+        axes = (
+            pin.JointModelRZ,
+            pin.JointModelRY,
+            pin.JointModelRY,
+            pin.JointModelRY,
+            pin.JointModelRX,
+        )
         for b, psi in zip(BRANCHES, p.azimuth):
             sx, sy = p.shoulder_xy(b)
             parent = body
             for k, (jname, jtype) in enumerate(zip(JOINTS, axes)):
-                placement = (pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, psi),
-                                     np.array([sx, sy, 0.0])) if k == 0
-                             else pin.SE3(np.eye(3), offset[k] * ex))
-                jid = model.addJoint(parent, jtype(), placement, f"{b}_{jname}",
-                                     max_effort=np.array([100.0]), max_velocity=np.array([2.0]),
-                                     min_config=np.array([br.q_min[k]]),
-                                     max_config=np.array([br.q_max[k]]))
-                model.appendBodyToJoint(jid, _rod_inertia(br.link_mass[k],
-                                                          max(carried[k], 0.02), ex),
-                                        pin.SE3.Identity())
+                placement = (
+                    pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, psi), np.array([sx, sy, 0.0]))
+                    if k == 0
+                    else pin.SE3(np.eye(3), offset[k] * ex)
+                )
+                jid = model.addJoint(
+                    parent,
+                    jtype(),
+                    placement,
+                    f"{b}_{jname}",
+                    max_effort=np.array([100.0]),
+                    max_velocity=np.array([2.0]),
+                    min_config=np.array([br.q_min[k]]),
+                    max_config=np.array([br.q_max[k]]),
+                )
+                model.appendBodyToJoint(
+                    jid,
+                    _rod_inertia(br.link_mass[k], max(carried[k], 0.02), ex),
+                    pin.SE3.Identity(),
+                )
                 parent = jid
             # interface frame: z along the wrist link (out of the face), at the face
             face = pin.SE3(pin.utils.rpyToMatrix(0.0, math.pi / 2, 0.0), br.l3 * ex)
@@ -218,7 +242,7 @@ class CrawlerModel:
         closest to the one reached with zero roll, so the roll joint moves least."""
         sh = self.world_shoulder(q, branch)
         phi = math.atan2(target_xy[1] - sh[1], target_xy[0] - sh[0])
-        zero_roll = phi + math.pi    # interface x points back to the shoulder at zero roll
+        zero_roll = phi + math.pi  # interface x points back to the shoulder at zero roll
         return round(zero_roll / (math.pi / 2)) * (math.pi / 2)
 
     def world_shoulder(self, q: np.ndarray, branch: str) -> np.ndarray:
@@ -228,10 +252,19 @@ class CrawlerModel:
         return np.array([q[0] + c * local[0] - s * local[1], q[1] + s * local[0] + c * local[1]])
 
     # -------------------------------------------------------------------- IK
-    def solve_ik(self, q0: np.ndarray, branch: str, target: np.ndarray,
-                 rotation: np.ndarray | None = None, *, tol_pos: float = 1e-5,
-                 tol_rot: float = 1e-4, max_iter: int = 80, damping: float = 1e-4,
-                 max_step: float = 0.4) -> IKResult:
+    def solve_ik(
+        self,
+        q0: np.ndarray,
+        branch: str,
+        target: np.ndarray,
+        rotation: np.ndarray | None = None,
+        *,
+        tol_pos: float = 1e-5,
+        tol_rot: float = 1e-4,
+        max_iter: int = 80,
+        damping: float = 1e-4,
+        max_step: float = 0.4,
+    ) -> IKResult:
         """Damped least squares IK of one branch (body and other branches held).
 
         ``target`` [m] is the world position of the interface face, ``rotation`` its world
@@ -272,7 +305,7 @@ class CrawlerModel:
                 best_err, stall = total, 0
             else:
                 stall += 1
-                if stall >= 8:   # stuck on a limit or out of reach: stop early
+                if stall >= 8:  # stuck on a limit or out of reach: stop early
                     break
         pin.forwardKinematics(model, data, q)
         oMf = pin.updateFramePlacement(model, data, fid)

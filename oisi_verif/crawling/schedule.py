@@ -64,8 +64,11 @@ class GaitSchedule:
         t = 0.0
         for k, step in enumerate(steps):
             dur = timing.swing_time if step.kind == "branch" else timing.body_time
-            new_yaw = (self._dock_yaw(step.branch, step.end, steps, centres, k + 1)
-                       if step.kind == "branch" else None)
+            new_yaw = (
+                self._dock_yaw(step.branch, step.end, steps, centres, k + 1)
+                if step.kind == "branch"
+                else None
+            )
             self._starts.append(t)
             self._segs.append((t, dur, step, centres[k], dict(foot), dict(yaw), new_yaw))
             if step.kind == "branch":
@@ -89,8 +92,14 @@ class GaitSchedule:
         ``yaw - azimuth - pi`` (the face's x axis points back to the shoulder at zero roll,
         see ``CrawlerModel.attach_yaw``) and changes with the azimuth of the support point
         seen from the moving shoulder."""
-        k_end = next((k for k in range(k0, len(steps))
-                      if steps[k].kind == "branch" and steps[k].branch == branch), len(steps))
+        k_end = next(
+            (
+                k
+                for k in range(k0, len(steps))
+                if steps[k].kind == "branch" and steps[k].branch == branch
+            ),
+            len(steps),
+        )
         az0 = self._azimuth(centres[k0], branch, node)
         dev = [0.0]
         for k in range(k0, k_end + 1):
@@ -137,8 +146,9 @@ class GaitSchedule:
         where the mid stance puts it, not attached."""
         c = self.spec.truss.xy(centre)
         M = self.model.interface_pose(self.model.neutral(c[0], c[1]), branch)
-        return BranchTarget(M.translation.copy(), math.atan2(M.rotation[1, 0], M.rotation[0, 0]),
-                            False)
+        return BranchTarget(
+            M.translation.copy(), math.atan2(M.rotation[1, 0], M.rotation[0, 0]), False
+        )
 
     def targets(self, t: float) -> dict[str, BranchTarget]:
         """Commanded interface of every branch at ``t``."""
@@ -146,8 +156,14 @@ class GaitSchedule:
         truss = self.spec.truss
         if seg is None:
             centre, foot, yaw = self._final
-            return {b: (BranchTarget(np.append(truss.xy(foot[b]), 0.0), yaw[b], True)
-                        if b in foot else self._parked(centre, b)) for b in BRANCHES}
+            return {
+                b: (
+                    BranchTarget(np.append(truss.xy(foot[b]), 0.0), yaw[b], True)
+                    if b in foot
+                    else self._parked(centre, b)
+                )
+                for b in BRANCHES
+            }
         t0, dur, step, centre, foot, yaw, y1 = seg
         out = {}
         for b in BRANCHES:
@@ -156,8 +172,9 @@ class GaitSchedule:
                 c = truss.xy(centre)
                 q = self.model.set_body(self._q.copy(), c[0], c[1], 0.0)
                 sh = self.model.world_shoulder(q, b)
-                xyz = swing_point(sh, truss.xy(step.start), truss.xy(step.end), s,
-                                  self.spec.timing.lift)
+                xyz = swing_point(
+                    sh, truss.xy(step.start), truss.xy(step.end), s, self.spec.timing.lift
+                )
                 # interpolate the roll the face needs (yaw - azimuth - pi), not the yaw,
                 # so that the roll joint moves monotonically between two in-range values
                 pa = math.atan2(*(truss.xy(step.start) - sh)[::-1])

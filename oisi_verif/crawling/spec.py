@@ -78,8 +78,9 @@ class _Reader:
 
     def __init__(self, data: Any, source: str, path: str):
         if not isinstance(data, Mapping):
-            raise ConfigError(f"expected a mapping, got {type(data).__name__}", source=source,
-                              field=path)
+            raise ConfigError(
+                f"expected a mapping, got {type(data).__name__}", source=source, field=path
+            )
         self.data, self.source, self.path = data, source, path
         self.used: set[str] = set()
 
@@ -93,40 +94,60 @@ class _Reader:
         self.used.add(key)
         if key not in self.data:
             if default is ...:
-                raise ConfigError("required field is missing", source=self.source,
-                                  field=self.field(key))
+                raise ConfigError(
+                    "required field is missing", source=self.source, field=self.field(key)
+                )
             return default
         return self.data[key]
 
-    def number(self, key: str, default: Any = ..., *, positive: bool = False,
-               lo: float | None = None, hi: float | None = None) -> float:
+    def number(
+        self,
+        key: str,
+        default: Any = ...,
+        *,
+        positive: bool = False,
+        lo: float | None = None,
+        hi: float | None = None,
+    ) -> float:
         v = self.raw(key, default)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ConfigError(f"expected a finite number, got {v!r}", source=self.source,
-                              field=self.field(key))
+            raise ConfigError(
+                f"expected a finite number, got {v!r}", source=self.source, field=self.field(key)
+            )
         if positive and not v > 0:
-            raise ConfigError(f"expected a positive number, got {v!r}", source=self.source,
-                              field=self.field(key))
+            raise ConfigError(
+                f"expected a positive number, got {v!r}", source=self.source, field=self.field(key)
+            )
         if (lo is not None and v <= lo) or (hi is not None and v >= hi):
-            raise ConfigError(f"expected a number in ({lo}, {hi}), got {v!r}",
-                              source=self.source, field=self.field(key))
+            raise ConfigError(
+                f"expected a number in ({lo}, {hi}), got {v!r}",
+                source=self.source,
+                field=self.field(key),
+            )
         return float(v)
 
     def integer(self, key: str, default: Any = ..., *, minimum: int = 0) -> int:
         v = self.raw(key, default)
         if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-            raise ConfigError(f"expected an integer >= {minimum}, got {v!r}",
-                              source=self.source, field=self.field(key))
+            raise ConfigError(
+                f"expected an integer >= {minimum}, got {v!r}",
+                source=self.source,
+                field=self.field(key),
+            )
         return v
 
     def pair(self, key: str, default: Any = ..., *, integer: bool = False) -> tuple:
         v = self.raw(key, default)
         kind = int if integer else (int, float)
-        if (not isinstance(v, (list, tuple)) or len(v) != 2
-                or any(isinstance(x, bool) or not isinstance(x, kind) for x in v)):
+        if (
+            not isinstance(v, (list, tuple))
+            or len(v) != 2
+            or any(isinstance(x, bool) or not isinstance(x, kind) for x in v)
+        ):
             what = "two integers [i, j]" if integer else "two numbers [a, b]"
-            raise ConfigError(f"expected {what}, got {v!r}", source=self.source,
-                              field=self.field(key))
+            raise ConfigError(
+                f"expected {what}, got {v!r}", source=self.source, field=self.field(key)
+            )
         return tuple(int(x) if integer else float(x) for x in v)
 
     def sub(self, key: str, default: Any = ...) -> _Reader:
@@ -135,8 +156,11 @@ class _Reader:
     def done(self) -> None:
         extra = set(self.data) - self.used
         if extra:
-            raise ConfigError(f"unknown key(s) {', '.join(sorted(map(str, extra)))}",
-                              source=self.source, field=self.path)
+            raise ConfigError(
+                f"unknown key(s) {', '.join(sorted(map(str, extra)))}",
+                source=self.source,
+                field=self.path,
+            )
 
 
 def parse_crawl(data: Any, source: str = "<crawl>") -> CrawlSpec:
@@ -148,17 +172,27 @@ def parse_crawl(data: Any, source: str = "<crawl>") -> CrawlSpec:
     origin = tr.pair("origin_m", [0.0, 0.0])
     missing_raw = tr.raw("missing", [])
     if not isinstance(missing_raw, list):
-        raise ConfigError("expected a list of [i, j] nodes", source=source,
-                          field="crawl.truss.missing")
+        raise ConfigError(
+            "expected a list of [i, j] nodes", source=source, field="crawl.truss.missing"
+        )
     missing = set()
     for k, n in enumerate(missing_raw):
-        if (not isinstance(n, (list, tuple)) or len(n) != 2
-                or any(isinstance(x, bool) or not isinstance(x, int) for x in n)):
-            raise ConfigError(f"expected [i, j] with integers, got {n!r}", source=source,
-                              field=f"crawl.truss.missing[{k}]")
+        if (
+            not isinstance(n, (list, tuple))
+            or len(n) != 2
+            or any(isinstance(x, bool) or not isinstance(x, int) for x in n)
+        ):
+            raise ConfigError(
+                f"expected [i, j] with integers, got {n!r}",
+                source=source,
+                field=f"crawl.truss.missing[{k}]",
+            )
         if not (0 <= n[0] < nx and 0 <= n[1] < ny):
-            raise ConfigError(f"node {list(n)} is off the {nx} x {ny} truss", source=source,
-                              field=f"crawl.truss.missing[{k}]")
+            raise ConfigError(
+                f"node {list(n)} is off the {nx} x {ny} truss",
+                source=source,
+                field=f"crawl.truss.missing[{k}]",
+            )
         missing.add((int(n[0]), int(n[1])))
     tr.done()
     truss = Truss(nx, ny, pitch, origin, frozenset(missing))
@@ -181,29 +215,53 @@ def parse_crawl(data: Any, source: str = "<crawl>") -> CrawlSpec:
         name = r.raw("name", f"obstacle{k}")
         if not isinstance(name, str):
             raise ConfigError("expected a string", source=source, field=r.field("name"))
-        obstacles.append(Superellipse(
-            r.number("a_m", positive=True), r.number("b_m", positive=True),
-            r.number("eps", 1.0, lo=0.0, hi=2.0), math.radians(r.number("yaw_deg", 0.0)),
-            r.number("x_m"), r.number("y_m")))
+        obstacles.append(
+            Superellipse(
+                r.number("a_m", positive=True),
+                r.number("b_m", positive=True),
+                r.number("eps", 1.0, lo=0.0, hi=2.0),
+                math.radians(r.number("yaw_deg", 0.0)),
+                r.number("x_m"),
+                r.number("y_m"),
+            )
+        )
         names.append(name)
         r.done()
 
     start, goal = top.pair("start", integer=True), top.pair("goal", integer=True)
     for key, node in (("start", start), ("goal", goal)):
         if not truss.contains(node):
-            raise ConfigError(f"node {list(node)} is off the {nx} x {ny} truss", source=source,
-                              field=f"crawl.{key}")
+            raise ConfigError(
+                f"node {list(node)} is off the {nx} x {ny} truss",
+                source=source,
+                field=f"crawl.{key}",
+            )
     g = top.sub("gait", {})
-    timing = GaitTiming(g.number("swing_time_s", 1.5, positive=True),
-                        g.number("body_time_s", 2.0, positive=True),
-                        g.number("lift_m", 0.08, lo=-1e-12, hi=1.0),
-                        g.number("step_s", 0.05, positive=True))
+    timing = GaitTiming(
+        g.number("swing_time_s", 1.5, positive=True),
+        g.number("body_time_s", 2.0, positive=True),
+        g.number("lift_m", 0.08, lo=-1e-12, hi=1.0),
+        g.number("step_s", 0.05, positive=True),
+    )
     g.done()
     iface = top.number("interface_radius_m", 0.0475, lo=-1e-12, hi=1.0)
     margin = top.number("clearance_margin_m", 0.0, lo=-1e-12, hi=100.0)
     top.done()
-    return CrawlSpec(truss, robot, tuple(obstacles), tuple(names), start, goal, eps, ab,
-                     iface, margin, timing, placement, source)
+    return CrawlSpec(
+        truss,
+        robot,
+        tuple(obstacles),
+        tuple(names),
+        start,
+        goal,
+        eps,
+        ab,
+        iface,
+        margin,
+        timing,
+        placement,
+        source,
+    )
 
 
 def _robot(r: _Reader, source: str) -> tuple[RobotParameters, str]:
@@ -211,28 +269,37 @@ def _robot(r: _Reader, source: str) -> tuple[RobotParameters, str]:
     b = d.branch
     placement = r.raw("placement", "sides")
     if placement not in PLACEMENTS:
-        raise ConfigError(f"expected one of {', '.join(PLACEMENTS)}, got {placement!r}",
-                          source=source, field=r.field("placement"))
+        raise ConfigError(
+            f"expected one of {', '.join(PLACEMENTS)}, got {placement!r}",
+            source=source,
+            field=r.field("placement"),
+        )
 
     def limits(key: str, k: int) -> tuple[float, float]:
         lo, hi = r.pair(key, [math.degrees(b.q_min[k]), math.degrees(b.q_max[k])])
         if not lo < hi:
-            raise ConfigError(f"expected [min, max] with min < max, got {[lo, hi]}",
-                              source=source, field=r.field(key))
+            raise ConfigError(
+                f"expected [min, max] with min < max, got {[lo, hi]}",
+                source=source,
+                field=r.field(key),
+            )
         return math.radians(lo), math.radians(hi)
 
     yaw = math.radians(r.number("yaw_limit_deg", math.degrees(b.q_max[0]), positive=True))
     sh, el, wr = limits("shoulder_deg", 1), limits("elbow_deg", 2), limits("wrist_deg", 3)
     branch = BranchParameters(
-        l1=r.number("l1_m", b.l1, positive=True), l2=r.number("l2_m", b.l2, positive=True),
+        l1=r.number("l1_m", b.l1, positive=True),
+        l2=r.number("l2_m", b.l2, positive=True),
         l3=r.number("l3_m", b.l3, positive=True),
         q_min=(-yaw, sh[0], el[0], wr[0], b.q_min[4]),
-        q_max=(yaw, sh[1], el[1], wr[1], b.q_max[4]))
+        q_max=(yaw, sh[1], el[1], wr[1], b.q_max[4]),
+    )
     robot = RobotParameters(
         branch=branch,
         shoulder_offset=r.number("shoulder_offset_m", d.shoulder_offset, positive=True),
         body_height=r.number("body_height_m", d.body_height, positive=True),
         body_half_width=r.number("body_half_width_m", d.body_half_width, positive=True),
-        azimuth=PLACEMENTS[placement])
+        azimuth=PLACEMENTS[placement],
+    )
     r.done()
     return robot, placement

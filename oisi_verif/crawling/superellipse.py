@@ -42,7 +42,11 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = [
-    "Superellipse", "MinkowskiSum", "configuration_obstacle", "support_gap", "unit_normals",
+    "Superellipse",
+    "MinkowskiSum",
+    "configuration_obstacle",
+    "support_gap",
+    "unit_normals",
 ]
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
@@ -73,11 +77,13 @@ class Superellipse:
         for name in ("a", "b"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0.0):
-                raise ValueError(f"superellipse semi-axis {name} must be a positive length "
-                                 f"in m, got {v!r}")
+                raise ValueError(
+                    f"superellipse semi-axis {name} must be a positive length in m, got {v!r}"
+                )
         if not (math.isfinite(self.eps) and 0.0 < self.eps < 2.0):
-            raise ValueError(f"superellipse eps must be in (0, 2) for a convex body, "
-                             f"got {self.eps!r}")
+            raise ValueError(
+                f"superellipse eps must be in (0, 2) for a convex body, got {self.eps!r}"
+            )
         for name in ("theta", "cx", "cy"):
             if not math.isfinite(getattr(self, name)):
                 raise ValueError(f"superellipse {name} must be finite")
@@ -142,9 +148,9 @@ class Superellipse:
             raise ValueError("boundary_point needs non-zero normals")
         u, w = u / m, w / m  # 0-homogeneous: scale so the larger term is 1 (no overflow)
         p = self.eps / (2.0 - self.eps)
-        den = (u ** self.q + w ** self.q) ** (self.eps / 2.0)
-        x0 = self.a * np.sign(nb[..., 0]) * u ** p / den
-        y0 = self.b * np.sign(nb[..., 1]) * w ** p / den
+        den = (u**self.q + w**self.q) ** (self.eps / 2.0)
+        x0 = self.a * np.sign(nb[..., 0]) * u**p / den
+        y0 = self.b * np.sign(nb[..., 1]) * w**p / den
         c, s = math.cos(self.theta), math.sin(self.theta)
         return np.stack((c * x0 - s * y0 + self.cx, s * x0 + c * y0 + self.cy), axis=-1)
 
@@ -167,8 +173,7 @@ class Superellipse:
 
     def boundary(self, count: int = 256) -> np.ndarray:
         """``count`` boundary points [m] from equally spaced normal angles, eq. (S2)."""
-        return self.boundary_point(unit_normals(np.linspace(0, 2 * np.pi, count,
-                                                            endpoint=False)))
+        return self.boundary_point(unit_normals(np.linspace(0, 2 * np.pi, count, endpoint=False)))
 
     def signed_distance(self, points: np.ndarray, **kw) -> np.ndarray:
         """Signed distance [m] of points to this body (eq. S5); negative inside."""
@@ -200,8 +205,7 @@ class MinkowskiSum:
         return x
 
     def boundary(self, count: int = 256) -> np.ndarray:
-        return self.boundary_point(unit_normals(np.linspace(0, 2 * np.pi, count,
-                                                            endpoint=False)))
+        return self.boundary_point(unit_normals(np.linspace(0, 2 * np.pi, count, endpoint=False)))
 
     @property
     def center(self) -> np.ndarray:
@@ -211,11 +215,13 @@ class MinkowskiSum:
     def bounding_radius(self) -> float:
         return sum(t.bounding_radius for t in self.terms)
 
-    def signed_distance(self, points: np.ndarray, *, samples: int = 256,
-                        refine: int = 2, iterations: int = 32) -> np.ndarray:
+    def signed_distance(
+        self, points: np.ndarray, *, samples: int = 256, refine: int = 2, iterations: int = 32
+    ) -> np.ndarray:
         """Signed distance [m] from each point to the sum (eq. S5); negative inside."""
-        return support_gap(points, self.support, samples=samples, refine=refine,
-                           iterations=iterations)
+        return support_gap(
+            points, self.support, samples=samples, refine=refine, iterations=iterations
+        )
 
     def contains(self, points: np.ndarray, *, margin: float = 0.0, **kw) -> np.ndarray:
         """True where the point is inside the sum grown by ``margin`` [m] (boundary counts)."""
@@ -228,8 +234,9 @@ def configuration_obstacle(obstacle: Superellipse, body: Superellipse) -> Minkow
     return MinkowskiSum((obstacle, body.reflected()))
 
 
-def support_gap(points: np.ndarray, support, *, samples: int = 256, refine: int = 2,
-                iterations: int = 32) -> np.ndarray:
+def support_gap(
+    points: np.ndarray, support, *, samples: int = 256, refine: int = 2, iterations: int = 32
+) -> np.ndarray:
     """``g(p) = max_theta [n(theta) . p - h(n(theta))]`` for each point (eq. S5) [m].
 
     ``support(n)`` maps normals of shape (..., 2) to support values of shape (...).
@@ -244,8 +251,8 @@ def support_gap(points: np.ndarray, support, *, samples: int = 256, refine: int 
     if n_pts == 0:
         return np.zeros(0)
     angles = np.linspace(0.0, 2 * np.pi, samples, endpoint=False)
-    normals = unit_normals(angles)                      # (M, 2)
-    f = pts @ normals.T - support(normals)[None, :]     # (N, M)
+    normals = unit_normals(angles)  # (M, 2)
+    f = pts @ normals.T - support(normals)[None, :]  # (N, M)
     best = f.max(axis=1)
     if refine <= 0 or iterations <= 0:
         return best
@@ -253,8 +260,11 @@ def support_gap(points: np.ndarray, support, *, samples: int = 256, refine: int 
     is_peak = (f >= np.roll(f, 1, axis=1)) & (f >= np.roll(f, -1, axis=1))
     ranked = np.where(is_peak, f, -np.inf)
     k = min(refine, samples)
-    idx = np.argpartition(-ranked, k - 1, axis=1)[:, :k] if k < samples else \
-        np.argsort(-ranked, axis=1)                     # (N, k): the k best peaks
+    idx = (
+        np.argpartition(-ranked, k - 1, axis=1)[:, :k]
+        if k < samples
+        else np.argsort(-ranked, axis=1)
+    )  # (N, k): the k best peaks
     step = 2 * np.pi / samples
     lo = angles[idx] - step
     hi = angles[idx] + step
@@ -269,7 +279,7 @@ def support_gap(points: np.ndarray, support, *, samples: int = 256, refine: int 
     x2 = lo + _GOLDEN * (hi - lo)
     f1, f2 = value(x1), value(x2)
     for _ in range(iterations):
-        left = f1 >= f2                      # the maximum lies in [lo, x2], else in [x1, hi]
+        left = f1 >= f2  # the maximum lies in [lo, x2], else in [x1, hi]
         hi = np.where(left, x2, hi)
         lo = np.where(left, lo, x1)
         x1n = np.where(left, hi - _GOLDEN * (hi - lo), x2)

@@ -45,13 +45,12 @@ from .superellipse import Superellipse, configuration_obstacle
 
 log = logging.getLogger(__name__)
 
-__all__ = ["GaitUnit", "BodyUnit", "BranchUnit", "MonitorUnit", "MAX_OBSTACLES",
-           "unit_parameters"]
+__all__ = ["GaitUnit", "BodyUnit", "BranchUnit", "MonitorUnit", "MAX_OBSTACLES", "unit_parameters"]
 
 MAX_OBSTACLES = 3
 _D = RobotParameters()
 _B = _D.branch
-ATTACH_TOL = 1e-3      # m: an interface within this of its support point counts as docked
+ATTACH_TOL = 1e-3  # m: an interface within this of its support point counts as docked
 
 
 class _RobotUnit(Unit):
@@ -60,37 +59,71 @@ class _RobotUnit(Unit):
     l1 = Parameter(_B.l1, name="robot.l1", unit="m", description="upper arm length")
     l2 = Parameter(_B.l2, name="robot.l2", unit="m", description="forearm length")
     l3 = Parameter(_B.l3, name="robot.l3", unit="m", description="wrist pitch axis to face")
-    shoulder_offset = Parameter(_D.shoulder_offset, name="robot.shoulder_offset", unit="m",
-                                description="body centre to yaw axis")
-    body_height = Parameter(_D.body_height, name="robot.body_height", unit="m",
-                            description="shoulder pitch axes above the truss plane")
+    shoulder_offset = Parameter(
+        _D.shoulder_offset,
+        name="robot.shoulder_offset",
+        unit="m",
+        description="body centre to yaw axis",
+    )
+    body_height = Parameter(
+        _D.body_height,
+        name="robot.body_height",
+        unit="m",
+        description="shoulder pitch axes above the truss plane",
+    )
     body_half_width = Parameter(_D.body_half_width, name="robot.body_half_width", unit="m")
-    yaw_limit = Parameter(_B.q_max[0], name="robot.yaw_limit", unit="rad",
-                          description="+- limit of the branch yaw joints")
+    yaw_limit = Parameter(
+        _B.q_max[0],
+        name="robot.yaw_limit",
+        unit="rad",
+        description="+- limit of the branch yaw joints",
+    )
     shoulder_min = Parameter(_B.q_min[1], name="robot.shoulder.min", unit="rad")
     shoulder_max = Parameter(_B.q_max[1], name="robot.shoulder.max", unit="rad")
     elbow_min = Parameter(_B.q_min[2], name="robot.elbow.min", unit="rad")
     elbow_max = Parameter(_B.q_max[2], name="robot.elbow.max", unit="rad")
     wrist_min = Parameter(_B.q_min[3], name="robot.wrist.min", unit="rad")
     wrist_max = Parameter(_B.q_max[3], name="robot.wrist.max", unit="rad")
-    placement = Parameter("sides", name="robot.placement", type="string",
-                          description="branch placement: sides or corners")
+    placement = Parameter(
+        "sides",
+        name="robot.placement",
+        type="string",
+        description="branch placement: sides or corners",
+    )
 
     def robot_parameters(self) -> RobotParameters:
         if self.placement not in PLACEMENTS:
-            raise ConfigError(f"expected one of {', '.join(PLACEMENTS)}, got "
-                              f"{self.placement!r}", field="parameters.robot.placement")
+            raise ConfigError(
+                f"expected one of {', '.join(PLACEMENTS)}, got {self.placement!r}",
+                field="parameters.robot.placement",
+            )
         try:
             branch = BranchParameters(
-                l1=self.l1, l2=self.l2, l3=self.l3,
-                q_min=(-self.yaw_limit, self.shoulder_min, self.elbow_min, self.wrist_min,
-                       _B.q_min[4]),
-                q_max=(self.yaw_limit, self.shoulder_max, self.elbow_max, self.wrist_max,
-                       _B.q_max[4]))
-            return RobotParameters(branch=branch, shoulder_offset=self.shoulder_offset,
-                                   body_height=self.body_height,
-                                   body_half_width=self.body_half_width,
-                                   azimuth=PLACEMENTS[self.placement])
+                l1=self.l1,
+                l2=self.l2,
+                l3=self.l3,
+                q_min=(
+                    -self.yaw_limit,
+                    self.shoulder_min,
+                    self.elbow_min,
+                    self.wrist_min,
+                    _B.q_min[4],
+                ),
+                q_max=(
+                    self.yaw_limit,
+                    self.shoulder_max,
+                    self.elbow_max,
+                    self.wrist_max,
+                    _B.q_max[4],
+                ),
+            )
+            return RobotParameters(
+                branch=branch,
+                shoulder_offset=self.shoulder_offset,
+                body_height=self.body_height,
+                body_half_width=self.body_half_width,
+                azimuth=PLACEMENTS[self.placement],
+            )
         except ValueError as exc:
             raise ConfigError(str(exc), field="parameters.robot") from None
 
@@ -105,8 +138,12 @@ class GaitUnit(_RobotUnit):
     pitch = Parameter(0.5, name="truss.pitch", unit="m")
     origin_x = Parameter(0.0, name="truss.origin.x", unit="m")
     origin_y = Parameter(0.0, name="truss.origin.y", unit="m")
-    missing = Parameter("", name="truss.missing", type="string",
-                        description="nodes without an interface: 'i,j;i,j;...'")
+    missing = Parameter(
+        "",
+        name="truss.missing",
+        type="string",
+        description="nodes without an interface: 'i,j;i,j;...'",
+    )
     start_i = Parameter(2, name="start.i", type="integer")
     start_j = Parameter(7, name="start.j", type="integer")
     goal_i = Parameter(21, name="goal.i", type="integer")
@@ -142,10 +179,20 @@ class GaitUnit(_RobotUnit):
     o2_x = Parameter(0.0, name="obstacle2.x", unit="m", description="centre x")
     o2_y = Parameter(0.0, name="obstacle2.y", unit="m", description="centre y")
 
-    body_cmd = Vector(Causality.OUTPUT, "body.cmd", ("x", "y", "yaw"), 0.0,
-                      description="commanded body pose (m, m, rad)")
-    a_t = Vector(Causality.OUTPUT, "A.target", ("x", "y", "z", "yaw"), 0.0,
-                 description="interface A command (m, m, m, rad)")
+    body_cmd = Vector(
+        Causality.OUTPUT,
+        "body.cmd",
+        ("x", "y", "yaw"),
+        0.0,
+        description="commanded body pose (m, m, rad)",
+    )
+    a_t = Vector(
+        Causality.OUTPUT,
+        "A.target",
+        ("x", "y", "z", "yaw"),
+        0.0,
+        description="interface A command (m, m, m, rad)",
+    )
     b_t = Vector(Causality.OUTPUT, "B.target", ("x", "y", "z", "yaw"), 0.0)
     c_t = Vector(Causality.OUTPUT, "C.target", ("x", "y", "z", "yaw"), 0.0)
     d_t = Vector(Causality.OUTPUT, "D.target", ("x", "y", "z", "yaw"), 0.0)
@@ -156,8 +203,9 @@ class GaitUnit(_RobotUnit):
     reached = Output(False, type="boolean", description="the planner reached the goal")
     done = Output(False, type="boolean", description="the gait is complete")
     period = Output(0, type="integer", description="motion period under way")
-    clearance = Output(0.0, unit="m", description="envelope-obstacle gap at the body pose "
-                       "(1e9 without obstacles)")
+    clearance = Output(
+        0.0, unit="m", description="envelope-obstacle gap at the body pose (1e9 without obstacles)"
+    )
     path_cost = Output(0.0, unit="m", description="A* path cost (-1 when not reached)")
     feedthrough = {}
     state_attributes = ()
@@ -172,8 +220,11 @@ class GaitUnit(_RobotUnit):
         gait = self.plan.gait
         if not self.plan.reached:
             # stand still: on the start footholds if the start is a valid stance
-            gait = plan_gait(self.plan.cmap, [self.spec.start]) \
-                if self.plan.cmap.free[self.spec.start] else None
+            gait = (
+                plan_gait(self.plan.cmap, [self.spec.start])
+                if self.plan.cmap.free[self.spec.start]
+                else None
+            )
         self.schedule = GaitSchedule(self.spec, gait, self.spec.start, self.model)
         self._last_xy = None
         self._last_gap = math.inf
@@ -186,12 +237,18 @@ class GaitUnit(_RobotUnit):
             try:
                 i, j = (int(x) for x in item.split(","))
             except ValueError:
-                raise ConfigError(f"expected 'i,j;i,j;...', got {item!r}",
-                                  field="parameters.truss.missing") from None
+                raise ConfigError(
+                    f"expected 'i,j;i,j;...', got {item!r}", field="parameters.truss.missing"
+                ) from None
             missing.add((i, j))
         try:
-            truss = Truss(int(self.nx), int(self.ny), self.pitch, (self.origin_x, self.origin_y),
-                          frozenset(missing))
+            truss = Truss(
+                int(self.nx),
+                int(self.ny),
+                self.pitch,
+                (self.origin_x, self.origin_y),
+                frozenset(missing),
+            )
         except ValueError as exc:
             raise ConfigError(str(exc), field="parameters.truss") from None
         obstacles, names = [], []
@@ -199,28 +256,43 @@ class GaitUnit(_RobotUnit):
             if not getattr(self, f"o{k}_enabled"):
                 continue
             try:
-                obstacles.append(Superellipse(*(getattr(self, f"o{k}_{f}") for f in
-                                                ("a", "b", "eps", "yaw", "x", "y"))))
+                obstacles.append(
+                    Superellipse(
+                        *(getattr(self, f"o{k}_{f}") for f in ("a", "b", "eps", "yaw", "x", "y"))
+                    )
+                )
             except ValueError as exc:
                 raise ConfigError(str(exc), field=f"parameters.{name}") from None
             names.append(name)
         start, goal = (int(self.start_i), int(self.start_j)), (int(self.goal_i), int(self.goal_j))
         for what, n in (("start", start), ("goal", goal)):
             if not truss.contains(n):
-                raise ConfigError(f"node {list(n)} is off the {truss.nx} x {truss.ny} truss",
-                                  field=f"parameters.{what}")
+                raise ConfigError(
+                    f"node {list(n)} is off the {truss.nx} x {truss.ny} truss",
+                    field=f"parameters.{what}",
+                )
         ab = (self.env_a, self.env_b) if self.env_a > 0 and self.env_b > 0 else None
-        return CrawlSpec(truss, self.robot_parameters(), tuple(obstacles), tuple(names), start,
-                         goal, self.env_eps, ab, self.interface_radius, self.clearance_margin,
-                         GaitTiming(self.swing_time, self.body_time, self.lift),
-                         self.placement, f"unit {self.name}")
+        return CrawlSpec(
+            truss,
+            self.robot_parameters(),
+            tuple(obstacles),
+            tuple(names),
+            start,
+            goal,
+            self.env_eps,
+            ab,
+            self.interface_radius,
+            self.clearance_margin,
+            GaitTiming(self.swing_time, self.body_time, self.lift),
+            self.placement,
+            f"unit {self.name}",
+        )
 
     def _write(self, t: float) -> None:
         xy = self.schedule.body_xy(t)
         self.body_cmd = (xy[0], xy[1], 0.0)
         targets = self.schedule.targets(t)
-        for b, vec, st in zip(BRANCHES, ("a_t", "b_t", "c_t", "d_t"),
-                              ("a_s", "b_s", "c_s", "d_s")):
+        for b, vec, st in zip(BRANCHES, ("a_t", "b_t", "c_t", "d_t"), ("a_s", "b_s", "c_s", "d_s")):
             tgt = targets[b]
             setattr(self, vec, (*tgt.xyz, tgt.yaw))
             setattr(self, st, bool(tgt.stance))
@@ -246,6 +318,7 @@ class GaitUnit(_RobotUnit):
 
     def _build_scene(self) -> list[dict]:
         from ..cosim import scene
+
         cmap, truss = self.plan.cmap, self.spec.truss
         xy = truss.nodes_xy()
 
@@ -260,16 +333,28 @@ class GaitUnit(_RobotUnit):
 
         lines = []
         for o in self.spec.obstacles:
-            lines.append(scene.line_loop(loop(o.boundary(120)), scene.rgba(0.2, 0.4, 0.9),
-                                         thickness=0.03))
+            lines.append(
+                scene.line_loop(loop(o.boundary(120)), scene.rgba(0.2, 0.4, 0.9), thickness=0.03)
+            )
             m = configuration_obstacle(o, self.plan.envelope).boundary(240)
             lines.append(scene.line_loop(loop(m), scene.rgba(0.9, 0.2, 0.2), thickness=0.01))
         r = 0.05 * truss.pitch
-        lines.append(scene.line(crosses(cmap.support & cmap.free, r), scene.rgba(0.6, 0.6, 0.6),
-                                kind=scene.LINE_LIST, thickness=0.01))
-        lines.append(scene.line(crosses(cmap.colliding | cmap.suspending, 2 * r),
-                                scene.rgba(0.9, 0.5, 0.1), kind=scene.LINE_LIST,
-                                thickness=0.01))
+        lines.append(
+            scene.line(
+                crosses(cmap.support & cmap.free, r),
+                scene.rgba(0.6, 0.6, 0.6),
+                kind=scene.LINE_LIST,
+                thickness=0.01,
+            )
+        )
+        lines.append(
+            scene.line(
+                crosses(cmap.colliding | cmap.suspending, 2 * r),
+                scene.rgba(0.9, 0.5, 0.1),
+                kind=scene.LINE_LIST,
+                thickness=0.01,
+            )
+        )
         if self.plan.path.path:
             p = np.array([truss.xy(n) for n in self.plan.path.path])
             lines.append(scene.line(loop(p), scene.rgba(0.1, 0.7, 0.2), thickness=0.04))
@@ -289,8 +374,10 @@ class BodyUnit(Unit):
     pos = Vector(Causality.OUTPUT, "pos", ("x", "y", "z"), 0.0, unit="m")
     quat = Vector(Causality.OUTPUT, "quat", ("w", "x", "y", "z"), (1.0, 0.0, 0.0, 0.0))
     yaw = Output(0.0, unit="rad")
-    feedthrough = {n: ("cmd.x", "cmd.y", "cmd.yaw") for n in
-                   ("pos.x", "pos.y", "pos.z", "quat.w", "quat.x", "quat.y", "quat.z", "yaw")}
+    feedthrough = {
+        n: ("cmd.x", "cmd.y", "cmd.yaw")
+        for n in ("pos.x", "pos.y", "pos.z", "quat.w", "quat.x", "quat.y", "quat.z", "yaw")
+    }
     state_attributes = ()
 
     def update_outputs(self, t):
@@ -313,29 +400,58 @@ class BranchUnit(_RobotUnit):
     type_name = "oisi.crawling.branch"
     branch = Parameter("A", type="string", description="which branch: A, B, C or D")
     body = Vector(Causality.INPUT, "body", ("x", "y", "yaw"), 0.0, description="body pose")
-    target = Vector(Causality.INPUT, "target", ("x", "y", "z", "yaw"), 0.0,
-                    description="commanded interface (m, m, m, rad)")
+    target = Vector(
+        Causality.INPUT,
+        "target",
+        ("x", "y", "z", "yaw"),
+        0.0,
+        description="commanded interface (m, m, m, rad)",
+    )
     stance = Input(False, type="boolean", description="commanded attached")
     q = Vector(Causality.OUTPUT, "q", JOINTS, 0.0, unit="rad", description="joint angles")
     ipos = Vector(Causality.OUTPUT, "interface.pos", ("x", "y", "z"), 0.0, unit="m")
-    iquat = Vector(Causality.OUTPUT, "interface.quat", ("w", "x", "y", "z"),
-                   (1.0, 0.0, 0.0, 0.0))
+    iquat = Vector(Causality.OUTPUT, "interface.quat", ("w", "x", "y", "z"), (1.0, 0.0, 0.0, 0.0))
     attached = Output(False, type="boolean", description="stance and docked within 1 mm")
     ik_error = Output(0.0, unit="m", description="interface position error")
     limit_margin = Output(0.0, unit="rad", description="smallest distance to a joint limit")
-    feedthrough = {n: ("body.x", "body.y", "body.yaw", "target.x", "target.y", "target.z",
-                       "target.yaw", "stance")
-                   for n in ("q.yaw", "q.shoulder", "q.elbow", "q.wrist", "q.roll",
-                             "interface.pos.x", "interface.pos.y", "interface.pos.z",
-                             "interface.quat.w", "interface.quat.x", "interface.quat.y",
-                             "interface.quat.z", "attached", "ik_error", "limit_margin")}
+    feedthrough = {
+        n: (
+            "body.x",
+            "body.y",
+            "body.yaw",
+            "target.x",
+            "target.y",
+            "target.z",
+            "target.yaw",
+            "stance",
+        )
+        for n in (
+            "q.yaw",
+            "q.shoulder",
+            "q.elbow",
+            "q.wrist",
+            "q.roll",
+            "interface.pos.x",
+            "interface.pos.y",
+            "interface.pos.z",
+            "interface.quat.w",
+            "interface.quat.x",
+            "interface.quat.y",
+            "interface.quat.z",
+            "attached",
+            "ik_error",
+            "limit_margin",
+        )
+    }
     state_attributes = ("_qfull", "_seeded", "_key")
 
     def setup(self, parameters):
         super().setup(parameters)
         if self.branch not in BRANCHES:
-            raise ConfigError(f"expected one of {', '.join(BRANCHES)}, got {self.branch!r}",
-                              field="parameters.branch")
+            raise ConfigError(
+                f"expected one of {', '.join(BRANCHES)}, got {self.branch!r}",
+                field="parameters.branch",
+            )
         self.model = CrawlerModel(self.robot_parameters())
         self._qfull = self.model.neutral()
         self._seeded = False
@@ -352,8 +468,13 @@ class BranchUnit(_RobotUnit):
         q = model.set_body(self._qfull.copy(), bx, by, byaw)
         if not self._seeded:
             q = model.seed(q, b, np.array([tx, ty]))
-        res = model.solve_ik(q, b, np.array([tx, ty, tz]), attach_rotation(tyaw),
-                             max_iter=100 if not self._seeded else 30)
+        res = model.solve_ik(
+            q,
+            b,
+            np.array([tx, ty, tz]),
+            attach_rotation(tyaw),
+            max_iter=100 if not self._seeded else 30,
+        )
         self._qfull, self._seeded = res.q, True
         err = res.position_error
         ok = res.success and err < ATTACH_TOL
@@ -377,13 +498,19 @@ class BranchUnit(_RobotUnit):
 
     def scene_entities(self, t):
         from ..cosim import scene
+
         model, b = self.model, self.branch
         pin.forwardKinematics(model.model, model.data, self._qfull)
         pts = [model.data.oMi[model.model.getJointId(f"{b}_{j}")].translation for j in JOINTS]
         pts.append(self.ipos)
         color = scene.rgba(0.2, 0.7, 0.2) if self.attached else scene.rgba(0.9, 0.5, 0.1)
-        return [scene.entity("world", f"{self.name}/links",
-                             lines=[scene.line(np.array(pts), color, thickness=0.02)])]
+        return [
+            scene.entity(
+                "world",
+                f"{self.name}/links",
+                lines=[scene.line(np.array(pts), color, thickness=0.02)],
+            )
+        ]
 
 
 @register_unit
@@ -406,10 +533,11 @@ class MonitorUnit(Unit):
     n_attached = Output(0, type="integer", description="branches attached")
     limit_margin = Output(0.0, unit="rad", description="smallest joint-limit margin")
     ik_error = Output(0.0, unit="m", description="largest interface position error")
-    feedthrough = {"n_attached": ("A.attached", "B.attached", "C.attached", "D.attached"),
-                   "limit_margin": ("A.limit_margin", "B.limit_margin", "C.limit_margin",
-                                    "D.limit_margin"),
-                   "ik_error": ("A.ik_error", "B.ik_error", "C.ik_error", "D.ik_error")}
+    feedthrough = {
+        "n_attached": ("A.attached", "B.attached", "C.attached", "D.attached"),
+        "limit_margin": ("A.limit_margin", "B.limit_margin", "C.limit_margin", "D.limit_margin"),
+        "ik_error": ("A.ik_error", "B.ik_error", "C.ik_error", "D.ik_error"),
+    }
     state_attributes = ()
 
     def update_outputs(self, t):
@@ -427,35 +555,65 @@ class MonitorUnit(Unit):
 def unit_parameters(spec: CrawlSpec) -> tuple[dict, dict]:
     """Parameters of the gait unit and of a branch unit (without ``branch``) for ``spec``."""
     if len(spec.obstacles) > MAX_OBSTACLES:
-        raise ConfigError(f"the crawling co-simulation takes at most {MAX_OBSTACLES} "
-                          f"obstacles, got {len(spec.obstacles)}", source=spec.source,
-                          field="crawl.obstacles")
+        raise ConfigError(
+            f"the crawling co-simulation takes at most {MAX_OBSTACLES} "
+            f"obstacles, got {len(spec.obstacles)}",
+            source=spec.source,
+            field="crawl.obstacles",
+        )
     r, br = spec.robot, spec.robot.branch
-    robot = {"robot.l1": br.l1, "robot.l2": br.l2, "robot.l3": br.l3,
-             "robot.shoulder_offset": r.shoulder_offset, "robot.body_height": r.body_height,
-             "robot.body_half_width": r.body_half_width, "robot.yaw_limit": br.q_max[0],
-             "robot.shoulder.min": br.q_min[1], "robot.shoulder.max": br.q_max[1],
-             "robot.elbow.min": br.q_min[2], "robot.elbow.max": br.q_max[2],
-             "robot.wrist.min": br.q_min[3], "robot.wrist.max": br.q_max[3],
-             "robot.placement": spec.placement}
+    robot = {
+        "robot.l1": br.l1,
+        "robot.l2": br.l2,
+        "robot.l3": br.l3,
+        "robot.shoulder_offset": r.shoulder_offset,
+        "robot.body_height": r.body_height,
+        "robot.body_half_width": r.body_half_width,
+        "robot.yaw_limit": br.q_max[0],
+        "robot.shoulder.min": br.q_min[1],
+        "robot.shoulder.max": br.q_max[1],
+        "robot.elbow.min": br.q_min[2],
+        "robot.elbow.max": br.q_max[2],
+        "robot.wrist.min": br.q_min[3],
+        "robot.wrist.max": br.q_max[3],
+        "robot.placement": spec.placement,
+    }
     t = spec.truss
     gait = dict(robot)
-    gait.update({"truss.nx": t.nx, "truss.ny": t.ny, "truss.pitch": t.pitch,
-                 "truss.origin.x": float(t.origin[0]), "truss.origin.y": float(t.origin[1]),
-                 "truss.missing": ";".join(f"{i},{j}" for i, j in sorted(t.missing)),
-                 "start.i": spec.start[0], "start.j": spec.start[1],
-                 "goal.i": spec.goal[0], "goal.j": spec.goal[1],
-                 "envelope.eps": spec.envelope_eps,
-                 "envelope.a": spec.envelope_ab[0] if spec.envelope_ab else 0.0,
-                 "envelope.b": spec.envelope_ab[1] if spec.envelope_ab else 0.0,
-                 "interface_radius": spec.interface_radius,
-                 "clearance_margin": spec.clearance_margin,
-                 "swing_time": spec.timing.swing_time, "body_time": spec.timing.body_time,
-                 "lift": spec.timing.lift})
+    gait.update(
+        {
+            "truss.nx": t.nx,
+            "truss.ny": t.ny,
+            "truss.pitch": t.pitch,
+            "truss.origin.x": float(t.origin[0]),
+            "truss.origin.y": float(t.origin[1]),
+            "truss.missing": ";".join(f"{i},{j}" for i, j in sorted(t.missing)),
+            "start.i": spec.start[0],
+            "start.j": spec.start[1],
+            "goal.i": spec.goal[0],
+            "goal.j": spec.goal[1],
+            "envelope.eps": spec.envelope_eps,
+            "envelope.a": spec.envelope_ab[0] if spec.envelope_ab else 0.0,
+            "envelope.b": spec.envelope_ab[1] if spec.envelope_ab else 0.0,
+            "interface_radius": spec.interface_radius,
+            "clearance_margin": spec.clearance_margin,
+            "swing_time": spec.timing.swing_time,
+            "body_time": spec.timing.body_time,
+            "lift": spec.timing.lift,
+        }
+    )
     for k, name in enumerate(("warehouse", "obstacle1", "obstacle2")):
         gait[f"{name}.enabled"] = k < len(spec.obstacles)
         if k < len(spec.obstacles):
             o = spec.obstacles[k]
-            gait.update({f"{name}.a": o.a, f"{name}.b": o.b, f"{name}.eps": o.eps,
-                         f"{name}.yaw": o.theta, f"{name}.x": o.cx, f"{name}.y": o.cy})
+            gait.update(
+                {
+                    f"{name}.a": o.a,
+                    f"{name}.b": o.b,
+                    f"{name}.eps": o.eps,
+                    f"{name}.yaw": o.theta,
+                    f"{name}.x": o.cx,
+                    f"{name}.y": o.cy,
+                }
+            )
     return gait, robot

@@ -35,8 +35,9 @@ def _s(x: Any) -> str:
     return repr(x) if isinstance(x, float) else str(x)
 
 
-def junit_tree(doc: CampaignResult | Mapping[str, Any],
-               evidence: Mapping[str, list[dict]] | None = None) -> ET.ElementTree:
+def junit_tree(
+    doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
+) -> ET.ElementTree:
     result = as_campaign_result(doc)
     reqs = result.requirements
     camp = result.campaign
@@ -45,12 +46,25 @@ def junit_tree(doc: CampaignResult | Mapping[str, Any],
     n_fail = sum(r.verdict in ("FAIL", "INCONCLUSIVE") for r in reqs)
     n_err = sum(r.verdict == "ERROR" for r in reqs)
     total = sum((_num(timing.get(r.uid)) or 0.0) for r in reqs)
-    root = ET.Element("testsuites", name=SUITE, tests=str(len(reqs)), failures=str(n_fail),
-                      errors=str(n_err), time=f"{total:.3f}")
-    suite = ET.SubElement(root, "testsuite", name=f"{SUITE} requirements",
-                          tests=str(len(reqs)), failures=str(n_fail), errors=str(n_err),
-                          skipped="0", time=f"{total:.3f}",
-                          timestamp=str(present.get("started", "")))
+    root = ET.Element(
+        "testsuites",
+        name=SUITE,
+        tests=str(len(reqs)),
+        failures=str(n_fail),
+        errors=str(n_err),
+        time=f"{total:.3f}",
+    )
+    suite = ET.SubElement(
+        root,
+        "testsuite",
+        name=f"{SUITE} requirements",
+        tests=str(len(reqs)),
+        failures=str(n_fail),
+        errors=str(n_err),
+        skipped="0",
+        time=f"{total:.3f}",
+        timestamp=str(present.get("started", "")),
+    )
     props = ET.SubElement(suite, "properties")
     for k in ("profile", "seed", "version", "executor", "workers", "runs_executed"):
         if k in present:
@@ -59,38 +73,59 @@ def junit_tree(doc: CampaignResult | Mapping[str, Any],
         uid = r.uid
         e = r.to_dict()  # the entry as results.json has it (absent keys absent)
         unit = r.unit or ""
-        case = ET.SubElement(suite, "testcase",
-                             classname=f"requirements.{r.method or 'unknown'}",
-                             name=f"{uid}: {r.title}",
-                             time=f"{(_num(timing.get(uid)) or 0.0):.3f}")
+        case = ET.SubElement(
+            suite,
+            "testcase",
+            classname=f"requirements.{r.method or 'unknown'}",
+            name=f"{uid}: {r.title}",
+            time=f"{(_num(timing.get(uid)) or 0.0):.3f}",
+        )
         cp = ET.SubElement(case, "properties")
         files = [f["file"] for f in (evidence or {}).get(uid, [])]
-        for k, v in (("uid", uid), ("verdict", r.verdict), ("margin", e.get("margin")),
-                     ("value", e.get("value")), ("threshold", e.get("threshold")),
-                     ("comparator", e.get("comparator")), ("unit", unit),
-                     ("method", e.get("method")), ("quantifier", e.get("quantifier")),
-                     ("runs", e.get("runs")), ("errors", e.get("errors")),
-                     ("criterion", e.get("criterion")), ("evidence", "; ".join(files))):
+        for k, v in (
+            ("uid", uid),
+            ("verdict", r.verdict),
+            ("margin", e.get("margin")),
+            ("value", e.get("value")),
+            ("threshold", e.get("threshold")),
+            ("comparator", e.get("comparator")),
+            ("unit", unit),
+            ("method", e.get("method")),
+            ("quantifier", e.get("quantifier")),
+            ("runs", e.get("runs")),
+            ("errors", e.get("errors")),
+            ("criterion", e.get("criterion")),
+            ("evidence", "; ".join(files)),
+        ):
             ET.SubElement(cp, "property", name=k, value=_s(v))
         cx = r.shown_case
-        body = [f"{r.criterion}: value {_s(e.get('value'))} {unit}, margin "
-                f"{_s(e.get('margin'))} {unit} over {r.runs} runs"]
+        body = [
+            f"{r.criterion}: value {_s(e.get('value'))} {unit}, margin "
+            f"{_s(e.get('margin'))} {unit} over {r.runs} runs"
+        ]
         if cx is not None and cx.replay:
             body.append(f"replay: {cx.replay}")
         body += list(r.diagnostics or [])[:10]
         text = "\n".join(body)
         v = r.verdict
         if v == "FAIL":
-            ET.SubElement(case, "failure", type="FAIL",
-                          message=f"margin {_s(e.get('margin'))} {unit} < 0").text = text
+            ET.SubElement(
+                case, "failure", type="FAIL", message=f"margin {_s(e.get('margin'))} {unit} < 0"
+            ).text = text
         elif v == "INCONCLUSIVE":
-            ET.SubElement(case, "failure", type="INCONCLUSIVE",
-                          message=f"|margin| {_s(e.get('margin'))} {unit} below the "
-                                  "criterion's resolution").text = text
+            ET.SubElement(
+                case,
+                "failure",
+                type="INCONCLUSIVE",
+                message=f"|margin| {_s(e.get('margin'))} {unit} below the criterion's resolution",
+            ).text = text
         elif v == "ERROR":
-            ET.SubElement(case, "error", type="ERROR",
-                          message=f"{r.errors} run(s) failed; nothing can be "
-                                  "claimed").text = text
+            ET.SubElement(
+                case,
+                "error",
+                type="ERROR",
+                message=f"{r.errors} run(s) failed; nothing can be claimed",
+            ).text = text
         out = [f"{r.text}", text]
         ET.SubElement(case, "system-out").text = "\n".join(out)
     ET.indent(root)

@@ -72,13 +72,27 @@ log = logging.getLogger(__name__)
 SIGNALS_PREFIX = "/signals/"
 TF_TOPIC, SCENE_TOPIC, EVENTS_TOPIC = "/tf", "/scene", "/events"
 _DISCRETE = (VarType.BOOLEAN, VarType.INTEGER, VarType.STRING)
-_JSON_TYPES = {VarType.REAL: "number", VarType.INTEGER: "integer",
-               VarType.BOOLEAN: "boolean", VarType.STRING: "string"}
-_MEDIA = {".yml": "application/yaml", ".yaml": "application/yaml",
-          ".json": "application/json", ".csv": "text/csv", ".txt": "text/plain",
-          ".md": "text/markdown", ".urdf": "application/xml", ".xml": "application/xml"}
-_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
-                "none": CompressionType.NONE}
+_JSON_TYPES = {
+    VarType.REAL: "number",
+    VarType.INTEGER: "integer",
+    VarType.BOOLEAN: "boolean",
+    VarType.STRING: "string",
+}
+_MEDIA = {
+    ".yml": "application/yaml",
+    ".yaml": "application/yaml",
+    ".json": "application/json",
+    ".csv": "text/csv",
+    ".txt": "text/plain",
+    ".md": "text/markdown",
+    ".urdf": "application/xml",
+    ".xml": "application/xml",
+}
+_COMPRESSION = {
+    "zstd": CompressionType.ZSTD,
+    "lz4": CompressionType.LZ4,
+    "none": CompressionType.NONE,
+}
 
 
 def _getter(indices: Sequence[int]) -> Callable[[list], tuple]:
@@ -116,8 +130,12 @@ def _fmt_str(x: Any) -> str:
     return json.dumps(str(x))
 
 
-_FORMATTERS = {VarType.REAL: _fmt_real, VarType.INTEGER: _fmt_int,
-               VarType.BOOLEAN: _fmt_bool, VarType.STRING: _fmt_str}
+_FORMATTERS = {
+    VarType.REAL: _fmt_real,
+    VarType.INTEGER: _fmt_int,
+    VarType.BOOLEAN: _fmt_bool,
+    VarType.STRING: _fmt_str,
+}
 
 
 def _plain(x: Any) -> Any:
@@ -140,8 +158,10 @@ def _key(name: str) -> str:
 
 def _record(d: Mapping[str, Any]) -> dict[str, str]:
     """MCAP metadata maps str -> str: strings stay, anything else is JSON."""
-    return {str(k): v if isinstance(v, str) else json.dumps(_plain(v), default=str)
-            for k, v in d.items()}
+    return {
+        str(k): v if isinstance(v, str) else json.dumps(_plain(v), default=str)
+        for k, v in d.items()
+    }
 
 
 class _UnitChannel:
@@ -188,9 +208,13 @@ class _UnitChannel:
                     desc = val.description or val.name
                     if val.unit:
                         desc = f"{desc} [{val.unit}]"
-                    props[key] = {"type": _JSON_TYPES[val.type], "title": val.name,
-                                  "description": desc, "unit": val.unit,
-                                  "causality": val.causality.value}
+                    props[key] = {
+                        "type": _JSON_TYPES[val.type],
+                        "title": val.name,
+                        "description": desc,
+                        "unit": val.unit,
+                        "causality": val.causality.value,
+                    }
             return props
 
         body = emit(tree)
@@ -198,12 +222,17 @@ class _UnitChannel:
         self.variables = order
         self.getter = _getter([v.index for v in order]) if order else (lambda v: ())
         self.formatters = tuple(_FORMATTERS[v.type] for v in order)
-        props = {"t": {"type": "number", "title": "t", "unit": "s",
-                       "description": "simulation time [s]"}}
+        props = {
+            "t": {"type": "number", "title": "t", "unit": "s", "description": "simulation time [s]"}
+        }
         props.update(schema(tree))
         tname = unit.type_name or type(unit).__name__
-        self.schema = {"title": tname, "type": "object",
-                       "description": f"signals of a {tname} unit", "properties": props}
+        self.schema = {
+            "title": tname,
+            "type": "object",
+            "description": f"signals of a {tname} unit",
+            "properties": props,
+        }
         self.channel_id = -1
 
     def encode(self, t: float) -> bytes:
@@ -216,8 +245,9 @@ class _UnitChannel:
                     return (self.template % ((t,) + vals)).encode()
             except OverflowError:  # pragma: no cover - integers beyond the float range
                 pass
-        return (self.template % ((t,) + tuple(f(x) for f, x in zip(self.formatters, vals)))
-                ).encode()
+        return (
+            self.template % ((t,) + tuple(f(x) for f, x in zip(self.formatters, vals)))
+        ).encode()
 
 
 class _Pose:
@@ -231,11 +261,14 @@ class _Pose:
         idx += [unit.index_of(f"{dot}quat.{a}") for a in "xyzw"]  # FrameTransform order
         self.getter = operator.itemgetter(*idx)
         self.child, self.parent = child, parent
-        self.template = ('{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
-                         + json.dumps(parent).replace("%", "%%") + ',"child_frame_id":'
-                         + json.dumps(child).replace("%", "%%")
-                         + ',"translation":{"x":%s,"y":%s,"z":%s},'
-                         '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}')
+        self.template = (
+            '{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
+            + json.dumps(parent).replace("%", "%%")
+            + ',"child_frame_id":'
+            + json.dumps(child).replace("%", "%%")
+            + ',"translation":{"x":%s,"y":%s,"z":%s},'
+            '"rotation":{"x":%s,"y":%s,"z":%s,"w":%s}}'
+        )
 
     def encode(self, ns: int) -> bytes:
         vals = self.getter(self.unit.v)
@@ -250,7 +283,7 @@ def find_poses(unit) -> list[str]:
     found = []
     for name in sorted(outs):
         if name == "pos.x" or name.endswith(".pos.x"):
-            prefix = name[:-len("pos.x")].rstrip(".")
+            prefix = name[: -len("pos.x")].rstrip(".")
             dot = f"{prefix}." if prefix else ""
             need = [f"{dot}pos.{a}" for a in "yz"] + [f"{dot}quat.{a}" for a in "wxyz"]
             if all(n in outs for n in need):
@@ -273,21 +306,38 @@ class McapObserver(Observer):
     ``causalities``: which variables go to ``/signals/<unit>``. ``scene_period`` [s].
     """
 
-    def __init__(self, path: str | Path, *, metadata: Mapping[str, Any] | None = None,
-                 attachments: Iterable[str | Path] = (), decimation: int = 1,
-                 causalities: Sequence[str] = ("output", "local"),
-                 frame_parents: Mapping[str, str] | None = None, scene_period: float = 0.1,
-                 compression: str = "zstd", chunk_size: int = 1 << 20,
-                 max_events_per_variable: int = 1000):
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        metadata: Mapping[str, Any] | None = None,
+        attachments: Iterable[str | Path] = (),
+        decimation: int = 1,
+        causalities: Sequence[str] = ("output", "local"),
+        frame_parents: Mapping[str, str] | None = None,
+        scene_period: float = 0.1,
+        compression: str = "zstd",
+        chunk_size: int = 1 << 20,
+        max_events_per_variable: int = 1000,
+    ):
         if isinstance(decimation, bool) or not isinstance(decimation, int) or decimation < 1:
-            raise ConfigError(f"decimation must be a positive integer, got {decimation!r}",
-                              source="McapObserver", field="decimation")
+            raise ConfigError(
+                f"decimation must be a positive integer, got {decimation!r}",
+                source="McapObserver",
+                field="decimation",
+            )
         if compression not in _COMPRESSION:
-            raise ConfigError(f"compression must be one of {', '.join(_COMPRESSION)}",
-                              source="McapObserver", field="compression")
+            raise ConfigError(
+                f"compression must be one of {', '.join(_COMPRESSION)}",
+                source="McapObserver",
+                field="compression",
+            )
         if not scene_period > 0:
-            raise ConfigError("scene_period must be a positive number of seconds",
-                              source="McapObserver", field="scene_period")
+            raise ConfigError(
+                "scene_period must be a positive number of seconds",
+                source="McapObserver",
+                field="scene_period",
+            )
         self.path = Path(path)
         self.metadata = dict(metadata or {})
         self.decimation = decimation
@@ -304,17 +354,25 @@ class McapObserver(Observer):
             try:
                 data = p.read_bytes()
             except OSError as exc:
-                raise ConfigError(f"cannot read the file to attach: {exc.strerror or exc}",
-                                  source=str(p), field="attachments") from None
+                raise ConfigError(
+                    f"cannot read the file to attach: {exc.strerror or exc}",
+                    source=str(p),
+                    field="attachments",
+                ) from None
             name = p.name
             k = 2
             while name in seen:
                 name = f"{p.stem}-{k}{p.suffix}"
                 k += 1
             seen.add(name)
-            self._attachments.append((name, _MEDIA.get(p.suffix.lower(),
-                                                       "application/octet-stream"),
-                                      data, int(p.stat().st_mtime * 1e9)))
+            self._attachments.append(
+                (
+                    name,
+                    _MEDIA.get(p.suffix.lower(), "application/octet-stream"),
+                    data,
+                    int(p.stat().st_mtime * 1e9),
+                )
+            )
         self.messages: dict[str, int] = {}
         self._file = None
         self._writer: Writer | None = None
@@ -328,11 +386,16 @@ class McapObserver(Observer):
         if self._file is not None:
             raise RuntimeError("a McapObserver writes one run; make a new one for each run")
         from .._version import __version__
+
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
-        w = Writer(self._file, chunk_size=self.chunk_size,
-                   compression=_COMPRESSION[self.compression], enable_crcs=True,
-                   enable_data_crcs=True)
+        w = Writer(
+            self._file,
+            chunk_size=self.chunk_size,
+            compression=_COMPRESSION[self.compression],
+            enable_crcs=True,
+            enable_data_crcs=True,
+        )
         self._writer = w
         w.start(profile="", library=f"oisi-verif {__version__}")
         self._event_channel = self._channel(EVENTS_TOPIC, "oisi.Event", events_schema())
@@ -340,8 +403,9 @@ class McapObserver(Observer):
         w.add_metadata("oisi.versions", _record(_versions()))
         now = _time.time_ns()
         for name, media, data, mtime in self._attachments:
-            w.add_attachment(create_time=mtime, log_time=now, name=name, media_type=media,
-                             data=data)
+            w.add_attachment(
+                create_time=mtime, log_time=now, name=name, media_type=media, data=data
+            )
         self._units: list[_UnitChannel] = []
         self._poses: list[_Pose] = []
         self._scene_units: list = []
@@ -353,13 +417,21 @@ class McapObserver(Observer):
             return
         system = master.system
         self._t_offset = -min(master.start_time, 0.0)
-        w.add_metadata("oisi.system", _record({
-            "source": str(master.source or ""), "step_s": master.step,
-            "start_time_s": master.start_time, "stop_time_s": master.stop_time,
-            "algorithm": master.algorithm,
-            "units": {n: e.unit.type_name for n, e in system.entries.items()},
-            "step_multiples": {n: e.step_multiple for n, e in system.entries.items()},
-            "connections": [f"{c.src} -> {c.dst}" for c in system.connections]}))
+        w.add_metadata(
+            "oisi.system",
+            _record(
+                {
+                    "source": str(master.source or ""),
+                    "step_s": master.step,
+                    "start_time_s": master.start_time,
+                    "stop_time_s": master.stop_time,
+                    "algorithm": master.algorithm,
+                    "units": {n: e.unit.type_name for n, e in system.entries.items()},
+                    "step_multiples": {n: e.step_multiple for n, e in system.entries.items()},
+                    "connections": [f"{c.src} -> {c.dst}" for c in system.connections],
+                }
+            ),
+        )
         params = {}
         for n, e in system.entries.items():
             u = e.unit
@@ -379,9 +451,12 @@ class McapObserver(Observer):
             if sid is None:
                 sid = w.register_schema(uc.schema["title"], "jsonschema", body)
                 schema_ids[body] = sid
-            uc.channel_id = w.register_channel(f"{SIGNALS_PREFIX}{n}", "json", sid,
-                                               {"unit_type": str(u.type_name),
-                                                "step_multiple": str(k)})
+            uc.channel_id = w.register_channel(
+                f"{SIGNALS_PREFIX}{n}",
+                "json",
+                sid,
+                {"unit_type": str(u.type_name), "step_multiple": str(k)},
+            )
             self.messages[f"{SIGNALS_PREFIX}{n}"] = 0
             self._units.append(uc)
             declared = getattr(type(u), "frame_parents", None) or {}
@@ -456,12 +531,19 @@ class McapObserver(Observer):
                     ent["timestamp"] = stamp
                     entities.append(ent)
             except Exception as exc:  # drawing must never stop a run: drop this unit
-                log.warning("unit %s: scene_entities failed (%s: %s); no more scene from it",
-                            u.name, type(exc).__name__, exc)
+                log.warning(
+                    "unit %s: scene_entities failed (%s: %s); no more scene from it",
+                    u.name,
+                    type(exc).__name__,
+                    exc,
+                )
                 self._scene_units.remove(u)
         if entities:
-            data = json.dumps({"deletions": [], "entities": _plain(entities)},
-                              separators=(",", ":"), allow_nan=False).encode()
+            data = json.dumps(
+                {"deletions": [], "entities": _plain(entities)},
+                separators=(",", ":"),
+                allow_nan=False,
+            ).encode()
             self._add(SCENE_TOPIC, self._scene_channel, ns, data)
 
     def _check_events(self, t: float) -> None:
@@ -486,15 +568,22 @@ class McapObserver(Observer):
             item[4] = cur
 
     def _event(self, ns: int, t: float, kind: str, text: str, **fields) -> None:
-        msg = {"timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
-               "t": t, "kind": kind, "text": text}
+        msg = {
+            "timestamp": {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000},
+            "t": t,
+            "kind": kind,
+            "text": text,
+        }
         msg.update({k: _plain(v) for k, v in fields.items()})
-        self._add(EVENTS_TOPIC, self._event_channel, ns,
-                  json.dumps(msg, separators=(",", ":"), default=str).encode())
+        self._add(
+            EVENTS_TOPIC,
+            self._event_channel,
+            ns,
+            json.dumps(msg, separators=(",", ":"), default=str).encode(),
+        )
 
     # ------------------------------------------------------------- finishing
-    def finish(self, master: Master | None = None, error: BaseException | None = None
-               ) -> None:
+    def finish(self, master: Master | None = None, error: BaseException | None = None) -> None:
         """Write the end of the run and close the file, whatever happened before."""
         if self._finished:
             return
@@ -504,21 +593,28 @@ class McapObserver(Observer):
                 self._open(master)
             tick = master.tick if master is not None else 0
             t_end = master.time_of(tick) if master is not None else 0.0
-            if master is not None and self._units and self._last_logged != tick \
-                    and error is None:
+            if master is not None and self._units and self._last_logged != tick and error is None:
                 self._log(tick, t_end, force=True)
-            result = {"status": "ok" if error is None else "error",
-                      "ticks": tick, "t_end_s": t_end,
-                      "n_ticks": master.n_ticks if master is not None else None,
-                      "last_tick_observed": self._tick_seen,
-                      "last_tick_logged": self._last_logged,
-                      "stopped_early": bool(master is not None and error is None
-                                            and tick < master.n_ticks)}
+            result = {
+                "status": "ok" if error is None else "error",
+                "ticks": tick,
+                "t_end_s": t_end,
+                "n_ticks": master.n_ticks if master is not None else None,
+                "last_tick_observed": self._tick_seen,
+                "last_tick_logged": self._last_logged,
+                "stopped_early": bool(
+                    master is not None and error is None and tick < master.n_ticks
+                ),
+            }
             if error is not None:
                 result["error"] = f"{type(error).__name__}: {error}"
             ns = self._ns(t_end)
-            self._event(ns, t_end, "run_end" if error is None else "run_error",
-                        "run finished" if error is None else f"run failed: {result['error']}")
+            self._event(
+                ns,
+                t_end,
+                "run_end" if error is None else "run_error",
+                "run finished" if error is None else f"run failed: {result['error']}",
+            )
             self._writer.add_metadata("oisi.result", _record(result))
         finally:
             try:
@@ -537,8 +633,12 @@ def _versions() -> dict[str, str]:
     from importlib.metadata import PackageNotFoundError, version
 
     from .._version import __version__
-    out = {"oisi_verif": __version__, "python": platform.python_version(),
-           "platform": platform.platform()}
+
+    out = {
+        "oisi_verif": __version__,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
     for pkg in ("numpy", "scipy", "mcap", "fmpy", "pin", "opencv-python-headless"):
         try:
             out[pkg] = version(pkg)

@@ -26,10 +26,10 @@ class McapRun:
     attachments: dict[str, bytes] = field(default_factory=dict)
     topics: dict[str, tuple[str, int]] = field(default_factory=dict)  # topic -> (schema, n)
     events: list[dict] = field(default_factory=list)
-    units: dict[str, str] = field(default_factory=dict)          # "unit.var" -> SI unit
+    units: dict[str, str] = field(default_factory=dict)  # "unit.var" -> SI unit
     descriptions: dict[str, str] = field(default_factory=dict)
-    _t: dict[str, np.ndarray] = field(default_factory=dict)       # unit -> times [s]
-    _v: dict[str, np.ndarray] = field(default_factory=dict)       # "unit.var" -> values
+    _t: dict[str, np.ndarray] = field(default_factory=dict)  # unit -> times [s]
+    _v: dict[str, np.ndarray] = field(default_factory=dict)  # "unit.var" -> values
 
     @property
     def signal_names(self) -> list[str]:
@@ -93,7 +93,7 @@ def read_run(path: str | Path, *, signals: bool = True) -> McapRun:
                 sch = summary.schemas.get(ch.schema_id)
                 run.topics[ch.topic] = (sch.name if sch else "", counts.get(ch.id, 0))
                 if ch.topic.startswith(SIGNALS_PREFIX) and sch is not None:
-                    unit = ch.topic[len(SIGNALS_PREFIX):]
+                    unit = ch.topic[len(SIGNALS_PREFIX) :]
                     leaf_info[unit] = _leaves(json.loads(sch.data))
             for md in reader.iter_metadata():
                 run.metadata[md.name] = dict(md.metadata)
@@ -106,20 +106,20 @@ def read_run(path: str | Path, *, signals: bool = True) -> McapRun:
                 elif ch.topic.startswith(SIGNALS_PREFIX):
                     flat: dict = {}
                     _flatten(json.loads(msg.data), "", flat)
-                    rows.setdefault(ch.topic[len(SIGNALS_PREFIX):], []).append(flat)
+                    rows.setdefault(ch.topic[len(SIGNALS_PREFIX) :], []).append(flat)
     except OisiError:
         raise
     except Exception as exc:
-        raise OisiError(f"{p}: not a readable MCAP file ({type(exc).__name__}: {exc})") \
-            from exc
+        raise OisiError(f"{p}: not a readable MCAP file ({type(exc).__name__}: {exc})") from exc
     for unit, items in rows.items():
         run._t[unit] = np.array([r["t"] for r in items], dtype=float)
         for name, info in leaf_info.get(unit, {}).items():
             if name == "t" or info.get("type") == "string":
                 continue
             full = f"{unit}.{info.get('title', name)}"
-            run._v[full] = np.array([np.nan if r.get(name) is None else float(r[name])
-                                     for r in items], dtype=float)
+            run._v[full] = np.array(
+                [np.nan if r.get(name) is None else float(r[name]) for r in items], dtype=float
+            )
             run.units[full] = info.get("unit", "")
             run.descriptions[full] = info.get("description", "")
     return run

@@ -95,13 +95,13 @@ def margin_figure(req: Mapping[str, Any], max_params: int = 3) -> bytes | None:
         axj.axhline(0.0, color=FAIL_C, lw=1)
         axj.set_xlabel(k)
         axj.set_ylabel(f"margin [{unit}]")
-    fig.subplots_adjust(left=0.08 if names else 0.2, right=0.98, bottom=0.2, top=0.88,
-                        wspace=0.35)
+    fig.subplots_adjust(left=0.08 if names else 0.2, right=0.98, bottom=0.2, top=0.88, wspace=0.35)
     return _png(fig)
 
 
-def extent_figure(req: Mapping[str, Any], circles: Sequence[tuple[str, float]] = ()
-                  ) -> bytes | None:
+def extent_figure(
+    req: Mapping[str, Any], circles: Sequence[tuple[str, float]] = ()
+) -> bytes | None:
     """Polar plot of ``details.boundary`` ([angle, radius] rows, radius in the
     requirement's unit) with circles ``(label, radius)`` (threshold, closed form)."""
     det = req.get("details") or {}
@@ -116,8 +116,9 @@ def extent_figure(req: Mapping[str, Any], circles: Sequence[tuple[str, float]] =
         rs = [_num(r[1]) for r in rows]
         ax.barh([0] * len(rs), rs, color=REF_C, alpha=0.7)
         for label, r in circles:
-            ax.axvline(r, color=FAIL_C if label.startswith("required") else ALT_C, ls="--",
-                       label=label)
+            ax.axvline(
+                r, color=FAIL_C if label.startswith("required") else ALT_C, ls="--", label=label
+            )
             ax.axvline(-r, color=FAIL_C if label.startswith("required") else ALT_C, ls="--")
         ax.set_yticks([])
         ax.set_xlabel(f"extent [{unit}]")
@@ -141,8 +142,15 @@ def extent_figure(req: Mapping[str, Any], circles: Sequence[tuple[str, float]] =
         c, ls = styles.get(label.split(" ")[0], (ALT_C, ":"))
         ax.plot(circ, np.full_like(circ, r), color=c, ls=ls, lw=1.5, label=label)
     kmin = int(np.argmin(rr))
-    ax.plot([th[kmin]], [rr[kmin]], "x", color=FAIL_C, ms=9, mew=2,
-            label=f"worst ray: {rr[kmin]:.3g} {unit}")
+    ax.plot(
+        [th[kmin]],
+        [rr[kmin]],
+        "x",
+        color=FAIL_C,
+        ms=9,
+        mew=2,
+        label=f"worst ray: {rr[kmin]:.3g} {unit}",
+    )
     top = max([float(np.nanmax(rr))] + [r for _, r in circles])
     ax.set_rmax(1.12 * top if top > 0 else 1.0)  # circles on the rim would hide under it
     ax.set_title(f"{req['uid']}: tolerance boundary [{unit}]", fontsize=9)
@@ -152,6 +160,7 @@ def extent_figure(req: Mapping[str, Any], circles: Sequence[tuple[str, float]] =
 
 def _pick(names: Sequence[str], units: Mapping[str, str], runs, limit: int):
     """Signals to show: forces (N) that are not zero throughout, else other reals."""
+
     def nonzero(n):
         for run in runs:
             if n in run.signal_names:
@@ -167,8 +176,9 @@ def _pick(names: Sequence[str], units: Mapping[str, str], runs, limit: int):
     return (other or [n for n in names if nonzero(n)])[:limit], False
 
 
-def paired_figure(req: Mapping[str, Any], run, base, labels=("scenario", "baseline"),
-                  limit: int = 4) -> bytes | None:
+def paired_figure(
+    req: Mapping[str, Any], run, base, labels=("scenario", "baseline"), limit: int = 4
+) -> bytes | None:
     """Common signals of the two runs of a paired case, overlaid, against time."""
     names = [n for n in run.signal_names if n in set(base.signal_names)]
     if not names:
@@ -188,8 +198,13 @@ def paired_figure(req: Mapping[str, Any], run, base, labels=("scenario", "baseli
             ax.set_xlabel("t [s]")
     what = "forces" if forces else "signals"
     fig.suptitle(f"{req['uid']}: {what} against time", fontsize=9)
-    fig.subplots_adjust(left=0.16, right=0.98, top=1 - 0.35 / fig.get_figheight(),
-                        bottom=0.45 / fig.get_figheight(), hspace=0.3)
+    fig.subplots_adjust(
+        left=0.16,
+        right=0.98,
+        top=1 - 0.35 / fig.get_figheight(),
+        bottom=0.45 / fig.get_figheight(),
+        hspace=0.3,
+    )
     return _png(fig)
 
 
@@ -209,13 +224,19 @@ def signals_figure(title: str, run, limit: int = 4) -> bytes | None:
         if j == len(chosen) - 1:
             ax.set_xlabel("t [s]")
     fig.suptitle(title, fontsize=9)
-    fig.subplots_adjust(left=0.16, right=0.98, top=1 - 0.35 / fig.get_figheight(),
-                        bottom=0.45 / fig.get_figheight(), hspace=0.3)
+    fig.subplots_adjust(
+        left=0.16,
+        right=0.98,
+        top=1 - 0.35 / fig.get_figheight(),
+        bottom=0.45 / fig.get_figheight(),
+        hspace=0.3,
+    )
     return _png(fig)
 
 
-def bars_figure(title: str, values: Mapping[str, Any], unit: str = "",
-                threshold: float | None = None) -> bytes | None:
+def bars_figure(
+    title: str, values: Mapping[str, Any], unit: str = "", threshold: float | None = None
+) -> bytes | None:
     """Horizontal bars of a name -> number mapping (e.g. ``changes_percent``)."""
     items = [(str(k), _num(v)) for k, v in values.items()]
     items = [(k, v) for k, v in items if v is not None and math.isfinite(v)]

@@ -65,8 +65,9 @@ class Case:
         return f"{self.uid}-{self.kind}.mcap"
 
     def identity(self) -> str:
-        return json.dumps([self.scenario, _plain(self.point), self.seed], sort_keys=True,
-                          default=str)
+        return json.dumps(
+            [self.scenario, _plain(self.point), self.seed], sort_keys=True, default=str
+        )
 
 
 def _plain(d: Mapping[str, Any]) -> dict:
@@ -83,20 +84,29 @@ def _absent_none(req: RequirementVerdict, key: str):
     return None if key in req.absent else getattr(req, key)
 
 
-def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, scenarios_dir: str | Path, *,
-                 runs: Sequence[RunResult] = (), requirements_dir: str | Path | None = None,
-                 cap: int = 4) -> list[Case]:
+def select_cases(
+    results_doc: CampaignResult | Mapping[str, Any],
+    policy: str,
+    scenarios_dir: str | Path,
+    *,
+    runs: Sequence[RunResult] = (),
+    requirements_dir: str | Path | None = None,
+    cap: int = 4,
+) -> list[Case]:
     """The cases ``policy`` logs for the requirements of ``results_doc`` (in order)."""
     if policy not in POLICIES:
-        raise ConfigError(f"expected one of {', '.join(POLICIES)}, got {policy!r}",
-                          source="<cli>", field="--mcap")
+        raise ConfigError(
+            f"expected one of {', '.join(POLICIES)}, got {policy!r}", source="<cli>", field="--mcap"
+        )
     if isinstance(cap, bool) or not isinstance(cap, int) or cap < 0:
-        raise ConfigError(f"cap must be a non-negative integer, got {cap!r}", source="<cli>",
-                          field="cap")
+        raise ConfigError(
+            f"cap must be a non-negative integer, got {cap!r}", source="<cli>", field="cap"
+        )
     if policy == "none":
         return []
     from ..verification.campaign import run_seed_for
     from ..verification.runner import Task
+
     result = as_campaign_result(results_doc)
     camp = result.campaign
     overrides = dict(camp.overrides or {})
@@ -111,9 +121,11 @@ def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, s
         base = sdir / req.baseline_scenario if req.baseline_scenario else None
         if not primary.exists() or (base is not None and not base.exists()):
             missing = primary if not primary.exists() else base
-            raise ConfigError(f"scenario of {uid} not found (results.json names "
-                              f"'{missing.name}')", source=str(missing),
-                              field="requirements.scenario")
+            raise ConfigError(
+                f"scenario of {uid} not found (results.json names '{missing.name}')",
+                source=str(missing),
+                field="requirements.scenario",
+            )
         attach = [str(primary)] + ([str(base)] if base is not None else [])
         if requirements_dir is not None:
             rf = Path(requirements_dir) / f"{uid}.yml"
@@ -123,17 +135,39 @@ def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, s
         mine: list[Case] = []
 
         # add is called only within this iteration (the closure never outlives it)
-        def add(kind: str, point: Mapping[str, Any] | None, seed: Any, on_base=True,
-                path: Path = primary) -> None:
+        def add(
+            kind: str,
+            point: Mapping[str, Any] | None,
+            seed: Any,
+            on_base=True,
+            path: Path = primary,
+        ) -> None:
             if point is None or seed is None or not isinstance(point, Mapping):
                 return
-            c = Case(uid, kind, str(path), dict(point), int(seed), overrides, tuple(attach),  # noqa: B023
-                     {"requirement": uid, "title": req.title, "kind": kind,  # noqa: B023
-                      "verdict": req.verdict, "margin": req.margin,  # noqa: B023
-                      "unit": _absent_none(req, "unit"), "criterion": _absent_none(req, "criterion"),  # noqa: B023
-                      "scenario": Path(path).name, "point": dict(point), "seed": int(seed),
-                      "campaign_seed": campaign_seed, "profile": camp.profile,
-                      "overrides": overrides})
+            c = Case(
+                uid,  # noqa: B023
+                kind,
+                str(path),
+                dict(point),
+                int(seed),
+                overrides,
+                tuple(attach),  # noqa: B023
+                {
+                    "requirement": uid,  # noqa: B023
+                    "title": req.title,  # noqa: B023
+                    "kind": kind,  # noqa: B023
+                    "verdict": req.verdict,  # noqa: B023
+                    "margin": req.margin,  # noqa: B023
+                    "unit": _absent_none(req, "unit"),  # noqa: B023
+                    "criterion": _absent_none(req, "criterion"),  # noqa: B023
+                    "scenario": Path(path).name,
+                    "point": dict(point),
+                    "seed": int(seed),
+                    "campaign_seed": campaign_seed,
+                    "profile": camp.profile,
+                    "overrides": overrides,
+                },
+            )
             if c.identity() in seen:  # noqa: B023
                 return
             seen.add(c.identity())  # noqa: B023
@@ -149,12 +183,18 @@ def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, s
             keys[r.key] = t.key() == r.key
         on_primary = [r for r in own if keys.get(r.key)]
         wc = req.worst_case or CaseOf()
-        add("worst", wc.parameters if "parameters" not in wc.absent else None,
-            wc.seed if "seed" not in wc.absent else None)
+        add(
+            "worst",
+            wc.parameters if "parameters" not in wc.absent else None,
+            wc.seed if "seed" not in wc.absent else None,
+        )
         if req.verdict != "PASS":
             ce = req.counterexample or CaseOf()
-            add("counterexample", ce.parameters if "parameters" not in ce.absent else None,
-                ce.seed if "seed" not in ce.absent else None)
+            add(
+                "counterexample",
+                ce.parameters if "parameters" not in ce.absent else None,
+                ce.seed if "seed" not in ce.absent else None,
+            )
             errors = [r for r in own if r.status == "error"]
             for k, r in enumerate(errors[:cap]):
                 path = primary if keys.get(r.key) else (base or primary)
@@ -182,26 +222,38 @@ def select_cases(results_doc: CampaignResult | Mapping[str, Any], policy: str, s
 def log_case(case: Case, out_dir: str | Path, *, decimation: int = 1) -> dict[str, Any]:
     """Run one case with a ``McapObserver``; never raises for a failing run."""
     from ..cosim.simulate import simulate
+
     mdir = Path(out_dir) / MCAP_DIR
     path = mdir / case.file_name
     meta = dict(case.metadata)
     from ..verification.runner import campaign_record, replay_command
-    meta["replay"] = replay_command(case.scenario, case.point, case.seed,
-                                    case.overrides)
-    obs = McapObserver(path, metadata=meta, attachments=case.attachments,
-                       decimation=decimation)
+
+    meta["replay"] = replay_command(case.scenario, case.point, case.seed, case.overrides)
+    obs = McapObserver(path, metadata=meta, attachments=case.attachments, decimation=decimation)
     status, error = "ok", None
     try:
-        simulate(case.scenario, overrides={**case.overrides, **case.point, "seed": case.seed},
-                 record=campaign_record(case.scenario), observers=[obs], strict=False)
+        simulate(
+            case.scenario,
+            overrides={**case.overrides, **case.point, "seed": case.seed},
+            record=campaign_record(case.scenario),
+            observers=[obs],
+            strict=False,
+        )
     except Exception as exc:  # the failure is evidence too: it is in the file
         status, error = "error", f"{type(exc).__name__}: {exc}"
         log.info("%s %s: run failed: %s", case.uid, case.kind, error)
         obs.finish(None, exc)  # no-op when the master already finished the file
-    return {"uid": case.uid, "kind": case.kind, "file": f"{MCAP_DIR}/{case.file_name}",
-            "scenario": Path(case.scenario).name, "point": dict(case.point),
-            "seed": case.seed, "status": status, "error": error,
-            "bytes": path.stat().st_size if path.exists() else 0}
+    return {
+        "uid": case.uid,
+        "kind": case.kind,
+        "file": f"{MCAP_DIR}/{case.file_name}",
+        "scenario": Path(case.scenario).name,
+        "point": dict(case.point),
+        "seed": case.seed,
+        "status": status,
+        "error": error,
+        "bytes": path.stat().st_size if path.exists() else 0,
+    }
 
 
 def _log_case_job(args):
@@ -209,18 +261,31 @@ def _log_case_job(args):
     return log_case(case, out_dir, decimation=decimation)
 
 
-def log_campaign_runs(out_dir: str | Path, results_doc: CampaignResult | Mapping[str, Any],
-                      policy: str = "failures", scenarios_dir: str | Path | None = None, *,
-                      requirements_dir: str | Path | None = None, cap: int = 4,
-                      decimation: int = 1, jobs: int = 1) -> dict[str, list[str]]:
+def log_campaign_runs(
+    out_dir: str | Path,
+    results_doc: CampaignResult | Mapping[str, Any],
+    policy: str = "failures",
+    scenarios_dir: str | Path | None = None,
+    *,
+    requirements_dir: str | Path | None = None,
+    cap: int = 4,
+    decimation: int = 1,
+    jobs: int = 1,
+) -> dict[str, list[str]]:
     """Log the runs ``policy`` selects; return ``{UID: [file, ...]}`` with paths relative
     to ``out_dir`` (``mcap/<UID>-<kind>.mcap``), every UID of ``results_doc`` present."""
     out = Path(out_dir)
     results_doc = as_campaign_result(results_doc)
     if scenarios_dir is None:
         scenarios_dir = default_dir("scenarios")
-    cases = select_cases(results_doc, policy, scenarios_dir, runs=read_runs(out),
-                         requirements_dir=requirements_dir, cap=cap)
+    cases = select_cases(
+        results_doc,
+        policy,
+        scenarios_dir,
+        runs=read_runs(out),
+        requirements_dir=requirements_dir,
+        cap=cap,
+    )
     mdir = out / MCAP_DIR
     if mdir.exists():
         for old in mdir.glob("*.mcap"):
@@ -237,9 +302,14 @@ def log_campaign_runs(out_dir: str | Path, results_doc: CampaignResult | Mapping
         entries = [log_case(c, out, decimation=decimation) for c in cases]
     for e in entries:
         files.setdefault(e["uid"], []).append(e["file"])
-    (mdir / INDEX).write_text(json.dumps({"policy": policy, "cap": cap,
-                                          "decimation": decimation, "files": entries},
-                                         indent=2, default=str) + "\n")
+    (mdir / INDEX).write_text(
+        json.dumps(
+            {"policy": policy, "cap": cap, "decimation": decimation, "files": entries},
+            indent=2,
+            default=str,
+        )
+        + "\n"
+    )
     return files
 
 

@@ -48,17 +48,28 @@ TEMPLATES = Path(__file__).with_name("templates")
 OUTPUTS = ("report.html", "summary.md", "junit.xml", "vcd.csv")
 LENGTH_SI = "m"
 #: fields the HTML shows, for results written by older or partial campaigns
-REQUIREMENT_DEFAULTS = {"title": "", "text": "", "method": "", "quantifier": "",
-                        "criterion": "", "comparator": "", "scenario": "",
-                        "baseline_scenario": "", "rationale": "", "runs": 0, "errors": 0}
+REQUIREMENT_DEFAULTS = {
+    "title": "",
+    "text": "",
+    "method": "",
+    "quantifier": "",
+    "criterion": "",
+    "comparator": "",
+    "scenario": "",
+    "baseline_scenario": "",
+    "rationale": "",
+    "runs": 0,
+    "errors": 0,
+}
 
 
 def load_results(out_dir: str | Path) -> CampaignResult:
     """``out_dir/results.json``, read and validated (``CampaignResult.load``)."""
     p = Path(out_dir) / "results.json"
     if not p.exists():
-        raise ConfigError("no results.json here (run oisi-verif verify --out DIR first)",
-                          source=str(p))
+        raise ConfigError(
+            "no results.json here (run oisi-verif verify --out DIR first)", source=str(p)
+        )
     return CampaignResult.load(p)
 
 
@@ -75,8 +86,7 @@ def fmt(x: Any, unit: str = "") -> str:
     return f"{s} {unit}".strip()
 
 
-def evidence_of(out_dir: Path, doc: CampaignResult | Mapping[str, Any]
-                ) -> dict[str, list[dict]]:
+def evidence_of(out_dir: Path, doc: CampaignResult | Mapping[str, Any]) -> dict[str, list[dict]]:
     """Per UID the logged runs: ``{file, kind, status, error}``, from results.json's
     ``evidence`` lists, the MCAP index, or the file names (in this order)."""
     index = {e["file"]: e for e in read_index(out_dir) if "file" in e}
@@ -87,16 +97,23 @@ def evidence_of(out_dir: Path, doc: CampaignResult | Mapping[str, Any]
         if files is None:
             files = [e["file"] for e in index.values() if e.get("uid") == uid]
         if not files:
-            files = sorted(f"{MCAP_DIR}/{p.name}" for p in (out_dir / MCAP_DIR).glob(
-                f"{uid}-*.mcap"))
+            files = sorted(
+                f"{MCAP_DIR}/{p.name}" for p in (out_dir / MCAP_DIR).glob(f"{uid}-*.mcap")
+            )
         items = []
         for f in files:
             e = index.get(f, {})
-            kind = e.get("kind") or Path(f).stem[len(uid) + 1:]
-            items.append({"file": f, "kind": kind, "status": e.get("status"),
-                          "error": e.get("error"), "exists": (out_dir / f).exists(),
-                          "bytes": (out_dir / f).stat().st_size if (out_dir / f).exists()
-                          else 0})
+            kind = e.get("kind") or Path(f).stem[len(uid) + 1 :]
+            items.append(
+                {
+                    "file": f,
+                    "kind": kind,
+                    "status": e.get("status"),
+                    "error": e.get("error"),
+                    "exists": (out_dir / f).exists(),
+                    "bytes": (out_dir / f).stat().st_size if (out_dir / f).exists() else 0,
+                }
+            )
         out[uid] = items
     return out
 
@@ -109,11 +126,18 @@ def _is_length(unit: str) -> bool:
         return False
 
 
-def closed_form_companions(req: RequirementVerdict, doc: CampaignResult
-                           ) -> list[RequirementVerdict]:
+def closed_form_companions(
+    req: RequirementVerdict, doc: CampaignResult
+) -> list[RequirementVerdict]:
     """``value`` requirements in a length unit linked with ``req`` (see module doc)."""
-    others = [r for r in doc.requirements if r is not req and r.quantifier == "value"
-              and _is_length(r.unit or "") and num(r.value) is not None]
+    others = [
+        r
+        for r in doc.requirements
+        if r is not req
+        and r.quantifier == "value"
+        and _is_length(r.unit or "")
+        and num(r.value) is not None
+    ]
     mine = set(req.links or [])
     direct = [r for r in others if r.uid in mine or req.uid in (r.links or [])]
     if direct:
@@ -127,8 +151,9 @@ def _circles(req: RequirementVerdict, doc: CampaignResult) -> list[tuple[str, fl
     out = []
     thr = num(req.threshold)
     if thr is not None:
-        out.append((f"required {req.comparator} {thr:g} {req.unit}",
-                    thr * factor(req.unit or unit, unit)))
+        out.append(
+            (f"required {req.comparator} {thr:g} {req.unit}", thr * factor(req.unit or unit, unit))
+        )
     for c in closed_form_companions(req, doc):
         try:
             v = num(c.value) * factor(c.unit, unit)
@@ -147,6 +172,7 @@ def scenario_space(path: Path | None) -> list[dict]:
         return []
     from ..cosim.parameters import parse_parameters
     from ..cosim.scenario import load_scenario
+
     try:
         scn = load_scenario(path)
         sp = parse_parameters(scn.raw, scn.source)
@@ -170,16 +196,23 @@ def scenario_space(path: Path | None) -> list[dict]:
             dist = f"normal({a[0]:g}, {a[1]:g}) clipped to [{a[2]:g}, {a[3]:g}]"
         else:
             dist = f"= {a[0]}"
-        rows.append({"name": name, "dist": dist if varied else f"fixed ({dist})",
-                     "unit": d.unit, "nominal": nominal.get(name, d.nominal),
-                     "to": ", ".join(list(d.to) + ([polar[name]] if name in polar else [])),
-                     "varied": varied})
+        rows.append(
+            {
+                "name": name,
+                "dist": dist if varied else f"fixed ({dist})",
+                "unit": d.unit,
+                "nominal": nominal.get(name, d.nominal),
+                "to": ", ".join(list(d.to) + ([polar[name]] if name in polar else [])),
+                "varied": varied,
+            }
+        )
     rows.sort(key=lambda r: not r["varied"])
     return rows
 
 
-def _scenario_path(name: str | None, req: RequirementVerdict, out_dir: Path,
-                   scenarios_dir: Path | None) -> Path | None:
+def _scenario_path(
+    name: str | None, req: RequirementVerdict, out_dir: Path, scenarios_dir: Path | None
+) -> Path | None:
     if not name:
         return None
     cands = []
@@ -200,9 +233,11 @@ def _b64(png: bytes | None) -> str | None:
     return base64.b64encode(png).decode() if png else None
 
 
-def _figures(verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
-             ) -> tuple[list[dict], list[str]]:
+def _figures(
+    verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
+) -> tuple[list[dict], list[str]]:
     from .mcap_read import read_run
+
     figs: list[dict] = []
     notes: list[str] = []
     uid = verdict.uid
@@ -213,19 +248,23 @@ def _figures(verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
         try:
             png = make()
         except Exception as exc:  # one broken figure must not cost the whole report
-            log.warning("%s: figure '%s' failed: %s: %s", uid, caption, type(exc).__name__,
-                        exc)
+            log.warning("%s: figure '%s' failed: %s: %s", uid, caption, type(exc).__name__, exc)
             notes.append(f"figure '{caption}' could not be drawn: {type(exc).__name__}: {exc}")
             return
         if png:
             figs.append({"caption": caption, "png": _b64(png), "note": note})
 
-    add("Margin of every run of the batch, and against each varied parameter",
-        lambda: plots.margin_figure(req))
+    add(
+        "Margin of every run of the batch, and against each varied parameter",
+        lambda: plots.margin_figure(req),
+    )
     if det.get("boundary"):
         circles = _circles(verdict, doc)
-        add("Tolerance boundary along rays (bisection)", lambda: plots.extent_figure(
-            req, circles), "circles: " + "; ".join(label for label, _ in circles))
+        add(
+            "Tolerance boundary along rays (bisection)",
+            lambda: plots.extent_figure(req, circles),
+            "circles: " + "; ".join(label for label, _ in circles),
+        )
     files = {e["kind"]: out_dir / e["file"] for e in ev if e["exists"]}
     runs: dict[str, Any] = {}
 
@@ -237,25 +276,31 @@ def _figures(verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
     if verdict.baseline_scenario:
         for kind in ("counterexample", "worst", "nominal"):
             if kind in files and f"{kind}-baseline" in files:
-                labels = (verdict.scenario or "scenario",
-                          verdict.baseline_scenario or "baseline")
-                add(f"{kind.capitalize()} case on both scenarios (same point and seed)",
+                labels = (verdict.scenario or "scenario", verdict.baseline_scenario or "baseline")
+                add(
+                    f"{kind.capitalize()} case on both scenarios (same point and seed)",
                     lambda k=kind, labels=labels: plots.paired_figure(
-                        req, run(k), run(f"{k}-baseline"), labels))
+                        req, run(k), run(f"{k}-baseline"), labels
+                    ),
+                )
                 break
     else:
         for kind in ("counterexample", "worst"):
             if kind in files:
-                add(f"Signals of the {kind} run",
-                    lambda k=kind: plots.signals_figure(f"{uid}: {k} run", run(k)))
+                add(
+                    f"Signals of the {kind} run",
+                    lambda k=kind: plots.signals_figure(f"{uid}: {k} run", run(k)),
+                )
                 break
     for key, val in det.items():
         if isinstance(val, dict) and val and all(num(v) is not None for v in val.values()):
             unit = "%" if key.endswith("percent") else ""
             # the criterion's threshold applies when the entry is in the criterion's unit
             thr = num(verdict.threshold) if unit and unit == verdict.unit else None
-            add(key.replace("_", " "), lambda k=key, v=val, u=unit, t=thr:
-                plots.bars_figure(f"{uid}: {k}", v, u, t))
+            add(
+                key.replace("_", " "),
+                lambda k=key, v=val, u=unit, t=thr: plots.bars_figure(f"{uid}: {k}", v, u, t),
+            )
     return figs, notes
 
 
@@ -264,8 +309,7 @@ def _figures(verdict: RequirementVerdict, doc: CampaignResult, ev, out_dir: Path
 _SENSITIVITY = __import__("re").compile(r"^d[A-Za-z0-9]+(?:_[A-Za-z0-9]+)*_d[A-Za-z]")
 
 
-def _sensitivity_figures(req: RequirementVerdict, runs: Mapping[str, RunResult]
-                         ) -> list[dict]:
+def _sensitivity_figures(req: RequirementVerdict, runs: Mapping[str, RunResult]) -> list[dict]:
     run = runs.get((req.worst_case.run if req.worst_case else None) or "")
     if run is None:
         return []
@@ -275,29 +319,41 @@ def _sensitivity_figures(req: RequirementVerdict, runs: Mapping[str, RunResult]
     units = run.metric_units or {}
     labelled = {f"{k} [{units.get(k, '') or '1'}]": v for k, v in sorted(sens.items())}
     try:
-        png = plots.bars_figure(f"{req.uid}: design sensitivities at the worst case",
-                                labelled, "", None)
+        png = plots.bars_figure(
+            f"{req.uid}: design sensitivities at the worst case", labelled, "", None
+        )
     except Exception as exc:  # a broken figure must not cost the report
         log.warning("%s: sensitivity figure failed: %s", req.uid, exc)
         return []
     if not png:
         return []
-    return [{"png": base64.b64encode(png).decode(), "caption":
-             "Design sensitivities (automatic differentiation) at the worst case", "note": ""}]
+    return [
+        {
+            "png": base64.b64encode(png).decode(),
+            "caption": "Design sensitivities (automatic differentiation) at the worst case",
+            "note": "",
+        }
+    ]
 
 
-def _case(c: Case | None, unit: str,
-          runs: Mapping[str, RunResult] | None = None) -> dict | None:
+def _case(c: Case | None, unit: str, runs: Mapping[str, RunResult] | None = None) -> dict | None:
     if c is None:
         return None
     run = (runs or {}).get(c.run or "")
     units = (run.metric_units if run else None) or {}
-    metrics = [(k, fmt(v, units.get(k, "")))
-               for k, v in sorted(((run.metrics if run else None) or {}).items())]
-    return {"parameters": c.parameters or {}, "value": fmt(c.value, unit),
-            "margin": fmt(c.margin, unit), "seed": c.seed,
-            "replay": c.replay, "first_failure": c.first_failure,
-            "metrics": metrics}
+    metrics = [
+        (k, fmt(v, units.get(k, "")))
+        for k, v in sorted(((run.metrics if run else None) or {}).items())
+    ]
+    return {
+        "parameters": c.parameters or {},
+        "value": fmt(c.value, unit),
+        "margin": fmt(c.margin, unit),
+        "seed": c.seed,
+        "replay": c.replay,
+        "first_failure": c.first_failure,
+        "metrics": metrics,
+    }
 
 
 def _runs_by_key(out: Path) -> dict[str, RunResult]:
@@ -305,8 +361,9 @@ def _runs_by_key(out: Path) -> dict[str, RunResult]:
     return {r.key: r for r in read_runs(out / "runs.jsonl")}
 
 
-def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = None
-                  ) -> dict[str, Path]:
+def build_reports(
+    out_dir: str | Path, *, scenarios_dir: str | Path | None = None
+) -> dict[str, Path]:
     """Write report.html, summary.md, junit.xml and vcd.csv into ``out_dir``; return their
     paths by name."""
     out = Path(out_dir)
@@ -322,27 +379,40 @@ def build_reports(out_dir: str | Path, *, scenarios_dir: str | Path | None = Non
         figs, notes = _figures(v, result, ev[v.uid], out)
         figs += _sensitivity_figures(v, runs)
         r = {**REQUIREMENT_DEFAULTS, **{k: x for k, x in entry.items() if x is not None}}
-        sections.append({
-            "r": r, "unit": unit, "figures": figs, "notes": notes,
-            "value": fmt(v.value, unit), "margin": fmt(v.margin, unit),
-            "threshold": fmt(v.threshold, unit),
-            "worst": _case(v.worst_case, unit, runs),
-            "counter": _case(v.counterexample, unit, runs),
-            "space": scenario_space(_scenario_path(v.scenario, v, out, sdir)),
-            "evidence": ev[v.uid],
-            "diagnostics": list(v.diagnostics or [])[:12],
-            "more_diagnostics": max(0, len(v.diagnostics or []) - 12),
-            "links": [(u, u in uids) for u in v.links or []],
-        })
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
-                             autoescape=jinja2.select_autoescape(["html", "j2"]),
-                             undefined=jinja2.StrictUndefined, trim_blocks=True,
-                             lstrip_blocks=True)
+        sections.append(
+            {
+                "r": r,
+                "unit": unit,
+                "figures": figs,
+                "notes": notes,
+                "value": fmt(v.value, unit),
+                "margin": fmt(v.margin, unit),
+                "threshold": fmt(v.threshold, unit),
+                "worst": _case(v.worst_case, unit, runs),
+                "counter": _case(v.counterexample, unit, runs),
+                "space": scenario_space(_scenario_path(v.scenario, v, out, sdir)),
+                "evidence": ev[v.uid],
+                "diagnostics": list(v.diagnostics or [])[:12],
+                "more_diagnostics": max(0, len(v.diagnostics or []) - 12),
+                "links": [(u, u in uids) for u in v.links or []],
+            }
+        )
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(TEMPLATES)),
+        autoescape=jinja2.select_autoescape(["html", "j2"]),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
     camp = doc.get("campaign") or {}
     page = env.get_template("report.html.j2").render(
-        doc=doc, camp=camp, sections=sections, summary=doc.get("summary") or {},
+        doc=doc,
+        camp=camp,
+        sections=sections,
+        summary=doc.get("summary") or {},
         total_runs=sum(int(v.runs or 0) for v in result.requirements),
-        built=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"))
+        built=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+    )
     paths = {name: out / name for name in OUTPUTS}
     paths["report.html"].write_text(page)
     write_summary_md(paths["summary.md"], result, ev)

@@ -13,7 +13,12 @@ from .plots import _num
 
 #: GitHub refuses comments above 65,536 characters; stay well below.
 MAX_SUMMARY_CHARS = 60_000
-MARK = {"PASS": "✅ PASS", "FAIL": "❌ FAIL", "ERROR": "💥 ERROR", "INCONCLUSIVE": "❔ INCONCLUSIVE"}
+MARK = {
+    "PASS": "✅ PASS",
+    "FAIL": "❌ FAIL",
+    "ERROR": "💥 ERROR",
+    "INCONCLUSIVE": "❔ INCONCLUSIVE",
+}
 
 
 def _fmt(x: Any, unit: str = "") -> str:
@@ -27,8 +32,11 @@ def _cell(s: Any) -> str:
     return str(s).replace("|", "\\|").replace("\n", " ")
 
 
-def summary_md(doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None,
-               max_chars: int = MAX_SUMMARY_CHARS) -> str:
+def summary_md(
+    doc: CampaignResult | Mapping[str, Any],
+    evidence: Mapping[str, list[dict]] | None = None,
+    max_chars: int = MAX_SUMMARY_CHARS,
+) -> str:
     """A short Markdown summary: counts, one table row per requirement, then the replay
     command and first diagnostic of every requirement that did not pass."""
     result = as_campaign_result(doc)
@@ -39,26 +47,33 @@ def summary_md(doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, l
         counts[r.verdict] = counts.get(r.verdict, 0) + 1
     head = ", ".join(f"{n} {v}" for v, n in sorted(counts.items()))
     wall = _num(camp.get("wall_time_s"))
-    lines = [f"### oisi-verif: {head}",
-             "",
-             f"{len(reqs)} requirements, {sum(int(r.runs or 0) for r in reqs)} runs, "
-             f"profile `{camp.get('profile', '?')}`, seed {camp.get('seed', '?')}"
-             + (f", {wall:.1f} s" if wall is not None else "") + ".",
-             "",
-             "| UID | verdict | margin | method | runs | title |",
-             "|---|---|---|---|---:|---|"]
+    lines = [
+        f"### oisi-verif: {head}",
+        "",
+        f"{len(reqs)} requirements, {sum(int(r.runs or 0) for r in reqs)} runs, "
+        f"profile `{camp.get('profile', '?')}`, seed {camp.get('seed', '?')}"
+        + (f", {wall:.1f} s" if wall is not None else "")
+        + ".",
+        "",
+        "| UID | verdict | margin | method | runs | title |",
+        "|---|---|---|---|---:|---|",
+    ]
     for r in reqs:
-        lines.append(f"| {_cell(r.uid)} | {MARK.get(r.verdict, r.verdict)} | "
-                     f"{_fmt(r.margin, r.unit or '')} | {_cell(r.method)}"
-                     f" | {r.runs} | {_cell(r.title)} |")
+        lines.append(
+            f"| {_cell(r.uid)} | {MARK.get(r.verdict, r.verdict)} | "
+            f"{_fmt(r.margin, r.unit or '')} | {_cell(r.method)}"
+            f" | {r.runs} | {_cell(r.title)} |"
+        )
     bad = [r for r in reqs if r.verdict != "PASS"]
     if bad:
         lines += ["", "<details><summary>Not passing: how to replay</summary>", ""]
         for r in bad:
             case = r.shown_case
-            what = ", ".join(x for x in (_cell(r.criterion or ""),
-                                          f"value {_fmt(r.value, r.unit or '')}")
-                             if x and x != "value -")
+            what = ", ".join(
+                x
+                for x in (_cell(r.criterion or ""), f"value {_fmt(r.value, r.unit or '')}")
+                if x and x != "value -"
+            )
             lines.append(f"- **{r.uid}** {r.verdict}" + (f": {what}" if what else ""))
             if case is not None and case.replay:
                 lines.append(f"  `{case.replay}`")
@@ -67,12 +82,15 @@ def summary_md(doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, l
             for e in (evidence or {}).get(r.uid, [])[:3]:
                 lines.append(f"  MCAP: `{e['file']}`")
         lines += ["", "</details>"]
-    lines += ["", "Full report: `report.html` (self-contained); JUnit: `junit.xml`; "
-              "compliance matrix: `vcd.csv`."]
+    lines += [
+        "",
+        "Full report: `report.html` (self-contained); JUnit: `junit.xml`; "
+        "compliance matrix: `vcd.csv`.",
+    ]
     text = "\n".join(lines) + "\n"
     if len(text) > max_chars:  # keep the head and the table rows that fit
-        cut = text[:max_chars - 80]
-        text = cut[:cut.rfind("\n")] + "\n\n… (truncated; see report.html)\n"
+        cut = text[: max_chars - 80]
+        text = cut[: cut.rfind("\n")] + "\n\n… (truncated; see report.html)\n"
     return text
 
 
@@ -80,24 +98,47 @@ def write_summary_md(path: Path, doc, evidence=None) -> None:
     Path(path).write_text(summary_md(doc, evidence))
 
 
-VCD_COLUMNS = ("UID", "title", "text", "method", "criterion", "verdict", "value", "margin",
-               "unit", "runs", "errors", "evidence")
+VCD_COLUMNS = (
+    "UID",
+    "title",
+    "text",
+    "method",
+    "criterion",
+    "verdict",
+    "value",
+    "margin",
+    "unit",
+    "runs",
+    "errors",
+    "evidence",
+)
 
 
-def vcd_rows(doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
-             ) -> list[dict]:
+def vcd_rows(
+    doc: CampaignResult | Mapping[str, Any], evidence: Mapping[str, list[dict]] | None = None
+) -> list[dict]:
     """Rows of the verification control document. ``evidence`` lists the MCAP files of
     the requirement, then ``results.json#UID`` (the verdict's own record)."""
     rows = []
     for r in as_campaign_result(doc).requirements:
         files = [e["file"] for e in (evidence or {}).get(r.uid, [])]
         files.append(f"results.json#{r.uid}")
-        rows.append({"UID": r.uid, "title": r.title, "text": r.text,
-                     "method": r.method, "criterion": r.criterion,
-                     "verdict": r.verdict, "value": _csv_num(r.value),
-                     "margin": _csv_num(r.margin), "unit": r.unit,
-                     "runs": r.runs, "errors": r.errors,
-                     "evidence": "; ".join(files)})
+        rows.append(
+            {
+                "UID": r.uid,
+                "title": r.title,
+                "text": r.text,
+                "method": r.method,
+                "criterion": r.criterion,
+                "verdict": r.verdict,
+                "value": _csv_num(r.value),
+                "margin": _csv_num(r.margin),
+                "unit": r.unit,
+                "runs": r.runs,
+                "errors": r.errors,
+                "evidence": "; ".join(files),
+            }
+        )
     return rows
 
 

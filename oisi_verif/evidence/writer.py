@@ -14,14 +14,28 @@ from pathlib import Path
 from ..verification.results import CampaignResult
 
 
-def write_evidence(out: Path, result: CampaignResult, *, mcap: str = "failures",
-                   scenarios_dir: Path | None = None, requirements_dir: Path | None = None,
-                   jobs: int = 2, report: bool = True) -> CampaignResult:
+def write_evidence(
+    out: Path,
+    result: CampaignResult,
+    *,
+    mcap: str = "failures",
+    scenarios_dir: Path | None = None,
+    requirements_dir: Path | None = None,
+    jobs: int = 2,
+    report: bool = True,
+) -> CampaignResult:
     from .policy import log_campaign_runs
     from .report import build_reports
+
     out = Path(out)
-    files = log_campaign_runs(out, result, policy=mcap, scenarios_dir=scenarios_dir,
-                              requirements_dir=requirements_dir, jobs=jobs)
+    files = log_campaign_runs(
+        out,
+        result,
+        policy=mcap,
+        scenarios_dir=scenarios_dir,
+        requirements_dir=requirements_dir,
+        jobs=jobs,
+    )
     result = result.with_evidence(files)
     result.write(out / "results.json")
     if report:

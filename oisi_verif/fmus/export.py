@@ -48,18 +48,31 @@ _slave.guard_module(globals())
 
 def model_units() -> list[str]:
     """The registered model units: ``oisi.*`` except the generic library (``oisi.lib.*``)."""
-    return [n for n in REGISTRY.names()
-            if n.startswith(MODEL_PREFIX) and not n.startswith(EXCLUDED_PREFIXES)]
+    return [
+        n
+        for n in REGISTRY.names()
+        if n.startswith(MODEL_PREFIX) and not n.startswith(EXCLUDED_PREFIXES)
+    ]
 
 
 def interface_digest(cls: type[Unit]) -> str:
     """Hex digest of what a built FMU freezes: the unit's type name, declared variables,
     feed-through map and state support, plus this exporter and pythonfmu's version."""
     import pythonfmu
+
     u = cls("digest")
     h = hashlib.sha256()
-    h.update(repr((cls.type_name, cls.variables, sorted(u.feedthrough_map().items()),
-                   u.supports_state, pythonfmu.__version__)).encode())
+    h.update(
+        repr(
+            (
+                cls.type_name,
+                cls.variables,
+                sorted(u.feedthrough_map().items()),
+                u.supports_state,
+                pythonfmu.__version__,
+            )
+        ).encode()
+    )
     for mod in ("export.py", "slave.py"):
         h.update((Path(__file__).parent / mod).read_bytes())
     return h.hexdigest()[:16]
@@ -72,10 +85,12 @@ def build_fmu(type_name: str, out_dir: str | Path) -> Path:
     concurrent builds of the same unit are safe.
     """
     from pythonfmu.builder import FmuBuilder
+
     cls = get_unit_class(type_name, source="<fmus build>", field="unit")
     if not cls.variables:
-        raise ConfigError(f"unit type '{type_name}' declares no variables",
-                          source="<fmus build>", field="unit")
+        raise ConfigError(
+            f"unit type '{type_name}' declares no variables", source="<fmus build>", field="unit"
+        )
     ident = model_identifier(type_name)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -87,8 +102,9 @@ def build_fmu(type_name: str, out_dir: str | Path) -> Path:
         script.write_text(_SCRIPT.format(type_name=type_name, ident=ident))
         part = Path(tmp) / f"{ident}.fmu"
         try:
-            FmuBuilder.build_FMU(script, dest=part, canGetAndSetFMUstate=True,
-                                 canSerializeFMUstate=True)
+            FmuBuilder.build_FMU(
+                script, dest=part, canGetAndSetFMUstate=True, canSerializeFMUstate=True
+            )
         finally:
             # the builder imports the script from its folder: leave the process as it was
             sys.path[:] = saved_path

@@ -15,25 +15,31 @@ import numpy as np
 __all__ = ["run_ssp_in_libcosim"]
 
 
-def run_ssp_in_libcosim(ssp: str | Path, signals: list[str], step: float, n_steps: int
-                        ) -> tuple[np.ndarray, dict[str, np.ndarray], float]:
+def run_ssp_in_libcosim(
+    ssp: str | Path, signals: list[str], step: float, n_steps: int
+) -> tuple[np.ndarray, dict[str, np.ndarray], float]:
     """``(time [s], {unit.variable: values}, wall time of the stepping [s])`` of ``n_steps``
     steps of ``step`` [s]; ``signals`` are real variables."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
+
     log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_ssp_file(str(ssp), step_size=int(round(step * 1e9)))
     obs = CosimObserver.create_last_value()
     ex.add_observer(obs)
-    index = {(s.name.decode() if isinstance(s.name, bytes) else s.name): s.index
-             for s in ex.slave_infos()}
+    index = {
+        (s.name.decode() if isinstance(s.name, bytes) else s.name): s.index
+        for s in ex.slave_infos()
+    }
     refs: dict[int, list[tuple[str, int]]] = {}
     for name in signals:
         unit, var = name.split(".", 1)
         i = index[unit]
-        table = {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference
-                 for v in ex.slave_variables(i)}
+        table = {
+            (v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference
+            for v in ex.slave_variables(i)
+        }
         refs.setdefault(i, []).append((name, table[var]))
     out = {name: np.empty(n_steps + 1) for name in signals}
 

@@ -51,12 +51,18 @@ from ..cosim.variables import Causality, VarType
 
 __all__ = ["UnitSlave", "model_identifier"]
 
-_FMI_CLASS = {VarType.REAL: Real, VarType.INTEGER: Integer, VarType.BOOLEAN: Boolean,
-              VarType.STRING: String}
-_FMI_CAUSALITY = {Causality.PARAMETER: Fmi2Causality.parameter,
-                  Causality.INPUT: Fmi2Causality.input,
-                  Causality.OUTPUT: Fmi2Causality.output,
-                  Causality.LOCAL: Fmi2Causality.local}
+_FMI_CLASS = {
+    VarType.REAL: Real,
+    VarType.INTEGER: Integer,
+    VarType.BOOLEAN: Boolean,
+    VarType.STRING: String,
+}
+_FMI_CAUSALITY = {
+    Causality.PARAMETER: Fmi2Causality.parameter,
+    Causality.INPUT: Fmi2Causality.input,
+    Causality.OUTPUT: Fmi2Causality.output,
+    Causality.LOCAL: Fmi2Causality.local,
+}
 
 _XSD_SPECIAL = {"nan": "NaN", "inf": "INF", "-inf": "-INF"}
 
@@ -119,9 +125,13 @@ class UnitSlave(Fmi2Slave):
                 inputs.add(i)
             variability = Fmi2Variability[var.default_variability]
             fmi_var = _FMI_CLASS[var.type](
-                var.name, causality=_FMI_CAUSALITY[var.causality], variability=variability,
+                var.name,
+                causality=_FMI_CAUSALITY[var.causality],
+                variability=variability,
                 description=var.description or None,
-                getter=lambda i=i: v[i], setter=lambda x, i=i: v.__setitem__(i, x))
+                getter=lambda i=i: v[i],
+                setter=lambda x, i=i: v.__setitem__(i, x),
+            )
             self.register_variable(fmi_var, nested=False)
         self._by_type = {t: frozenset(s) for t, s in by_type.items()}
         self._inputs = frozenset(inputs)
@@ -132,8 +142,9 @@ class UnitSlave(Fmi2Slave):
 
     def exit_initialization_mode(self):
         u = self.unit
-        params = {var.name: u.v[var.index] for var in u.variables
-                  if var.causality is Causality.PARAMETER}
+        params = {
+            var.name: u.v[var.index] for var in u.variables if var.causality is Causality.PARAMETER
+        }
         u.setup(params)
         u.initialize(self._t)
         self._set_up = True
@@ -200,8 +211,12 @@ class UnitSlave(Fmi2Slave):
 
     # ------------------------------------------------------------------- state
     def _get_fmu_state(self) -> dict[str, Any]:
-        return {"unit": self.unit.get_state(), "t": self._t, "set_up": self._set_up,
-                "dirty": self._dirty}
+        return {
+            "unit": self.unit.get_state(),
+            "t": self._t,
+            "set_up": self._set_up,
+            "dirty": self._dirty,
+        }
 
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
         self.unit.set_state(state["unit"])
@@ -223,6 +238,7 @@ class UnitSlave(Fmi2Slave):
         structure from the unit's feed-through map (pythonfmu would declare every output
         dependent on every input)."""
         from xml.etree.ElementTree import Element, SubElement
+
         root = super().to_xml(model_options or {})
         u = self.unit
         units = []

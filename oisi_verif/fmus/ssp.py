@@ -36,17 +36,31 @@ from ..errors import ConfigError
 
 __all__ = ["export_ssp", "load_ssp_scenario"]
 
-NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
-      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
-      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-      "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+}
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
 OISI_ANNOTATION = "org.oisi-verif.scenario"
-_SSC_TYPE = {VarType.REAL: "Real", VarType.INTEGER: "Integer", VarType.BOOLEAN: "Boolean",
-             VarType.STRING: "String"}
-_RUN_KEYS = ("algorithm", "rollback", "max_halvings", "record", "record_every", "events",
-             "stop_when", "order")
+_SSC_TYPE = {
+    VarType.REAL: "Real",
+    VarType.INTEGER: "Integer",
+    VarType.BOOLEAN: "Boolean",
+    VarType.STRING: "String",
+}
+_RUN_KEYS = (
+    "algorithm",
+    "rollback",
+    "max_halvings",
+    "record",
+    "record_every",
+    "events",
+    "stop_when",
+    "order",
+)
 
 
 def _q(prefix: str, tag: str) -> str:
@@ -61,18 +75,19 @@ def _value_text(t: VarType, value: Any) -> str:
     return str(value)
 
 
-def export_ssp(scenario: str | Path, output: str | Path, *, fmu_dir: str | Path | None = None
-               ) -> Path:
+def export_ssp(
+    scenario: str | Path, output: str | Path, *, fmu_dir: str | Path | None = None
+) -> Path:
     """Write the scenario file ``scenario`` as the SSP package ``output``."""
     from .backend import fmu_path_for
     from .export import build_fmu
     from .slave import model_identifier
+
     scn = load_scenario(scenario)
     scn = apply_overrides(scn, resolve_overrides(scn, {}))
     sysm = scn.system_spec
     src = scn.source
-    root = ET.Element(_q("ssd", "SystemStructureDescription"),
-                      {"version": "1.0", "name": scn.name})
+    root = ET.Element(_q("ssd", "SystemStructureDescription"), {"version": "1.0", "name": scn.name})
     system = ET.SubElement(root, _q("ssd", "System"), {"name": scn.name})
     elements = ET.SubElement(system, _q("ssd", "Elements"))
     fmus: dict[str, Path] = {}
@@ -81,6 +96,7 @@ def export_ssp(scenario: str | Path, output: str | Path, *, fmu_dir: str | Path 
         fld = f"system.units.{uname}"
         if "fmu" in spec:
             from ..cosim.fmu import FmuUnit
+
             p = Path(spec["fmu"])
             p = p if p.is_absolute() else scn.base_dir / p
             unit = FmuUnit(uname, p)
@@ -102,48 +118,65 @@ def export_ssp(scenario: str | Path, output: str | Path, *, fmu_dir: str | Path 
         k = unit_step_multiple(spec, float(sysm["step"]), src, fld)
         if k != 1:
             step_multiples[uname] = k
-        comp = ET.SubElement(elements, _q("ssd", "Component"),
-                             {"name": uname, "type": "application/x-fmu-sharedlibrary",
-                              "source": member})
+        comp = ET.SubElement(
+            elements,
+            _q("ssd", "Component"),
+            {"name": uname, "type": "application/x-fmu-sharedlibrary", "source": member},
+        )
         conns = ET.SubElement(comp, _q("ssd", "Connectors"))
         by_name = {v.name: v for v in variables}
         for v in variables:
             if v.causality is Causality.LOCAL:
                 continue
-            c = ET.SubElement(conns, _q("ssd", "Connector"),
-                              {"name": v.name, "kind": v.causality.value})
-            ET.SubElement(c, _q("ssc", _SSC_TYPE[v.type]),
-                          {"unit": v.unit} if v.unit and v.type is VarType.REAL else {})
+            c = ET.SubElement(
+                conns, _q("ssd", "Connector"), {"name": v.name, "kind": v.causality.value}
+            )
+            ET.SubElement(
+                c,
+                _q("ssc", _SSC_TYPE[v.type]),
+                {"unit": v.unit} if v.unit and v.type is VarType.REAL else {},
+            )
         params = spec.get("parameters") or {}
         if params:
-            pb = ET.SubElement(ET.SubElement(comp, _q("ssd", "ParameterBindings")),
-                               _q("ssd", "ParameterBinding"))
+            pb = ET.SubElement(
+                ET.SubElement(comp, _q("ssd", "ParameterBindings")), _q("ssd", "ParameterBinding")
+            )
             pv = ET.SubElement(pb, _q("ssd", "ParameterValues"))
-            ps = ET.SubElement(pv, _q("ssv", "ParameterSet"),
-                               {"version": "1.0", "name": f"{uname}-parameters"})
+            ps = ET.SubElement(
+                pv, _q("ssv", "ParameterSet"), {"version": "1.0", "name": f"{uname}-parameters"}
+            )
             plist = ET.SubElement(ps, _q("ssv", "Parameters"))
             for pname, value in params.items():
                 var = by_name.get(pname)
                 if var is None or var.causality is not Causality.PARAMETER:
-                    raise ConfigError(f"'{pname}' is not a parameter of {uname}", source=src,
-                                      field=f"{fld}.parameters.{pname}")
-                el = ET.SubElement(ET.SubElement(plist, _q("ssv", "Parameter"),
-                                                 {"name": pname}),
-                                   _q("ssv", _SSC_TYPE[var.type]),
-                                   {"value": _value_text(var.type, value)})
+                    raise ConfigError(
+                        f"'{pname}' is not a parameter of {uname}",
+                        source=src,
+                        field=f"{fld}.parameters.{pname}",
+                    )
+                el = ET.SubElement(
+                    ET.SubElement(plist, _q("ssv", "Parameter"), {"name": pname}),
+                    _q("ssv", _SSC_TYPE[var.type]),
+                    {"value": _value_text(var.type, value)},
+                )
                 if var.unit and var.type is VarType.REAL:
                     el.set("unit", var.unit)
     connections = ET.SubElement(system, _q("ssd", "Connections"))
     for c in sysm.get("connections") or []:
         su, sv = c["from"].split(".", 1)
         du, dv = c["to"].split(".", 1)
-        el = ET.SubElement(connections, _q("ssd", "Connection"),
-                           {"startElement": su, "startConnector": sv,
-                            "endElement": du, "endConnector": dv})
+        el = ET.SubElement(
+            connections,
+            _q("ssd", "Connection"),
+            {"startElement": su, "startConnector": sv, "endElement": du, "endConnector": dv},
+        )
         gain, offset = float(c.get("gain", 1.0)), float(c.get("offset", 0.0))
         if gain != 1.0 or offset != 0.0:
-            ET.SubElement(el, _q("ssc", "LinearTransformation"),
-                          {"factor": repr(gain), "offset": repr(offset)})
+            ET.SubElement(
+                el,
+                _q("ssc", "LinearTransformation"),
+                {"factor": repr(gain), "offset": repr(offset)},
+            )
     step = float(sysm["step"])
     anns = ET.SubElement(root, _q("ssd", "Annotations"))
     osp = ET.SubElement(anns, _q("ssc", "Annotation"), {"type": "com.opensimulationplatform"})
@@ -155,9 +188,14 @@ def export_ssp(scenario: str | Path, output: str | Path, *, fmu_dir: str | Path 
         run["step_multiples"] = step_multiples
     oisi = ET.SubElement(anns, _q("ssc", "Annotation"), {"type": OISI_ANNOTATION})
     oisi.text = yaml.safe_dump(run, sort_keys=False)
-    ET.SubElement(root, _q("ssd", "DefaultExperiment"),
-                  {"startTime": repr(float(sysm.get("start_time", 0.0))),
-                   "stopTime": repr(float(sysm["stop_time"]))})
+    ET.SubElement(
+        root,
+        _q("ssd", "DefaultExperiment"),
+        {
+            "startTime": repr(float(sysm.get("start_time", 0.0))),
+            "stopTime": repr(float(sysm["stop_time"])),
+        },
+    )
     # schema order: System, Enumerations, Units, DefaultExperiment, Annotations
     root.remove(anns)
     root.append(anns)
@@ -166,8 +204,9 @@ def export_ssp(scenario: str | Path, output: str | Path, *, fmu_dir: str | Path 
     out.parent.mkdir(parents=True, exist_ok=True)
     part = out.with_suffix(out.suffix + ".part")
     with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as zf:
-        zf.writestr("SystemStructure.ssd",
-                    ET.tostring(root, encoding="UTF-8", xml_declaration=True))
+        zf.writestr(
+            "SystemStructure.ssd", ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+        )
         for member, path in fmus.items():
             zf.write(path, member)
     part.replace(out)
@@ -207,11 +246,13 @@ def load_ssp_scenario(path: str | Path, *, extract_to: str | Path | None = None)
             run = yaml.safe_load(ann.text or "") or {}
     step = run.pop("step", None)
     if step is None:
-        fs = root.find("ssd:Annotations/ssc:Annotation/osp:Algorithm/osp:FixedStepAlgorithm",
-                       NS)
+        fs = root.find("ssd:Annotations/ssc:Annotation/osp:Algorithm/osp:FixedStepAlgorithm", NS)
         if fs is None:
-            raise ConfigError("no step size (neither oisi-verif nor OSP annotation)",
-                              source=src, field="Annotations")
+            raise ConfigError(
+                "no step size (neither oisi-verif nor OSP annotation)",
+                source=src,
+                field="Annotations",
+            )
         step = float(fs.get("baseStepSize"))
     multiples = run.pop("step_multiples", {}) or {}
     units: dict[str, Any] = {}
@@ -219,37 +260,52 @@ def load_ssp_scenario(path: str | Path, *, extract_to: str | Path | None = None)
         name = comp.get("name")
         fmu = (folder / comp.get("source", "")).resolve()
         if not fmu.exists():
-            raise ConfigError(f"component {name}: {comp.get('source')} is not in the package",
-                              source=src, field=f"Elements.{name}")
+            raise ConfigError(
+                f"component {name}: {comp.get('source')} is not in the package",
+                source=src,
+                field=f"Elements.{name}",
+            )
         params = {}
-        for par in comp.iterfind("ssd:ParameterBindings/ssd:ParameterBinding/"
-                                 "ssd:ParameterValues/ssv:ParameterSet/ssv:Parameters/"
-                                 "ssv:Parameter", NS):
+        for par in comp.iterfind(
+            "ssd:ParameterBindings/ssd:ParameterBinding/"
+            "ssd:ParameterValues/ssv:ParameterSet/ssv:Parameters/"
+            "ssv:Parameter",
+            NS,
+        ):
             el = par[0]
             kind = el.tag.split("}")[1]
             text = el.get("value")
-            params[par.get("name")] = (float(text) if kind == "Real" else
-                                       int(text) if kind == "Integer" else
-                                       text == "true" if kind == "Boolean" else text)
+            params[par.get("name")] = (
+                float(text)
+                if kind == "Real"
+                else int(text)
+                if kind == "Integer"
+                else text == "true"
+                if kind == "Boolean"
+                else text
+            )
         spec: dict[str, Any] = {"fmu": str(fmu), "parameters": params}
         if name in multiples:
             spec["step_multiple"] = multiples[name]
         units[name] = spec
     connections = []
     for c in system.iterfind("ssd:Connections/ssd:Connection", NS):
-        entry = {"from": f"{c.get('startElement')}.{c.get('startConnector')}",
-                 "to": f"{c.get('endElement')}.{c.get('endConnector')}"}
+        entry = {
+            "from": f"{c.get('startElement')}.{c.get('startConnector')}",
+            "to": f"{c.get('endElement')}.{c.get('endConnector')}",
+        }
         lt = c.find("ssc:LinearTransformation", NS)
         if lt is not None:
             entry["gain"] = float(lt.get("factor", 1.0))
             entry["offset"] = float(lt.get("offset", 0.0))
         connections.append(entry)
     de = root.find("ssd:DefaultExperiment", NS)
-    sysm: dict[str, Any] = {"step": float(step),
-                            "start_time": float(de.get("startTime", 0.0)) if de is not None
-                            else 0.0,
-                            "stop_time": float(de.get("stopTime")) if de is not None
-                            and de.get("stopTime") else 1.0,
-                            "units": units, "connections": connections}
+    sysm: dict[str, Any] = {
+        "step": float(step),
+        "start_time": float(de.get("startTime", 0.0)) if de is not None else 0.0,
+        "stop_time": float(de.get("stopTime")) if de is not None and de.get("stopTime") else 1.0,
+        "units": units,
+        "connections": connections,
+    }
     sysm.update(run)
     return {"name": root.get("name", p.stem), "system": sysm}

@@ -21,8 +21,15 @@ from .design import TABLE_III, GuideRingDesign, closed_form
 
 log = logging.getLogger(__name__)
 
-__all__ = ["PARAMS", "OUTPUTS", "closed_form_function", "sensitivities", "DesignBounds",
-           "OptimisationResult", "optimise_r_a"]
+__all__ = [
+    "PARAMS",
+    "OUTPUTS",
+    "closed_form_function",
+    "sensitivities",
+    "DesignBounds",
+    "OptimisationResult",
+    "optimise_r_a",
+]
 
 PARAMS = ("R_o", "R_i", "H", "h", "beta")
 OUTPUTS = ("alpha", "phi_r", "r_a", "r_b")
@@ -98,8 +105,9 @@ class Constraint:
     @property
     def active(self) -> bool:
         tol = 1e-5 * max(abs(self.value), 1.0)
-        return (math.isfinite(self.lower) and self.value - self.lower < tol) or \
-            (math.isfinite(self.upper) and self.upper - self.value < tol)
+        return (math.isfinite(self.lower) and self.value - self.lower < tol) or (
+            math.isfinite(self.upper) and self.upper - self.value < tol
+        )
 
 
 @dataclass(frozen=True)
@@ -115,18 +123,23 @@ class OptimisationResult:
     def report(self) -> str:
         """Human-readable summary (mm/deg at the edge)."""
         d = self.design.to_mm()
-        lines = [f"IPOPT: {self.status}",
-                 f"r_a: {self.r_a_start * 1e3:.3f} mm (Table III) -> {self.r_a * 1e3:.3f} mm",
-                 "design: " + ", ".join(f"{k} = {v:.3f}" for k, v in d.items()),
-                 f"{'constraint':<26}{'lower':>10}{'value':>10}{'upper':>10}  unit  active  multiplier"]
+        lines = [
+            f"IPOPT: {self.status}",
+            f"r_a: {self.r_a_start * 1e3:.3f} mm (Table III) -> {self.r_a * 1e3:.3f} mm",
+            "design: " + ", ".join(f"{k} = {v:.3f}" for k, v in d.items()),
+            f"{'constraint':<26}{'lower':>10}{'value':>10}{'upper':>10}  unit  active  multiplier",
+        ]
         for c in self.constraints:
-            lines.append(f"{c.name:<26}{c.lower:>10.3f}{c.value:>10.3f}{c.upper:>10.3f}  {c.unit:<5} "
-                         f"{'yes' if c.active else 'no':<7} {c.multiplier:.3g}")
+            lines.append(
+                f"{c.name:<26}{c.lower:>10.3f}{c.value:>10.3f}{c.upper:>10.3f}  {c.unit:<5} "
+                f"{'yes' if c.active else 'no':<7} {c.multiplier:.3g}"
+            )
         return "\n".join(lines)
 
 
-def optimise_r_a(bounds: DesignBounds = DesignBounds(),
-                 start: GuideRingDesign = TABLE_III) -> OptimisationResult:
+def optimise_r_a(
+    bounds: DesignBounds = DesignBounds(), start: GuideRingDesign = TABLE_III
+) -> OptimisationResult:
     """Largest eq (2) r_a over (R_o, R_i, h, beta) with H fixed, within ``bounds`` (IPOPT).
 
     Decision variables in mm and deg internally (scaling for IPOPT); result in SI.
@@ -139,37 +152,64 @@ def optimise_r_a(bounds: DesignBounds = DesignBounds(),
     cf = closed_form(R_o, R_i, H, h, beta, lib=ca)
     g = ca.vertcat(R_o - R_i, cf["phi_r"])
     nlp = {"x": x, "f": -cf["r_a"] * 1e3, "g": g}
-    solver = ca.nlpsol("oisi_r_a", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False,
-                                                   "ipopt.sb": "yes"})
-    lbx = [bounds.R_i_min * 1e3, bounds.R_i_min * 1e3, bounds.h_min * 1e3,
-           math.degrees(bounds.beta_min)]
-    ubx = [bounds.R_o_max * 1e3, bounds.R_o_max * 1e3, bounds.h_max * 1e3,
-           math.degrees(bounds.beta_max)]
+    solver = ca.nlpsol(
+        "oisi_r_a", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"}
+    )
+    lbx = [
+        bounds.R_i_min * 1e3,
+        bounds.R_i_min * 1e3,
+        bounds.h_min * 1e3,
+        math.degrees(bounds.beta_min),
+    ]
+    ubx = [
+        bounds.R_o_max * 1e3,
+        bounds.R_o_max * 1e3,
+        bounds.h_max * 1e3,
+        math.degrees(bounds.beta_max),
+    ]
     lbg = [bounds.r_b_min, bounds.phi_r_min]
     ubg = [ca.inf, bounds.phi_r_max]
-    x0 = [min(start.R_o, bounds.R_o_max) * 1e3, start.R_i * 1e3, max(start.h, bounds.h_min) * 1e3,
-          math.degrees(start.beta)]
+    x0 = [
+        min(start.R_o, bounds.R_o_max) * 1e3,
+        start.R_i * 1e3,
+        max(start.h, bounds.h_min) * 1e3,
+        math.degrees(start.beta),
+    ]
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):
-        raise ConfigError(f"IPOPT did not converge ({status}); check the bounds",
-                          field="DesignBounds")
+        raise ConfigError(
+            f"IPOPT did not converge ({status}); check the bounds", field="DesignBounds"
+        )
     xs = np.array(sol["x"]).ravel()
     lam_x = np.array(sol["lam_x"]).ravel()
     lam_g = np.array(sol["lam_g"]).ravel()
     gs = np.array(sol["g"]).ravel()
-    design = GuideRingDesign(R_o=xs[0] * 1e-3, R_i=xs[1] * 1e-3, H=H, h=xs[2] * 1e-3,
-                             beta=math.radians(xs[3]))
+    design = GuideRingDesign(
+        R_o=xs[0] * 1e-3, R_i=xs[1] * 1e-3, H=H, h=xs[2] * 1e-3, beta=math.radians(xs[3])
+    )
     cons = (
         Constraint("R_o (95 mm diameter)", lbx[0], xs[0], ubx[0], "mm", float(lam_x[0])),
         Constraint("R_i (locking module)", lbx[1], xs[1], ubx[1], "mm", float(lam_x[1])),
         Constraint("h (anti-torsional)", lbx[2], xs[2], ubx[2], "mm", float(lam_x[2])),
         Constraint("beta", lbx[3], xs[3], ubx[3], "deg", float(lam_x[3])),
-        Constraint("r_b = R_o - R_i (eq 4)", bounds.r_b_min * 1e3, gs[0] * 1e3, math.inf, "mm",
-                   float(lam_g[0])),
-        Constraint("phi_r (eq 3)", math.degrees(bounds.phi_r_min), math.degrees(gs[1]),
-                   math.degrees(bounds.phi_r_max), "deg", float(lam_g[1])),
+        Constraint(
+            "r_b = R_o - R_i (eq 4)",
+            bounds.r_b_min * 1e3,
+            gs[0] * 1e3,
+            math.inf,
+            "mm",
+            float(lam_g[0]),
+        ),
+        Constraint(
+            "phi_r (eq 3)",
+            math.degrees(bounds.phi_r_min),
+            math.degrees(gs[1]),
+            math.degrees(bounds.phi_r_max),
+            "deg",
+            float(lam_g[1]),
+        ),
         Constraint("H (fixed, lobe height)", H * 1e3, H * 1e3, H * 1e3, "mm", 0.0),
     )
     log.info("r_a optimisation: %s, r_a = %.3f mm", status, design.r_a * 1e3)

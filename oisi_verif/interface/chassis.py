@@ -76,29 +76,33 @@ class ChassisParams:
         for name in ("mass", "size", "g"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0.0):
-                raise ConfigError(f"must be a positive number, got {v!r}",
-                                  field=f"chassis.{name}")
+                raise ConfigError(f"must be a positive number, got {v!r}", field=f"chassis.{name}")
         for name in ("inertia", "lever"):
             v = getattr(self, name)
             if not math.isnan(v) and not (math.isfinite(v) and v > 0.0):
-                raise ConfigError(f"must be a positive number (or nan: derived from "
-                                  f"chassis.size), got {v!r}", field=f"chassis.{name}")
+                raise ConfigError(
+                    f"must be a positive number (or nan: derived from chassis.size), got {v!r}",
+                    field=f"chassis.{name}",
+                )
         for name in ("mu_k", "rolling_resistance"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0.0):
                 raise ConfigError(f"must be >= 0, got {v!r}", field=f"chassis.{name}")
         if not (math.isfinite(self.mu_s) and self.mu_s >= self.mu_k):
-            raise ConfigError(f"static friction must be >= the kinetic one "
-                              f"(chassis.mu_k = {self.mu_k!r}), got {self.mu_s!r}",
-                              field="chassis.mu_s")
+            raise ConfigError(
+                f"static friction must be >= the kinetic one "
+                f"(chassis.mu_k = {self.mu_k!r}), got {self.mu_s!r}",
+                field="chassis.mu_s",
+            )
         if self.mu_s == 0.0 and self.rolling_resistance == 0.0:
-            raise ConfigError("a frictionless chassis never stops: give chassis.mu_s > 0",
-                              field="chassis.mu_s")
+            raise ConfigError(
+                "a frictionless chassis never stops: give chassis.mu_s > 0", field="chassis.mu_s"
+            )
 
     @property
     def yaw_inertia(self) -> float:
         """[kg m^2]: ``inertia``, or the uniform square plate m a^2 / 6."""
-        return self.inertia if not math.isnan(self.inertia) else self.mass * self.size ** 2 / 6.0
+        return self.inertia if not math.isnan(self.inertia) else self.mass * self.size**2 / 6.0
 
     @property
     def torsion_lever(self) -> float:

@@ -41,19 +41,32 @@ PAPER = {"passive_mm": 27.0, "lightweight_mm": 17.0, "rotation_deg": 12.0}
 
 def add_commands(subparsers) -> None:
     p = subparsers.add_parser(
-        "tolerance", help="misalignment tolerance: closed form, landing map, simulation",
+        "tolerance",
+        help="misalignment tolerance: closed form, landing map, simulation",
         description="Closed-form tolerance (eqs 1-4), the landing map of the paper's vertex "
-                    "rule and docking-trial simulations (radial bisection along rays, yaw "
-                    "bisection), side by side with the paper's 27 mm / 17 mm / 12 deg.")
+        "rule and docking-trial simulations (radial bisection along rays, yaw "
+        "bisection), side by side with the paper's 27 mm / 17 mm / 12 deg.",
+    )
     p.add_argument("--variant", choices=("passive", "lightweight"), default="passive")
-    p.add_argument("--model", choices=("rig", "mount"), default="rig",
-                   help="rig: the paper's test set-up (default); mount: the simplified "
-                        "lumped-mount model")
-    p.add_argument("--scenario", metavar="FILE.yml",
-                   help="rig scenario (default: scenarios/rig_docking_trial.yml)")
-    p.add_argument("--set", action="append", metavar="NAME=VALUE", default=[],
-                   help="design override (R_o_mm, R_i_mm, H_mm, h_mm, beta_deg) or contact "
-                        "unit parameter (SI); repeatable")
+    p.add_argument(
+        "--model",
+        choices=("rig", "mount"),
+        default="rig",
+        help="rig: the paper's test set-up (default); mount: the simplified lumped-mount model",
+    )
+    p.add_argument(
+        "--scenario",
+        metavar="FILE.yml",
+        help="rig scenario (default: scenarios/rig_docking_trial.yml)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        default=[],
+        help="design override (R_o_mm, R_i_mm, H_mm, h_mm, beta_deg) or contact "
+        "unit parameter (SI); repeatable",
+    )
     p.add_argument("--rays", type=int, default=72, help="number of rays (>= 4, default 72)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="polar plot of the boundary")
@@ -61,8 +74,9 @@ def add_commands(subparsers) -> None:
     p.set_defaults(func=cmd_tolerance)
 
 
-def _split_sets(items, rig_units: set[str] | None = None
-                ) -> tuple[dict[str, float], dict[str, Any], dict[str, Any]]:
+def _split_sets(
+    items, rig_units: set[str] | None = None
+) -> tuple[dict[str, float], dict[str, Any], dict[str, Any]]:
     """--set items -> (design mm overrides, contact-unit parameters, rig ``unit.param``)."""
     from ..cli import parse_sets
     from .units import ContactUnit
@@ -70,8 +84,17 @@ def _split_sets(items, rig_units: set[str] | None = None
     sets = parse_sets(items)
     design, contact, rig = {}, {}, {}
     known = {v.name for v in ContactUnit.variables if v.causality.value == "parameter"}
-    reserved = {"R_o", "R_i", "H", "h", "beta", "counterpart", "chassis.start.x",
-                "chassis.start.y", "chassis.start.yaw"}
+    reserved = {
+        "R_o",
+        "R_i",
+        "H",
+        "h",
+        "beta",
+        "counterpart",
+        "chassis.start.x",
+        "chassis.start.y",
+        "chassis.start.yaw",
+    }
     for k, v in sets.items():
         if k in MM_NAMES:
             design[k] = v
@@ -80,17 +103,21 @@ def _split_sets(items, rig_units: set[str] | None = None
         elif rig_units and k.split(".", 1)[0] in rig_units and k.split(".", 1)[0] != "contact":
             rig[k] = v
         else:
-            raise ConfigError(f"unknown name '{k}' (design: {', '.join(MM_NAMES)}; a "
-                              f"contact-unit parameter; or, for the rig, unit.param of "
-                              f"{', '.join(sorted(rig_units or ()))})", source="<cli>",
-                              field="--set")
+            raise ConfigError(
+                f"unknown name '{k}' (design: {', '.join(MM_NAMES)}; a "
+                f"contact-unit parameter; or, for the rig, unit.param of "
+                f"{', '.join(sorted(rig_units or ()))})",
+                source="<cli>",
+                field="--set",
+            )
     return design, contact, rig
 
 
 def _check_plot_path(path: str) -> None:
     if not path.lower().endswith(".png"):
-        raise ConfigError(f"--plot expects a .png file name, got '{path}'", source="<cli>",
-                          field="--plot")
+        raise ConfigError(
+            f"--plot expects a .png file name, got '{path}'", source="<cli>", field="--plot"
+        )
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise ConfigError(f"folder '{folder}' does not exist", source="<cli>", field="--plot")
@@ -110,33 +137,60 @@ def rig_description(p) -> dict[str, Any]:
     for k, v in p.contact.items():
         par.setdefault("contact", {})[k] = v
     from .units import ContactUnit
+
     cu = ContactUnit("contact")
     cu.setup({"counterpart": p.variant, **par.get("contact", {})})
     ch = cu.model.chassis or cu.chassis_params()
     arm, ctrl = par.get("arm", {}), par.get("ctrl", {})
     return {
         "scenario": str(path),
-        "arm": {"mode": arm.get("mode", "position"),
-                "joint_model": arm.get("joint_model", "rigid")},
-        "approach": {k: ctrl[k] for k in ("v_feed", "d_standoff", "d_over", "t_acc")
-                     if k in ctrl},
-        "mount": {k: getattr(cu, k) for k in ("k_lat", "k_ax", "k_tilt", "k_yaw", "c_lat",
-                                              "c_ax", "c_tilt", "c_yaw")},
-        "contact": {k: getattr(cu, k) for k in ("mu", "K", "K_line", "c_hc", "edge_spacing",
-                                                "rim_spacing", "bridge_spacing", "substep")},
-        "chassis": {"mounted": cu.counterpart_mount == "chassis", "mass": ch.mass,
-                    "yaw_inertia": ch.yaw_inertia, "size": ch.size,
-                    "torsion_lever": ch.torsion_lever, "mu_s": ch.mu_s, "mu_k": ch.mu_k,
-                    "rolling_resistance": ch.rolling_resistance},
+        "arm": {
+            "mode": arm.get("mode", "position"),
+            "joint_model": arm.get("joint_model", "rigid"),
+        },
+        "approach": {k: ctrl[k] for k in ("v_feed", "d_standoff", "d_over", "t_acc") if k in ctrl},
+        "mount": {
+            k: getattr(cu, k)
+            for k in ("k_lat", "k_ax", "k_tilt", "k_yaw", "c_lat", "c_ax", "c_tilt", "c_yaw")
+        },
+        "contact": {
+            k: getattr(cu, k)
+            for k in (
+                "mu",
+                "K",
+                "K_line",
+                "c_hc",
+                "edge_spacing",
+                "rim_spacing",
+                "bridge_spacing",
+                "substep",
+            )
+        },
+        "chassis": {
+            "mounted": cu.counterpart_mount == "chassis",
+            "mass": ch.mass,
+            "yaw_inertia": ch.yaw_inertia,
+            "size": ch.size,
+            "torsion_lever": ch.torsion_lever,
+            "mu_s": ch.mu_s,
+            "mu_k": ch.mu_k,
+            "rolling_resistance": ch.rolling_resistance,
+        },
     }
 
 
-def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | None = None,
-                     contact: dict[str, Any] | None = None, rays: int = 72,
-                     n_jobs: int = 1, model: str = "rig", rig: dict[str, Any] | None = None,
-                     scenario: str | None = None,
-                     yaw_offsets_mm: tuple[float, ...] = (0.0, 10.0, 20.0),
-                     convergence: bool = True) -> dict[str, Any]:
+def tolerance_report(
+    variant: str = "passive",
+    design_mm: dict[str, float] | None = None,
+    contact: dict[str, Any] | None = None,
+    rays: int = 72,
+    n_jobs: int = 1,
+    model: str = "rig",
+    rig: dict[str, Any] | None = None,
+    scenario: str | None = None,
+    yaw_offsets_mm: tuple[float, ...] = (0.0, 10.0, 20.0),
+    convergence: bool = True,
+) -> dict[str, Any]:
     """The ``--json`` document (plus ``"_extra"`` with details for the text report)."""
     from .geometry import GuideRing, LightweightPlate
     from .landing_map import inscribed_radius
@@ -149,6 +203,7 @@ def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | Non
         raise ConfigError(f"needs at least 1 job, got {n_jobs}", source="<cli>", field="--jobs")
     # validate contact parameters once, with a clear message
     from .units import ContactUnit
+
     try:
         ContactUnit("check").setup({"counterpart": variant, **(contact or {})})
     except (TypeError, ValueError) as exc:
@@ -157,13 +212,23 @@ def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | Non
         raise ConfigError(exc.detail, source="<cli>", field=f"--set {exc.field}") from None
     ring = GuideRing(design)
     t0 = time.perf_counter()
-    lm = inscribed_radius(ring, variant=variant, rays=720,
-                          plate=LightweightPlate(design) if variant == "lightweight" else None)
-    p = TrialParams(variant=variant, model=model, contact=dict(contact or {}),
-                    rig=dict(rig or {}), rig_scenario=scenario)
+    lm = inscribed_radius(
+        ring,
+        variant=variant,
+        rays=720,
+        plate=LightweightPlate(design) if variant == "lightweight" else None,
+    )
+    p = TrialParams(
+        variant=variant,
+        model=model,
+        contact=dict(contact or {}),
+        rig=dict(rig or {}),
+        rig_scenario=scenario,
+    )
     b = success_boundary(design, p, rays=rays, n_jobs=n_jobs)
     offs, yaws, n_yaw = yaw_tolerance_vs_offset(
-        design, p, offsets=tuple(o * 1e-3 for o in yaw_offsets_mm), n_jobs=n_jobs)
+        design, p, offsets=tuple(o * 1e-3 for o in yaw_offsets_mm), n_jobs=n_jobs
+    )
     sim: dict[str, Any] = {
         "model": model,
         "inscribed_radius_mm": b.inscribed_radius * 1e3,
@@ -179,12 +244,14 @@ def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | Non
         es = float((contact or {}).get("edge_spacing", cp.edge_spacing))
         rs = float((contact or {}).get("rim_spacing", cp.rim_spacing))
         bs = float((contact or {}).get("bridge_spacing", cp.bridge_spacing))
-        ph = trial_params_with(p, edge_spacing=0.5 * es, rim_spacing=0.5 * rs,
-                               bridge_spacing=0.5 * bs)
+        ph = trial_params_with(
+            p, edge_spacing=0.5 * es, rim_spacing=0.5 * rs, bridge_spacing=0.5 * bs
+        )
         worst = np.argsort(b.radius)[:3]
         bh = success_boundary(design, ph, rays=rays, n_jobs=n_jobs, only=worst)
-        sim["geometric_convergence_mm"] = abs(float(np.min(bh.radius))
-                                              - float(np.min(b.radius[worst]))) * 1e3
+        sim["geometric_convergence_mm"] = (
+            abs(float(np.min(bh.radius)) - float(np.min(b.radius[worst]))) * 1e3
+        )
         sim["geometric_convergence_rays_deg"] = [math.degrees(float(a)) for a in bh.angles]
         sim["trials"] += bh.trials
     wall = time.perf_counter() - t0
@@ -194,10 +261,14 @@ def tolerance_report(variant: str = "passive", design_mm: dict[str, float] | Non
         "analytic": design.analytic_mm(),
         "landing_map": {"inscribed_radius_mm": lm.radius * 1e3},
         "simulated": sim,
-        "_extra": {"outcomes": b.outcomes, "angle_of_min_deg": math.degrees(b.angle_of_min),
-                   "landing_angle_of_min_deg": math.degrees(lm.angle_of_min),
-                   "wall_time_s": wall, "contact": dict(contact or {}),
-                   "yaw_search_limit_deg": 45.0},
+        "_extra": {
+            "outcomes": b.outcomes,
+            "angle_of_min_deg": math.degrees(b.angle_of_min),
+            "landing_angle_of_min_deg": math.degrees(lm.angle_of_min),
+            "wall_time_s": wall,
+            "contact": dict(contact or {}),
+            "yaw_search_limit_deg": 45.0,
+        },
     }
     if model == "rig":
         rep["rig"] = rig_description(p)
@@ -227,11 +298,23 @@ def _text(rep: dict[str, Any]) -> str:
         f"{'rotation tolerance [deg]':<28}{'-':>13}{'-':>13}{rot_txt:>11}"
         f"{PAPER['rotation_deg']:>8.1f}",
         "",
-        *([f"rotation: no failure up to the {rot:.0f} deg search limit (the plate does not "
-            "constrain yaw)"] if limit else []),
+        *(
+            [
+                f"rotation: no failure up to the {rot:.0f} deg search limit (the plate does not "
+                "constrain yaw)"
+            ]
+            if limit
+            else []
+        ),
         "yaw capture: " + ", ".join(f"{y:.1f} deg at {o:.0f} mm" for o, y in s["yaw_capture_deg"]),
-        *([f"halving every crest sample spacing moves the inscribed radius by "
-           f"{s['geometric_convergence_mm']:.2f} mm"] if "geometric_convergence_mm" in s else []),
+        *(
+            [
+                f"halving every crest sample spacing moves the inscribed radius by "
+                f"{s['geometric_convergence_mm']:.2f} mm"
+            ]
+            if "geometric_convergence_mm" in s
+            else []
+        ),
         f"trial model: {s['model']}" + (f" ({rep['rig']['scenario']})" if "rig" in rep else ""),
         f"simulated minimum along {x['angle_of_min_deg']:.1f} deg; landing-map minimum along "
         f"{x['landing_angle_of_min_deg']:.1f} deg; closed form is {eq}",
@@ -259,11 +342,21 @@ def plot_boundary(rep: dict[str, Any], path: str) -> None:
     c = np.linspace(0, 2 * np.pi, 361)
     fig = plt.figure(figsize=(6.2, 6.2))
     ax = fig.add_subplot(111, projection="polar")
-    ax.plot(ang, rad, "C0.-", label=f"simulated boundary (inscribed {s['inscribed_radius_mm']:.2f} mm)")
-    ax.plot(c, np.full_like(c, closed), "k--",
-            label=f"closed form {'eq 2' if v == 'passive' else 'eq 4'}: {closed:.2f} mm")
-    ax.plot(c, np.full_like(c, rep["landing_map"]["inscribed_radius_mm"]), "C2:",
-            label=f"landing map: {rep['landing_map']['inscribed_radius_mm']:.2f} mm")
+    ax.plot(
+        ang, rad, "C0.-", label=f"simulated boundary (inscribed {s['inscribed_radius_mm']:.2f} mm)"
+    )
+    ax.plot(
+        c,
+        np.full_like(c, closed),
+        "k--",
+        label=f"closed form {'eq 2' if v == 'passive' else 'eq 4'}: {closed:.2f} mm",
+    )
+    ax.plot(
+        c,
+        np.full_like(c, rep["landing_map"]["inscribed_radius_mm"]),
+        "C2:",
+        label=f"landing map: {rep['landing_map']['inscribed_radius_mm']:.2f} mm",
+    )
     ax.plot(c, np.full_like(c, paper), "C3-", lw=0.8, label=f"paper, measured: {paper:.0f} mm")
     ax.plot(c, np.full_like(c, s["inscribed_radius_mm"]), "C0-", lw=0.6)
     ax.set_rmax(max(rad.max(), closed) * 1.1)
@@ -280,13 +373,23 @@ def cmd_tolerance(args) -> int:
     rig_units = None
     if args.model == "rig":
         from .tolerance import TrialParams, rig_scenario
-        rig_units = set(rig_scenario(TrialParams(rig_scenario=args.scenario))
-                        .raw["system"]["units"])
+
+        rig_units = set(
+            rig_scenario(TrialParams(rig_scenario=args.scenario)).raw["system"]["units"]
+        )
     design_mm, contact, rig = _split_sets(args.set, rig_units)
     if args.plot:
         _check_plot_path(args.plot)
-    rep = tolerance_report(args.variant, design_mm, contact, rays=args.rays, n_jobs=args.jobs,
-                           model=args.model, rig=rig, scenario=args.scenario)
+    rep = tolerance_report(
+        args.variant,
+        design_mm,
+        contact,
+        rays=args.rays,
+        n_jobs=args.jobs,
+        model=args.model,
+        rig=rig,
+        scenario=args.scenario,
+    )
     if args.plot:
         plot_boundary(rep, args.plot)
     if args.json:

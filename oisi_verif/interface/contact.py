@@ -54,8 +54,14 @@ from .contact_layout import FL, LAW, MAT3, SPATIAL, VEC3, M, O, P, Q, S
 from .design import ACTIVE, TABLE_III, GuideRingDesign
 from .geometry import E_ALUMINIUM, GuideRing, LightweightPlate, rot_z
 
-__all__ = ["ContactParams", "BodyParams", "MountParams", "ContactModel", "quat_to_rot",
-           "rot_to_quat"]
+__all__ = [
+    "ContactParams",
+    "BodyParams",
+    "MountParams",
+    "ContactModel",
+    "quat_to_rot",
+    "rot_to_quat",
+]
 
 
 def quat_to_rot(qw, qx, qy, qz) -> np.ndarray:
@@ -79,7 +85,7 @@ RING_PIECE_OVERLAP = 1.0e-3
 
 #: Effective modulus [Pa] of an aluminium-aluminium contact, E* = E / (2 (1 - nu^2)) with
 #: E = 70 GPa, nu = 0.33 (REFERENCES.md, contact mechanics): 39.3 GPa.
-E_STAR_AL_AL = E_ALUMINIUM / (2.0 * (1.0 - 0.33 ** 2))
+E_STAR_AL_AL = E_ALUMINIUM / (2.0 * (1.0 - 0.33**2))
 
 
 def hertz_line_stiffness(E_star: float, rho: float, load_per_length: float) -> float:
@@ -270,18 +276,25 @@ class ContactModel:
 
     def __post_init__(self) -> None:
         if self.counterpart not in ("passive", "lightweight"):
-            raise ValueError(f"counterpart must be 'passive' or 'lightweight', got "
-                             f"{self.counterpart!r}")
+            raise ValueError(
+                f"counterpart must be 'passive' or 'lightweight', got {self.counterpart!r}"
+            )
         cp = self.contact
         self.ring = GuideRing(self.design, at_clearance=cp.at_clearance)
         d = self.design
         # the active ring's solid: no housing outside R_o (its body is 2 R_o = 95 mm wide,
         # Table II); the passive's housing face (the payload module) is unbounded
-        self.ga = cq.ring_vector(d, self.ring.z_centre, self.ring.z_out, cp.d_cut,
-                                 cp.at_clearance, cp.edge_radius, ext=RING_PIECE_OVERLAP,
-                                 r_housing=d.R_o)
-        self.pts_a = np.ascontiguousarray(self.ring.contact_points(cp.edge_spacing,
-                                                                   cp.rim_spacing))
+        self.ga = cq.ring_vector(
+            d,
+            self.ring.z_centre,
+            self.ring.z_out,
+            cp.d_cut,
+            cp.at_clearance,
+            cp.edge_radius,
+            ext=RING_PIECE_OVERLAP,
+            r_housing=d.R_o,
+        )
+        self.pts_a = np.ascontiguousarray(self.ring.contact_points(cp.edge_spacing, cp.rim_spacing))
         self.len_a = self.ring.crest_lengths(cp.edge_spacing, cp.rim_spacing)
         if self.counterpart == "passive":
             self.kind = 0
@@ -295,10 +308,12 @@ class ContactModel:
             self.kind = 1
             self.plate = LightweightPlate(d, bridge_spacing=cp.bridge_spacing)
             self.gc = cq.plate_vector(self.plate, cp.d_cut, cp.edge_radius)
-            self.pts_c = np.ascontiguousarray(self.plate.contact_points(cp.edge_spacing,
-                                                                        cp.rim_spacing))
-            self.len_c = np.asarray(self.plate.crest_lengths(cp.edge_spacing, cp.rim_spacing),
-                                    dtype=float)
+            self.pts_c = np.ascontiguousarray(
+                self.plate.contact_points(cp.edge_spacing, cp.rim_spacing)
+            )
+            self.len_c = np.asarray(
+                self.plate.crest_lengths(cp.edge_spacing, cp.rim_spacing), dtype=float
+            )
             self.seat_R, self.seat_p = self.plate.seated_transform()
             top_c = 0.0
         self.law_a = self._laws(self.len_a)
@@ -306,20 +321,20 @@ class ContactModel:
         b, mp = self.body, self.mount
         p = np.zeros(P.SIZE)
         p[P.MASS] = b.mass
-        p[P.INERTIA:P.INERTIA + VEC3] = b.inertia
-        p[P.COM:P.COM + VEC3] = b.com
-        p[P.SENSOR:P.SENSOR + VEC3] = b.sensor
+        p[P.INERTIA : P.INERTIA + VEC3] = b.inertia
+        p[P.COM : P.COM + VEC3] = b.com
+        p[P.SENSOR : P.SENSOR + VEC3] = b.sensor
         p[P.C_HC], p[P.MU], p[P.V_EPS] = cp.c_hc, cp.mu, cp.v_eps
         p[P.K_LAT], p[P.K_AX], p[P.K_TILT], p[P.K_YAW] = mp.k_lat, mp.k_ax, mp.k_tilt, mp.k_yaw
         p[P.C_LAT], p[P.C_AX], p[P.C_TILT], p[P.C_YAW] = mp.c_lat, mp.c_ax, mp.c_tilt, mp.c_yaw
-        p[P.GRAVITY:P.GRAVITY + VEC3] = self.gravity
+        p[P.GRAVITY : P.GRAVITY + VEC3] = self.gravity
         p[P.TOP_C] = top_c
         p[P.TOP_A] = d.H
         # bounding boxes of the point clouds (far-apart test), speed bound radius
-        p[P.BOX_A_LO:P.BOX_A_LO + VEC3] = self.pts_a.min(axis=0)
-        p[P.BOX_A_HI:P.BOX_A_HI + VEC3] = self.pts_a.max(axis=0)
-        p[P.BOX_C_LO:P.BOX_C_LO + VEC3] = self.pts_c.min(axis=0)
-        p[P.BOX_C_HI:P.BOX_C_HI + VEC3] = self.pts_c.max(axis=0)
+        p[P.BOX_A_LO : P.BOX_A_LO + VEC3] = self.pts_a.min(axis=0)
+        p[P.BOX_A_HI : P.BOX_A_HI + VEC3] = self.pts_a.max(axis=0)
+        p[P.BOX_C_LO : P.BOX_C_LO + VEC3] = self.pts_c.min(axis=0)
+        p[P.BOX_C_HI : P.BOX_C_HI + VEC3] = self.pts_c.max(axis=0)
         p[P.R_MAX] = float(np.max(np.linalg.norm(self.pts_a - b.com, axis=1)))
         p[P.TOUCH_FORCE] = cp.touch_force
         p[P.IMPACT_FRACTION] = cp.impact_fraction
@@ -342,7 +357,7 @@ class ContactModel:
         self.q[Q.STUCK] = 1.0
         self.mvec = np.zeros(M.SIZE)
         self._m_last = np.full(M.SIZE, np.nan)
-        self._fl = np.zeros(FL.SIZE)         # time at rest [s], sleeping, last force
+        self._fl = np.zeros(FL.SIZE)  # time at rest [s], sleeping, last force
         self._sleep = np.array([cp.sleep_time, cp.sleep_v, cp.sleep_w])
         self.out = np.zeros(O.SIZE)
         self.set_chassis_pose(0.0, 0.0, 0.0)
@@ -384,8 +399,16 @@ class ContactModel:
             return np.zeros(3), 0.0
         ch, q = self.chassis, self.q
         c, s = math.cos(q[Q.PSI]), math.sin(q[Q.PSI])
-        return (np.array([q[Q.X] + c * ch.ring_x - s * ch.ring_y,
-                          q[Q.Y] + s * ch.ring_x + c * ch.ring_y, 0.0]), float(q[Q.PSI]))
+        return (
+            np.array(
+                [
+                    q[Q.X] + c * ch.ring_x - s * ch.ring_y,
+                    q[Q.Y] + s * ch.ring_x + c * ch.ring_y,
+                    0.0,
+                ]
+            ),
+            float(q[Q.PSI]),
+        )
 
     # ------------------------------------------------------------------ poses
     def seated_pose(self, dx=0.0, dy=0.0, dz=0.0, yaw=0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -398,12 +421,14 @@ class ContactModel:
         """Sensor-frame pose for a ring-frame pose (same axes, point offset)."""
         return R, x_A + R @ self.body.sensor
 
-    def set_pose(self, R: np.ndarray, x_A: np.ndarray, v=(0.0, 0.0, 0.0), w=(0.0, 0.0, 0.0)) -> None:
+    def set_pose(
+        self, R: np.ndarray, x_A: np.ndarray, v=(0.0, 0.0, 0.0), w=(0.0, 0.0, 0.0)
+    ) -> None:
         """Place the active ring frame at (R, x_A) with COM velocity v and angular velocity w."""
-        self.s[S.COM:S.COM + VEC3] = x_A + R @ self.body.com
-        self.s[S.R:S.R + MAT3] = np.asarray(R, dtype=float).ravel()
-        self.s[S.V:S.V + VEC3] = v
-        self.s[S.W:S.W + VEC3] = w
+        self.s[S.COM : S.COM + VEC3] = x_A + R @ self.body.com
+        self.s[S.R : S.R + MAT3] = np.asarray(R, dtype=float).ravel()
+        self.s[S.V : S.V + VEC3] = v
+        self.s[S.W : S.W + VEC3] = w
         self._fl[FL.REST_TIME] = 0.0
 
     @property
@@ -418,12 +443,12 @@ class ContactModel:
     @property
     def R(self) -> np.ndarray:
         """Rotation of A in W0."""
-        return self.s[S.R:S.R + MAT3].reshape(3, 3).copy()
+        return self.s[S.R : S.R + MAT3].reshape(3, 3).copy()
 
     @property
     def x_A(self) -> np.ndarray:
         """Origin of A in W0 [m]."""
-        return self.s[S.COM:S.COM + VEC3] - self.R @ self.body.com
+        return self.s[S.COM : S.COM + VEC3] - self.R @ self.body.com
 
     def relative_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """(dp, dR): ring-frame displacement from the seated pose and rotation
@@ -441,14 +466,20 @@ class ContactModel:
         return yaw, tilt
 
     # --------------------------------------------------------------- stepping
-    def set_mount(self, R_m: np.ndarray, x_m: np.ndarray, v_m=(0.0, 0.0, 0.0),
-                  w_m=(0.0, 0.0, 0.0), wrench=(0.0,) * 6) -> None:
+    def set_mount(
+        self,
+        R_m: np.ndarray,
+        x_m: np.ndarray,
+        v_m=(0.0, 0.0, 0.0),
+        w_m=(0.0, 0.0, 0.0),
+        wrench=(0.0,) * 6,
+    ) -> None:
         """Mount (flange) pose = target pose of the sensor frame, its twist, applied wrench."""
-        self.mvec[M.X:M.X + VEC3] = x_m
-        self.mvec[M.R:M.R + MAT3] = np.asarray(R_m, dtype=float).ravel()
-        self.mvec[M.V:M.V + VEC3] = v_m
-        self.mvec[M.W:M.W + VEC3] = w_m
-        self.mvec[M.WRENCH:M.WRENCH + SPATIAL] = wrench
+        self.mvec[M.X : M.X + VEC3] = x_m
+        self.mvec[M.R : M.R + MAT3] = np.asarray(R_m, dtype=float).ravel()
+        self.mvec[M.V : M.V + VEC3] = v_m
+        self.mvec[M.W : M.W + VEC3] = w_m
+        self.mvec[M.WRENCH : M.WRENCH + SPATIAL] = wrench
 
     def advance(self, h: float) -> None:
         """Advance by ``h`` [s] in substeps no longer than ``contact.substep``
@@ -459,10 +490,30 @@ class ContactModel:
         with a static, unchanged mount and applied wrench, the state is an equilibrium
         and the step is skipped; any change of the mount input wakes it.
         """
-        code = step_model(self.s, self.q, self.mvec, self._m_last, self._fl, self.p, self.ga,
-                          self.kind, self.gc, self.pts_a, self.law_a, self.pts_c, self.law_c,
-                          h, self.contact.substep, self._sleep, self.out, self._dep,
-                          self._nrm, self._cpt, self._cm, self._claw)
+        code = step_model(
+            self.s,
+            self.q,
+            self.mvec,
+            self._m_last,
+            self._fl,
+            self.p,
+            self.ga,
+            self.kind,
+            self.gc,
+            self.pts_a,
+            self.law_a,
+            self.pts_c,
+            self.law_c,
+            h,
+            self.contact.substep,
+            self._sleep,
+            self.out,
+            self._dep,
+            self._nrm,
+            self._cpt,
+            self._cm,
+            self._claw,
+        )
         if code < 0:
             raise FloatingPointError("contact model diverged (non-finite state)")
 
@@ -470,18 +521,18 @@ class ContactModel:
     @property
     def contact_wrench_world(self) -> np.ndarray:
         """Contact wrench on the active [N, N m], world axes, about the ring-frame origin."""
-        return self.out[O.WRENCH:O.WRENCH + SPATIAL].copy()
+        return self.out[O.WRENCH : O.WRENCH + SPATIAL].copy()
 
     def contact_wrench_interface(self) -> np.ndarray:
         """Contact wrench in the active ring frame A (axes and origin)."""
         R = self.R
-        w = self.out[O.WRENCH:O.WRENCH + SPATIAL]
+        w = self.out[O.WRENCH : O.WRENCH + SPATIAL]
         return np.concatenate([R.T @ w[:3], R.T @ w[3:]])
 
     def contact_wrench_sensor(self) -> np.ndarray:
         """Contact wrench moved to the sensor frame (origin at the sensor point, A axes)."""
         wi = self.contact_wrench_interface()
-        r = -self.body.sensor          # from the sensor point to the ring origin, A frame
+        r = -self.body.sensor  # from the sensor point to the ring origin, A frame
         return np.concatenate([wi[:3], wi[3:] + np.cross(r, wi[:3])])
 
     @property
@@ -495,5 +546,4 @@ class ContactModel:
     @property
     def mount_wrench(self) -> np.ndarray:
         """Wrench of the active interface on the mount (world axes, about the mount point)."""
-        return self.out[O.MOUNT_WRENCH:O.MOUNT_WRENCH + SPATIAL].copy()
-
+        return self.out[O.MOUNT_WRENCH : O.MOUNT_WRENCH + SPATIAL].copy()

@@ -72,10 +72,9 @@ __all__ = ["advance", "step_model", "summarize", "arrays_equal"]
 #: NDOF), F, fk, rhs, dnu, nu, Jn (NDOF, layout :class:`G`), Jv (3 x NDOF), the 3 x 3
 #: blocks (:class:`MATS`), the query scratch (:class:`QS`) and the vectors (:class:`WS`)
 N_POINT_ARRAYS = 4  # per side: X, Y, Z, flag
-N_SQ = 4           # the NDOF x NDOF matrices
-N_VEC = 6          # the NDOF vectors
-WS_FIXED = (N_SQ * NDOF * NDOF + N_VEC * NDOF + VEC3 * NDOF + MATS.SIZE + QS.SIZE
-            + WS.SIZE)
+N_SQ = 4  # the NDOF x NDOF matrices
+N_VEC = 6  # the NDOF vectors
+WS_FIXED = N_SQ * NDOF * NDOF + N_VEC * NDOF + VEC3 * NDOF + MATS.SIZE + QS.SIZE + WS.SIZE
 #: free flight: the rest of an interval is taken as one step only when it is at most this
 #: long [s] (assumed: 40 nominal substeps; the speed bound ``vb`` of the broad phase holds
 #: the twist and the last acceleration, which a changing mount force outdates over longer
@@ -100,7 +99,7 @@ def _mount_block(Mt, Mr, Sx, T, W):
             T[i, j] -= Mt[i, j]
             T[i, 3 + j] += acc_ks
             T[3 + i, j] -= acc_sk
-            W[i, j] = acc_ks              # Mt Sx, for Sx Mt Sx below
+            W[i, j] = acc_ks  # Mt Sx, for Sx Mt Sx below
     for i in range(3):
         for j in range(3):
             acc = 0.0
@@ -157,8 +156,39 @@ def _relative(s, s_q, p, R, Rc, tc, Rrel, crel, vrel, wrel):
 
 
 @njit(cache=True)
-def _detect(kind, R, xa0, xa1, xa2, pts_a, law_a, pts_c, law_c, ga, gc, ztop_c, ztop_a, XA,
-            YA, ZA, FA, XC, YC, ZC, FC, dep, nrm, cpt, cm, claw, cd, cn, bn, clr, reach):
+def _detect(
+    kind,
+    R,
+    xa0,
+    xa1,
+    xa2,
+    pts_a,
+    law_a,
+    pts_c,
+    law_c,
+    ga,
+    gc,
+    ztop_c,
+    ztop_a,
+    XA,
+    YA,
+    ZA,
+    FA,
+    XC,
+    YC,
+    ZC,
+    FC,
+    dep,
+    nrm,
+    cpt,
+    cm,
+    claw,
+    cd,
+    cn,
+    bn,
+    clr,
+    reach,
+):
     """Contacts at the pose (R, x_A) of A in C: a broad phase over all points (coordinates
     in the other side's frame, the envelope test of :func:`_clear`, branch-free so that it
     vectorises), then the exact query of the points the envelope does not clear. Fills
@@ -251,10 +281,16 @@ def _contact_limit(k, dep, cm, cpt, claw, c, v, w, ve, we, R, p, h):
             continue
         rx, ry, rz = cpt[j, 0] - c[0], cpt[j, 1] - c[1], cpt[j, 2] - c[2]
         mx, my, mz = cm[j, 0], cm[j, 1], cm[j, 2]
-        ddot = -(mx * (v[0] + w[1] * rz - w[2] * ry) + my * (v[1] + w[2] * rx - w[0] * rz)
-                 + mz * (v[2] + w[0] * ry - w[1] * rx))
-        de = -(mx * (ve[0] + we[1] * rz - we[2] * ry) + my * (ve[1] + we[2] * rx - we[0] * rz)
-               + mz * (ve[2] + we[0] * ry - we[1] * rx))
+        ddot = -(
+            mx * (v[0] + w[1] * rz - w[2] * ry)
+            + my * (v[1] + w[2] * rx - w[0] * rz)
+            + mz * (v[2] + w[0] * ry - w[1] * rx)
+        )
+        de = -(
+            mx * (ve[0] + we[1] * rz - we[2] * ry)
+            + my * (ve[1] + we[2] * rx - we[0] * rz)
+            + mz * (ve[2] + we[0] * ry - we[1] * rx)
+        )
         if touch and de > 0.0:
             hl = min(hl, eta * max(dep[j], claw[j, LAW.D_TOUCH]) / de)
         if resolve > 0.0 and abs(ddot) > v_imp:
@@ -273,8 +309,33 @@ def _contact_limit(k, dep, cm, cpt, claw, c, v, w, ve, we, R, p, h):
 
 
 @njit(cache=True)
-def _touch_limit(kind, R, c, ve, we, pts_c, law_a, law_c, ga, gc, XA, YA, ZA, FA, XC, YC, ZC,
-                 FC, h, p, sd, sn, cd, cn, bn):
+def _touch_limit(
+    kind,
+    R,
+    c,
+    ve,
+    we,
+    pts_c,
+    law_a,
+    law_c,
+    ga,
+    gc,
+    XA,
+    YA,
+    ZA,
+    FA,
+    XC,
+    YC,
+    ZC,
+    FC,
+    h,
+    p,
+    sd,
+    sn,
+    cd,
+    cn,
+    bn,
+):
     """Substep limit of first touches (rule (a) of the event control), in C: ``R`` A -> C,
     ``c`` the COM, ``ve``/``we`` the mean relative twist expected over the substep (the
     twist plus half the substep times the current acceleration: a body at rest that a
@@ -409,7 +470,7 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
     for j in range(k):
         d = dep[j]
         if d <= 1e-9:
-            continue               # below 1 nm a point's force is negligible
+            continue  # below 1 nm a point's force is negligible
         mx, my, mz = cm[j, 0], cm[j, 1], cm[j, 2]
         rx, ry, rz = cpt[j, 0] - c0, cpt[j, 1] - c1, cpt[j, 2] - c2
         vpx = v0 + w1 * rz - w2 * ry
@@ -423,7 +484,7 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
         vn = mx * vpx + my * vpy + mz * vpz
         ddot = -vn
         kj, nj = claw[j, LAW.K], claw[j, LAW.N]
-        dn = d ** nj
+        dn = d**nj
         Fn = kj * dn * (1.0 + chc * ddot)
         if Fn <= 0.0:
             continue
@@ -472,8 +533,9 @@ def _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd, F, K, D, fc, Jv, Jn
             for b_ in range(a_, nd):
                 jj = ja * Jn[b_]
                 K[a_, b_] -= kn * jj
-                D[a_, b_] -= bc * jj + cf * (Jv[0, a_] * Jv[0, b_] + Jv[1, a_] * Jv[1, b_]
-                                             + Jv[2, a_] * Jv[2, b_])
+                D[a_, b_] -= bc * jj + cf * (
+                    Jv[0, a_] * Jv[0, b_] + Jv[1, a_] * Jv[1, b_] + Jv[2, a_] * Jv[2, b_]
+                )
     stats[STAT.MAX_DEPTH] = maxd
     stats[STAT.COUNT] = nact
     stats[STAT.MAX_FN] = maxf
@@ -496,8 +558,11 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
     _rodrigues(m[M.W] * tau, m[M.W + 1] * tau, m[M.W + 2] * tau, Rinc)
     for i in range(3):
         for j in range(3):
-            Rm[i, j] = (Rinc[i, 0] * m[M.R + j] + Rinc[i, 1] * m[M.R + 3 + j]
-                        + Rinc[i, 2] * m[M.R + 3 * 2 + j])
+            Rm[i, j] = (
+                Rinc[i, 0] * m[M.R + j]
+                + Rinc[i, 1] * m[M.R + 3 + j]
+                + Rinc[i, 2] * m[M.R + 3 * 2 + j]
+            )
     xm0 = m[M.X] + m[M.V] * tau
     xm1 = m[M.X + 1] + m[M.V + 1] * tau
     xm2 = m[M.X + 2] + m[M.V + 2] * tau
@@ -526,9 +591,30 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
             Dt[i, j] = lat * cl + ax * ca
             Kr[i, j] = lat * kt + ax * ky
             Dr[i, j] = lat * ct + ax * cy
-    fm0 = Kt[0, 0] * e0 + Kt[0, 1] * e1 + Kt[0, 2] * e2 + Dt[0, 0] * de0 + Dt[0, 1] * de1 + Dt[0, 2] * de2
-    fm1 = Kt[1, 0] * e0 + Kt[1, 1] * e1 + Kt[1, 2] * e2 + Dt[1, 0] * de0 + Dt[1, 1] * de1 + Dt[1, 2] * de2
-    fm2 = Kt[2, 0] * e0 + Kt[2, 1] * e1 + Kt[2, 2] * e2 + Dt[2, 0] * de0 + Dt[2, 1] * de1 + Dt[2, 2] * de2
+    fm0 = (
+        Kt[0, 0] * e0
+        + Kt[0, 1] * e1
+        + Kt[0, 2] * e2
+        + Dt[0, 0] * de0
+        + Dt[0, 1] * de1
+        + Dt[0, 2] * de2
+    )
+    fm1 = (
+        Kt[1, 0] * e0
+        + Kt[1, 1] * e1
+        + Kt[1, 2] * e2
+        + Dt[1, 0] * de0
+        + Dt[1, 1] * de1
+        + Dt[1, 2] * de2
+    )
+    fm2 = (
+        Kt[2, 0] * e0
+        + Kt[2, 1] * e1
+        + Kt[2, 2] * e2
+        + Dt[2, 0] * de0
+        + Dt[2, 1] * de1
+        + Dt[2, 2] * de2
+    )
     # orientation error: Rm = exp([e]) R  ->  e = log(Rm R^T)
     tmp = Sx
     for i in range(3):
@@ -536,9 +622,30 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
             tmp[i, j] = Rm[i, 0] * R[j, 0] + Rm[i, 1] * R[j, 1] + Rm[i, 2] * R[j, 2]
     _log_so3(tmp, ev)
     dw0, dw1, dw2 = m[M.W] - w0, m[M.W + 1] - w1, m[M.W + 2] - w2
-    tm0 = Kr[0, 0] * ev[0] + Kr[0, 1] * ev[1] + Kr[0, 2] * ev[2] + Dr[0, 0] * dw0 + Dr[0, 1] * dw1 + Dr[0, 2] * dw2
-    tm1 = Kr[1, 0] * ev[0] + Kr[1, 1] * ev[1] + Kr[1, 2] * ev[2] + Dr[1, 0] * dw0 + Dr[1, 1] * dw1 + Dr[1, 2] * dw2
-    tm2 = Kr[2, 0] * ev[0] + Kr[2, 1] * ev[1] + Kr[2, 2] * ev[2] + Dr[2, 0] * dw0 + Dr[2, 1] * dw1 + Dr[2, 2] * dw2
+    tm0 = (
+        Kr[0, 0] * ev[0]
+        + Kr[0, 1] * ev[1]
+        + Kr[0, 2] * ev[2]
+        + Dr[0, 0] * dw0
+        + Dr[0, 1] * dw1
+        + Dr[0, 2] * dw2
+    )
+    tm1 = (
+        Kr[1, 0] * ev[0]
+        + Kr[1, 1] * ev[1]
+        + Kr[1, 2] * ev[2]
+        + Dr[1, 0] * dw0
+        + Dr[1, 1] * dw1
+        + Dr[1, 2] * dw2
+    )
+    tm2 = (
+        Kr[2, 0] * ev[0]
+        + Kr[2, 1] * ev[1]
+        + Kr[2, 2] * ev[2]
+        + Dr[2, 0] * dw0
+        + Dr[2, 1] * dw1
+        + Dr[2, 2] * dw2
+    )
     mw[WR.FX], mw[WR.FY], mw[WR.FZ] = fm0, fm1, fm2
     mw[WR.TX], mw[WR.TY], mw[WR.TZ] = tm0, tm1, tm2
     mass = p[P.MASS]
@@ -558,8 +665,14 @@ def _mount_terms(s, m, p, R, tau, F, Km, D, fk, mw, W, ev):
     for i in range(3):
         fk[G.LX + i] = Kt[i, 0] * m[M.V] + Kt[i, 1] * m[M.V + 1] + Kt[i, 2] * m[M.V + 2]
     for i in range(3):
-        fk[G.AX + i] = (Sx[i, 0] * fk[G.LX] + Sx[i, 1] * fk[G.LY] + Sx[i, 2] * fk[G.LZ]
-                     + Kr[i, 0] * m[M.W] + Kr[i, 1] * m[M.W + 1] + Kr[i, 2] * m[M.W + 2])
+        fk[G.AX + i] = (
+            Sx[i, 0] * fk[G.LX]
+            + Sx[i, 1] * fk[G.LY]
+            + Sx[i, 2] * fk[G.LZ]
+            + Kr[i, 0] * m[M.W]
+            + Kr[i, 1] * m[M.W + 1]
+            + Kr[i, 2] * m[M.W + 2]
+        )
 
 
 @njit(cache=True)
@@ -642,8 +755,9 @@ def _holding_wrench(h, nu, dnu, F, K, D, out):
 
 
 @njit(cache=True)
-def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, axs, axk, fr,
-                     hw, cp, sp):
+def _chassis_substep(
+    s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, axs, axk, fr, hw, cp, sp
+):
     """Stick or slip of the chassis over one substep (:mod:`.chassis`), and the implicit
     solve; ``cp``, ``sp``: cos and sin of the chassis yaw (those of :func:`_chassis_frame`).
     Stuck: solve with the chassis fixed (6 unknowns), then check the holding wrench
@@ -678,7 +792,7 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
         t0y = -fr[1] / a1 if axk[1] > 0.0 else 0.0
         t0z = -fr[2] / a2 if axk[2] > 0.0 else 0.0
     s_q[Q.STUCK] = 0.0
-    frx, fry = cp * fr[0] - sp * fr[1], sp * fr[0] + cp * fr[1]     # chassis -> W0 axes
+    frx, fry = cp * fr[0] - sp * fr[1], sp * fr[0] + cp * fr[1]  # chassis -> W0 axes
     F[G.CX] += frx
     F[G.CY] += fry
     F[G.CZ] += fr[2]
@@ -695,8 +809,9 @@ def _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load, a
 
 
 @njit(cache=True)
-def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o, dep, nrm,
-            cpt, cm, claw):
+def advance(
+    s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o, dep, nrm, cpt, cm, claw
+):
     """Advance the active body (and the chassis) over ``n_sub`` substeps of ``h`` [s]
     (each possibly shortened by the event control; the interval is always completed);
     results of the last substep in ``o`` (:class:`O`)."""
@@ -705,78 +820,78 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
     # scratch: one allocation, views into it
     ws = np.empty(N_POINT_ARRAYS * (na + nc_) + WS_FIXED)
     o_ = 0
-    XA = ws[o_:o_ + na]
+    XA = ws[o_ : o_ + na]
     o_ += na
-    YA = ws[o_:o_ + na]
+    YA = ws[o_ : o_ + na]
     o_ += na
-    ZA = ws[o_:o_ + na]
+    ZA = ws[o_ : o_ + na]
     o_ += na
-    FA = ws[o_:o_ + na]
+    FA = ws[o_ : o_ + na]
     o_ += na
-    XC = ws[o_:o_ + nc_]
+    XC = ws[o_ : o_ + nc_]
     o_ += nc_
-    YC = ws[o_:o_ + nc_]
+    YC = ws[o_ : o_ + nc_]
     o_ += nc_
-    ZC = ws[o_:o_ + nc_]
+    ZC = ws[o_ : o_ + nc_]
     o_ += nc_
-    FC = ws[o_:o_ + nc_]
+    FC = ws[o_ : o_ + nc_]
     o_ += nc_
-    nn = NDOF * NDOF                  # the N_SQ matrices, then the N_VEC vectors
-    K = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    nn = NDOF * NDOF  # the N_SQ matrices, then the N_VEC vectors
+    K = ws[o_ : o_ + nn].reshape(NDOF, NDOF)
     o_ += nn
-    D = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    D = ws[o_ : o_ + nn].reshape(NDOF, NDOF)
     o_ += nn
-    A = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    A = ws[o_ : o_ + nn].reshape(NDOF, NDOF)
     o_ += nn
-    Km = ws[o_:o_ + nn].reshape(NDOF, NDOF)
+    Km = ws[o_ : o_ + nn].reshape(NDOF, NDOF)
     o_ += nn
-    F = ws[o_:o_ + NDOF]
+    F = ws[o_ : o_ + NDOF]
     o_ += NDOF
-    fk = ws[o_:o_ + NDOF]
+    fk = ws[o_ : o_ + NDOF]
     o_ += NDOF
-    rhs = ws[o_:o_ + NDOF]
+    rhs = ws[o_ : o_ + NDOF]
     o_ += NDOF
-    dnu = ws[o_:o_ + NDOF]
+    dnu = ws[o_ : o_ + NDOF]
     o_ += NDOF
-    nu = ws[o_:o_ + NDOF]
+    nu = ws[o_ : o_ + NDOF]
     o_ += NDOF
-    Jn = ws[o_:o_ + NDOF]
+    Jn = ws[o_ : o_ + NDOF]
     o_ += NDOF
-    Jv = ws[o_:o_ + VEC3 * NDOF].reshape(3, NDOF)
+    Jv = ws[o_ : o_ + VEC3 * NDOF].reshape(3, NDOF)
     o_ += VEC3 * NDOF
-    W = ws[o_ + MATS.W:o_ + MATS.R].reshape(N_W, 3, 3)
-    R = ws[o_ + MATS.R:o_ + MATS.R + MAT3].reshape(3, 3)
-    Rc = ws[o_ + MATS.RC:o_ + MATS.RC + MAT3].reshape(3, 3)
-    Rrel = ws[o_ + MATS.RREL:o_ + MATS.RREL + MAT3].reshape(3, 3)
-    Iw = ws[o_ + MATS.IW:o_ + MATS.IW + MAT3].reshape(3, 3)
+    W = ws[o_ + MATS.W : o_ + MATS.R].reshape(N_W, 3, 3)
+    R = ws[o_ + MATS.R : o_ + MATS.R + MAT3].reshape(3, 3)
+    Rc = ws[o_ + MATS.RC : o_ + MATS.RC + MAT3].reshape(3, 3)
+    Rrel = ws[o_ + MATS.RREL : o_ + MATS.RREL + MAT3].reshape(3, 3)
+    Iw = ws[o_ + MATS.IW : o_ + MATS.IW + MAT3].reshape(3, 3)
     o_ += MATS.SIZE
-    cd = ws[o_ + QS.CD:o_ + QS.CN]
-    cn = ws[o_ + QS.CN:o_ + QS.SD].reshape(PIECE_MAX, 3)
-    sd = ws[o_ + QS.SD:o_ + QS.SN]
-    sn = ws[o_ + QS.SN:o_ + QS.BN].reshape(PIECE_MAX, 3)
-    bn = ws[o_ + QS.BN:o_ + QS.SIZE]
+    cd = ws[o_ + QS.CD : o_ + QS.CN]
+    cn = ws[o_ + QS.CN : o_ + QS.SD].reshape(PIECE_MAX, 3)
+    sd = ws[o_ + QS.SD : o_ + QS.SN]
+    sn = ws[o_ + QS.SN : o_ + QS.BN].reshape(PIECE_MAX, 3)
+    bn = ws[o_ + QS.BN : o_ + QS.SIZE]
     o_ += QS.SIZE
-    tc = ws[o_ + WS.TC:o_ + WS.TC + VEC3]
-    crel = ws[o_ + WS.CREL:o_ + WS.CREL + VEC3]
-    vrel = ws[o_ + WS.VREL:o_ + WS.VREL + VEC3]
-    wrel = ws[o_ + WS.WREL:o_ + WS.WREL + VEC3]
-    xa = ws[o_ + WS.XA:o_ + WS.XA + VEC3]
-    xr = ws[o_ + WS.XR:o_ + WS.XR + VEC3]
-    fc = ws[o_ + WS.FC:o_ + WS.FC + SPATIAL]
-    mw = ws[o_ + WS.MW:o_ + WS.MW + SPATIAL]
-    stats = ws[o_ + WS.STATS:o_ + WS.STATS + STAT.SIZE]
-    clr = ws[o_ + WS.CLR:o_ + WS.CLR + 1]
-    axs = ws[o_ + WS.AXS:o_ + WS.AXS + VEC3]
-    axk = ws[o_ + WS.AXK:o_ + WS.AXK + VEC3]
-    fr = ws[o_ + WS.FR:o_ + WS.FR + VEC3]
-    hw = ws[o_ + WS.HW:o_ + WS.HW + VEC3]
-    ev = ws[o_ + WS.EV:o_ + WS.EV + VEC3]
-    ve = ws[o_ + WS.VE:o_ + WS.VE + VEC3]
-    we = ws[o_ + WS.WE:o_ + WS.WE + VEC3]
-    vw = ws[o_ + WS.VW:o_ + WS.VW + VEC3]
-    ww = ws[o_ + WS.WW:o_ + WS.WW + VEC3]
-    vec = ws[o_ + WS.VEC:o_ + WS.VEC + VEC3]
-    wec = ws[o_ + WS.WEC:o_ + WS.WEC + VEC3]
+    tc = ws[o_ + WS.TC : o_ + WS.TC + VEC3]
+    crel = ws[o_ + WS.CREL : o_ + WS.CREL + VEC3]
+    vrel = ws[o_ + WS.VREL : o_ + WS.VREL + VEC3]
+    wrel = ws[o_ + WS.WREL : o_ + WS.WREL + VEC3]
+    xa = ws[o_ + WS.XA : o_ + WS.XA + VEC3]
+    xr = ws[o_ + WS.XR : o_ + WS.XR + VEC3]
+    fc = ws[o_ + WS.FC : o_ + WS.FC + SPATIAL]
+    mw = ws[o_ + WS.MW : o_ + WS.MW + SPATIAL]
+    stats = ws[o_ + WS.STATS : o_ + WS.STATS + STAT.SIZE]
+    clr = ws[o_ + WS.CLR : o_ + WS.CLR + 1]
+    axs = ws[o_ + WS.AXS : o_ + WS.AXS + VEC3]
+    axk = ws[o_ + WS.AXK : o_ + WS.AXK + VEC3]
+    fr = ws[o_ + WS.FR : o_ + WS.FR + VEC3]
+    hw = ws[o_ + WS.HW : o_ + WS.HW + VEC3]
+    ev = ws[o_ + WS.EV : o_ + WS.EV + VEC3]
+    ve = ws[o_ + WS.VE : o_ + WS.VE + VEC3]
+    we = ws[o_ + WS.WE : o_ + WS.WE + VEC3]
+    vw = ws[o_ + WS.VW : o_ + WS.VW + VEC3]
+    ww = ws[o_ + WS.WW : o_ + WS.WW + VEC3]
+    vec = ws[o_ + WS.VEC : o_ + WS.VEC + VEC3]
+    wec = ws[o_ + WS.WEC : o_ + WS.WEC + VEC3]
     if o_ + WS.SIZE != ws.shape[0] or WS.WEC + VEC3 != WS.SIZE:
         raise AssertionError("contact scratch layout")
     for i in range(SPATIAL):
@@ -803,24 +918,32 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
             for j in range(3):
                 R[i, j] = s[S.R + 3 * i + j]
         c0, c1, c2_ = s[S.COM], s[S.COM + 1], s[S.COM + 2]
-        for i in range(3):                          # ring frame origin x_A = c - R r_com
-            xa[i] = s[S.COM + i] - (R[i, 0] * p[P.COM] + R[i, 1] * p[P.COM + 1]
-                                   + R[i, 2] * p[P.COM + 2])
+        for i in range(3):  # ring frame origin x_A = c - R r_com
+            xa[i] = s[S.COM + i] - (
+                R[i, 0] * p[P.COM] + R[i, 1] * p[P.COM + 1] + R[i, 2] * p[P.COM + 2]
+            )
         _chassis_frame(s_q, p, Rc, tc)
         _relative(s, s_q, p, R, Rc, tc, Rrel, crel, vrel, wrel)
         for i in range(3):
-            xr[i] = (Rc[0, i] * (xa[0] - tc[0]) + Rc[1, i] * (xa[1] - tc[1])
-                     + Rc[2, i] * (xa[2] - tc[2]))
+            xr[i] = (
+                Rc[0, i] * (xa[0] - tc[0]) + Rc[1, i] * (xa[1] - tc[1]) + Rc[2, i] * (xa[2] - tc[2])
+            )
         # ---- far apart: a lower bound of the clearance from the point clouds' bounding
         # boxes (active in A, counterpart in C), by interval arithmetic on the rotation;
         # when it proves free flight for the rest of the interval, the point loops are
         # skipped. vb bounds a point's speed over the substep (the last acceleration too).
-        vb = (math.sqrt(vrel[0] ** 2 + vrel[1] ** 2 + vrel[2] ** 2)
-              + rmax * math.sqrt(wrel[0] ** 2 + wrel[1] ** 2 + wrel[2] ** 2)
-              + hc * (math.sqrt(s_q[Q.ACC + G.LX] ** 2 + s_q[Q.ACC + G.LY] ** 2
-                                + s_q[Q.ACC + G.LZ] ** 2)
-                      + rmax * math.sqrt(s_q[Q.ACC + G.AX] ** 2 + s_q[Q.ACC + G.AY] ** 2
-                                         + s_q[Q.ACC + G.AZ] ** 2)))
+        vb = (
+            math.sqrt(vrel[0] ** 2 + vrel[1] ** 2 + vrel[2] ** 2)
+            + rmax * math.sqrt(wrel[0] ** 2 + wrel[1] ** 2 + wrel[2] ** 2)
+            + hc
+            * (
+                math.sqrt(s_q[Q.ACC + G.LX] ** 2 + s_q[Q.ACC + G.LY] ** 2 + s_q[Q.ACC + G.LZ] ** 2)
+                + rmax
+                * math.sqrt(
+                    s_q[Q.ACC + G.AX] ** 2 + s_q[Q.ACC + G.AY] ** 2 + s_q[Q.ACC + G.AZ] ** 2
+                )
+            )
+        )
         za = xr[2]
         zc = -(Rrel[0, 2] * xr[0] + Rrel[1, 2] * xr[1] + Rrel[2, 2] * xr[2])
         for j in range(3):
@@ -833,16 +956,46 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
             h = rest
             free = True
         else:
-            k = _detect(kind, Rrel, xr[0], xr[1], xr[2], pts_a, law_a, pts_c, law_c, ga,
-                        gc, ztop_c, ztop_a, XA, YA, ZA, FA, XC, YC, ZC, FC, dep, nrm, cpt,
-                        cm, claw, cd, cn, bn, clr, hc * vb)
+            k = _detect(
+                kind,
+                Rrel,
+                xr[0],
+                xr[1],
+                xr[2],
+                pts_a,
+                law_a,
+                pts_c,
+                law_c,
+                ga,
+                gc,
+                ztop_c,
+                ztop_a,
+                XA,
+                YA,
+                ZA,
+                FA,
+                XC,
+                YC,
+                ZC,
+                FC,
+                dep,
+                nrm,
+                cpt,
+                cm,
+                claw,
+                cd,
+                cn,
+                bn,
+                clr,
+                hc * vb,
+            )
             # free flight: every point above the other side's top by more than it can
             # travel in the rest of the interval: take the rest as one step
             if k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= FREE_FLIGHT_MAX:
                 h = rest
                 free = True
         if chassis and k > 0:
-            for j in range(k):                      # contacts from C to W0
+            for j in range(k):  # contacts from C to W0
                 x0, x1, x2 = cpt[j, 0], cpt[j, 1], cpt[j, 2]
                 n0, n1, n2 = cm[j, 0], cm[j, 1], cm[j, 2]
                 for i in range(3):
@@ -859,8 +1012,7 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
                 D[i, j] = 0.0
         for i in range(SPATIAL):
             fc[i] = 0.0
-        _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd_all, F, K, D, fc, Jv, Jn,
-                       stats)
+        _contact_terms(k, dep, cm, cpt, claw, s, s_q, p, xa, nd_all, F, K, D, fc, Jv, Jn, stats)
         _mount_terms(s, m, p, R, t_done, F, Km, D, fk, mw, W, ev)
         _inertia_terms(s, p, R, F, Iw)
         # ---- the substep (event control), from the current acceleration
@@ -868,10 +1020,37 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
             s_q[Q.H_LAST] = 0.0
         else:
             _expected_twist(p, F, Iw, Rc, hc, vrel, wrel, vw, ww, ve, we, vec, wec)
-            cw = s[S.COM:S.COM + 3]
-            hl = min(_contact_limit(k, dep, cm, cpt, claw, cw, vw, ww, ve, we, R, p, hc),
-                     _touch_limit(kind, Rrel, crel, vec, wec, pts_c, law_a, law_c, ga, gc,
-                                  XA, YA, ZA, FA, XC, YC, ZC, FC, hc, p, sd, sn, cd, cn, bn))
+            cw = s[S.COM : S.COM + 3]
+            hl = min(
+                _contact_limit(k, dep, cm, cpt, claw, cw, vw, ww, ve, we, R, p, hc),
+                _touch_limit(
+                    kind,
+                    Rrel,
+                    crel,
+                    vec,
+                    wec,
+                    pts_c,
+                    law_a,
+                    law_c,
+                    ga,
+                    gc,
+                    XA,
+                    YA,
+                    ZA,
+                    FA,
+                    XC,
+                    YC,
+                    ZC,
+                    FC,
+                    hc,
+                    p,
+                    sd,
+                    sn,
+                    cd,
+                    cn,
+                    bn,
+                ),
+            )
             hl = max(hl, min(hc, h_min))
             if hl < h_nom:
                 n_limited += 1
@@ -883,8 +1062,29 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
             load = p[P.CH_MASS] * p[P.CH_G] + stats[STAT.DOWN]
             s_q[Q.LOAD] = load
             # Rc from _chassis_frame at the same yaw: (cos, sin) = (Rc[0, 0], Rc[1, 0])
-            nd = _chassis_substep(s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu, load,
-                                  axs, axk, fr, hw, Rc[0, 0], Rc[1, 0])
+            nd = _chassis_substep(
+                s,
+                s_q,
+                p,
+                Iw,
+                h,
+                F,
+                K,
+                Km,
+                D,
+                fk,
+                A,
+                rhs,
+                dnu,
+                nu,
+                load,
+                axs,
+                axk,
+                fr,
+                hw,
+                Rc[0, 0],
+                Rc[1, 0],
+            )
         else:
             _implicit_step(N_ACTIVE, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
         # ---- integration (positions with the new velocities)
@@ -905,8 +1105,9 @@ def advance(s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o,
         _rodrigues(h * w0, h * w1, h * w2, Rinc)
         for i in range(3):
             for j in range(3):
-                s[S.R + 3 * i + j] = (Rinc[i, 0] * R[0, j] + Rinc[i, 1] * R[1, j]
-                                      + Rinc[i, 2] * R[2, j])
+                s[S.R + 3 * i + j] = (
+                    Rinc[i, 0] * R[0, j] + Rinc[i, 1] * R[1, j] + Rinc[i, 2] * R[2, j]
+                )
         if chassis:
             if nd == NDOF:
                 s_q[Q.VX] += dnu[G.CX]
@@ -942,8 +1143,30 @@ def arrays_equal(a, b):
 
 
 @njit(cache=True)
-def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, h,
-               substep, sleep, o, dep, nrm, cpt, cm, claw):
+def step_model(
+    s,
+    s_q,
+    mvec,
+    m_last,
+    fl,
+    p,
+    ga,
+    kind,
+    gc,
+    pts_a,
+    law_a,
+    pts_c,
+    law_c,
+    h,
+    substep,
+    sleep,
+    o,
+    dep,
+    nrm,
+    cpt,
+    cm,
+    claw,
+):
     """Advance the model by ``h`` [s] in substeps no longer than ``substep`` [s].
 
     ``sleep`` = (sleep_time [s], sleep_v [m/s], sleep_w [rad/s]). A body at rest for
@@ -954,20 +1177,44 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
     the last contact force [N]). Returns 1 when asleep, 0 after a step, -1 when the state is not finite (the
     caller discards the step)."""
     static = True
-    for i in range(SPATIAL):                        # the mount twist (v, w)
+    for i in range(SPATIAL):  # the mount twist (v, w)
         if mvec[M.V + i] != 0.0:
             static = False
     resting = p[P.CHASSIS] == 0.0 or s_q[Q.STUCK] != 0.0
-    if sleep[0] > 0.0 and static and resting and fl[FL.REST_TIME] >= sleep[0] \
-            and arrays_equal(mvec, m_last):
+    if (
+        sleep[0] > 0.0
+        and static
+        and resting
+        and fl[FL.REST_TIME] >= sleep[0]
+        and arrays_equal(mvec, m_last)
+    ):
         fl[FL.SLEEPING] = 1.0
         return 1
     fl[FL.SLEEPING] = 0.0
     for i in range(mvec.shape[0]):
         m_last[i] = mvec[i]
     n = max(1, int(math.ceil(h / substep - 1e-9)))
-    advance(s, s_q, mvec, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n, h / n, o, dep, nrm,
-            cpt, cm, claw)
+    advance(
+        s,
+        s_q,
+        mvec,
+        p,
+        ga,
+        kind,
+        gc,
+        pts_a,
+        law_a,
+        pts_c,
+        law_c,
+        n,
+        h / n,
+        o,
+        dep,
+        nrm,
+        cpt,
+        cm,
+        claw,
+    )
     for i in range(s.shape[0]):
         if not math.isfinite(s[i]):
             return -1
@@ -984,8 +1231,7 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
         fn += o[O.WRENCH + i] ** 2
         fl[FL.FORCE + i] = o[O.WRENCH + i]
     steady = math.sqrt(df) <= 1e-3 * math.sqrt(fn) + 1e-3
-    if static and resting and steady and vv < sleep[1] * sleep[1] \
-            and ww < sleep[2] * sleep[2]:
+    if static and resting and steady and vv < sleep[1] * sleep[1] and ww < sleep[2] * sleep[2]:
         fl[FL.REST_TIME] += h
     else:
         fl[FL.REST_TIME] = 0.0
@@ -998,8 +1244,11 @@ def step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, l
         Rn = np.empty(MAT3)
         for i in range(3):
             for j in range(3):
-                Rn[3 * i + j] = (Ri[i, 0] * mvec[M.R + j] + Ri[i, 1] * mvec[M.R + 3 + j]
-                                 + Ri[i, 2] * mvec[M.R + 3 * 2 + j])
+                Rn[3 * i + j] = (
+                    Ri[i, 0] * mvec[M.R + j]
+                    + Ri[i, 1] * mvec[M.R + 3 + j]
+                    + Ri[i, 2] * mvec[M.R + 3 * 2 + j]
+                )
         for k in range(MAT3):
             mvec[M.R + k] = Rn[k]
     return 0
@@ -1019,14 +1268,19 @@ def summarize(s, s_q, p, o, seat_R, seat_p, hall_local, mag, moment, res):
             res[RES.R_A + 3 * i + j] = R[i, j]
     xa = np.empty(3)
     for i in range(3):
-        xa[i] = s[S.COM + i] - (R[i, 0] * p[P.COM] + R[i, 1] * p[P.COM + 1]
-                               + R[i, 2] * p[P.COM + 2])
+        xa[i] = s[S.COM + i] - (
+            R[i, 0] * p[P.COM] + R[i, 1] * p[P.COM + 1] + R[i, 2] * p[P.COM + 2]
+        )
         res[RES.X_A + i] = xa[i]
     for i in range(3):
-        res[RES.WRENCH_A + i] = R[0, i] * o[O.WRENCH] + R[1, i] * o[O.WRENCH + 1] \
-            + R[2, i] * o[O.WRENCH + 2]
-        res[RES.WRENCH_A + WR.TX + i] = R[0, i] * o[O.WRENCH + WR.TX] \
-            + R[1, i] * o[O.WRENCH + WR.TY] + R[2, i] * o[O.WRENCH + WR.TZ]
+        res[RES.WRENCH_A + i] = (
+            R[0, i] * o[O.WRENCH] + R[1, i] * o[O.WRENCH + 1] + R[2, i] * o[O.WRENCH + 2]
+        )
+        res[RES.WRENCH_A + WR.TX + i] = (
+            R[0, i] * o[O.WRENCH + WR.TX]
+            + R[1, i] * o[O.WRENCH + WR.TY]
+            + R[2, i] * o[O.WRENCH + WR.TZ]
+        )
     # to the sensor point: M_s = M_A + (A origin - sensor) x F
     rx, ry, rz = -p[P.SENSOR], -p[P.SENSOR + 1], -p[P.SENSOR + 2]
     fx, fy, fz = res[RES.WRENCH_A], res[RES.WRENCH_A + 1], res[RES.WRENCH_A + 2]
@@ -1045,8 +1299,7 @@ def summarize(s, s_q, p, o, seat_R, seat_p, hall_local, mag, moment, res):
     for i in range(3):
         for j in range(3):
             Rr[i, j] = Rc[0, i] * R[0, j] + Rc[1, i] * R[1, j] + Rc[2, i] * R[2, j]
-        xr[i] = (Rc[0, i] * (xa[0] - tc[0]) + Rc[1, i] * (xa[1] - tc[1])
-                 + Rc[2, i] * (xa[2] - tc[2]))
+        xr[i] = Rc[0, i] * (xa[0] - tc[0]) + Rc[1, i] * (xa[1] - tc[1]) + Rc[2, i] * (xa[2] - tc[2])
         res[RES.REL_POS + i] = xr[i] - seat_p[i]
     # dR = Rr seat_R^T
     d00 = Rr[0, 0] * seat_R[0, 0] + Rr[0, 1] * seat_R[0, 1] + Rr[0, 2] * seat_R[0, 2]

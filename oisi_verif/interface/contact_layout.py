@@ -21,8 +21,32 @@ from __future__ import annotations
 
 from enum import IntEnum
 
-__all__ = ["S", "M", "P", "Q", "O", "RES", "LAW", "G", "WR", "STAT", "FL", "BB", "WS", "MATS",
-           "QS", "VEC3", "SPATIAL", "MAT3", "NDOF", "N_ACTIVE", "PIECE_MAX", "BB_STRIDE", "WB", "N_W"]
+__all__ = [
+    "S",
+    "M",
+    "P",
+    "Q",
+    "O",
+    "RES",
+    "LAW",
+    "G",
+    "WR",
+    "STAT",
+    "FL",
+    "BB",
+    "WS",
+    "MATS",
+    "QS",
+    "VEC3",
+    "SPATIAL",
+    "MAT3",
+    "NDOF",
+    "N_ACTIVE",
+    "PIECE_MAX",
+    "BB_STRIDE",
+    "WB",
+    "N_W",
+]
 
 #: length of a 3-vector block
 VEC3 = 3

@@ -18,13 +18,43 @@ from numba import njit
 
 from .contact_layout import BB, BB_STRIDE, PIECE_MAX
 
-__all__ = ["BB_SIZE", "PIECE_MAX", "ring_query", "plate_query", "plate_vector", "ring_vector",
-           "RG_R_O", "RG_R_I", "RG_H", "RG_HH", "RG_TAN_BETA", "RG_TAN_ALPHA", "RG_Z_C",
-           "RG_Z_OUT", "RG_COS_BETA", "RG_EXT", "RG_D_CUT", "RG_AT_SETBACK",
-           "RG_EDGE_RADIUS", "RG_R_HOUSING", "RG_SIZE", "PL_R_ISLAND", "PL_R_RIM",
-           "PL_TAN_BETA", "PL_COS_BETA", "PL_SIN_BETA", "PL_COS_SLOT", "PL_SIN_SLOT",
-           "PL_RELIEF", "PL_RELIEF_SLOPE", "PL_COS_RELIEF", "PL_SIN_RELIEF", "PL_D_CUT",
-           "PL_EDGE_RADIUS", "PL_SIZE"]
+__all__ = [
+    "BB_SIZE",
+    "PIECE_MAX",
+    "ring_query",
+    "plate_query",
+    "plate_vector",
+    "ring_vector",
+    "RG_R_O",
+    "RG_R_I",
+    "RG_H",
+    "RG_HH",
+    "RG_TAN_BETA",
+    "RG_TAN_ALPHA",
+    "RG_Z_C",
+    "RG_Z_OUT",
+    "RG_COS_BETA",
+    "RG_EXT",
+    "RG_D_CUT",
+    "RG_AT_SETBACK",
+    "RG_EDGE_RADIUS",
+    "RG_R_HOUSING",
+    "RG_SIZE",
+    "PL_R_ISLAND",
+    "PL_R_RIM",
+    "PL_TAN_BETA",
+    "PL_COS_BETA",
+    "PL_SIN_BETA",
+    "PL_COS_SLOT",
+    "PL_SIN_SLOT",
+    "PL_RELIEF",
+    "PL_RELIEF_SLOPE",
+    "PL_COS_RELIEF",
+    "PL_SIN_RELIEF",
+    "PL_D_CUT",
+    "PL_EDGE_RADIUS",
+    "PL_SIZE",
+]
 
 _P8 = math.pi / 8.0
 _P4 = math.pi / 4.0
@@ -35,42 +65,42 @@ _SIN_P8 = 0.3826834323650898
 
 # Ring parameter vector g (ContactModel.ga / .gc for the passive ring; ring frame,
 # GuideRingDesign's symbols), built by ring_vector:
-RG_R_O = 0               #: R_o, outer radius of the ring [m]
-RG_R_I = 1               #: R_i, inner radius [m]
-RG_H = 2                 #: H, lobe (crest) height [m]
-RG_HH = 3                #: h, lobe height difference [m]
-RG_TAN_BETA = 4          #: tan(beta), slope of the radial cone
-RG_TAN_ALPHA = 5         #: tan(alpha), slope of the circumferential faces
-RG_Z_C = 6               #: z_c, height of the central flat [m]
-RG_Z_OUT = 7             #: z_out, height of the housing face [m]
-RG_COS_BETA = 8          #: cos(beta)
-RG_EXT = 9               #: overlap of neighbouring pieces beyond their boundaries [m]
-RG_D_CUT = 10            #: depth beyond which a piece's faces count as interior [m]
-RG_AT_SETBACK = 11       #: set-back of the anti-torsional faces [m]
-RG_EDGE_RADIUS = 12      #: fillet radius of the convex edges [m]
-RG_R_HOUSING = 13        #: outer radius of the housing face outside R_o [m] (R_o: no
-                         #: housing, the active's body is 2 R_o wide, Table II)
-RG_SIZE = 14             #: length of the ring parameter vector
+RG_R_O = 0  #: R_o, outer radius of the ring [m]
+RG_R_I = 1  #: R_i, inner radius [m]
+RG_H = 2  #: H, lobe (crest) height [m]
+RG_HH = 3  #: h, lobe height difference [m]
+RG_TAN_BETA = 4  #: tan(beta), slope of the radial cone
+RG_TAN_ALPHA = 5  #: tan(alpha), slope of the circumferential faces
+RG_Z_C = 6  #: z_c, height of the central flat [m]
+RG_Z_OUT = 7  #: z_out, height of the housing face [m]
+RG_COS_BETA = 8  #: cos(beta)
+RG_EXT = 9  #: overlap of neighbouring pieces beyond their boundaries [m]
+RG_D_CUT = 10  #: depth beyond which a piece's faces count as interior [m]
+RG_AT_SETBACK = 11  #: set-back of the anti-torsional faces [m]
+RG_EDGE_RADIUS = 12  #: fillet radius of the convex edges [m]
+RG_R_HOUSING = 13  #: outer radius of the housing face outside R_o [m] (R_o: no
+#: housing, the active's body is 2 R_o wide, Table II)
+RG_SIZE = 14  #: length of the ring parameter vector
 
 # Plate parameter vector g (geometry.LightweightPlate; plate frame, bridges and land at
 # z = 0): the annular V-slot between the island rim R_i and the outer rim R_2 = 2 R_o - R_i,
 # both walls at beta, bottom at (R_o, -D); the island top at -e with a relief line from
 # (R_i, -e) down to the inner wall (e = 0: no relief); bridges for r >= R_i where the angle
 # from the nearest lobe axis is at least theta_s.
-PL_R_ISLAND = 0          #: R_i, island rim = top of the inner wall [m]
-PL_R_RIM = 1             #: R_2 = 2 R_o - R_i, outer rim = top of the outer wall [m]
-PL_TAN_BETA = 2          #: tan(beta), slope of both walls
-PL_COS_BETA = 3          #: cos(beta)
-PL_SIN_BETA = 4          #: sin(beta)
-PL_COS_SLOT = 5          #: cos(theta_s), theta_s = half-angle of a slot arc
-PL_SIN_SLOT = 6          #: sin(theta_s)
-PL_RELIEF = 7            #: e, depth of the island top below the bridges [m]
-PL_RELIEF_SLOPE = 8      #: s, slope of the relief line (tan(beta) when e = 0)
-PL_COS_RELIEF = 9        #: 1 / sqrt(1 + s^2)
-PL_SIN_RELIEF = 10       #: s / sqrt(1 + s^2)
-PL_D_CUT = 11            #: depth beyond which a piece's faces count as interior [m]
-PL_EDGE_RADIUS = 12      #: fillet radius of the convex edges [m]
-PL_SIZE = 13             #: length of the plate parameter vector
+PL_R_ISLAND = 0  #: R_i, island rim = top of the inner wall [m]
+PL_R_RIM = 1  #: R_2 = 2 R_o - R_i, outer rim = top of the outer wall [m]
+PL_TAN_BETA = 2  #: tan(beta), slope of both walls
+PL_COS_BETA = 3  #: cos(beta)
+PL_SIN_BETA = 4  #: sin(beta)
+PL_COS_SLOT = 5  #: cos(theta_s), theta_s = half-angle of a slot arc
+PL_SIN_SLOT = 6  #: sin(theta_s)
+PL_RELIEF = 7  #: e, depth of the island top below the bridges [m]
+PL_RELIEF_SLOPE = 8  #: s, slope of the relief line (tan(beta) when e = 0)
+PL_COS_RELIEF = 9  #: 1 / sqrt(1 + s^2)
+PL_SIN_RELIEF = 10  #: s / sqrt(1 + s^2)
+PL_D_CUT = 11  #: depth beyond which a piece's faces count as interior [m]
+PL_EDGE_RADIUS = 12  #: fillet radius of the convex edges [m]
+PL_SIZE = 13  #: length of the plate parameter vector
 
 
 def plate_vector(plate, d_cut: float, edge_radius: float) -> np.ndarray:
@@ -95,8 +125,16 @@ def plate_vector(plate, d_cut: float, edge_radius: float) -> np.ndarray:
     return g
 
 
-def ring_vector(design, z_centre: float, z_out: float, d_cut: float, at_clearance: float,
-                edge_radius: float, ext: float, r_housing: float) -> np.ndarray:
+def ring_vector(
+    design,
+    z_centre: float,
+    z_out: float,
+    d_cut: float,
+    at_clearance: float,
+    edge_radius: float,
+    ext: float,
+    r_housing: float,
+) -> np.ndarray:
     """The ring parameter vector ``g`` (``RG_*`` layout) of a
     :class:`~oisi_verif.interface.design.GuideRingDesign` with the ring's central-flat and
     housing heights ``z_centre``, ``z_out`` [m]; the detection parameters as in
@@ -171,13 +209,25 @@ def _bb_add(bb, d, nx, ny, nz):
     bb = [d1, n1, d2, n2, d3, n3] (layout :class:`~.contact_layout.BB`), d1 <= d2 <= d3."""
     if d < bb[BB.D1]:
         bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2] = (
-            bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2])
+            bb[BB.D2],
+            bb[BB.N2],
+            bb[BB.N2 + 1],
+            bb[BB.N2 + 2],
+        )
         bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2] = (
-            bb[BB.D1], bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2])
+            bb[BB.D1],
+            bb[BB.N1],
+            bb[BB.N1 + 1],
+            bb[BB.N1 + 2],
+        )
         bb[BB.D1], bb[BB.N1], bb[BB.N1 + 1], bb[BB.N1 + 2] = d, nx, ny, nz
     elif d < bb[BB.D2]:
         bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2] = (
-            bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2])
+            bb[BB.D2],
+            bb[BB.N2],
+            bb[BB.N2 + 1],
+            bb[BB.N2 + 2],
+        )
         bb[BB.D2], bb[BB.N2], bb[BB.N2 + 1], bb[BB.N2 + 2] = d, nx, ny, nz
     elif d < bb[BB.D3]:
         bb[BB.D3], bb[BB.N3], bb[BB.N3 + 1], bb[BB.N3 + 2] = d, nx, ny, nz
@@ -187,14 +237,16 @@ def _bb_add(bb, d, nx, ny, nz):
 def _dot(bb, i, j):
     """n_i . n_j of the faces i, j (0, 1, 2) kept in bb."""
     ni, nj = BB_STRIDE * i + BB.N1, BB_STRIDE * j + BB.N1
-    return (bb[ni] * bb[nj] + bb[ni + 1] * bb[nj + 1]
-            + bb[ni + 2] * bb[nj + 2])
+    return bb[ni] * bb[nj] + bb[ni + 1] * bb[nj + 1] + bb[ni + 2] * bb[nj + 2]
 
 
 @njit(cache=True)
 def _det3(a00, a01, a02, a10, a11, a12, a20, a21, a22):
-    return (a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20)
-            + a02 * (a10 * a21 - a11 * a20))
+    return (
+        a00 * (a11 * a22 - a12 * a21)
+        - a01 * (a10 * a22 - a12 * a20)
+        + a02 * (a10 * a21 - a11 * a20)
+    )
 
 
 @njit(cache=True)
@@ -237,11 +289,17 @@ def _bb_contact(bb, rho, cd, cn, nc):
     if (l1 >= 0.0 and l2 >= 0.0 and e3 <= l1 * c13 + l2 * c23 + 1e-15) or not three:
         dist = math.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c)
         if dist >= rho or dist <= 0.0:
-            return nc                                   # in the rounded-off corner: free
+            return nc  # in the rounded-off corner: free
         inv = 1.0 / dist
-        return _push(cd, cn, nc, rho - dist, (l1 * bb[BB.N1] + l2 * bb[BB.N2]) * inv,
-                     (l1 * bb[BB.N1 + 1] + l2 * bb[BB.N2 + 1]) * inv,
-                     (l1 * bb[BB.N1 + 2] + l2 * bb[BB.N2 + 2]) * inv)
+        return _push(
+            cd,
+            cn,
+            nc,
+            rho - dist,
+            (l1 * bb[BB.N1] + l2 * bb[BB.N2]) * inv,
+            (l1 * bb[BB.N1 + 1] + l2 * bb[BB.N2 + 1]) * inv,
+            (l1 * bb[BB.N1 + 2] + l2 * bb[BB.N2 + 2]) * inv,
+        )
     # edges 1-3 and 2-3 (feasible for the remaining face), then the vertex
     m1 = m2 = m3 = -1.0
     s13 = 1.0 - c13 * c13
@@ -265,7 +323,7 @@ def _bb_contact(bb, rho, cd, cn, nc):
             v3 = _det3(1.0, c, e1, c, 1.0, e2, c13, c23, e3) / det
             if v1 >= 0.0 and v2 >= 0.0 and v3 >= 0.0:
                 m1, m2, m3 = v1, v2, v3
-    if m1 < 0.0:                 # degenerate: the edge of faces 1 and 2
+    if m1 < 0.0:  # degenerate: the edge of faces 1 and 2
         m1, m2, m3 = max(l1, 0.0), max(l2, 0.0), 0.0
     wx = m1 * bb[BB.N1] + m2 * bb[BB.N2] + m3 * bb[BB.N3]
     wy = m1 * bb[BB.N1 + 1] + m2 * bb[BB.N2 + 1] + m3 * bb[BB.N3 + 1]
@@ -301,9 +359,9 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
         return k
     r = math.sqrt(x * x + y * y)
     nc = 0
-    if r > R_o - ext and z < zout and r < g[RG_R_HOUSING]:    # housing outside R_o
+    if r > R_o - ext and z < zout and r < g[RG_R_HOUSING]:  # housing outside R_o
         nc = _push(cd, cn, nc, zout - z, 0.0, 0.0, 1.0)
-    if r < R_i + ext and z < zc:                        # central flat
+    if r < R_i + ext and z < zc:  # central flat
         nc = _push(cd, cn, nc, zc - z, 0.0, 0.0, 1.0)
     if r >= R_i and r <= R_o:
         cr = x / r
@@ -315,8 +373,8 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
         s = 1.0 if t >= 0.0 else -1.0
         etx, ety = -sr, cr
         sa = ext / r
-        dwall = r * math.sin(_P8 - a) - cat             # to the (set-back) AT face
-        if a < _P8 and dwall > 0.0:                     # lobe piece (intersection)
+        dwall = r * math.sin(_P8 - a) - cat  # to the (set-back) AT face
+        if a < _P8 and dwall > 0.0:  # lobe piece (intersection)
             cone = H - tb * (R_o - r)
             circ = 0.5 * (H + hh) + ta * r * (_P8 - a)
             if z < cone and z < circ:
@@ -325,14 +383,19 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
                 gr = ta * (_P8 - a)
                 gt = -ta * s
                 inv = 1.0 / math.sqrt(gr * gr + gt * gt + 1.0)
-                _bb_add(bb, (circ - z) * inv, (-gr * cr - gt * etx) * inv,
-                        (-gr * sr - gt * ety) * inv, inv)
-                if z > 0.5 * (H - hh):                  # anti-torsional face on side s
+                _bb_add(
+                    bb,
+                    (circ - z) * inv,
+                    (-gr * cr - gt * etx) * inv,
+                    (-gr * sr - gt * ety) * inv,
+                    inv,
+                )
+                if z > 0.5 * (H - hh):  # anti-torsional face on side s
                     thw = kq * _P2 + s * _P8
                     _bb_add(bb, dwall, -s * math.sin(thw), s * math.cos(thw), 0.0)
                 _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
                 nc = _bb_contact(bb, rho, cd, cn, nc)
-        if a > _P8 - sa - cat / r:                      # groove floor (radial)
+        if a > _P8 - sa - cat / r:  # groove floor (radial)
             floor = tb * (R_o - r)
             if z < floor:
                 _bb_reset(bb)
@@ -345,11 +408,16 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
                 gt = -ta * s
                 inv = 1.0 / math.sqrt(gr * gr + gt * gt + 1.0)
                 _bb_reset(bb)
-                _bb_add(bb, (flank - z) * inv, (-gr * cr - gt * etx) * inv,
-                        (-gr * sr - gt * ety) * inv, inv)
+                _bb_add(
+                    bb,
+                    (flank - z) * inv,
+                    (-gr * cr - gt * etx) * inv,
+                    (-gr * sr - gt * ety) * inv,
+                    inv,
+                )
                 _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
                 nc = _bb_contact(bb, rho, cd, cn, nc)
-        if a > _P4 - sa:                                # groove flank of the neighbour lobe
+        if a > _P4 - sa:  # groove flank of the neighbour lobe
             a2 = _P2 - a
             flank = 0.5 * (H - hh) + ta * r * (_P8 - a2)
             if z < flank:
@@ -357,8 +425,13 @@ def ring_query(x, y, z, g, dep, nrm, k, kmax, cd, cn, bb):
                 gt = ta * s
                 inv = 1.0 / math.sqrt(gr * gr + gt * gt + 1.0)
                 _bb_reset(bb)
-                _bb_add(bb, (flank - z) * inv, (-gr * cr - gt * etx) * inv,
-                        (-gr * sr - gt * ety) * inv, inv)
+                _bb_add(
+                    bb,
+                    (flank - z) * inv,
+                    (-gr * cr - gt * etx) * inv,
+                    (-gr * sr - gt * ety) * inv,
+                    inv,
+                )
                 _walls(bb, z, r, cr, sr, R_o, R_i, zc, zout)
                 nc = _bb_contact(bb, rho, cd, cn, nc)
     return _filter(cd, cn, nc, dcut, dep, nrm, k, kmax)
@@ -404,8 +477,9 @@ def _in_bridge(x, y, r, g):
     lobe axis (folded-octant test, no atan2: ay cos(theta_s) >= ax sin(theta_s))."""
     ax = abs(x)
     ay = abs(y)
-    return (r >= g[PL_R_ISLAND]
-            and min(ax, ay) * g[PL_COS_SLOT] - max(ax, ay) * g[PL_SIN_SLOT] >= 0.0)
+    return (
+        r >= g[PL_R_ISLAND] and min(ax, ay) * g[PL_COS_SLOT] - max(ax, ay) * g[PL_SIN_SLOT] >= 0.0
+    )
 
 
 @njit(cache=True)
@@ -518,12 +592,15 @@ def _clear(kind, x, y, z, g):
         if ay > ax:
             ay = ax
         ta = g[RG_TAN_ALPHA]
-        if ay < r * _SIN_P8:                             # lobe sector
-            env = min(g[RG_H] - g[RG_TAN_BETA] * (g[RG_R_O] - r),
-                      0.5 * (g[RG_H] + g[RG_HH]) + ta * (r * _P8 - ay))
+        if ay < r * _SIN_P8:  # lobe sector
+            env = min(
+                g[RG_H] - g[RG_TAN_BETA] * (g[RG_R_O] - r),
+                0.5 * (g[RG_H] + g[RG_HH]) + ta * (r * _P8 - ay),
+            )
         else:
-            env = max(g[RG_TAN_BETA] * (g[RG_R_O] - r),
-                      0.5 * (g[RG_H] - g[RG_HH]) + ta * (r * _P8 - ay))
+            env = max(
+                g[RG_TAN_BETA] * (g[RG_R_O] - r), 0.5 * (g[RG_H] - g[RG_HH]) + ta * (r * _P8 - ay)
+            )
         return z >= env
     return _plate_clear(x, y, z, g)
 

@@ -34,8 +34,7 @@ from ..rotations import quat_of, quat_rot
 from .contact_dynamics import arrays_equal, step_model, summarize
 from .contact_layout import FL, MAT3, RES, SPATIAL, VEC3, WR, M, O, P, Q, S
 
-__all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT", "OUT", "IN", "CU",
-           "US"]
+__all__ = ["unit_step", "unit_init", "unit_constants", "N_IN", "N_OUT", "OUT", "IN", "CU", "US"]
 
 
 class IN(IntEnum):
@@ -125,26 +124,42 @@ class OUT(IntEnum):
 N_OUT = int(OUT.SIZE)
 
 
-def unit_constants(world, start_at_mount, R_w, p_w, R_seat, x_seat, com, sensor, hall,
-                   magnet, moment, b_docked, k6, c6, R_ref, p_ref) -> np.ndarray:
+def unit_constants(
+    world,
+    start_at_mount,
+    R_w,
+    p_w,
+    R_seat,
+    x_seat,
+    com,
+    sensor,
+    hall,
+    magnet,
+    moment,
+    b_docked,
+    k6,
+    c6,
+    R_ref,
+    p_ref,
+) -> np.ndarray:
     """The ``cu`` vector of :func:`unit_step` (layout :class:`CU`)."""
     cu = np.zeros(CU.SIZE)
     cu[CU.WORLD] = 1.0 if world else 0.0
     cu[CU.START_AT_MOUNT] = 1.0 if start_at_mount else 0.0
-    cu[CU.R_W:CU.R_W + MAT3] = np.asarray(R_w, dtype=float).ravel()
-    cu[CU.P_W:CU.P_W + VEC3] = p_w
-    cu[CU.R_SEAT:CU.R_SEAT + MAT3] = np.asarray(R_seat, dtype=float).ravel()
-    cu[CU.X_SEAT:CU.X_SEAT + VEC3] = x_seat
-    cu[CU.COM:CU.COM + VEC3] = com
-    cu[CU.SENSOR:CU.SENSOR + VEC3] = sensor
-    cu[CU.HALL:CU.HALL + VEC3] = hall
-    cu[CU.MAGNET:CU.MAGNET + VEC3] = magnet
-    cu[CU.MOMENT:CU.MOMENT + VEC3] = moment
+    cu[CU.R_W : CU.R_W + MAT3] = np.asarray(R_w, dtype=float).ravel()
+    cu[CU.P_W : CU.P_W + VEC3] = p_w
+    cu[CU.R_SEAT : CU.R_SEAT + MAT3] = np.asarray(R_seat, dtype=float).ravel()
+    cu[CU.X_SEAT : CU.X_SEAT + VEC3] = x_seat
+    cu[CU.COM : CU.COM + VEC3] = com
+    cu[CU.SENSOR : CU.SENSOR + VEC3] = sensor
+    cu[CU.HALL : CU.HALL + VEC3] = hall
+    cu[CU.MAGNET : CU.MAGNET + VEC3] = magnet
+    cu[CU.MOMENT : CU.MOMENT + VEC3] = moment
     cu[CU.B_DOCKED] = b_docked
-    cu[CU.K6:CU.K6 + SPATIAL] = k6
-    cu[CU.C6:CU.C6 + SPATIAL] = c6
-    cu[CU.R_REF:CU.R_REF + MAT3] = np.asarray(R_ref, dtype=float).ravel()
-    cu[CU.P_REF:CU.P_REF + VEC3] = p_ref
+    cu[CU.K6 : CU.K6 + SPATIAL] = k6
+    cu[CU.C6 : CU.C6 + SPATIAL] = c6
+    cu[CU.R_REF : CU.R_REF + MAT3] = np.asarray(R_ref, dtype=float).ravel()
+    cu[CU.P_REF : CU.P_REF + VEC3] = p_ref
     return cu
 
 
@@ -155,11 +170,14 @@ def _mount_in_w0(inp, cu, Rm, xm, vm, wm):
     Rq = np.empty((3, 3))
     if not quat_rot(inp[IN.QUAT], inp[IN.QUAT + 1], inp[IN.QUAT + 2], inp[IN.QUAT + 3], Rq):
         return False
-    if cu[CU.WORLD] == 0.0:                             # seated: Rm = Rq R_seat
+    if cu[CU.WORLD] == 0.0:  # seated: Rm = Rq R_seat
         for i in range(3):
             for j in range(3):
-                Rm[i, j] = (Rq[i, 0] * cu[CU.R_SEAT + j] + Rq[i, 1] * cu[CU.R_SEAT + 3 + j]
-                            + Rq[i, 2] * cu[CU.R_SEAT + 3 * 2 + j])
+                Rm[i, j] = (
+                    Rq[i, 0] * cu[CU.R_SEAT + j]
+                    + Rq[i, 1] * cu[CU.R_SEAT + 3 + j]
+                    + Rq[i, 2] * cu[CU.R_SEAT + 3 * 2 + j]
+                )
             xm[i] = cu[CU.X_SEAT + i] + inp[IN.POS + i]
             vm[i] = inp[IN.V + i]
             wm[i] = inp[IN.W + i]
@@ -174,10 +192,8 @@ def _mount_in_w0(inp, cu, Rm, xm, vm, wm):
         d1 = inp[IN.POS + 1] - cu[CU.P_W + 1]
         d2 = inp[IN.POS + 2] - cu[CU.P_W + 2]
         xm[i] = cu[r0 + i] * d0 + cu[r1 + i] * d1 + cu[r2 + i] * d2
-        vm[i] = (cu[r0 + i] * inp[IN.V] + cu[r1 + i] * inp[IN.V + 1]
-                 + cu[r2 + i] * inp[IN.V + 2])
-        wm[i] = (cu[r0 + i] * inp[IN.W] + cu[r1 + i] * inp[IN.W + 1]
-                 + cu[r2 + i] * inp[IN.W + 2])
+        vm[i] = cu[r0 + i] * inp[IN.V] + cu[r1 + i] * inp[IN.V + 1] + cu[r2 + i] * inp[IN.V + 2]
+        wm[i] = cu[r0 + i] * inp[IN.W] + cu[r1 + i] * inp[IN.W + 1] + cu[r2 + i] * inp[IN.W + 2]
     return True
 
 
@@ -190,17 +206,21 @@ def _place_at_mount(inp, cu, s, fl):
         return False
     for i in range(3):
         # ring origin x_A = x_m - R r_sensor; COM = x_A + R r_com
-        xa = xm[i] - (Rm[i, 0] * cu[CU.SENSOR] + Rm[i, 1] * cu[CU.SENSOR + 1]
-                      + Rm[i, 2] * cu[CU.SENSOR + 2])
-        s[S.COM + i] = (xa + Rm[i, 0] * cu[CU.COM] + Rm[i, 1] * cu[CU.COM + 1]
-                        + Rm[i, 2] * cu[CU.COM + 2])
+        xa = xm[i] - (
+            Rm[i, 0] * cu[CU.SENSOR] + Rm[i, 1] * cu[CU.SENSOR + 1] + Rm[i, 2] * cu[CU.SENSOR + 2]
+        )
+        s[S.COM + i] = (
+            xa + Rm[i, 0] * cu[CU.COM] + Rm[i, 1] * cu[CU.COM + 1] + Rm[i, 2] * cu[CU.COM + 2]
+        )
         for j in range(3):
             s[S.R + 3 * i + j] = Rm[i, j]
     r = np.empty(3)
     for i in range(3):
-        r[i] = (Rm[i, 0] * (cu[CU.COM] - cu[CU.SENSOR])
-                + Rm[i, 1] * (cu[CU.COM + 1] - cu[CU.SENSOR + 1])
-                + Rm[i, 2] * (cu[CU.COM + 2] - cu[CU.SENSOR + 2]))
+        r[i] = (
+            Rm[i, 0] * (cu[CU.COM] - cu[CU.SENSOR])
+            + Rm[i, 1] * (cu[CU.COM + 1] - cu[CU.SENSOR + 1])
+            + Rm[i, 2] * (cu[CU.COM + 2] - cu[CU.SENSOR + 2])
+        )
     s[S.V] = vm[0] + wm[1] * r[2] - wm[2] * r[1]
     s[S.V + 1] = vm[1] + wm[2] * r[0] - wm[0] * r[2]
     s[S.V + 2] = vm[2] + wm[0] * r[1] - wm[1] * r[0]
@@ -228,14 +248,14 @@ def _apply_inputs(inp, cu, us, last_in, mvec):
             mvec[M.R + 3 * i + j] = Rm[i, j]
         mvec[M.V + i] = vm[i]
         mvec[M.W + i] = wm[i]
-    r0, r1, r2 = CU.R_W, CU.R_W + 3, CU.R_W + 3 * 2        # rows of R_w
-    for b in range(2):                                        # force, torque
+    r0, r1, r2 = CU.R_W, CU.R_W + 3, CU.R_W + 3 * 2  # rows of R_w
+    for b in range(2):  # force, torque
         f = IN.WRENCH + 3 * b
         for i in range(3):
             if cu[CU.WORLD] != 0.0:
-                mvec[M.WRENCH + 3 * b + i] = (cu[r0 + i] * inp[f]
-                                              + cu[r1 + i] * inp[f + 1]
-                                              + cu[r2 + i] * inp[f + 2])
+                mvec[M.WRENCH + 3 * b + i] = (
+                    cu[r0 + i] * inp[f] + cu[r1 + i] * inp[f + 1] + cu[r2 + i] * inp[f + 2]
+                )
             else:
                 mvec[M.WRENCH + 3 * b + i] = inp[f + i]
     return True
@@ -252,17 +272,30 @@ def _to_world(cu, v, out, k):
 @njit(cache=True)
 def pack_outputs(s, s_q, p, o, fl, cu, res, out):
     """Every output of the contact unit, in its declared order (:class:`OUT`)."""
-    summarize(s, s_q, p, o, cu[CU.R_REF:CU.R_REF + MAT3].reshape(3, 3),
-              cu[CU.P_REF:CU.P_REF + VEC3], cu[CU.HALL:CU.HALL + VEC3],
-              cu[CU.MAGNET:CU.MAGNET + VEC3], cu[CU.MOMENT:CU.MOMENT + VEC3], res)
+    summarize(
+        s,
+        s_q,
+        p,
+        o,
+        cu[CU.R_REF : CU.R_REF + MAT3].reshape(3, 3),
+        cu[CU.P_REF : CU.P_REF + VEC3],
+        cu[CU.HALL : CU.HALL + VEC3],
+        cu[CU.MAGNET : CU.MAGNET + VEC3],
+        cu[CU.MOMENT : CU.MOMENT + VEC3],
+        res,
+    )
     world = cu[CU.WORLD] != 0.0
     for i in range(SPATIAL):
         out[OUT.CONTACT_WRENCH + i] = res[RES.WRENCH_A + i]
         out[OUT.SENSOR_WRENCH + i] = res[RES.WRENCH_S + i]
     for b in range(2):
         if world:
-            _to_world(cu, o[O.MOUNT_WRENCH + 3 * b:O.MOUNT_WRENCH + 3 * b + 3], out,
-                      OUT.MOUNT_WRENCH + 3 * b)
+            _to_world(
+                cu,
+                o[O.MOUNT_WRENCH + 3 * b : O.MOUNT_WRENCH + 3 * b + 3],
+                out,
+                OUT.MOUNT_WRENCH + 3 * b,
+            )
         else:
             for i in range(3):
                 out[OUT.MOUNT_WRENCH + 3 * b + i] = o[O.MOUNT_WRENCH + 3 * b + i]
@@ -289,15 +322,18 @@ def pack_outputs(s, s_q, p, o, fl, cu, res, out):
         for i in range(3):
             for j in range(3):
                 ri = CU.R_W + 3 * i
-                Rw[i, j] = (cu[ri] * res[RES.R_A + j] + cu[ri + 1] * res[RES.R_A + 3 + j]
-                            + cu[ri + 2] * res[RES.R_A + 3 * 2 + j])
-        _to_world(cu, res[RES.X_A:RES.X_A + 3], out, OUT.ACTIVE_POS)
-        _to_world(cu, res[RES.C_POS:RES.C_POS + 3], out, OUT.CHASSIS_POS)
+                Rw[i, j] = (
+                    cu[ri] * res[RES.R_A + j]
+                    + cu[ri + 1] * res[RES.R_A + 3 + j]
+                    + cu[ri + 2] * res[RES.R_A + 3 * 2 + j]
+                )
+        _to_world(cu, res[RES.X_A : RES.X_A + 3], out, OUT.ACTIVE_POS)
+        _to_world(cu, res[RES.C_POS : RES.C_POS + 3], out, OUT.CHASSIS_POS)
         for i in range(3):
             out[OUT.ACTIVE_POS + i] += cu[CU.P_W + i]
             out[OUT.CHASSIS_POS + i] += cu[CU.P_W + i]
-        _to_world(cu, res[RES.V_A:RES.V_A + 3], out, OUT.ACTIVE_TWIST)
-        _to_world(cu, s[S.W:S.W + 3], out, OUT.ACTIVE_TWIST + WR.TX)
+        _to_world(cu, res[RES.V_A : RES.V_A + 3], out, OUT.ACTIVE_TWIST)
+        _to_world(cu, s[S.W : S.W + 3], out, OUT.ACTIVE_TWIST + WR.TX)
     else:
         for i in range(3):
             for j in range(3):
@@ -353,8 +389,36 @@ def unit_init(inp, cu, us, last_in, s, s_q, mvec, fl, p, o, res, out):
 
 
 @njit(cache=True)
-def unit_step(inp, cu, us, last_in, s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a,
-              pts_c, law_c, h, substep, sleep, o, dep, nrm, cpt, cm, claw, res, out):
+def unit_step(
+    inp,
+    cu,
+    us,
+    last_in,
+    s,
+    s_q,
+    mvec,
+    m_last,
+    fl,
+    p,
+    ga,
+    kind,
+    gc,
+    pts_a,
+    law_a,
+    pts_c,
+    law_c,
+    h,
+    substep,
+    sleep,
+    o,
+    dep,
+    nrm,
+    cpt,
+    cm,
+    claw,
+    res,
+    out,
+):
     """The unit's ``do_step``. Returns 0 (outputs in ``out``), 1 (asleep: outputs
     unchanged), -1 (non-finite state: discard), -2 (zero mount quaternion)."""
     if us[US.FIRST] != 0.0 and cu[CU.START_AT_MOUNT] != 0.0:
@@ -364,8 +428,30 @@ def unit_step(inp, cu, us, last_in, s, s_q, mvec, m_last, fl, p, ga, kind, gc, p
     us[US.FIRST] = 0.0
     if not _apply_inputs(inp, cu, us, last_in, mvec):
         return -2
-    code = step_model(s, s_q, mvec, m_last, fl, p, ga, kind, gc, pts_a, law_a, pts_c, law_c,
-                      h, substep, sleep, o, dep, nrm, cpt, cm, claw)
+    code = step_model(
+        s,
+        s_q,
+        mvec,
+        m_last,
+        fl,
+        p,
+        ga,
+        kind,
+        gc,
+        pts_a,
+        law_a,
+        pts_c,
+        law_c,
+        h,
+        substep,
+        sleep,
+        o,
+        dep,
+        nrm,
+        cpt,
+        cm,
+        claw,
+    )
     if code < 0:
         return code
     if code == 0:
@@ -374,18 +460,75 @@ def unit_step(inp, cu, us, last_in, s, s_q, mvec, m_last, fl, p, ga, kind, gc, p
 
 
 @njit(cache=True)
-def unit_kernel(t, h, x, i_in, i_out, cu, us, last_in, s, s_q, mvec, m_last, fl, p, ga, kind,
-                gc, pts_a, law_a, pts_c, law_c, substep, sleep, o, dep, nrm, cpt, cm, claw,
-                res, out):
+def unit_kernel(
+    t,
+    h,
+    x,
+    i_in,
+    i_out,
+    cu,
+    us,
+    last_in,
+    s,
+    s_q,
+    mvec,
+    m_last,
+    fl,
+    p,
+    ga,
+    kind,
+    gc,
+    pts_a,
+    law_a,
+    pts_c,
+    law_c,
+    substep,
+    sleep,
+    o,
+    dep,
+    nrm,
+    cpt,
+    cm,
+    claw,
+    res,
+    out,
+):
     """:func:`unit_step` over the unit's value array ``x`` (the compiled execution,
     :mod:`oisi_verif.cosim.compiled`): inputs from ``x[i_in:]``, outputs into
     ``x[i_out:]``. Returns 0 (stepped, or asleep), 2 (non-finite state: discard) or 3
     (zero mount quaternion)."""
-    code = unit_step(x[i_in:i_in + N_IN], cu, us, last_in, s, s_q, mvec, m_last, fl, p, ga,
-                     kind, gc, pts_a, law_a, pts_c, law_c, h, substep, sleep, o, dep, nrm, cpt,
-                     cm, claw, res, out)
+    code = unit_step(
+        x[i_in : i_in + N_IN],
+        cu,
+        us,
+        last_in,
+        s,
+        s_q,
+        mvec,
+        m_last,
+        fl,
+        p,
+        ga,
+        kind,
+        gc,
+        pts_a,
+        law_a,
+        pts_c,
+        law_c,
+        h,
+        substep,
+        sleep,
+        o,
+        dep,
+        nrm,
+        cpt,
+        cm,
+        claw,
+        res,
+        out,
+    )
     if code == 0:
-        x[i_out:i_out + N_OUT] = out
+        x[i_out : i_out + N_OUT] = out
     elif code == -1:
         return 2
     elif code == -2:

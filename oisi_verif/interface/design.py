@@ -31,8 +31,15 @@ from typing import Any
 from ..errors import ConfigError
 
 __all__ = [
-    "GuideRingDesign", "InterfaceVariant", "ACTIVE", "PASSIVE", "LIGHTWEIGHT", "VARIANTS",
-    "TABLE_III", "closed_form", "MM_NAMES",
+    "GuideRingDesign",
+    "InterfaceVariant",
+    "ACTIVE",
+    "PASSIVE",
+    "LIGHTWEIGHT",
+    "VARIANTS",
+    "TABLE_III",
+    "closed_form",
+    "MM_NAMES",
 ]
 
 #: Names of the design overrides at the edges (CLI, files): millimetres and degrees.
@@ -48,12 +55,14 @@ def closed_form(R_o, R_i, H, h, beta, lib: Any = math, *, alpha=None) -> dict[st
     """
     pi = math.pi
     if alpha is None:
-        alpha = lib.atan(4.0 * (H - h) / (pi * R_o))                              # eq (1)
-    phi_r = pi / 4.0 - (H - 2.0 * lib.tan(beta) * (R_o - R_i) - h) / (lib.tan(alpha) * R_i)  # eq (3)
-    r_a = (R_o * math.cos(pi / 4.0)
-           - R_i * lib.sin(phi_r / 2.0) * (R_o - R_o * math.sin(pi / 4.0))
-           / (R_o - R_i * lib.cos(phi_r / 2.0)))                                   # eq (2)
-    r_b = R_o - R_i                                                                # eq (4)
+        alpha = lib.atan(4.0 * (H - h) / (pi * R_o))  # eq (1)
+    phi_r = pi / 4.0 - (H - 2.0 * lib.tan(beta) * (R_o - R_i) - h) / (
+        lib.tan(alpha) * R_i
+    )  # eq (3)
+    r_a = R_o * math.cos(pi / 4.0) - R_i * lib.sin(phi_r / 2.0) * (
+        R_o - R_o * math.sin(pi / 4.0)
+    ) / (R_o - R_i * lib.cos(phi_r / 2.0))  # eq (2)
+    r_b = R_o - R_i  # eq (4)
     return {"alpha": alpha, "phi_r": phi_r, "r_a": r_a, "r_b": r_b}
 
 
@@ -86,30 +95,42 @@ class GuideRingDesign:
         if self.R_o <= 0.0:
             raise ConfigError(f"outer radius must be > 0, got {self.R_o * 1e3:.6g} mm", field="R_o")
         if not 0.0 < self.R_i < self.R_o:
-            raise ConfigError(f"inner radius must satisfy 0 < R_i < R_o = {self.R_o * 1e3:.6g} mm, "
-                              f"got {self.R_i * 1e3:.6g} mm", field="R_i")
+            raise ConfigError(
+                f"inner radius must satisfy 0 < R_i < R_o = {self.R_o * 1e3:.6g} mm, "
+                f"got {self.R_i * 1e3:.6g} mm",
+                field="R_i",
+            )
         if self.H <= 0.0:
             raise ConfigError(f"lobe height must be > 0, got {self.H * 1e3:.6g} mm", field="H")
         if not 0.0 < self.h < self.H:
-            raise ConfigError(f"anti-torsional width must satisfy 0 < h < H = {self.H * 1e3:.6g} mm, "
-                              f"got {self.h * 1e3:.6g} mm", field="h")
+            raise ConfigError(
+                f"anti-torsional width must satisfy 0 < h < H = {self.H * 1e3:.6g} mm, "
+                f"got {self.h * 1e3:.6g} mm",
+                field="h",
+            )
         if not 0.0 < self.beta < math.pi / 2.0:
-            raise ConfigError(f"radial guide angle must lie in (0, 90) deg, got "
-                              f"{math.degrees(self.beta):.6g} deg", field="beta")
+            raise ConfigError(
+                f"radial guide angle must lie in (0, 90) deg, got "
+                f"{math.degrees(self.beta):.6g} deg",
+                field="beta",
+            )
         cf = closed_form(self.R_o, self.R_i, self.H, self.h, self.beta)
         if cf["phi_r"] <= 0.0:
             tb_min = (self.H - self.h) / (2.0 * self.R_o)
             raise ConfigError(
                 f"eq (3) gives phi_r = {math.degrees(cf['phi_r']):.4g} deg <= 0: the radial guide "
                 f"surface vanishes; needs beta > {math.degrees(math.atan(tb_min)):.4g} deg "
-                f"(tan(beta) > (H - h) / (2 R_o))", field="phi_r")
+                f"(tan(beta) > (H - h) / (2 R_o))",
+                field="phi_r",
+            )
         if cf["phi_r"] >= math.pi / 4.0:
             tb_max = (self.H - self.h) / (2.0 * (self.R_o - self.R_i))
             raise ConfigError(
                 f"eq (3) gives phi_r = {math.degrees(cf['phi_r']):.4g} deg >= 45 deg: the radial "
                 f"guide surface covers the whole lobe at R_i; needs beta < "
                 f"{math.degrees(math.atan(tb_max)):.4g} deg (tan(beta) < (H - h) / (2 (R_o - R_i)))",
-                field="phi_r")
+                field="phi_r",
+            )
         if cf["r_a"] <= 0.0:
             raise ConfigError(f"eq (2) gives r_a = {cf['r_a'] * 1e3:.4g} mm <= 0", field="r_a")
 
@@ -144,8 +165,9 @@ class GuideRingDesign:
         """Build from edge names ``R_o_mm, R_i_mm, H_mm, h_mm, beta_deg`` (missing: Table III)."""
         return TABLE_III.with_overrides_mm(values_mm, source=source)
 
-    def with_overrides_mm(self, overrides: Mapping[str, float], *,
-                          source: str | None = None) -> GuideRingDesign:
+    def with_overrides_mm(
+        self, overrides: Mapping[str, float], *, source: str | None = None
+    ) -> GuideRingDesign:
         """A copy with ``{"R_o_mm": 50.0, "beta_deg": 28.0, ...}`` applied.
 
         Unknown names and non-physical results raise ``ConfigError`` naming the edge field.
@@ -153,33 +175,47 @@ class GuideRingDesign:
         si: dict[str, float] = {}
         for key, value in overrides.items():
             if key not in MM_NAMES:
-                raise ConfigError(f"unknown design parameter '{key}' (expected one of "
-                                  f"{', '.join(MM_NAMES)})", source=source, field=key)
+                raise ConfigError(
+                    f"unknown design parameter '{key}' (expected one of {', '.join(MM_NAMES)})",
+                    source=source,
+                    field=key,
+                )
             try:
                 v = float(value)
             except (TypeError, ValueError):
-                raise ConfigError(f"expected a number, got {value!r}", source=source,
-                                  field=key) from None
+                raise ConfigError(
+                    f"expected a number, got {value!r}", source=source, field=key
+                ) from None
             name = MM_NAMES[key]
             si[name] = math.radians(v) if name == "beta" else v * 1e-3
         try:
             return replace(self, **si)
         except ConfigError as exc:
             inverse = {v: k for k, v in MM_NAMES.items()}
-            raise ConfigError(exc.detail, source=source,
-                              field=inverse.get(exc.field or "", exc.field)) from None
+            raise ConfigError(
+                exc.detail, source=source, field=inverse.get(exc.field or "", exc.field)
+            ) from None
 
     def to_mm(self) -> dict[str, float]:
         """Parameters in edge units: ``{"R_o_mm", "R_i_mm", "H_mm", "h_mm", "beta_deg"}``."""
         d = asdict(self)
-        return {"R_o_mm": d["R_o"] * 1e3, "R_i_mm": d["R_i"] * 1e3, "H_mm": d["H"] * 1e3,
-                "h_mm": d["h"] * 1e3, "beta_deg": math.degrees(d["beta"])}
+        return {
+            "R_o_mm": d["R_o"] * 1e3,
+            "R_i_mm": d["R_i"] * 1e3,
+            "H_mm": d["H"] * 1e3,
+            "h_mm": d["h"] * 1e3,
+            "beta_deg": math.degrees(d["beta"]),
+        }
 
     def analytic_mm(self) -> dict[str, float]:
         """Closed-form results in edge units: ``alpha_deg, phi_r_deg, r_a_mm, r_b_mm``."""
         c = self.derived()
-        return {"alpha_deg": math.degrees(c["alpha"]), "phi_r_deg": math.degrees(c["phi_r"]),
-                "r_a_mm": c["r_a"] * 1e3, "r_b_mm": c["r_b"] * 1e3}
+        return {
+            "alpha_deg": math.degrees(c["alpha"]),
+            "phi_r_deg": math.degrees(c["phi_r"]),
+            "r_a_mm": c["r_a"] * 1e3,
+            "r_b_mm": c["r_b"] * 1e3,
+        }
 
 
 #: The paper's Table III design.
@@ -204,10 +240,11 @@ class InterfaceVariant:
     mass: float
 
 
-ACTIVE = InterfaceVariant("active", True, True, True, "docking, crawling (active side)",
-                          95.0e-3, 86.0e-3, 1.0)
-PASSIVE = InterfaceVariant("passive", True, True, False, "docking (passive side)",
-                           None, None, 0.35)
-LIGHTWEIGHT = InterfaceVariant("lightweight", True, False, False, "crawling (passive side)",
-                               None, None, 0.08)
+ACTIVE = InterfaceVariant(
+    "active", True, True, True, "docking, crawling (active side)", 95.0e-3, 86.0e-3, 1.0
+)
+PASSIVE = InterfaceVariant("passive", True, True, False, "docking (passive side)", None, None, 0.35)
+LIGHTWEIGHT = InterfaceVariant(
+    "lightweight", True, False, False, "crawling (passive side)", None, None, 0.08
+)
 VARIANTS = {v.name: v for v in (ACTIVE, PASSIVE, LIGHTWEIGHT)}

@@ -27,8 +27,9 @@ class DesignRecord(Unit):
     height_active = Parameter(ACTIVE.height, unit="m", description="active interface height")
     mass_active = Parameter(ACTIVE.mass, unit="kg", description="active interface mass")
     mass_passive = Parameter(PASSIVE.mass, unit="kg", description="passive interface mass")
-    mass_lightweight = Parameter(LIGHTWEIGHT.mass, unit="kg",
-                                 description="lightweight interface mass")
+    mass_lightweight = Parameter(
+        LIGHTWEIGHT.mass, unit="kg", description="lightweight interface mass"
+    )
 
     alpha = Output(0.0, unit="rad", description="circumferential guide angle, eq (1)")
     phi_r = Output(0.0, unit="rad", description="central angle of the radial guide surface, eq (3)")
@@ -61,6 +62,7 @@ class DesignRecord(Unit):
         self.m_active, self.m_passive = self.mass_active, self.mass_passive
         self.m_lightweight = self.mass_lightweight
         from .casadi_model import sensitivities
+
         sens = sensitivities(self._design)["r_a"]
         self.dr_a_dR_o, self.dr_a_dR_i = sens["R_o"], sens["R_i"]
         self.dr_a_dH, self.dr_a_dh, self.dr_a_dbeta = sens["H"], sens["h"], sens["beta"]

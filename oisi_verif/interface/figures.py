@@ -24,11 +24,19 @@ from matplotlib.colors import ListedColormap  # noqa: E402
 from .design import TABLE_III  # noqa: E402
 from .geometry import Face, GuideRing, LightweightPlate  # noqa: E402
 
-FACE_COLOURS = {Face.RADIAL: "#d62728", Face.CIRCUMFERENTIAL: "#1f77b4",
-                Face.GROOVE_RADIAL: "#ff9896", Face.GROOVE_CIRCUMFERENTIAL: "#aec7e8",
-                Face.CENTRE: "#dddddd", Face.OUTSIDE: "#ffffff", Face.SLOT: "#9ecae1",
-                Face.ISLAND: "#bbbbbb", Face.PLATE: "#888888", Face.BRIDGE: "#fdd49e",
-                Face.SLOT_OUTER: "#c6dbef"}
+FACE_COLOURS = {
+    Face.RADIAL: "#d62728",
+    Face.CIRCUMFERENTIAL: "#1f77b4",
+    Face.GROOVE_RADIAL: "#ff9896",
+    Face.GROOVE_CIRCUMFERENTIAL: "#aec7e8",
+    Face.CENTRE: "#dddddd",
+    Face.OUTSIDE: "#ffffff",
+    Face.SLOT: "#9ecae1",
+    Face.ISLAND: "#bbbbbb",
+    Face.PLATE: "#888888",
+    Face.BRIDGE: "#fdd49e",
+    Face.SLOT_OUTER: "#c6dbef",
+}
 
 
 def _face_image(obj, extent: float, n: int = 500):
@@ -44,24 +52,51 @@ def plot_planform(ring: GuideRing, ax=None):
     X, Y, F, Z = _face_image(ring, d.R_o * 1.08)
     codes = sorted(FACE_COLOURS)
     cmap = ListedColormap([FACE_COLOURS[c] for c in codes])
-    ax.pcolormesh(X * 1e3, Y * 1e3, F, cmap=cmap, vmin=min(codes) - 0.5, vmax=max(codes) + 0.5,
-                  shading="auto")
+    ax.pcolormesh(
+        X * 1e3, Y * 1e3, F, cmap=cmap, vmin=min(codes) - 0.5, vmax=max(codes) + 0.5, shading="auto"
+    )
     mask = (np.hypot(X, Y) >= d.R_i) & (np.hypot(X, Y) <= d.R_o)
-    ax.contour(X * 1e3, Y * 1e3, np.where(mask, Z * 1e3, np.nan), levels=np.arange(0, d.H * 1e3 + 1, 2.5),
-               colors="k", linewidths=0.3)
+    ax.contour(
+        X * 1e3,
+        Y * 1e3,
+        np.where(mask, Z * 1e3, np.nan),
+        levels=np.arange(0, d.H * 1e3 + 1, 2.5),
+        colors="k",
+        linewidths=0.3,
+    )
     for th in ring.anti_torsional_angles():
-        ax.plot([d.R_i * 1e3 * math.cos(th), d.R_o * 1e3 * math.cos(th)],
-                [d.R_i * 1e3 * math.sin(th), d.R_o * 1e3 * math.sin(th)], "k-", lw=2)
+        ax.plot(
+            [d.R_i * 1e3 * math.cos(th), d.R_o * 1e3 * math.cos(th)],
+            [d.R_i * 1e3 * math.sin(th), d.R_o * 1e3 * math.sin(th)],
+            "k-",
+            lw=2,
+        )
     v = ring.vertices()
     ax.plot(v[:, 0] * 1e3, v[:, 1] * 1e3, "k^", ms=7, label="guide-surface vertices")
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=FACE_COLOURS[f]) for f in
-               (Face.RADIAL, Face.CIRCUMFERENTIAL, Face.GROOVE_RADIAL, Face.GROOVE_CIRCUMFERENTIAL)]
-    ax.legend(handles + [ax.lines[-1]], ["radial guide (lobe)", "circumferential guide (lobe)",
-                                         "groove floor", "groove flank", "vertices"],
-              loc="upper right", fontsize=7)
+    handles = [
+        plt.Rectangle((0, 0), 1, 1, color=FACE_COLOURS[f])
+        for f in (
+            Face.RADIAL,
+            Face.CIRCUMFERENTIAL,
+            Face.GROOVE_RADIAL,
+            Face.GROOVE_CIRCUMFERENTIAL,
+        )
+    ]
+    ax.legend(
+        handles + [ax.lines[-1]],
+        [
+            "radial guide (lobe)",
+            "circumferential guide (lobe)",
+            "groove floor",
+            "groove flank",
+            "vertices",
+        ],
+        loc="upper right",
+        fontsize=7,
+    )
     ax.set_title("planform (black bars: anti-torsional faces)")
     return ax
 
@@ -71,8 +106,11 @@ def plot_profile(ring: GuideRing, ax=None):
     ax = ax or plt.gca()
     d = ring.design
     th = np.linspace(-math.pi / 4, 3 * math.pi / 4, 2001)
-    for r, style in ((d.R_o * (1 - 1e-6), "-"), (0.5 * (d.R_o + d.R_i), "--"),
-                     (d.R_i * (1 + 1e-6), ":")):
+    for r, style in (
+        (d.R_o * (1 - 1e-6), "-"),
+        (0.5 * (d.R_o + d.R_i), "--"),
+        (d.R_i * (1 + 1e-6), ":"),
+    ):
         z = ring.height(np.full_like(th, r), th)
         ax.plot(np.degrees(th), z * 1e3, "k" + style, label=f"f(r, theta), r = {r * 1e3:.1f} mm")
         x, y = r * np.cos(th), r * np.sin(th)
@@ -82,8 +120,10 @@ def plot_profile(ring: GuideRing, ax=None):
     ax.axhline(d.H * 1e3, color="0.7", lw=0.5)
     ax.set_xlabel("theta [deg]")
     ax.set_ylabel("z [mm]")
-    ax.set_title(f"profile: alpha = {math.degrees(d.alpha):.2f} deg, beta = "
-                 f"{math.degrees(d.beta):.1f} deg, h = {d.h * 1e3:.1f} mm")
+    ax.set_title(
+        f"profile: alpha = {math.degrees(d.alpha):.2f} deg, beta = "
+        f"{math.degrees(d.beta):.1f} deg, h = {d.h * 1e3:.1f} mm"
+    )
     ax.legend(fontsize=7, loc="lower right")
     return ax
 
@@ -100,8 +140,17 @@ def plot_3d(ring: GuideRing, fig=None):
     colours = np.empty(F.shape + (4,))
     for code, col in FACE_COLOURS.items():
         colours[F == code] = matplotlib.colors.to_rgba(col)
-    ax.plot_surface(Rr * np.cos(Th) * 1e3, Rr * np.sin(Th) * 1e3, Z * 1e3, facecolors=colours,
-                    rstride=2, cstride=2, linewidth=0, antialiased=False, shade=True)
+    ax.plot_surface(
+        Rr * np.cos(Th) * 1e3,
+        Rr * np.sin(Th) * 1e3,
+        Z * 1e3,
+        facecolors=colours,
+        rstride=2,
+        cstride=2,
+        linewidth=0,
+        antialiased=False,
+        shade=True,
+    )
     v = ring.vertices()
     ax.scatter(v[:, 0] * 1e3, v[:, 1] * 1e3, v[:, 2] * 1e3, color="k", s=20)
     ax.set_box_aspect((1, 1, 0.35))
@@ -123,30 +172,44 @@ def plot_lightweight(plate: LightweightPlate, ring: GuideRing, ax=None):
     X, Y, F, _ = _face_image(plate, ext, n=700)
     codes = sorted(FACE_COLOURS)
     cmap = ListedColormap([FACE_COLOURS[c] for c in codes])
-    ax.pcolormesh(X * 1e3, Y * 1e3, F, cmap=cmap, vmin=min(codes) - 0.5, vmax=max(codes) + 0.5,
-                  shading="auto")
+    ax.pcolormesh(
+        X * 1e3, Y * 1e3, F, cmap=cmap, vmin=min(codes) - 0.5, vmax=max(codes) + 0.5, shading="auto"
+    )
     za = plate.active_height(X, Y, ring=ring)
     ax.contour(X * 1e3, Y * 1e3, za, levels=[0.0], colors="C3", linewidths=0.8)
     c = np.linspace(0, 2 * math.pi, 400)
-    ax.plot(plate.outer_radius * 1e3 * np.cos(c), plate.outer_radius * 1e3 * np.sin(c), "k-",
-            lw=0.6)
-    for dx, style, lab in ((0.0, "k^", "active vertices, seated"),
-                           (d.r_b, "r^", "vertices at the offset r_b = R_o - R_i along x")):
+    ax.plot(
+        plate.outer_radius * 1e3 * np.cos(c), plate.outer_radius * 1e3 * np.sin(c), "k-", lw=0.6
+    )
+    for dx, style, lab in (
+        (0.0, "k^", "active vertices, seated"),
+        (d.r_b, "r^", "vertices at the offset r_b = R_o - R_i along x"),
+    ):
         R, p = plate.mate_transform(dx, 0.0)
         v = ring.vertices() @ R.T + p
         ax.plot(v[:, 0] * 1e3, v[:, 1] * 1e3, style, ms=7, label=lab)
     ax.plot([], [], "C3-", lw=0.8, label="seated lobes below z = 0")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=FACE_COLOURS[f]) for f in
-               (Face.ISLAND, Face.SLOT, Face.SLOT_OUTER, Face.BRIDGE, Face.PLATE)]
+    handles = [
+        plt.Rectangle((0, 0), 1, 1, color=FACE_COLOURS[f])
+        for f in (Face.ISLAND, Face.SLOT, Face.SLOT_OUTER, Face.BRIDGE, Face.PLATE)
+    ]
     names = ["island", "inner wall", "outer wall", "bridge", "land"]
-    ax.legend(handles + ax.lines[-3:], names + [ln.get_label() for ln in ax.lines[-3:]],
-              fontsize=7, loc="upper right", ncol=2)
+    ax.legend(
+        handles + ax.lines[-3:],
+        names + [ln.get_label() for ln in ax.lines[-3:]],
+        fontsize=7,
+        loc="upper right",
+        ncol=2,
+    )
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
-    ax.set_title(f"lightweight plate: V-slot R_i {d.R_i * 1e3:.1f} / R_o {d.R_o * 1e3:.1f} / "
-                 f"{plate.slot_outer_radius * 1e3:.1f} mm, depth {plate.slot_depth * 1e3:.2f} mm;"
-                 f" bridges {2 * math.degrees(plate.bridge_half_width):.1f} deg wide", fontsize=9)
+    ax.set_title(
+        f"lightweight plate: V-slot R_i {d.R_i * 1e3:.1f} / R_o {d.R_o * 1e3:.1f} / "
+        f"{plate.slot_outer_radius * 1e3:.1f} mm, depth {plate.slot_depth * 1e3:.2f} mm;"
+        f" bridges {2 * math.degrees(plate.bridge_half_width):.1f} deg wide",
+        fontsize=9,
+    )
     return ax
 
 
@@ -157,8 +220,13 @@ def plot_lightweight_section(plate: LightweightPlate, ring: GuideRing, ax=None):
     d = ring.design
     x = np.linspace(-plate.outer_radius, plate.outer_radius, 4001)
     zp = plate.height_xy(x, 0 * x)
-    ax.fill_between(x * 1e3, zp * 1e3, (zp - plate.thickness) * 1e3, color="0.6",
-                    label=f"plate ({plate.thickness * 1e3:.1f} mm sheet)")
+    ax.fill_between(
+        x * 1e3,
+        zp * 1e3,
+        (zp - plate.thickness) * 1e3,
+        color="0.6",
+        label=f"plate ({plate.thickness * 1e3:.1f} mm sheet)",
+    )
     za = plate.active_height(x, 0 * x, ring=ring)
     on = np.abs(x) <= d.R_o
     ax.plot(x[on] * 1e3, za[on] * 1e3, "C3-", lw=1.0, label="active (lower surface), seated")
@@ -166,10 +234,18 @@ def plot_lightweight_section(plate: LightweightPlate, ring: GuideRing, ax=None):
     ax.plot(x * 1e3, gap, "C0-", lw=0.8, label="gap active - plate x 20 (offset 12 mm)")
     ax.axhline(12.0, color="C0", lw=0.3)
     for s in (-1, 1):
-        ax.axvspan(s * d.R_i * 1e3, s * (d.R_i + plate.relief_width) * 1e3, color="C1",
-                   alpha=0.15, lw=0)
-    ax.plot([], [], "s", color="C1", alpha=0.3, label=f"relief band ({plate.island_relief * 1e3:.1f}"
-            f" mm at R_i, {plate.relief_width * 1e3:.0f} mm wide)")
+        ax.axvspan(
+            s * d.R_i * 1e3, s * (d.R_i + plate.relief_width) * 1e3, color="C1", alpha=0.15, lw=0
+        )
+    ax.plot(
+        [],
+        [],
+        "s",
+        color="C1",
+        alpha=0.3,
+        label=f"relief band ({plate.island_relief * 1e3:.1f}"
+        f" mm at R_i, {plate.relief_width * 1e3:.0f} mm wide)",
+    )
     ax.set_ylim(-plate.slot_depth * 1e3 - 4, 24)
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("z [mm]")
@@ -178,8 +254,7 @@ def plot_lightweight_section(plate: LightweightPlate, ring: GuideRing, ax=None):
     return ax
 
 
-def plot_lightweight_unrolled(plate: LightweightPlate, ring: GuideRing, ax=None,
-                              yaws_deg=(0.0,)):
+def plot_lightweight_unrolled(plate: LightweightPlate, ring: GuideRing, ax=None, yaws_deg=(0.0,)):
     """Circumferential section at r = R_o, unrolled over one lobe and its two bridges:
     the bridges' clearance to the seated lobe and the yaw it allows."""
     ax = ax or plt.gca()
@@ -188,21 +263,30 @@ def plot_lightweight_unrolled(plate: LightweightPlate, ring: GuideRing, ax=None,
     r = d.R_o * (1.0 - 1e-9)
     x, y = r * np.cos(th), r * np.sin(th)
     zp = plate.height_xy(x, y)
-    ax.fill_between(np.degrees(th), zp * 1e3, (zp - plate.thickness) * 1e3, color="0.6",
-                    label="plate (bridges at z = 0, slot arc between)")
+    ax.fill_between(
+        np.degrees(th),
+        zp * 1e3,
+        (zp - plate.thickness) * 1e3,
+        color="0.6",
+        label="plate (bridges at z = 0, slot arc between)",
+    )
     for yaw, style in zip(yaws_deg, ("C3-", "C3--", "C3:")):
         za = plate.active_height(x, y, yaw=math.radians(yaw), ring=ring)
-        ax.plot(np.degrees(th), za * 1e3, style, lw=1.0,
-                label=f"active lobe, seated, yaw {yaw:.2f} deg")
+        ax.plot(
+            np.degrees(th), za * 1e3, style, lw=1.0, label=f"active lobe, seated, yaw {yaw:.2f} deg"
+        )
     for a in (-plate.theta_s, plate.theta_s):
         ax.axvline(math.degrees(a), color="k", lw=0.4)
     ax.set_xlabel("theta at r = R_o [deg]")
     ax.set_ylabel("z [mm]")
     ax.set_ylim(-plate.slot_depth * 1e3 - 3, 12)
     ax.legend(fontsize=7, loc="upper center")
-    ax.set_title(f"at r = R_o: slot arc +-{math.degrees(plate.theta_s):.2f} deg, lobe below "
-                 f"z = 0 within +-{math.degrees(float(plate.lobe_dip_half_angle(d.R_o))):.2f} deg,"
-                 f" yaw play +-{math.degrees(plate.yaw_play):.2f} deg", fontsize=9)
+    ax.set_title(
+        f"at r = R_o: slot arc +-{math.degrees(plate.theta_s):.2f} deg, lobe below "
+        f"z = 0 within +-{math.degrees(float(plate.lobe_dip_half_angle(d.R_o))):.2f} deg,"
+        f" yaw play +-{math.degrees(plate.yaw_play):.2f} deg",
+        fontsize=9,
+    )
     return ax
 
 
@@ -228,8 +312,9 @@ def render_geometry_figures(outdir: str | Path, ring: GuideRing | None = None) -
     grid = fig.add_gridspec(2, 2, width_ratios=[1, 1.15])
     plot_lightweight(plate, ring, fig.add_subplot(grid[:, 0]))
     plot_lightweight_section(plate, ring, fig.add_subplot(grid[0, 1]))
-    plot_lightweight_unrolled(plate, ring, fig.add_subplot(grid[1, 1]),
-                              yaws_deg=(0.0, math.degrees(plate.yaw_play)))
+    plot_lightweight_unrolled(
+        plate, ring, fig.add_subplot(grid[1, 1]), yaws_deg=(0.0, math.degrees(plate.yaw_play))
+    )
     fig.tight_layout()
     paths.append(out / "interface-lightweight.png")
     fig.savefig(paths[-1], dpi=110)
@@ -276,10 +361,14 @@ def plate_contacts(model) -> list[tuple[str, np.ndarray, np.ndarray]]:
     from .contact_queries import BB_SIZE, plate_query, ring_query
 
     cp, R, xa = model.contact, model.R, model.x_A
-    names_a = [n for n, pts in model.ring.crest_edges(cp.edge_spacing, cp.rim_spacing).items()
-               for _ in pts]
-    names_c = [n for n, pts in model.plate.crest_edges(cp.edge_spacing, cp.rim_spacing).items()
-               for _ in pts]
+    names_a = [
+        n for n, pts in model.ring.crest_edges(cp.edge_spacing, cp.rim_spacing).items() for _ in pts
+    ]
+    names_c = [
+        n
+        for n, pts in model.plate.crest_edges(cp.edge_spacing, cp.rim_spacing).items()
+        for _ in pts
+    ]
     dep, nrm = np.zeros(8), np.zeros((8, 3))
     cd, cn, bb = np.zeros(8), np.zeros((8, 3)), np.zeros(BB_SIZE)
     out = []
@@ -303,9 +392,14 @@ def plot_relief(design=None, ax=None):
     ax = ax or plt.gca()
     plate = LightweightPlate(design) if design else LightweightPlate()
     d = plate.design
-    r = np.linspace(d.R_i, d.R_o - 0.25e-3, 36)       # at R_o itself the vertex is the wall
-    ax.plot((r - d.R_i) * 1e3, lobe_interference(d, r) * 1e3, "C3o-", ms=3,
-            label="largest reach of the lobes into a conformal wall (offsets <= r_b)")
+    r = np.linspace(d.R_i, d.R_o - 0.25e-3, 36)  # at R_o itself the vertex is the wall
+    ax.plot(
+        (r - d.R_i) * 1e3,
+        lobe_interference(d, r) * 1e3,
+        "C3o-",
+        ms=3,
+        label="largest reach of the lobes into a conformal wall (offsets <= r_b)",
+    )
     relief = plate.island_piece(r) - LightweightPlate(d, island_relief=0.0).island_piece(r)
     ax.plot((r - d.R_i) * 1e3, -relief * 1e3, "k-", label="relief of the plate")
     ax.axhline(0.0, color="0.5", lw=0.5)
@@ -332,13 +426,22 @@ def plot_trap_forces(ax=None, mu: float = 0.3, offset: float = 10.0e-3, t: float
         m = u.model
         label = "e = 0" if relief == 0.0 else "default (relieved)"
         for _name, w, f in plate_contacts(m):
-            ax.annotate("", xy=((w[0] + f[0] * 2e-3) * 1e3, (w[1] + f[1] * 2e-3) * 1e3),
-                        xytext=(w[0] * 1e3, w[1] * 1e3),
-                        arrowprops={"arrowstyle": "->", "color": colour, "lw": 1.2})
+            ax.annotate(
+                "",
+                xy=((w[0] + f[0] * 2e-3) * 1e3, (w[1] + f[1] * 2e-3) * 1e3),
+                xytext=(w[0] * 1e3, w[1] * 1e3),
+                arrowprops={"arrowstyle": "->", "color": colour, "lw": 1.2},
+            )
             ax.plot(w[0] * 1e3, w[1] * 1e3, "o", color=colour, ms=3)
         x, y = u.get_value("rel.pos.x") * 1e3, u.get_value("rel.pos.y") * 1e3
-        ax.plot([], [], "-", color=colour, label=f"{label}: active at ({x:.2f}, {y:.2f}) mm, "
-                f"{u.get_value('rel.pos.z') * 1e3:.2f} mm above the seat")
+        ax.plot(
+            [],
+            [],
+            "-",
+            color=colour,
+            label=f"{label}: active at ({x:.2f}, {y:.2f}) mm, "
+            f"{u.get_value('rel.pos.z') * 1e3:.2f} mm above the seat",
+        )
     cc = np.linspace(0, 2 * math.pi, 300)
     for rad in (TABLE_III.R_i, TABLE_III.R_o, 2 * TABLE_III.R_o - TABLE_III.R_i):
         ax.plot(rad * 1e3 * np.cos(cc), rad * 1e3 * np.sin(cc), "k-", lw=0.3)
@@ -350,8 +453,11 @@ def plot_trap_forces(ax=None, mu: float = 0.3, offset: float = 10.0e-3, t: float
     return ax
 
 
-def centring_study(mus=(0.0, 0.1, 0.2, 0.25, 0.3), mounts=((300.0, 24.0), (100.0, 14.0)),
-                   variants=(("e = 0", {"island_relief": 0.0}), ("default", {}))):
+def centring_study(
+    mus=(0.0, 0.1, 0.2, 0.25, 0.3),
+    mounts=((300.0, 24.0), (100.0, 14.0)),
+    variants=(("e = 0", {"island_relief": 0.0}), ("default", {})),
+):
     """Simulated boundary [m] along a lobe axis and a diagonal (8 rays) for each plate
     variant, mount lateral stiffness/damping [N/m, N s/m] and mu: ``{(name, k_lat, mu):
     (axis, diagonal)}``."""
@@ -364,8 +470,11 @@ def centring_study(mus=(0.0, 0.1, 0.2, 0.25, 0.3), mounts=((300.0, 24.0), (100.0
                 for mu in mus:
                     # the plate on the simplified lumped-mount model (its k_lat is the
                     # study's variable); the rig's boundaries are in interface/rig_study.py
-                    p = TrialParams(variant="lightweight", model="mount",
-                                    contact={"mu": mu, "k_lat": k_lat, "c_lat": c_lat})
+                    p = TrialParams(
+                        variant="lightweight",
+                        model="mount",
+                        contact={"mu": mu, "k_lat": k_lat, "c_lat": c_lat},
+                    )
                     b = success_boundary(TABLE_III, p, rays=8)
                     out[(name, k_lat, mu)] = (float(b.radius[0]), float(b.radius[1]))
     return out
@@ -379,12 +488,20 @@ def plot_centring_study(study, ax=None):
         for style, k_lat in zip(("-", ":"), mounts):
             mus = sorted(k[2] for k in study if k[0] == name and k[1] == k_lat)
             diag = [study[(name, k_lat, m)][1] * 1e3 for m in mus]
-            ax.plot(mus, diag, f"C{i}{style}o", ms=4,
-                    label=f"diagonal, {name}, k_lat = {k_lat:.0f} N/m")
-    axis = [study[(names[0], mounts[0], m)][0] * 1e3 for m in sorted(
-        k[2] for k in study if k[0] == names[0] and k[1] == mounts[0])]
-    ax.plot(sorted(k[2] for k in study if k[0] == names[0] and k[1] == mounts[0]), axis, "k^-",
-            ms=4, label="lobe axis (every variant and mount)")
+            ax.plot(
+                mus, diag, f"C{i}{style}o", ms=4, label=f"diagonal, {name}, k_lat = {k_lat:.0f} N/m"
+            )
+    axis = [
+        study[(names[0], mounts[0], m)][0] * 1e3
+        for m in sorted(k[2] for k in study if k[0] == names[0] and k[1] == mounts[0])
+    ]
+    ax.plot(
+        sorted(k[2] for k in study if k[0] == names[0] and k[1] == mounts[0]),
+        axis,
+        "k^-",
+        ms=4,
+        label="lobe axis (every variant and mount)",
+    )
     ax.axhline(TABLE_III.r_b * 1e3, color="C3", lw=0.8, label=f"eq 4: {TABLE_III.r_b * 1e3:.1f} mm")
     ax.set_xlabel("mu")
     ax.set_ylabel("simulated boundary [mm]")
@@ -407,8 +524,14 @@ def render_lightweight_study(outdir: str | Path) -> Path:
     return path
 
 
-def plot_landing_map(ring: GuideRing, ax=None, extent: float | None = None, yaw: float = 0.0,
-                     variant: str = "passive", n: int = 401):
+def plot_landing_map(
+    ring: GuideRing,
+    ax=None,
+    extent: float | None = None,
+    yaw: float = 0.0,
+    variant: str = "passive",
+    n: int = 401,
+):
     """Predicted success (paper's rule) over the offset plane, eq (2)/(4) circle and the
     inscribed circle of the rule."""
     from .landing_map import inscribed_radius, success_grid
@@ -419,20 +542,37 @@ def plot_landing_map(ring: GuideRing, ax=None, extent: float | None = None, yaw:
     x = np.linspace(-extent, extent, n)
     X, Y = np.meshgrid(x, x)
     ok = success_grid(ring, X, Y, yaw, variant=variant)
-    ax.pcolormesh(X * 1e3, Y * 1e3, ok, cmap=ListedColormap(["#f4a6a6", "#c9e7c1"]),
-                  shading="auto", vmin=0, vmax=1)
+    ax.pcolormesh(
+        X * 1e3,
+        Y * 1e3,
+        ok,
+        cmap=ListedColormap(["#f4a6a6", "#c9e7c1"]),
+        shading="auto",
+        vmin=0,
+        vmax=1,
+    )
     c = np.linspace(0, 2 * math.pi, 400)
     r_cf = d.r_a if variant == "passive" else d.r_b
-    ax.plot(r_cf * 1e3 * np.cos(c), r_cf * 1e3 * np.sin(c), "k--",
-            label=f"closed form {'eq 2' if variant == 'passive' else 'eq 4'}: {r_cf * 1e3:.2f} mm")
+    ax.plot(
+        r_cf * 1e3 * np.cos(c),
+        r_cf * 1e3 * np.sin(c),
+        "k--",
+        label=f"closed form {'eq 2' if variant == 'passive' else 'eq 4'}: {r_cf * 1e3:.2f} mm",
+    )
     ins = inscribed_radius(ring, variant=variant, yaw=yaw, rays=360)
-    ax.plot(ins.radius * 1e3 * np.cos(c), ins.radius * 1e3 * np.sin(c), "b-",
-            label=f"landing map inscribed: {ins.radius * 1e3:.2f} mm")
+    ax.plot(
+        ins.radius * 1e3 * np.cos(c),
+        ins.radius * 1e3 * np.sin(c),
+        "b-",
+        label=f"landing map inscribed: {ins.radius * 1e3:.2f} mm",
+    )
     ax.set_aspect("equal")
     ax.set_xlabel("dx [mm]")
     ax.set_ylabel("dy [mm]")
     ax.legend(fontsize=7, loc="upper right")
-    ax.set_title(f"landing map ({variant}, yaw {math.degrees(yaw):.0f} deg): green = rule predicts success")
+    ax.set_title(
+        f"landing map ({variant}, yaw {math.degrees(yaw):.0f} deg): green = rule predicts success"
+    )
     return ax
 
 
@@ -448,8 +588,9 @@ def render_landing_figure(outdir: str | Path, ring: GuideRing | None = None) -> 
     return path
 
 
-def render_rotation_figure(outdir: str | Path, offsets_mm=(0, 5, 10, 15, 20, 25),
-                           k_yaw=(0.5, 2.0, 8.0)) -> Path:
+def render_rotation_figure(
+    outdir: str | Path, offsets_mm=(0, 5, 10, 15, 20, 25), k_yaw=(0.5, 2.0, 8.0)
+) -> Path:
     """Simulated rotational tolerance of the simplified lumped-mount model against lateral
     offset (along a lobe axis and a groove axis) and, at zero offset, against the mount's
     yaw stiffness; runs the trials. (The rig's yaw capture: interface/rig_study.py.)"""
@@ -458,10 +599,13 @@ def render_rotation_figure(outdir: str | Path, offsets_mm=(0, 5, 10, 15, 20, 25)
 
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     offs = np.asarray(offsets_mm, float) * 1e-3
-    for ang, lab in ((0.0, "offset along a lobe axis (0 deg)"),
-                     (math.pi / 4, "offset along a groove axis (45 deg)")):
-        o, y, _ = yaw_tolerance_vs_offset(TABLE_III, TrialParams(model="mount"), offsets=offs,
-                                          angle=ang)
+    for ang, lab in (
+        (0.0, "offset along a lobe axis (0 deg)"),
+        (math.pi / 4, "offset along a groove axis (45 deg)"),
+    ):
+        o, y, _ = yaw_tolerance_vs_offset(
+            TABLE_III, TrialParams(model="mount"), offsets=offs, angle=ang
+        )
         ax[0].plot(o * 1e3, np.degrees(y), "o-", label=lab)
     ax[0].axhline(12.0, color="C3", lw=0.8, label="paper: 12 deg")
     ax[0].set_xlabel("lateral offset [mm]")
@@ -470,8 +614,12 @@ def render_rotation_figure(outdir: str | Path, offsets_mm=(0, 5, 10, 15, 20, 25)
     ax[0].legend(fontsize=8)
     ys = []
     for k in k_yaw:
-        y, _ = yaw_tolerance(TABLE_III, TrialParams(model="mount", contact={
-            "k_yaw": k, "c_yaw": 2 * 0.7 * math.sqrt(k * 1.13e-3)}))
+        y, _ = yaw_tolerance(
+            TABLE_III,
+            TrialParams(
+                model="mount", contact={"k_yaw": k, "c_yaw": 2 * 0.7 * math.sqrt(k * 1.13e-3)}
+            ),
+        )
         ys.append(math.degrees(y))
     ax[1].semilogx(k_yaw, ys, "o-")
     ax[1].axhline(12.0, color="C3", lw=0.8)
@@ -489,7 +637,7 @@ if __name__ == "__main__":  # pragma: no cover
     _out = sys.argv[1] if len(sys.argv) > 1 else "docs/figures"
     for p in render_geometry_figures(_out) + [render_landing_figure(_out)]:
         sys.stdout.write(f"{p}\n")
-    if "--rotation" in sys.argv:       # runs some 150 docking trials
+    if "--rotation" in sys.argv:  # runs some 150 docking trials
         sys.stdout.write(f"{render_rotation_figure(_out)}\n")
-    if "--lightweight" in sys.argv:    # runs some 700 docking trials
+    if "--lightweight" in sys.argv:  # runs some 700 docking trials
         sys.stdout.write(f"{render_lightweight_study(_out)}\n")

@@ -46,24 +46,31 @@ import numpy as np
 from ..errors import ConfigError
 from .design import TABLE_III, GuideRingDesign
 
-__all__ = ["Face", "GuideRing", "LightweightPlate", "lobe_interference", "rot_x", "rot_z",
-           "fold_angle"]
+__all__ = [
+    "Face",
+    "GuideRing",
+    "LightweightPlate",
+    "lobe_interference",
+    "rot_x",
+    "rot_z",
+    "fold_angle",
+]
 
 
 class Face(IntEnum):
     """Which surface of a ring lies at a planform point."""
 
-    RADIAL = 1               # lobe radial guide surface (cone, angle beta)
-    CIRCUMFERENTIAL = 2      # lobe circumferential guide surface (angle alpha)
-    GROOVE_RADIAL = 3        # groove floor (complement of the mate's radial surface)
+    RADIAL = 1  # lobe radial guide surface (cone, angle beta)
+    CIRCUMFERENTIAL = 2  # lobe circumferential guide surface (angle alpha)
+    GROOVE_RADIAL = 3  # groove floor (complement of the mate's radial surface)
     GROOVE_CIRCUMFERENTIAL = 4
-    CENTRE = 5               # central area r < R_i
-    OUTSIDE = 6              # housing outside r > R_o
-    SLOT = 7                 # lightweight plate: slot, inner wall (R_i < r <= R_o)
-    ISLAND = 8               # lightweight plate: island top (r <= R_i)
-    PLATE = 9                # lightweight plate: top outside the slot (r >= 2 R_o - R_i)
-    BRIDGE = 10              # lightweight plate: bridge across the slot (flat top)
-    SLOT_OUTER = 11          # lightweight plate: slot, outer wall (R_o < r < 2 R_o - R_i)
+    CENTRE = 5  # central area r < R_i
+    OUTSIDE = 6  # housing outside r > R_o
+    SLOT = 7  # lightweight plate: slot, inner wall (R_i < r <= R_o)
+    ISLAND = 8  # lightweight plate: island top (r <= R_i)
+    PLATE = 9  # lightweight plate: top outside the slot (r >= 2 R_o - R_i)
+    BRIDGE = 10  # lightweight plate: bridge across the slot (flat top)
+    SLOT_OUTER = 11  # lightweight plate: slot, outer wall (R_o < r < 2 R_o - R_i)
 
 
 def rot_x(angle: float) -> np.ndarray:
@@ -135,14 +142,18 @@ class GuideRing:
     def z_centre(self) -> float:
         """Flat of the central area ``r < R_i`` [m]: the lowest ring height at R_i minus clearance."""
         d = self.design
-        return float(np.min(self.height(np.full(721, d.R_i), np.linspace(0, math.pi / 2, 721)))) \
+        return (
+            float(np.min(self.height(np.full(721, d.R_i), np.linspace(0, math.pi / 2, 721))))
             - self.clearance
+        )
 
     def phi(self, r):
         """Central angle of the radial guide surface at radius ``r`` [rad] (eq 3 at any r)."""
         d = self.design
         r = np.asarray(r, dtype=float)
-        return math.pi / 4.0 - (d.H - d.h - 2.0 * self.tan_beta * (d.R_o - r)) / (r * self.tan_alpha)
+        return math.pi / 4.0 - (d.H - d.h - 2.0 * self.tan_beta * (d.R_o - r)) / (
+            r * self.tan_alpha
+        )
 
     # -------------------------------------------------------------- surface
     def lobe_faces(self, r, a):
@@ -214,8 +225,9 @@ class GuideRing:
         k = np.arange(4) * math.pi / 2.0
         return np.sort(np.concatenate([k - math.pi / 8.0, k + math.pi / 8.0]))
 
-    def crest_edges(self, spacing: float = 2.5e-3,
-                    rim_spacing: float | None = None) -> dict[str, np.ndarray]:
+    def crest_edges(
+        self, spacing: float = 2.5e-3, rim_spacing: float | None = None
+    ) -> dict[str, np.ndarray]:
         """Sample points [m] on the convex (crest) edges, ring frame, ``{name: (N, 3)}``.
 
         - ``vertices``: the guide-surface vertices;
@@ -229,39 +241,50 @@ class GuideRing:
         rim_spacing = spacing if rim_spacing is None else rim_spacing
         d = self.design
         nr = max(2, int(math.ceil((d.R_o - d.R_i) / spacing)) + 1)
-        r = np.linspace(d.R_o, d.R_i, nr)[1:]          # vertex excluded (own entry)
+        r = np.linspace(d.R_o, d.R_i, nr)[1:]  # vertex excluded (own entry)
         ridges = []
         for k in range(4):
             for s in (-1.0, 1.0):
                 th = k * math.pi / 2.0 + s * 0.5 * self.phi(r)
-                ridges.append(np.column_stack([r * np.cos(th), r * np.sin(th),
-                                               d.H - self.tan_beta * (d.R_o - r)]))
+                ridges.append(
+                    np.column_stack(
+                        [r * np.cos(th), r * np.sin(th), d.H - self.tan_beta * (d.R_o - r)]
+                    )
+                )
         rr = np.linspace(d.R_i, d.R_o, nr)
         at = []
         for th in self.anti_torsional_angles():
             # on the (set-back) face, just on the lobe side so the sample belongs to the lobe
             a = th - np.sign(fold_angle(th)) * (np.arcsin(self.at_clearance / rr) + 1e-9)
-            at.append(np.column_stack([rr * np.cos(a), rr * np.sin(a),
-                                       np.full(nr, 0.5 * (d.H + d.h))]))
+            at.append(
+                np.column_stack([rr * np.cos(a), rr * np.sin(a), np.full(nr, 0.5 * (d.H + d.h))])
+            )
 
         def rim(radius: float) -> np.ndarray:
             n = max(16, int(math.ceil(2 * math.pi * radius / rim_spacing)))
-            n = 8 * int(math.ceil(n / 8))               # keep the 45-degree symmetry
+            n = 8 * int(math.ceil(n / 8))  # keep the 45-degree symmetry
             th = (np.arange(n) + 0.5) * 2 * math.pi / n
-            return np.column_stack([radius * np.cos(th), radius * np.sin(th),
-                                    self.height(np.full(n, radius), th)])
+            return np.column_stack(
+                [radius * np.cos(th), radius * np.sin(th), self.height(np.full(n, radius), th)]
+            )
 
-        return {"vertices": self.vertices(), "ridges": np.vstack(ridges),
-                "anti_torsional": np.vstack(at), "outer_rim": rim(d.R_o),
-                "inner_rim": rim(d.R_i)}
+        return {
+            "vertices": self.vertices(),
+            "ridges": np.vstack(ridges),
+            "anti_torsional": np.vstack(at),
+            "outer_rim": rim(d.R_o),
+            "inner_rim": rim(d.R_i),
+        }
 
-    def contact_points(self, spacing: float = 2.5e-3,
-                       rim_spacing: float | None = None) -> np.ndarray:
+    def contact_points(
+        self, spacing: float = 2.5e-3, rim_spacing: float | None = None
+    ) -> np.ndarray:
         """All crest samples in one (N, 3) array [m] (vertices first)."""
         return np.vstack(list(self.crest_edges(spacing, rim_spacing).values()))
 
-    def crest_lengths(self, spacing: float = 2.5e-3,
-                      rim_spacing: float | None = None) -> np.ndarray:
+    def crest_lengths(
+        self, spacing: float = 2.5e-3, rim_spacing: float | None = None
+    ) -> np.ndarray:
         """Length of crest edge [m] each sample of :meth:`contact_points` stands for (0 for
         the vertices, which are points): half the distance to each neighbour along its
         edge (the trapezoidal rule of a line integral over the edge). Ridges start at their
@@ -285,8 +308,15 @@ class GuideRing:
         w_r = [open_line(ridges[i], vert[i // 2]) for i in range(8)]
         at = e["anti_torsional"].reshape(8, nr, 3)
         w_at = [open_line(at[i]) for i in range(8)]
-        return np.concatenate([np.zeros(len(vert)), *w_r, *w_at,
-                               closed_loop(e["outer_rim"]), closed_loop(e["inner_rim"])])
+        return np.concatenate(
+            [
+                np.zeros(len(vert)),
+                *w_r,
+                *w_at,
+                closed_loop(e["outer_rim"]),
+                closed_loop(e["inner_rim"]),
+            ]
+        )
 
     # --------------------------------------------------------------- mating
     def seated_transform(self) -> tuple[np.ndarray, np.ndarray]:
@@ -297,8 +327,9 @@ class GuideRing:
         """
         return rot_z(math.pi / 4.0) @ rot_x(math.pi), np.array([0.0, 0.0, self.design.H])
 
-    def mate_transform(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0,
-                       yaw: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def mate_transform(
+        self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0, yaw: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Pose of the mate displaced from seated by (dx, dy, dz) [m] and yaw [rad] about z."""
         R0, p0 = self.seated_transform()
         Rz = rot_z(yaw)
@@ -377,10 +408,13 @@ class LightweightPlate:
     def __post_init__(self) -> None:
         lo, hi = self.lobe_dip_half_angle(self.design.R_o), math.pi / 4.0
         if not lo < self.theta_s < hi:
-            raise ConfigError(f"slot half-angle must lie in ({math.degrees(lo):.4g}, 45) deg "
-                              f"(the seated lobes dip below the plate top within "
-                              f"{math.degrees(lo):.4g} deg), got "
-                              f"{math.degrees(self.theta_s):.4g} deg", field="slot_half_angle")
+            raise ConfigError(
+                f"slot half-angle must lie in ({math.degrees(lo):.4g}, 45) deg "
+                f"(the seated lobes dip below the plate top within "
+                f"{math.degrees(lo):.4g} deg), got "
+                f"{math.degrees(self.theta_s):.4g} deg",
+                field="slot_half_angle",
+            )
         for name in ("thickness", "density", "bridge_spacing"):
             if not getattr(self, name) > 0.0:
                 raise ConfigError(f"must be > 0, got {getattr(self, name)!r}", field=name)
@@ -390,12 +424,16 @@ class LightweightPlate:
         if not self.island_relief >= 0.0:
             raise ConfigError(f"must be >= 0, got {self.island_relief!r}", field="island_relief")
         if self.island_relief > 0.0 and not (
-                0.0 < self.relief_width <= d.R_o - d.R_i
-                and self.island_relief < self.tan_beta * self.relief_width):
-            raise ConfigError(f"must lie in (e / tan(beta), R_o - R_i] = "
-                              f"({self.island_relief / self.tan_beta * 1e3:.4g}, "
-                              f"{(d.R_o - d.R_i) * 1e3:.4g}] mm, got "
-                              f"{self.relief_width * 1e3:.4g} mm", field="relief_width")
+            0.0 < self.relief_width <= d.R_o - d.R_i
+            and self.island_relief < self.tan_beta * self.relief_width
+        ):
+            raise ConfigError(
+                f"must lie in (e / tan(beta), R_o - R_i] = "
+                f"({self.island_relief / self.tan_beta * 1e3:.4g}, "
+                f"{(d.R_o - d.R_i) * 1e3:.4g}] mm, got "
+                f"{self.relief_width * 1e3:.4g} mm",
+                field="relief_width",
+            )
 
     # ----------------------------------------------------------- dimensions
     @property
@@ -447,7 +485,8 @@ class LightweightPlate:
         """
         d = self.design
         return math.pi / 8.0 - (0.5 * (d.H - d.h) - self.slot_depth) / (
-            math.tan(d.alpha) * np.asarray(r, dtype=float))
+            math.tan(d.alpha) * np.asarray(r, dtype=float)
+        )
 
     @property
     def yaw_play(self) -> float:
@@ -508,8 +547,11 @@ class LightweightPlate:
         f = np.where(r <= d.R_i, Face.ISLAND, np.where(r <= d.R_o, Face.SLOT, Face.SLOT_OUTER))
         f = np.where(r >= self.slot_outer_radius, Face.PLATE, f)
         if theta is not None:
-            f = np.where((f == Face.SLOT) | (f == Face.SLOT_OUTER),
-                         np.where(self.in_slot_sector(theta), f, Face.BRIDGE), f)
+            f = np.where(
+                (f == Face.SLOT) | (f == Face.SLOT_OUTER),
+                np.where(self.in_slot_sector(theta), f, Face.BRIDGE),
+                f,
+            )
         return f.astype(int)
 
     def face_xy(self, x, y):
@@ -518,8 +560,9 @@ class LightweightPlate:
         return self.face(np.hypot(x, y), np.arctan2(y, x))
 
     # ------------------------------------------------------------- features
-    def _arc_samples(self, radius: float, z: float, spacing: float,
-                     bridges: bool = False) -> np.ndarray:
+    def _arc_samples(
+        self, radius: float, z: float, spacing: float, bridges: bool = False
+    ) -> np.ndarray:
         """Points on the circle ``radius`` at height ``z`` within the four slot arcs (or
         across the four bridges), no farther apart than ``spacing``, (N, 3) [m]."""
         half = self.bridge_half_width if bridges else self.theta_s
@@ -541,8 +584,9 @@ class LightweightPlate:
         n = max(2, int(math.ceil((self.slot_outer_radius - d.R_i) / step)) + 1)
         return np.linspace(d.R_i, self.slot_outer_radius, n)
 
-    def crest_edges(self, spacing: float = 2.5e-3,
-                    rim_spacing: float | None = None) -> dict[str, np.ndarray]:
+    def crest_edges(
+        self, spacing: float = 2.5e-3, rim_spacing: float | None = None
+    ) -> dict[str, np.ndarray]:
         """Sample points [m] on the plate's convex edges, plate frame, ``{name: (N, 3)}``.
 
         - ``island_rim``: the island's edge at ``(R_i, -e)``, within the slot arcs;
@@ -559,8 +603,10 @@ class LightweightPlate:
         rim_spacing = spacing if rim_spacing is None else rim_spacing
         d, e, w = self.design, self.island_relief, self.relief_width
         r = self._bridge_radii(spacing)
-        edges = [np.column_stack([r * math.cos(th), r * math.sin(th), np.zeros(r.size)])
-                 for th in self.bridge_edge_angles()]
+        edges = [
+            np.column_stack([r * math.cos(th), r * math.sin(th), np.zeros(r.size)])
+            for th in self.bridge_edge_angles()
+        ]
         out = {"island_rim": self._arc_samples(d.R_i, -e, spacing)}
         if e > 0.0 and w < d.R_o - d.R_i:
             out["relief_edge"] = self._arc_samples(d.R_i + w, -self.tan_beta * w, spacing)
@@ -570,8 +616,9 @@ class LightweightPlate:
             out["bridge_steps"] = self._arc_samples(d.R_i, 0.0, spacing, bridges=True)
         return out
 
-    def crest_lengths(self, spacing: float = 2.5e-3,
-                      rim_spacing: float | None = None) -> np.ndarray:
+    def crest_lengths(
+        self, spacing: float = 2.5e-3, rim_spacing: float | None = None
+    ) -> np.ndarray:
         """Length of edge [m] each sample of :meth:`contact_points` stands for: the arcs'
         samples sit at the centres of equal cells (arc length / count each), the bridge
         ends are open segments (trapezoidal weights). The sum is the edges' length."""
@@ -585,8 +632,9 @@ class LightweightPlate:
                 out.append(np.full(len(pts), 4.0 * 2.0 * half * radius / len(pts)))
         return np.concatenate(out)
 
-    def contact_points(self, spacing: float = 2.5e-3,
-                       rim_spacing: float | None = None) -> np.ndarray:
+    def contact_points(
+        self, spacing: float = 2.5e-3, rim_spacing: float | None = None
+    ) -> np.ndarray:
         """All crest samples in one (N, 3) array [m] (:meth:`crest_edges`)."""
         return np.vstack(list(self.crest_edges(spacing, rim_spacing).values()))
 
@@ -598,8 +646,9 @@ class LightweightPlate:
         on the inner wall."""
         return rot_x(math.pi), np.array([0.0, 0.0, self.design.H - self.slot_depth])
 
-    def mate_transform(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0,
-                       yaw: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def mate_transform(
+        self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0, yaw: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Pose of the active displaced from seated by (dx, dy, dz) [m] and yaw [rad] about z."""
         R0, p0 = self.seated_transform()
         Rz = rot_z(yaw)
@@ -624,9 +673,9 @@ class LightweightPlate:
         thick magnet sits in a pocket of the island, 0.2 mm below its top.
         """
         ring = GuideRing(self.design)
-        z_sensor_a = ring.z_centre - 1.0e-3                     # in the active ring frame
-        gap = self.design.H - 2.0 * z_sensor_a                  # passive, seated
-        z_sensor = self.seated_transform()[1][2] - z_sensor_a   # plate frame, seated
+        z_sensor_a = ring.z_centre - 1.0e-3  # in the active ring frame
+        gap = self.design.H - 2.0 * z_sensor_a  # passive, seated
+        z_sensor = self.seated_transform()[1][2] - z_sensor_a  # plate frame, seated
         return z_sensor - gap
 
     # ---------------------------------------------------------- structure
@@ -635,8 +684,8 @@ class LightweightPlate:
         counted at their true area, 1/cos(beta)) plus the eight vertical bridge-end walls
         (each ``(R_2 - R_i) D / 2``)."""
         d = self.design
-        slot_plan = 4.0 * self.theta_s * (self.slot_outer_radius ** 2 - d.R_i ** 2)
-        top = math.pi * self.outer_radius ** 2 + slot_plan * (1.0 / math.cos(d.beta) - 1.0)
+        slot_plan = 4.0 * self.theta_s * (self.slot_outer_radius**2 - d.R_i**2)
+        top = math.pi * self.outer_radius**2 + slot_plan * (1.0 / math.cos(d.beta) - 1.0)
         ends = 8.0 * 0.5 * (self.slot_outer_radius - d.R_i) * self.slot_depth
         return top + ends
 
@@ -659,15 +708,15 @@ class LightweightPlate:
         estimate is an upper bound on the deflection).
         """
         Ri, R2 = self.design.R_i, self.slot_outer_radius
-        c = 2.0 * math.sin(self.bridge_half_width) * E * self.thickness ** 3 / 12.0
+        c = 2.0 * math.sin(self.bridge_half_width) * E * self.thickness**3 / 12.0
         lg = math.log(R2 / Ri)
         x0 = (R2 - Ri) / lg
-        return 0.25 * force / c * (0.5 * (R2 ** 2 - Ri ** 2) - 2.0 * x0 * (R2 - Ri)
-                                   + x0 * x0 * lg)
+        return 0.25 * force / c * (0.5 * (R2**2 - Ri**2) - 2.0 * x0 * (R2 - Ri) + x0 * x0 * lg)
 
 
-def lobe_interference(design: GuideRingDesign = TABLE_III, radii=None, offsets=None,
-                      angles=None, n_theta: int = 2880) -> np.ndarray:
+def lobe_interference(
+    design: GuideRingDesign = TABLE_III, radii=None, offsets=None, angles=None, n_theta: int = 2880
+) -> np.ndarray:
     """How far [m] the seated active's lobes would reach into a conformal inner wall
     (no relief) before its vertices land, at each radius of ``radii`` [m].
 

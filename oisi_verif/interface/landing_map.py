@@ -34,8 +34,15 @@ import numpy as np
 
 from .geometry import Face, GuideRing, LightweightPlate
 
-__all__ = ["Outcome", "VertexLanding", "LandingPrediction", "predict", "predict_lightweight",
-           "inscribed_radius", "success_grid"]
+__all__ = [
+    "Outcome",
+    "VertexLanding",
+    "LandingPrediction",
+    "predict",
+    "predict_lightweight",
+    "inscribed_radius",
+    "success_grid",
+]
 
 
 class Outcome(str, Enum):
@@ -51,9 +58,9 @@ class Outcome(str, Enum):
 class VertexLanding:
     """Where one vertex meets the other ring: ``face`` and the axial gap to it [m]."""
 
-    ring: str            # "active" or "passive": the ring the vertex belongs to
+    ring: str  # "active" or "passive": the ring the vertex belongs to
     index: int
-    x: float             # planform position in the *other* ring's frame [m]
+    x: float  # planform position in the *other* ring's frame [m]
     y: float
     face: Face
     touch_height: float  # axial displacement of the mate from seated at which it touches [m]
@@ -91,8 +98,9 @@ def _vertex_faces(ring: GuideRing, dx, dy, yaw, boundary: str):
     """Faces under the 4 active vertices (on the passive) and the 4 passive vertices (on the
     active), for arrays of offsets. Returns (act_faces (..., 4), pas_faces (..., 4),
     act_xy, pas_xy)."""
-    dx, dy, yaw = np.broadcast_arrays(np.asarray(dx, float), np.asarray(dy, float),
-                                      np.asarray(yaw, float))
+    dx, dy, yaw = np.broadcast_arrays(
+        np.asarray(dx, float), np.asarray(dy, float), np.asarray(yaw, float)
+    )
     v = ring.vertices()
     # active vertex k (its own frame at angle k pi/2) seated at passive angle pi/4 - k pi/2;
     # yaw turns the mate about the passive axis, then the offset moves it.
@@ -132,8 +140,9 @@ def _rule(fa, fp):
     return ~adj_a & ~adj_p, adj_a, adj_p
 
 
-def predict(ring: GuideRing, dx: float, dy: float, yaw: float = 0.0,
-            boundary: str = "exact") -> LandingPrediction:
+def predict(
+    ring: GuideRing, dx: float, dy: float, yaw: float = 0.0, boundary: str = "exact"
+) -> LandingPrediction:
     """Landing of all eight vertices and the outcome the paper's rule predicts (passive)."""
     fa, fp, (ax, ay), (qx, qy) = _vertex_faces(ring, dx, dy, yaw, boundary)
     ok, adj_a, adj_p = _rule(fa, fp)
@@ -141,11 +150,27 @@ def predict(ring: GuideRing, dx: float, dy: float, yaw: float = 0.0,
     # each touches when the mate is f(other ring at the vertex) above its seat.
     lands = []
     for k in range(4):
-        lands.append(VertexLanding("active", k, float(ax[k]), float(ay[k]), Face(int(fa[k])),
-                                   float(ring.height_xy(ax[k], ay[k]))))
+        lands.append(
+            VertexLanding(
+                "active",
+                k,
+                float(ax[k]),
+                float(ay[k]),
+                Face(int(fa[k])),
+                float(ring.height_xy(ax[k], ay[k])),
+            )
+        )
     for k in range(4):
-        lands.append(VertexLanding("passive", k, float(qx[k]), float(qy[k]), Face(int(fp[k])),
-                                   float(ring.height_xy(qx[k], qy[k]))))
+        lands.append(
+            VertexLanding(
+                "passive",
+                k,
+                float(qx[k]),
+                float(qy[k]),
+                Face(int(fp[k])),
+                float(ring.height_xy(qx[k], qy[k])),
+            )
+        )
     if bool(adj_a):
         out = Outcome.FAIL_ACTIVE_ON_PASSIVE
     elif bool(adj_p):
@@ -163,12 +188,15 @@ def _lightweight_vertices(ring: GuideRing, dx, dy, yaw):
     """Planform positions (x, y) [m], shape (..., 4), of the active's vertices over the
     plate: seated the active is turned over about x, so its vertex k (at k pi/2 in its own
     frame) is at -k pi/2, turned by ``yaw`` and displaced by (dx, dy)."""
-    dx, dy, yaw = np.broadcast_arrays(np.asarray(dx, float), np.asarray(dy, float),
-                                      np.asarray(yaw, float))
+    dx, dy, yaw = np.broadcast_arrays(
+        np.asarray(dx, float), np.asarray(dy, float), np.asarray(yaw, float)
+    )
     k = np.arange(4) * math.pi / 2
     R_o = ring.design.R_o
-    return (dx[..., None] + R_o * np.cos(yaw[..., None] - k),
-            dy[..., None] + R_o * np.sin(yaw[..., None] - k))
+    return (
+        dx[..., None] + R_o * np.cos(yaw[..., None] - k),
+        dy[..., None] + R_o * np.sin(yaw[..., None] - k),
+    )
 
 
 def _lightweight_ok(ring: GuideRing, plate: LightweightPlate, dx, dy, yaw):
@@ -178,8 +206,9 @@ def _lightweight_ok(ring: GuideRing, plate: LightweightPlate, dx, dy, yaw):
     return np.all(np.isin(f, _IN_SLOT), axis=-1), f
 
 
-def predict_lightweight(ring: GuideRing, plate: LightweightPlate, dx: float, dy: float,
-                        yaw: float = 0.0) -> LandingPrediction:
+def predict_lightweight(
+    ring: GuideRing, plate: LightweightPlate, dx: float, dy: float, yaw: float = 0.0
+) -> LandingPrediction:
     """Eq (4) rule: success iff all four active vertices project onto the V-slot's walls.
 
     ``touch_height`` of a vertex is the plate height under it above the V bottom, where
@@ -187,8 +216,10 @@ def predict_lightweight(ring: GuideRing, plate: LightweightPlate, dx: float, dy:
     ok, f = _lightweight_ok(ring, plate, dx, dy, yaw)
     x, y = _lightweight_vertices(ring, dx, dy, yaw)
     z = plate.height_xy(x, y) + plate.slot_depth
-    lands = tuple(VertexLanding("active", i, float(x[i]), float(y[i]), Face(int(f[i])),
-                                float(z[i])) for i in range(4))
+    lands = tuple(
+        VertexLanding("active", i, float(x[i]), float(y[i]), Face(int(f[i])), float(z[i]))
+        for i in range(4)
+    )
     if bool(ok):
         out = Outcome.SUCCESS
     elif np.any(f == Face.ISLAND):
@@ -200,8 +231,16 @@ def predict_lightweight(ring: GuideRing, plate: LightweightPlate, dx: float, dy:
     return LandingPrediction(out, lands)
 
 
-def success_grid(ring: GuideRing, dx, dy, yaw=0.0, *, variant: str = "passive",
-                 boundary: str = "exact", plate: LightweightPlate | None = None) -> np.ndarray:
+def success_grid(
+    ring: GuideRing,
+    dx,
+    dy,
+    yaw=0.0,
+    *,
+    variant: str = "passive",
+    boundary: str = "exact",
+    plate: LightweightPlate | None = None,
+) -> np.ndarray:
     """Boolean array: rule predicts success at each offset (arrays broadcast)."""
     if variant == "passive":
         fa, fp, _, _ = _vertex_faces(ring, dx, dy, yaw, boundary)
@@ -216,14 +255,21 @@ class InscribedResult:
     """Inscribed radius [m] of the predicted success region and its boundary per ray."""
 
     radius: float
-    angle_of_min: float              # ray angle where the minimum lies [rad]
-    angles: np.ndarray               # [rad]
-    boundary: np.ndarray             # first failing radius along each ray [m]
+    angle_of_min: float  # ray angle where the minimum lies [rad]
+    angles: np.ndarray  # [rad]
+    boundary: np.ndarray  # first failing radius along each ray [m]
 
 
-def inscribed_radius(ring: GuideRing, *, variant: str = "passive", yaw: float = 0.0,
-                     rays: int = 720, boundary: str = "exact", resolution: float = 1e-6,
-                     plate: LightweightPlate | None = None) -> InscribedResult:
+def inscribed_radius(
+    ring: GuideRing,
+    *,
+    variant: str = "passive",
+    yaw: float = 0.0,
+    rays: int = 720,
+    boundary: str = "exact",
+    resolution: float = 1e-6,
+    plate: LightweightPlate | None = None,
+) -> InscribedResult:
     """Smallest offset radius at which the rule first predicts failure, over ``rays`` rays.
 
     Along each ray: a scan in 800 steps up to R_o (2 R_o for the plate) finds the first failing radius, refined
@@ -233,16 +279,24 @@ def inscribed_radius(ring: GuideRing, *, variant: str = "passive", yaw: float = 
     r_max = ring.design.R_o * (2.0 if variant == "lightweight" else 1.0)
     radii = np.linspace(0.0, r_max, 801)
     A, Rr = np.meshgrid(ang, radii, indexing="ij")
-    ok = success_grid(ring, Rr * np.cos(A), Rr * np.sin(A), yaw, variant=variant,
-                      boundary=boundary, plate=plate)
+    ok = success_grid(
+        ring, Rr * np.cos(A), Rr * np.sin(A), yaw, variant=variant, boundary=boundary, plate=plate
+    )
     first_bad = np.argmax(~ok, axis=1)
     none_bad = np.all(ok, axis=1)
     lo = np.where(first_bad > 0, radii[np.maximum(first_bad - 1, 0)], 0.0)
     hi = np.where(none_bad, r_max, radii[first_bad])
     while np.max(hi - lo) > resolution:
         mid = 0.5 * (lo + hi)
-        good = success_grid(ring, mid * np.cos(ang), mid * np.sin(ang), yaw, variant=variant,
-                            boundary=boundary, plate=plate)
+        good = success_grid(
+            ring,
+            mid * np.cos(ang),
+            mid * np.sin(ang),
+            yaw,
+            variant=variant,
+            boundary=boundary,
+            plate=plate,
+        )
         lo = np.where(good, mid, lo)
         hi = np.where(good, hi, mid)
     b = 0.5 * (lo + hi)

@@ -43,8 +43,15 @@ from ..cosim.registry import register_unit
 from ..cosim.unit import Input, Output, Parameter, Unit
 from ..errors import ConfigError
 
-__all__ = ["LockingParams", "cam_lift", "cam_phase", "overlap", "LockingUnit", "PHASES",
-           "phase_sequence"]
+__all__ = [
+    "LockingParams",
+    "cam_lift",
+    "cam_phase",
+    "overlap",
+    "LockingUnit",
+    "PHASES",
+    "phase_sequence",
+]
 
 D = math.pi / 180.0
 
@@ -56,38 +63,38 @@ PHASES = {0: "retracted", 1: "extraction", 2: "maintenance", 3: "contraction", 4
 class LockingParams:
     """Cam, hooks, motor, gear and encoder (SI). Assumptions: the paper gives no figures."""
 
-    phi_e: float = 8.0 * D          # end of extraction [rad]
-    phi_m: float = 40.0 * D         # end of maintenance [rad]
-    phi_c: float = 50.0 * D         # end of contraction [rad]
-    phi_end: float = 52.0 * D       # end stop [rad]
-    z_up: float = 6.0e-3            # hook lift at the end of extraction [m]
-    z_top: float = 4.0e-3           # outer hooks' top face [m]
-    z_lock: float = 3.9e-3          # cam height at the end of contraction [m]
-    k_hook: float = 2.0e6           # hook/ring stack stiffness [N/m] -> 200 N preload
-    w_inner: float = 30.0 * D       # angular width of an inner hook
-    w_outer: float = 40.0 * D       # angular width of an outer hook
-    r_hook: float = 0.035           # mean radius of the hook faces [m]
-    r_cam: float = 0.020            # cam groove pitch radius [m]
-    mu_hook: float = 0.15           # hook face friction
-    mu_cam: float = 0.10            # roller/groove friction
-    V: float = 12.0                 # supply [V]
-    R: float = 8.0                  # armature resistance [ohm]
-    L: float = 1.0e-3               # armature inductance [H]
-    k_t: float = 0.012              # torque constant = back-emf constant [N m/A]
-    J_m: float = 1.0e-6             # rotor inertia [kg m^2]
-    N: float = 200.0                # gear ratio
-    eta: float = 0.7                # forward gear efficiency
-    tau_backdrive: float = 20.0     # output torque that back-drives the unpowered gear [N m]
-    J_cam: float = 2.0e-5           # cam + inner ring inertia [kg m^2]
-    k_stop: float = 200.0           # end-stop stiffness [N m/rad]
-    c_stop: float = 2.0             # end-stop damping [N m s/rad]
-    stall_current: float = 1.2      # end stop detected above this current [A]
-    stall_time: float = 0.02        # ... held this long [s]
+    phi_e: float = 8.0 * D  # end of extraction [rad]
+    phi_m: float = 40.0 * D  # end of maintenance [rad]
+    phi_c: float = 50.0 * D  # end of contraction [rad]
+    phi_end: float = 52.0 * D  # end stop [rad]
+    z_up: float = 6.0e-3  # hook lift at the end of extraction [m]
+    z_top: float = 4.0e-3  # outer hooks' top face [m]
+    z_lock: float = 3.9e-3  # cam height at the end of contraction [m]
+    k_hook: float = 2.0e6  # hook/ring stack stiffness [N/m] -> 200 N preload
+    w_inner: float = 30.0 * D  # angular width of an inner hook
+    w_outer: float = 40.0 * D  # angular width of an outer hook
+    r_hook: float = 0.035  # mean radius of the hook faces [m]
+    r_cam: float = 0.020  # cam groove pitch radius [m]
+    mu_hook: float = 0.15  # hook face friction
+    mu_cam: float = 0.10  # roller/groove friction
+    V: float = 12.0  # supply [V]
+    R: float = 8.0  # armature resistance [ohm]
+    L: float = 1.0e-3  # armature inductance [H]
+    k_t: float = 0.012  # torque constant = back-emf constant [N m/A]
+    J_m: float = 1.0e-6  # rotor inertia [kg m^2]
+    N: float = 200.0  # gear ratio
+    eta: float = 0.7  # forward gear efficiency
+    tau_backdrive: float = 20.0  # output torque that back-drives the unpowered gear [N m]
+    J_cam: float = 2.0e-5  # cam + inner ring inertia [kg m^2]
+    k_stop: float = 200.0  # end-stop stiffness [N m/rad]
+    c_stop: float = 2.0  # end-stop damping [N m s/rad]
+    stall_current: float = 1.2  # end stop detected above this current [A]
+    stall_time: float = 0.02  # ... held this long [s]
     encoder_bits: int = 12
-    psi_min: float = -60.0 * D      # passive ring drive range [rad]
+    psi_min: float = -60.0 * D  # passive ring drive range [rad]
     psi_max: float = 0.0
-    substep: float = 1.0e-4         # internal step [s]
-    preload_locked: float = 100.0   # preload that counts as locked [N]
+    substep: float = 1.0e-4  # internal step [s]
+    preload_locked: float = 100.0  # preload that counts as locked [N]
 
     @property
     def preload_nominal(self) -> float:
@@ -171,15 +178,22 @@ class LockingUnit(Unit):
     state_attributes = ("_a", "_p")
 
     substep = Parameter(1.0e-4, unit="s", description="internal integration step")
-    preload_target = Parameter(200.0, unit="N", description="design preload "
-                               "(sets z_lock = z_top - preload_target / k_hook)")
+    preload_target = Parameter(
+        200.0,
+        unit="N",
+        description="design preload (sets z_lock = z_top - preload_target / k_hook)",
+    )
     k_hook = Parameter(2.0e6, unit="N/m", description="hook/ring stack stiffness")
     V = Parameter(12.0, unit="V", description="motor supply voltage")
     mu_hook = Parameter(0.15, unit="1", description="hook face friction")
 
     cmd = Input(0, type="integer", description="active drive: +1 lock, -1 unlock, 0 stop")
-    passive_cmd = Input(0, name="passive.cmd", type="integer",
-                        description="passive drive: -1 reverse (unlock), +1 forward, 0 stop")
+    passive_cmd = Input(
+        0,
+        name="passive.cmd",
+        type="integer",
+        description="passive drive: -1 reverse (unlock), +1 forward, 0 stop",
+    )
     fault = Input(False, type="boolean", description="active motor failed (no torque)")
     docked = Input(True, type="boolean", description="interfaces docked (lock permitted)")
 
@@ -188,17 +202,25 @@ class LockingUnit(Unit):
     preload = Output(0.0, unit="N", description="axial preload between the interfaces")
     hook_z = Output(0.0, name="hook.z", unit="m", description="axial position of the inner hooks")
     cam_angle = Output(0.0, name="cam.angle", unit="rad", description="active cam angle")
-    passive_angle = Output(0.0, name="passive.angle", unit="rad",
-                           description="passive hook-ring angle")
-    encoder_angle = Output(0.0, name="encoder.angle", unit="rad",
-                           description="active absolute encoder reading")
-    encoder_counts = Output(0, name="encoder.counts", type="integer",
-                            description="active encoder counts")
-    passive_encoder_angle = Output(0.0, name="passive.encoder.angle", unit="rad",
-                                   description="passive absolute encoder reading")
+    passive_angle = Output(
+        0.0, name="passive.angle", unit="rad", description="passive hook-ring angle"
+    )
+    encoder_angle = Output(
+        0.0, name="encoder.angle", unit="rad", description="active absolute encoder reading"
+    )
+    encoder_counts = Output(
+        0, name="encoder.counts", type="integer", description="active encoder counts"
+    )
+    passive_encoder_angle = Output(
+        0.0,
+        name="passive.encoder.angle",
+        unit="rad",
+        description="passive absolute encoder reading",
+    )
     motor_current = Output(0.0, name="motor.current", unit="A", description="active motor current")
-    passive_motor_current = Output(0.0, name="passive.motor.current", unit="A",
-                                   description="passive motor current")
+    passive_motor_current = Output(
+        0.0, name="passive.motor.current", unit="A", description="passive motor current"
+    )
     overlap_out = Output(0.0, name="overlap", unit="rad", description="hook angular overlap")
     at_end_stop = Output(False, type="boolean", description="active cam on an end stop")
 
@@ -211,10 +233,13 @@ class LockingUnit(Unit):
         base = LockingParams()
         z_lock = base.z_top - self.preload_target / self.k_hook
         if not 0.0 < z_lock < base.z_top:
-            raise ConfigError(f"preload {self.preload_target!r} N needs an interference "
-                              f"beyond the hook stroke", field="preload_target")
-        self.lp = LockingParams(z_lock=z_lock, k_hook=self.k_hook, V=self.V,
-                                mu_hook=self.mu_hook, substep=self.substep)
+            raise ConfigError(
+                f"preload {self.preload_target!r} N needs an interference beyond the hook stroke",
+                field="preload_target",
+            )
+        self.lp = LockingParams(
+            z_lock=z_lock, k_hook=self.k_hook, V=self.V, mu_hook=self.mu_hook, substep=self.substep
+        )
         self._a = _Drive()
         self._p = _Drive()
 
@@ -230,12 +255,13 @@ class LockingUnit(Unit):
         n = 1 << self.lp.encoder_bits
         c = int(math.floor((x % (2 * math.pi)) / (2 * math.pi) * n)) % n
         ang = c * 2 * math.pi / n
-        if ang > math.pi:          # report in (-pi, pi]
+        if ang > math.pi:  # report in (-pi, pi]
             ang -= 2 * math.pi
         return c, ang
 
-    def _voltage(self, drv: _Drive, cmd: int, lo: float, hi: float, enc: float,
-                 failed: bool) -> float:
+    def _voltage(
+        self, drv: _Drive, cmd: int, lo: float, hi: float, enc: float, failed: bool
+    ) -> float:
         if failed or cmd == 0:
             return 0.0
         margin = 0.5 * D
@@ -247,8 +273,9 @@ class LockingUnit(Unit):
             return 0.0
         return self.lp.V * (1.0 if cmd > 0 else -1.0)
 
-    def _advance_drive(self, drv: _Drive, V: float, tau_load: float, lo: float, hi: float,
-                       h: float, failed: bool) -> None:
+    def _advance_drive(
+        self, drv: _Drive, V: float, tau_load: float, lo: float, hi: float, h: float, failed: bool
+    ) -> None:
         """Motor current (implicit), self-locking gear, output shaft with end stops."""
         p = self.lp
         if failed:
@@ -257,7 +284,7 @@ class LockingUnit(Unit):
             # L di/dt = V - R i - k_e N w, implicit in i
             drv.i = (drv.i + h / p.L * (V - p.k_t * p.N * drv.w)) / (1.0 + h * p.R / p.L)
             if V == 0.0 and abs(drv.i) < 1e-9:
-                drv.i = 0.0                  # decayed (and no denormals)
+                drv.i = 0.0  # decayed (and no denormals)
         tau_m = p.eta * p.N * p.k_t * drv.i
         tau_stop = 0.0
         if drv.x > hi:
@@ -265,12 +292,14 @@ class LockingUnit(Unit):
         elif drv.x < lo:
             tau_stop = p.k_stop * (drv.x - lo) + p.c_stop * drv.w
         if V == 0.0 and abs(drv.i) < 1e-3 and abs(tau_load + tau_stop) < p.tau_backdrive:
-            drv.w = 0.0                      # self-locking gear holds
+            drv.w = 0.0  # self-locking gear holds
             return
         J = p.J_cam + p.N * p.N * p.J_m
         drv.w += h * (tau_m - tau_load - tau_stop) / J
         drv.x += h * drv.w
-        at_stop = (drv.x >= hi - 0.1 * D and drv.w >= -1e-3) or (drv.x <= lo + 0.1 * D and drv.w <= 1e-3)
+        at_stop = (drv.x >= hi - 0.1 * D and drv.w >= -1e-3) or (
+            drv.x <= lo + 0.1 * D and drv.w <= 1e-3
+        )
         drv.stall = drv.stall + h if (at_stop and abs(drv.i) > p.stall_current) else 0.0
 
     def _step(self, h: float) -> None:
@@ -331,8 +360,19 @@ class LockingUnit(Unit):
         self.at_end_stop = bool(a.x >= p.phi_end - 0.1 * D or a.x <= 0.1 * D)
 
     def get_state(self):
-        return (list(self.v), (self._a.x, self._a.w, self._a.i, self._a.stall,
-                               self._p.x, self._p.w, self._p.i, self._p.stall))
+        return (
+            list(self.v),
+            (
+                self._a.x,
+                self._a.w,
+                self._a.i,
+                self._a.stall,
+                self._p.x,
+                self._p.w,
+                self._p.i,
+                self._p.stall,
+            ),
+        )
 
     def set_state(self, state):
         values, s = state

@@ -48,16 +48,25 @@ def chassis_study(frictions=FRICTIONS, masses=MASSES, n_jobs: int = 1) -> list[d
         for mass in masses:
             for mu in frictions:
                 p = TrialParams(variant=variant, contact=_chassis(mu, mass))
-                b = success_boundary(TABLE_III, p, rays=8, only=(0, 1), n_jobs=n_jobs,
-                                     start_fraction=0.7)
-                rows.append({"variant": variant, "mass": mass, "mu_s": mu,
-                             "lobe_axis": float(b.radius[0]), "diagonal": float(b.radius[1]),
-                             "trials": b.trials})
+                b = success_boundary(
+                    TABLE_III, p, rays=8, only=(0, 1), n_jobs=n_jobs, start_fraction=0.7
+                )
+                rows.append(
+                    {
+                        "variant": variant,
+                        "mass": mass,
+                        "mu_s": mu,
+                        "lobe_axis": float(b.radius[0]),
+                        "diagonal": float(b.radius[1]),
+                        "trials": b.trials,
+                    }
+                )
     return rows
 
 
-def yaw_study(offsets=(0.0, 5e-3, 10e-3, 15e-3, 20e-3, 25e-3),
-              frictions=(0.01, 0.03, 0.1), n_jobs: int = 1) -> list[dict]:
+def yaw_study(
+    offsets=(0.0, 5e-3, 10e-3, 15e-3, 20e-3, 25e-3), frictions=(0.01, 0.03, 0.1), n_jobs: int = 1
+) -> list[dict]:
     """Yaw capture [rad] along a lobe axis at ``offsets`` [m], per floor friction."""
     rows = []
     for mu in frictions:
@@ -68,36 +77,57 @@ def yaw_study(offsets=(0.0, 5e-3, 10e-3, 15e-3, 20e-3, 25e-3),
 
 
 def _tables(ch: list[dict], yw: list[dict]) -> str:
-    out = ["| counterpart | chassis mass [kg] | mu_s (mu_k = 2/3 mu_s) | lobe axis [mm] | "
-           "diagonal [mm] |", "|---|---|---|---|---|"]
+    out = [
+        "| counterpart | chassis mass [kg] | mu_s (mu_k = 2/3 mu_s) | lobe axis [mm] | "
+        "diagonal [mm] |",
+        "|---|---|---|---|---|",
+    ]
     for r in ch:
-        out.append(f"| {r['variant']} | {r['mass']:.0f} | {r['mu_s']:g} | "
-                   f"{r['lobe_axis'] * 1e3:.2f} | {r['diagonal'] * 1e3:.2f} |")
-    out += ["", "| mu_s | " + " | ".join(f"{o * 1e3:.0f} mm" for o in yw[0]["offsets"]) + " |",
-            "|---|" + "---|" * len(yw[0]["offsets"])]
+        out.append(
+            f"| {r['variant']} | {r['mass']:.0f} | {r['mu_s']:g} | "
+            f"{r['lobe_axis'] * 1e3:.2f} | {r['diagonal'] * 1e3:.2f} |"
+        )
+    out += [
+        "",
+        "| mu_s | " + " | ".join(f"{o * 1e3:.0f} mm" for o in yw[0]["offsets"]) + " |",
+        "|---|" + "---|" * len(yw[0]["offsets"]),
+    ]
     for r in yw:
-        out.append(f"| {r['mu_s']:g} | " + " | ".join(f"{math.degrees(y):.1f}"
-                                                      for y in r["yaw"]) + " |")
+        out.append(
+            f"| {r['mu_s']:g} | " + " | ".join(f"{math.degrees(y):.1f}" for y in r["yaw"]) + " |"
+        )
     return "\n".join(out)
 
 
 def _plots(ch: list[dict], yw: list[dict], out: Path) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
-    for ax, variant, closed in ((axes[0], "passive", TABLE_III.r_a),
-                                (axes[1], "lightweight", TABLE_III.r_b)):
+    for ax, variant, closed in (
+        (axes[0], "passive", TABLE_III.r_a),
+        (axes[1], "lightweight", TABLE_III.r_b),
+    ):
         for mass, ls in zip(sorted({r["mass"] for r in ch}), ("-", "--", ":")):
             rs = [r for r in ch if r["variant"] == variant and r["mass"] == mass]
             mu = [r["mu_s"] for r in rs]
-            ax.semilogx(mu, [1e3 * min(r["lobe_axis"], r["diagonal"]) for r in rs], "C0" + ls,
-                        marker="o", label=f"{mass:.0f} kg")
-        ax.axhline(closed * 1e3, color="k", lw=0.8, ls="--",
-                   label="eq 2" if variant == "passive" else "eq 4")
-        ax.axhline(PAPER[f"{variant}_mm"], color="C3", lw=0.8,
-                   label="paper, measured")
+            ax.semilogx(
+                mu,
+                [1e3 * min(r["lobe_axis"], r["diagonal"]) for r in rs],
+                "C0" + ls,
+                marker="o",
+                label=f"{mass:.0f} kg",
+            )
+        ax.axhline(
+            closed * 1e3,
+            color="k",
+            lw=0.8,
+            ls="--",
+            label="eq 2" if variant == "passive" else "eq 4",
+        )
+        ax.axhline(PAPER[f"{variant}_mm"], color="C3", lw=0.8, label="paper, measured")
         ax.set_xlabel("chassis floor friction mu_s (mu_k = 2/3 mu_s)")
         ax.set_ylabel("inscribed radius (lobe axis, diagonal) [mm]")
         ax.set_title(f"{variant} interface on the rig")
@@ -107,10 +137,15 @@ def _plots(ch: list[dict], yw: list[dict], out: Path) -> None:
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for r in yw:
-        ax.plot(np.array(r["offsets"]) * 1e3, np.degrees(r["yaw"]), marker="o",
-                label=f"mu_s = {r['mu_s']:g}")
-    ax.axhline(PAPER["rotation_deg"], color="C3", lw=0.8,
-               label=f"paper: {PAPER['rotation_deg']:g} deg")
+        ax.plot(
+            np.array(r["offsets"]) * 1e3,
+            np.degrees(r["yaw"]),
+            marker="o",
+            label=f"mu_s = {r['mu_s']:g}",
+        )
+    ax.axhline(
+        PAPER["rotation_deg"], color="C3", lw=0.8, label=f"paper: {PAPER['rotation_deg']:g} deg"
+    )
     ax.set_xlabel("lateral offset along a lobe axis [mm]")
     ax.set_ylabel("yaw capture [deg]")
     ax.set_title("rotational tolerance on the rig (passive, 20 kg chassis)")

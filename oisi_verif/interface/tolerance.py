@@ -48,11 +48,23 @@ from .units import ApproachUnit, ContactUnit
 
 log = logging.getLogger(__name__)
 
-__all__ = ["TrialParams", "TrialResult", "run_trial", "classify", "BoundaryResult",
-           "success_boundary", "yaw_tolerance", "yaw_tolerance_vs_offset", "design_parameters"]
+__all__ = [
+    "TrialParams",
+    "TrialResult",
+    "run_trial",
+    "classify",
+    "BoundaryResult",
+    "success_boundary",
+    "yaw_tolerance",
+    "yaw_tolerance_vs_offset",
+    "design_parameters",
+]
 
-_MOUNT = (["mount.pos." + c for c in "xyz"] + ["mount.quat." + c for c in "wxyz"]
-          + ["mount.twist." + c for c in ("vx", "vy", "vz", "wx", "wy", "wz")])
+_MOUNT = (
+    ["mount.pos." + c for c in "xyz"]
+    + ["mount.quat." + c for c in "wxyz"]
+    + ["mount.twist." + c for c in ("vx", "vy", "vz", "wx", "wy", "wz")]
+)
 
 
 @dataclass(frozen=True)
@@ -84,21 +96,21 @@ class TrialResult:
     outcome: str
     success: bool
     docked: bool
-    lateral_error: float      # [m]
-    seat_depth: float         # [m]
-    yaw: float                # [rad], residual
-    tilt: float               # [rad]
-    t_end: float              # [s]
-    max_force: float          # [N], largest |contact force| seen
+    lateral_error: float  # [m]
+    seat_depth: float  # [m]
+    yaw: float  # [rad], residual
+    tilt: float  # [rad]
+    t_end: float  # [s]
+    max_force: float  # [N], largest |contact force| seen
 
 
 def design_parameters(design: GuideRingDesign) -> dict[str, float]:
-    return {"R_o": design.R_o, "R_i": design.R_i, "H": design.H, "h": design.h,
-            "beta": design.beta}
+    return {"R_o": design.R_o, "R_i": design.R_i, "H": design.H, "h": design.h, "beta": design.beta}
 
 
-def classify(docked: bool, lateral: float, depth: float, lateral0: float, H: float,
-             p: TrialParams) -> str:
+def classify(
+    docked: bool, lateral: float, depth: float, lateral0: float, H: float, p: TrialParams
+) -> str:
     """Outcome name from the final state (see the module docstring)."""
     if docked and lateral < p.lateral_tol and abs(depth) < p.depth_tol:
         return "success"
@@ -114,6 +126,7 @@ def rig_scenario_path(p: TrialParams) -> str:
     if p.rig_scenario:
         return str(p.rig_scenario)
     from ..paths import default_dir
+
     return str(default_dir("scenarios") / "rig_docking_trial.yml")
 
 
@@ -121,6 +134,7 @@ def rig_scenario(p: TrialParams):
     """The rig trial's scenario, loaded once per version of its files (a trial reads it
     for the overrides and runs it)."""
     from ..cosim.scenario import scenario_files
+
     path = rig_scenario_path(p)
     stamp = tuple((str(f), f.stat().st_mtime_ns) for f in scenario_files(path))
     return _load_rig_scenario(path, stamp)
@@ -129,6 +143,7 @@ def rig_scenario(p: TrialParams):
 @lru_cache(maxsize=8)
 def _load_rig_scenario(path: str, stamp: tuple):
     from ..cosim.scenario import load_scenario
+
     return load_scenario(path)
 
 
@@ -142,13 +157,15 @@ def _stand_off_q(ctrl_items: tuple, d_standoff: float) -> tuple[float, ...]:
     """Joint positions of the rig's start: the tool at the stand-off pose of the position
     controller's plan (its IK, from the controller's own q0)."""
     from ..control.units import PositionController
+
     c = PositionController("ctrl")
     # T1 > 0 here: the stand-off pose does not depend on it, and the controller refuses a
     # zero transfer from a q0 that is not at the stand-off yet (that is what is solved)
     c.setup({**dict(ctrl_items), "d_standoff": d_standoff, "T1": 1.0})
     pl = c.plan
-    q = c.ik.solve(np.array(c.q0, dtype=float), pl.p_standoff, pl.R_dock,
-                   where="rig stand-off pose", time=0.0)
+    q = c.ik.solve(
+        np.array(c.q0, dtype=float), pl.p_standoff, pl.R_dock, where="rig stand-off pose", time=0.0
+    )
     return tuple(float(v) for v in q)
 
 
@@ -160,6 +177,7 @@ def _docked_geometry(variant: str, design: GuideRingDesign) -> tuple[float, floa
     orientation is R_T R_y(pi) R_z(yaw) (:func:`~oisi_verif.control.trajectory.R_flip`):
     yaw = atan2(R_21, -R_11) of the seated rotation."""
     from .contact import ContactModel
+
     m = ContactModel(design, variant)
     R, x_A = m.seated_pose()
     z_dock = float((x_A + R @ np.array([0.0, 0.0, design.H]))[2])
@@ -167,8 +185,9 @@ def _docked_geometry(variant: str, design: GuideRingDesign) -> tuple[float, floa
     return z_dock, float(m.p[P.TOP_C]), yaw
 
 
-def rig_overrides(design: GuideRingDesign, dx: float, dy: float, yaw: float,
-                  p: TrialParams) -> dict[str, Any]:
+def rig_overrides(
+    design: GuideRingDesign, dx: float, dy: float, yaw: float, p: TrialParams
+) -> dict[str, Any]:
     """Parameter overrides of the rig scenario for one trial: the design, the counterpart,
     the chassis' start pose (the misalignment), the target of the position controller
     (the docked tool pose of this counterpart) and the arm's start at the stand-off pose
@@ -196,8 +215,9 @@ def rig_overrides(design: GuideRingDesign, dx: float, dy: float, yaw: float,
         ctrl["yaw"] = yaw_dock
         ov["ctrl.yaw"] = yaw_dock
     d_standoff = top - z_dock + RIG_CLEARANCE
-    q = _stand_off_q(tuple(sorted((k, v) for k, v in ctrl.items()
-                                  if k not in ("d_standoff", "T1"))), d_standoff)
+    q = _stand_off_q(
+        tuple(sorted((k, v) for k, v in ctrl.items() if k not in ("d_standoff", "T1"))), d_standoff
+    )
     ov["ctrl.d_standoff"] = d_standoff
     ov["ctrl.T1"] = 0.0
     for i, v in enumerate(q):
@@ -206,29 +226,58 @@ def rig_overrides(design: GuideRingDesign, dx: float, dy: float, yaw: float,
     return ov
 
 
-_RIG_RECORD = ["contact.rel.pos.x", "contact.rel.pos.y", "contact.rel.pos.z",
-               "contact.rel.yaw", "contact.rel.tilt", "contact.contact.wrench.fx",
-               "contact.contact.wrench.fy", "contact.contact.wrench.fz", "contact.contact.count",
-               "contact.hall.b", "contact.docked", "contact.lateral_error",
-               "contact.seat_depth", "contact.chassis.offset.x", "contact.chassis.offset.y",
-               "contact.chassis.offset.yaw", "contact.chassis.stuck"]
+_RIG_RECORD = [
+    "contact.rel.pos.x",
+    "contact.rel.pos.y",
+    "contact.rel.pos.z",
+    "contact.rel.yaw",
+    "contact.rel.tilt",
+    "contact.contact.wrench.fx",
+    "contact.contact.wrench.fy",
+    "contact.contact.wrench.fz",
+    "contact.contact.count",
+    "contact.hall.b",
+    "contact.docked",
+    "contact.lateral_error",
+    "contact.seat_depth",
+    "contact.chassis.offset.x",
+    "contact.chassis.offset.y",
+    "contact.chassis.offset.yaw",
+    "contact.chassis.stuck",
+]
 
 
-def run_rig_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
-                  p: TrialParams = TrialParams(), record: bool = False):
+def run_rig_trial(
+    design: GuideRingDesign,
+    dx: float,
+    dy: float,
+    yaw: float = 0.0,
+    p: TrialParams = TrialParams(),
+    record: bool = False,
+):
     """One trial of the rig model (:func:`run_trial`)."""
     from ..cosim.simulate import simulate
-    res = simulate(rig_scenario(p), overrides=rig_overrides(design, dx, dy, yaw, p),
-                   record=_RIG_RECORD)
+
+    res = simulate(
+        rig_scenario(p), overrides=rig_overrides(design, dx, dy, yaw, p), record=_RIG_RECORD
+    )
     f = res.final
     lat, depth = f["contact.lateral_error"], f["contact.seat_depth"]
     docked = bool(f["contact.docked"] > 0.5)
     fxyz = np.stack([res.signals[f"contact.contact.wrench.f{c}"] for c in "xyz"])
     fmax = float(np.max(np.linalg.norm(fxyz, axis=0))) if fxyz.size else 0.0
     outcome = classify(docked, lat, depth, math.hypot(dx, dy), design.H, p)
-    out = TrialResult(outcome, outcome == "success", docked, lat, depth, f["contact.rel.yaw"],
-                      f["contact.rel.tilt"], float(res.time[-1]) if len(res.time) else 0.0,
-                      fmax)
+    out = TrialResult(
+        outcome,
+        outcome == "success",
+        docked,
+        lat,
+        depth,
+        f["contact.rel.yaw"],
+        f["contact.rel.tilt"],
+        float(res.time[-1]) if len(res.time) else 0.0,
+        fmax,
+    )
     if record:
         names = ("t",) + tuple(n.removeprefix("contact.") for n in _RIG_RECORD)
         data = np.column_stack([res.time] + [res.signals[n] for n in _RIG_RECORD])
@@ -236,8 +285,7 @@ def run_rig_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.
     return out
 
 
-def mount_trial_units(design: GuideRingDesign, dx: float, dy: float, yaw: float,
-                      p: TrialParams):
+def mount_trial_units(design: GuideRingDesign, dx: float, dy: float, yaw: float, p: TrialParams):
     """The lumped-mount trial's contact and approach units, set up and initialised at
     t = 0 with the approach's mount outputs copied into the contact unit; returns
     ``(contact, approach, approach indices, contact indices)`` of the mount signals."""
@@ -245,8 +293,9 @@ def mount_trial_units(design: GuideRingDesign, dx: float, dy: float, yaw: float,
     a = ApproachUnit("approach")
     z0 = design.H + 2.0e-3 if math.isnan(p.z0) else p.z0
     u.setup({**design_parameters(design), "counterpart": p.variant, **dict(p.contact)})
-    a.setup({"dx": dx, "dy": dy, "yaw": yaw, "z0": z0, "speed": p.speed,
-             "overtravel": p.overtravel})
+    a.setup(
+        {"dx": dx, "dy": dy, "yaw": yaw, "z0": z0, "speed": p.speed, "overtravel": p.overtravel}
+    )
     a.initialize(0.0)
     ia = [a.index_of(n) for n in _MOUNT]
     iu = [u.index_of(n) for n in _MOUNT]
@@ -256,8 +305,14 @@ def mount_trial_units(design: GuideRingDesign, dx: float, dy: float, yaw: float,
     return u, a, ia, iu
 
 
-def run_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
-              p: TrialParams = TrialParams(), record: bool = False):
+def run_trial(
+    design: GuideRingDesign,
+    dx: float,
+    dy: float,
+    yaw: float = 0.0,
+    p: TrialParams = TrialParams(),
+    record: bool = False,
+):
     """Run one trial; returns a :class:`TrialResult` (and the time series if ``record``).
     ``p.model`` selects the rig co-simulation or the lumped-mount model."""
     if p.model == "rig":
@@ -271,11 +326,22 @@ def run_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
     t = 0.0
     fmax = 0.0
     rec: list[list[float]] = []
-    names = ("rel.pos.x", "rel.pos.y", "rel.pos.z", "rel.yaw", "rel.tilt", "contact.wrench.fx",
-             "contact.wrench.fy", "contact.wrench.fz", "contact.count", "hall.b", "docked")
+    names = (
+        "rel.pos.x",
+        "rel.pos.y",
+        "rel.pos.z",
+        "rel.yaw",
+        "rel.tilt",
+        "contact.wrench.fx",
+        "contact.wrench.fy",
+        "contact.wrench.fz",
+        "contact.count",
+        "hall.b",
+        "docked",
+    )
     i_rec = [u.index_of(nm) for nm in names]
     for k in range(n):
-        for i, j in zip(ia, iu):            # approach outputs at t -> contact inputs
+        for i, j in zip(ia, iu):  # approach outputs at t -> contact inputs
             vu[j] = va[i]
         if u.do_step(t, p.step) is False:
             log.warning("contact unit discarded a step at t = %.3f s", t)
@@ -292,8 +358,17 @@ def run_trial(design: GuideRingDesign, dx: float, dy: float, yaw: float = 0.0,
     depth = u.get_value("seat_depth")
     docked = bool(u.get_value("docked"))
     outcome = classify(docked, lat, depth, math.hypot(dx, dy), design.H, p)
-    res = TrialResult(outcome, outcome == "success", docked, lat, depth,
-                      u.get_value("rel.yaw"), u.get_value("rel.tilt"), t, fmax)
+    res = TrialResult(
+        outcome,
+        outcome == "success",
+        docked,
+        lat,
+        depth,
+        u.get_value("rel.yaw"),
+        u.get_value("rel.tilt"),
+        t,
+        fmax,
+    )
     if record:
         return res, {"names": ("t",) + names, "data": np.array(rec)}
     return res
@@ -307,7 +382,7 @@ class BoundaryResult:
     angles: np.ndarray
     radius: np.ndarray
     trials: int
-    outcomes: dict[str, int]          # outcome counts over all trials
+    outcomes: dict[str, int]  # outcome counts over all trials
 
     @property
     def inscribed_radius(self) -> float:
@@ -318,8 +393,9 @@ class BoundaryResult:
         return float(self.angles[int(np.argmin(self.radius))])
 
 
-def _search_1d(ok: Callable[[float], tuple[bool, str]], start: float, step: float,
-               upper: float, tol: float) -> tuple[float, int, list[str]]:
+def _search_1d(
+    ok: Callable[[float], tuple[bool, str]], start: float, step: float, upper: float, tol: float
+) -> tuple[float, int, list[str]]:
     """First failure along a line: scan from ``start`` by ``step`` (halving inwards if the
     start already fails), then bisect to ``tol``. Returns (boundary, trials, outcomes)."""
     outcomes: list[str] = []
@@ -378,10 +454,17 @@ def _map(fn, jobs, n_jobs: int):
         return list(ex.map(fn, jobs, chunksize=max(1, len(jobs) // (4 * n_jobs))))
 
 
-def success_boundary(design: GuideRingDesign = TABLE_III, p: TrialParams = TrialParams(),
-                     rays: int = 72, yaw: float = 0.0, tol: float = 0.25e-3,
-                     scan_step: float = 2.5e-3, n_jobs: int = 1,
-                     only=None, start_fraction: float = 0.6) -> BoundaryResult:
+def success_boundary(
+    design: GuideRingDesign = TABLE_III,
+    p: TrialParams = TrialParams(),
+    rays: int = 72,
+    yaw: float = 0.0,
+    tol: float = 0.25e-3,
+    scan_step: float = 2.5e-3,
+    n_jobs: int = 1,
+    only=None,
+    start_fraction: float = 0.6,
+) -> BoundaryResult:
     """Simulated success boundary along ``rays`` equally spaced directions (``only``:
     the indices of the rays to search, all by default); each ray's scan starts at
     ``start_fraction`` times the closed-form radius."""
@@ -390,8 +473,9 @@ def success_boundary(design: GuideRingDesign = TABLE_III, p: TrialParams = Trial
     angles = np.arange(rays) * 2 * math.pi / rays
     if only is not None:
         angles = angles[np.asarray(only, dtype=int)]
-    jobs = [(design, float(a), yaw, p, start_fraction * closed, scan_step, upper, tol)
-            for a in angles]
+    jobs = [
+        (design, float(a), yaw, p, start_fraction * closed, scan_step, upper, tol) for a in angles
+    ]
     out = _map(_ray_job, jobs, n_jobs)
     radius = np.array([o[0] for o in out])
     counts: dict[str, int] = {}
@@ -411,20 +495,27 @@ def _yaw_job(args):
     return _search_1d(ok, math.radians(6.0), math.radians(3.0), math.radians(45.0), tol)
 
 
-def yaw_tolerance(design: GuideRingDesign = TABLE_III, p: TrialParams = TrialParams(),
-                  dx: float = 0.0, dy: float = 0.0, tol: float = math.radians(0.25)
-                  ) -> tuple[float, int]:
+def yaw_tolerance(
+    design: GuideRingDesign = TABLE_III,
+    p: TrialParams = TrialParams(),
+    dx: float = 0.0,
+    dy: float = 0.0,
+    tol: float = math.radians(0.25),
+) -> tuple[float, int]:
     """Largest yaw [rad] (positive; the design is mirror-symmetric) that still docks at the
     offset (dx, dy); returns (yaw, trials)."""
     b, n, _ = _yaw_job((design, dx, dy, p, tol))
     return b, n
 
 
-def yaw_tolerance_vs_offset(design: GuideRingDesign = TABLE_III,
-                            p: TrialParams = TrialParams(), offsets=(0.0, 5e-3, 10e-3, 15e-3,
-                                                                     20e-3, 25e-3),
-                            angle: float = 0.0, tol: float = math.radians(0.5),
-                            n_jobs: int = 1) -> tuple[np.ndarray, np.ndarray, int]:
+def yaw_tolerance_vs_offset(
+    design: GuideRingDesign = TABLE_III,
+    p: TrialParams = TrialParams(),
+    offsets=(0.0, 5e-3, 10e-3, 15e-3, 20e-3, 25e-3),
+    angle: float = 0.0,
+    tol: float = math.radians(0.5),
+    n_jobs: int = 1,
+) -> tuple[np.ndarray, np.ndarray, int]:
     """Rotational tolerance [rad] at lateral offsets [m] along ``angle`` [rad]."""
     jobs = [(design, r * math.cos(angle), r * math.sin(angle), p, tol) for r in offsets]
     out = _map(_yaw_job, jobs, n_jobs)

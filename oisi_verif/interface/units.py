@@ -34,8 +34,9 @@ WRENCH = ("fx", "fy", "fz", "tx", "ty", "tz")
 MU0_4PI = 1.0e-7  # mu_0 / (4 pi) [T m/A]
 
 
-def hall_field(p_sensor: np.ndarray, axis: np.ndarray, p_magnet: np.ndarray,
-               moment: np.ndarray) -> float:
+def hall_field(
+    p_sensor: np.ndarray, axis: np.ndarray, p_magnet: np.ndarray, moment: np.ndarray
+) -> float:
     """Field of a point dipole ``moment`` [A m^2] at ``p_magnet``, read along ``axis`` at
     ``p_sensor`` [T]: B = mu0/(4 pi) (3 r^ (m . r^) - m) / |r|^3."""
     r = p_sensor - p_magnet
@@ -43,7 +44,7 @@ def hall_field(p_sensor: np.ndarray, axis: np.ndarray, p_magnet: np.ndarray,
     if d < 1e-6:
         d = 1e-6
     u = r / d
-    B = MU0_4PI * (3.0 * u * float(np.dot(moment, u)) - moment) / d ** 3
+    B = MU0_4PI * (3.0 * u * float(np.dot(moment, u)) - moment) / d**3
     return float(np.dot(B, axis))
 
 
@@ -107,48 +108,84 @@ class ContactUnit(Unit):
     H = Parameter(30.0e-3, unit="m", description="height of the guide lobe")
     h = Parameter(4.0e-3, unit="m", description="width of the anti-torsional surface")
     beta = Parameter(math.radians(30.0), unit="rad", description="radial guide angle")
-    counterpart = Parameter("passive", type="string",
-                            description="'passive' (guide ring) or 'lightweight' (plate)")
+    counterpart = Parameter(
+        "passive", type="string", description="'passive' (guide ring) or 'lightweight' (plate)"
+    )
     # --- body
     mass = Parameter(1.0, unit="kg", description="mass of the active interface (Table II)")
-    gravity = Vector(Causality.PARAMETER, "gravity", XYZ, 0.0, unit="m/s2",
-                     description="gravity in W0 axes (0: carried by the arm / on orbit)")
+    gravity = Vector(
+        Causality.PARAMETER,
+        "gravity",
+        XYZ,
+        0.0,
+        unit="m/s2",
+        description="gravity in W0 axes (0: carried by the arm / on orbit)",
+    )
     # --- contact law
-    K = Parameter(ContactParams.K, unit="N/m^1.5", description="Hunt-Crossley stiffness "
-                  "of a point contact (vertices; Hertz Al-Al, 2 mm corner radius)")
-    n = Parameter(ContactParams.n, unit="1", description="Hunt-Crossley exponent, point "
-                  "contacts")
-    K_line = Parameter(ContactParams.K_line, unit="N/m^2", description="line stiffness per "
-                       "unit edge length (crest edges; Hertz line contact, Al-Al, 0.5 mm "
-                       "fillet)")
+    K = Parameter(
+        ContactParams.K,
+        unit="N/m^1.5",
+        description="Hunt-Crossley stiffness "
+        "of a point contact (vertices; Hertz Al-Al, 2 mm corner radius)",
+    )
+    n = Parameter(ContactParams.n, unit="1", description="Hunt-Crossley exponent, point contacts")
+    K_line = Parameter(
+        ContactParams.K_line,
+        unit="N/m^2",
+        description="line stiffness per "
+        "unit edge length (crest edges; Hertz line contact, Al-Al, 0.5 mm "
+        "fillet)",
+    )
     n_line = Parameter(ContactParams.n_line, unit="1", description="exponent of the line law")
     c_hc = Parameter(ContactParams.c_hc, unit="s/m", description="Hunt-Crossley dissipation")
     mu = Parameter(ContactParams.mu, unit="1", description="Coulomb friction coefficient")
-    v_eps = Parameter(ContactParams.v_eps, unit="m/s",
-                      description="friction regularisation velocity")
-    substep = Parameter(ContactParams.substep, unit="s",
-                        description="internal integration step (longest)")
-    touch_force = Parameter(ContactParams.touch_force, unit="N", description="event control: "
-                            "a new contact starts with at most this force, impacts deepen "
-                            "gradually (0: fixed substeps)")
-    resolve = Parameter(ContactParams.resolve, unit="1", description="event control: omega h "
-                        "of a contact in an impact (0: off)")
-    v_impact = Parameter(ContactParams.v_impact, unit="m/s", description="event control: "
-                         "normal speed above which a contact is in an impact")
-    theta = Parameter(ContactParams.theta, unit="1", description="stiffness forces of the "
-                      "implicit step at x + theta (x_new - x) (1: implicit Euler; 1/2 halves "
-                      "its damping)")
-    edge_spacing = Parameter(ContactParams.edge_spacing, unit="m",
-                             description="sample spacing on ridges/AT edges")
-    rim_spacing = Parameter(ContactParams.rim_spacing, unit="m",
-                            description="sample spacing on the rims")
-    bridge_spacing = Parameter(ContactParams.bridge_spacing, unit="m",
-                               description="sample spacing on the lightweight plate's "
-                               "bridge ends (at most edge_spacing)")
-    at_clearance = Parameter(ContactParams.at_clearance, unit="m",
-                             description="anti-torsional face set-back")
-    edge_radius = Parameter(ContactParams.edge_radius, unit="m",
-                            description="fillet radius of convex edges")
+    v_eps = Parameter(
+        ContactParams.v_eps, unit="m/s", description="friction regularisation velocity"
+    )
+    substep = Parameter(
+        ContactParams.substep, unit="s", description="internal integration step (longest)"
+    )
+    touch_force = Parameter(
+        ContactParams.touch_force,
+        unit="N",
+        description="event control: "
+        "a new contact starts with at most this force, impacts deepen "
+        "gradually (0: fixed substeps)",
+    )
+    resolve = Parameter(
+        ContactParams.resolve,
+        unit="1",
+        description="event control: omega h of a contact in an impact (0: off)",
+    )
+    v_impact = Parameter(
+        ContactParams.v_impact,
+        unit="m/s",
+        description="event control: normal speed above which a contact is in an impact",
+    )
+    theta = Parameter(
+        ContactParams.theta,
+        unit="1",
+        description="stiffness forces of the "
+        "implicit step at x + theta (x_new - x) (1: implicit Euler; 1/2 halves "
+        "its damping)",
+    )
+    edge_spacing = Parameter(
+        ContactParams.edge_spacing, unit="m", description="sample spacing on ridges/AT edges"
+    )
+    rim_spacing = Parameter(
+        ContactParams.rim_spacing, unit="m", description="sample spacing on the rims"
+    )
+    bridge_spacing = Parameter(
+        ContactParams.bridge_spacing,
+        unit="m",
+        description="sample spacing on the lightweight plate's bridge ends (at most edge_spacing)",
+    )
+    at_clearance = Parameter(
+        ContactParams.at_clearance, unit="m", description="anti-torsional face set-back"
+    )
+    edge_radius = Parameter(
+        ContactParams.edge_radius, unit="m", description="fillet radius of convex edges"
+    )
     sleep = Parameter(True, type="boolean", description="skip steps at rest (static mount)")
     # --- mount compliance (mount frame: x, y lateral; z axial)
     k_lat = Parameter(MountParams.k_lat, unit="N/m", description="mount stiffness, lateral")
@@ -160,109 +197,275 @@ class ContactUnit(Unit):
     c_tilt = Parameter(MountParams.c_tilt, unit="N.m.s/rad", description="mount damping, tilt")
     c_yaw = Parameter(MountParams.c_yaw, unit="N.m.s/rad", description="mount damping, yaw")
     # --- the moving chassis of the paper's test set-up (Sec. V-A; interface/chassis.py)
-    counterpart_mount = Parameter("fixed", type="string", description="'fixed' or "
-                                  "'chassis' (the counterpart on a moving chassis)")
-    chassis_mass = Parameter(ChassisParams.mass, name="chassis.mass", unit="kg",
-                             description="chassis with payload module (assumed, 5-50)")
-    chassis_inertia = Parameter(ChassisParams.inertia, name="chassis.inertia", unit="kg.m2",
-                                description="yaw inertia about its COM (nan: square plate "
-                                "of chassis.size)")
-    chassis_size = Parameter(ChassisParams.size, name="chassis.size", unit="m",
-                             description="side of the square support footprint (assumed, "
-                             "0.3-0.8)")
-    chassis_lever = Parameter(ChassisParams.lever, name="chassis.lever", unit="m",
-                              description="torsional friction lever (nan: supports at the "
-                              "footprint corners)")
-    chassis_mu_s = Parameter(ChassisParams.mu_s, name="chassis.mu_s", unit="1",
-                             description="static floor friction (assumed, casters 0.005-0.3)")
-    chassis_mu_k = Parameter(ChassisParams.mu_k, name="chassis.mu_k", unit="1",
-                             description="kinetic floor friction (assumed, <= mu_s)")
-    chassis_rr = Parameter(ChassisParams.rolling_resistance, name="chassis.rolling_resistance",
-                           unit="1", description="fixed wheels along the chassis x axis with "
-                           "this rolling resistance (0: none)")
-    chassis_g = Parameter(ChassisParams.g, name="chassis.g", unit="m/s2",
-                          description="gravity for the chassis' normal load")
-    chassis_ring = Vector(Causality.PARAMETER, "chassis.ring", ("x", "y"), 0.0, unit="m",
-                          description="interface axis relative to the chassis COM, chassis "
-                          "axes")
-    chassis_start = Vector(Causality.PARAMETER, "chassis.start", ("x", "y", "yaw"), 0.0,
-                           unit="m|m|rad", description="initial pose of the counterpart "
-                           "frame relative to counterpart.pos/quat (the trial's misalignment)")
-    mount_frame = Parameter("seated", type="string",
-                            description="'seated' (inputs relative to the seated pose) or 'world'")
-    counterpart_pos = Vector(Causality.PARAMETER, "counterpart.pos", XYZ, 0.0, unit="m",
-                             description="counterpart frame origin in world")
-    counterpart_quat = Vector(Causality.PARAMETER, "counterpart.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
-                              unit="1", description="counterpart frame orientation in world")
-    start_at_mount = Parameter(True, type="boolean",
-                               description="place the active at the mount (spring relaxed) at "
-                               "the first step")
+    counterpart_mount = Parameter(
+        "fixed",
+        type="string",
+        description="'fixed' or 'chassis' (the counterpart on a moving chassis)",
+    )
+    chassis_mass = Parameter(
+        ChassisParams.mass,
+        name="chassis.mass",
+        unit="kg",
+        description="chassis with payload module (assumed, 5-50)",
+    )
+    chassis_inertia = Parameter(
+        ChassisParams.inertia,
+        name="chassis.inertia",
+        unit="kg.m2",
+        description="yaw inertia about its COM (nan: square plate of chassis.size)",
+    )
+    chassis_size = Parameter(
+        ChassisParams.size,
+        name="chassis.size",
+        unit="m",
+        description="side of the square support footprint (assumed, 0.3-0.8)",
+    )
+    chassis_lever = Parameter(
+        ChassisParams.lever,
+        name="chassis.lever",
+        unit="m",
+        description="torsional friction lever (nan: supports at the footprint corners)",
+    )
+    chassis_mu_s = Parameter(
+        ChassisParams.mu_s,
+        name="chassis.mu_s",
+        unit="1",
+        description="static floor friction (assumed, casters 0.005-0.3)",
+    )
+    chassis_mu_k = Parameter(
+        ChassisParams.mu_k,
+        name="chassis.mu_k",
+        unit="1",
+        description="kinetic floor friction (assumed, <= mu_s)",
+    )
+    chassis_rr = Parameter(
+        ChassisParams.rolling_resistance,
+        name="chassis.rolling_resistance",
+        unit="1",
+        description="fixed wheels along the chassis x axis with this rolling resistance (0: none)",
+    )
+    chassis_g = Parameter(
+        ChassisParams.g,
+        name="chassis.g",
+        unit="m/s2",
+        description="gravity for the chassis' normal load",
+    )
+    chassis_ring = Vector(
+        Causality.PARAMETER,
+        "chassis.ring",
+        ("x", "y"),
+        0.0,
+        unit="m",
+        description="interface axis relative to the chassis COM, chassis axes",
+    )
+    chassis_start = Vector(
+        Causality.PARAMETER,
+        "chassis.start",
+        ("x", "y", "yaw"),
+        0.0,
+        unit="m|m|rad",
+        description="initial pose of the counterpart "
+        "frame relative to counterpart.pos/quat (the trial's misalignment)",
+    )
+    mount_frame = Parameter(
+        "seated",
+        type="string",
+        description="'seated' (inputs relative to the seated pose) or 'world'",
+    )
+    counterpart_pos = Vector(
+        Causality.PARAMETER,
+        "counterpart.pos",
+        XYZ,
+        0.0,
+        unit="m",
+        description="counterpart frame origin in world",
+    )
+    counterpart_quat = Vector(
+        Causality.PARAMETER,
+        "counterpart.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="counterpart frame orientation in world",
+    )
+    start_at_mount = Parameter(
+        True,
+        type="boolean",
+        description="place the active at the mount (spring relaxed) at the first step",
+    )
     # --- Hall sensor and magnet
     magnet_moment = Parameter(0.0877, unit="A.m2", description="dipole moment (NdFeB 6x3 mm)")
-    magnet_z = Parameter(float("nan"), unit="m", description="magnet on C's axis "
-                         "(nan: 1 mm under the central flat; the plate's own magnet_z)")
-    hall_z = Parameter(float("nan"), unit="m", description="Hall sensor on A's axis "
-                       "(nan: 1 mm under A's central flat)")
-    docked_margin = Parameter(0.5e-3, unit="m", description="docked when the field exceeds "
-                              "the field at this height above the seat")
+    magnet_z = Parameter(
+        float("nan"),
+        unit="m",
+        description="magnet on C's axis "
+        "(nan: 1 mm under the central flat; the plate's own magnet_z)",
+    )
+    hall_z = Parameter(
+        float("nan"),
+        unit="m",
+        description="Hall sensor on A's axis (nan: 1 mm under A's central flat)",
+    )
+    docked_margin = Parameter(
+        0.5e-3,
+        unit="m",
+        description="docked when the field exceeds the field at this height above the seat",
+    )
 
     # --- inputs
-    mount_pos = Vector(Causality.INPUT, "mount.pos", XYZ, 0.0, unit="m",
-                       description="mount (flange) position")
-    mount_quat = Vector(Causality.INPUT, "mount.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
-                        description="mount orientation")
-    mount_twist = Vector(Causality.INPUT, "mount.twist", TWIST, 0.0, unit="m/s|rad/s",
-                         description="mount twist at the mount point")
-    applied_wrench = Vector(Causality.INPUT, "applied.wrench", WRENCH, 0.0, unit="N|N.m",
-                            description="applied wrench on the active, world axes about S")
+    mount_pos = Vector(
+        Causality.INPUT, "mount.pos", XYZ, 0.0, unit="m", description="mount (flange) position"
+    )
+    mount_quat = Vector(
+        Causality.INPUT,
+        "mount.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="mount orientation",
+    )
+    mount_twist = Vector(
+        Causality.INPUT,
+        "mount.twist",
+        TWIST,
+        0.0,
+        unit="m/s|rad/s",
+        description="mount twist at the mount point",
+    )
+    applied_wrench = Vector(
+        Causality.INPUT,
+        "applied.wrench",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="applied wrench on the active, world axes about S",
+    )
 
     # --- outputs
-    contact_wrench = Vector(Causality.OUTPUT, "contact.wrench", WRENCH, 0.0, unit="N|N.m",
-                            description="contact wrench on the active, interface frame A")
-    sensor_wrench = Vector(Causality.OUTPUT, "sensor.wrench", WRENCH, 0.0, unit="N|N.m",
-                           description="contact wrench at the sensor frame S")
-    mount_wrench = Vector(Causality.OUTPUT, "mount.wrench", WRENCH, 0.0, unit="N|N.m",
-                          description="wrench of the active on the mount, world, mount point")
-    mount_stiffness = Vector(Causality.OUTPUT, "mount.stiffness", WRENCH, 0.0,
-                             unit="N/m|N.m/rad", description="mount stiffness, diagonal in "
-                             "the mount frame (d mount.wrench / d mount pose; for an "
-                             "implicit coupling)")
-    mount_damping = Vector(Causality.OUTPUT, "mount.damping", WRENCH, 0.0,
-                           unit="N.s/m|N.m.s/rad", description="mount damping, diagonal in "
-                           "the mount frame (d mount.wrench / d mount twist)")
+    contact_wrench = Vector(
+        Causality.OUTPUT,
+        "contact.wrench",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="contact wrench on the active, interface frame A",
+    )
+    sensor_wrench = Vector(
+        Causality.OUTPUT,
+        "sensor.wrench",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="contact wrench at the sensor frame S",
+    )
+    mount_wrench = Vector(
+        Causality.OUTPUT,
+        "mount.wrench",
+        WRENCH,
+        0.0,
+        unit="N|N.m",
+        description="wrench of the active on the mount, world, mount point",
+    )
+    mount_stiffness = Vector(
+        Causality.OUTPUT,
+        "mount.stiffness",
+        WRENCH,
+        0.0,
+        unit="N/m|N.m/rad",
+        description="mount stiffness, diagonal in "
+        "the mount frame (d mount.wrench / d mount pose; for an "
+        "implicit coupling)",
+    )
+    mount_damping = Vector(
+        Causality.OUTPUT,
+        "mount.damping",
+        WRENCH,
+        0.0,
+        unit="N.s/m|N.m.s/rad",
+        description="mount damping, diagonal in the mount frame (d mount.wrench / d mount twist)",
+    )
     penetration = Output(0.0, unit="m", description="deepest contact penetration")
-    contact_count = Output(0, name="contact.count", type="integer",
-                           description="contacts carrying force")
-    rel_pos = Vector(Causality.OUTPUT, "rel.pos", XYZ, 0.0, unit="m",
-                     description="A from its seated pose, C axes")
+    contact_count = Output(
+        0, name="contact.count", type="integer", description="contacts carrying force"
+    )
+    rel_pos = Vector(
+        Causality.OUTPUT,
+        "rel.pos",
+        XYZ,
+        0.0,
+        unit="m",
+        description="A from its seated pose, C axes",
+    )
     rel_yaw = Output(0.0, name="rel.yaw", unit="rad", description="yaw from seated (mod 90 deg)")
     rel_tilt = Output(0.0, name="rel.tilt", unit="rad", description="tilt of A's axis from seated")
     lateral_error = Output(0.0, unit="m", description="|rel.pos.xy|")
     seat_depth = Output(0.0, unit="m", description="rel.pos.z (positive above the seat)")
-    active_pos = Vector(Causality.OUTPUT, "active.pos", XYZ, 0.0, unit="m",
-                        description="origin of A in world")
-    active_quat = Vector(Causality.OUTPUT, "active.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
-                         description="orientation of A in world")
-    active_twist = Vector(Causality.OUTPUT, "active.twist", TWIST, 0.0, unit="m/s|rad/s",
-                          description="twist of A, world axes at A's origin")
+    active_pos = Vector(
+        Causality.OUTPUT, "active.pos", XYZ, 0.0, unit="m", description="origin of A in world"
+    )
+    active_quat = Vector(
+        Causality.OUTPUT,
+        "active.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="orientation of A in world",
+    )
+    active_twist = Vector(
+        Causality.OUTPUT,
+        "active.twist",
+        TWIST,
+        0.0,
+        unit="m/s|rad/s",
+        description="twist of A, world axes at A's origin",
+    )
     hall_b = Output(0.0, name="hall.b", unit="T", description="Hall sensor reading")
     docked = Output(False, type="boolean", description="Hall reading above the docked threshold")
-    chassis_pos = Vector(Causality.OUTPUT, "chassis.pos", XYZ, 0.0, unit="m",
-                         description="counterpart frame C (on the chassis) in world")
-    chassis_quat = Vector(Causality.OUTPUT, "chassis.quat", QUAT, (1.0, 0.0, 0.0, 0.0),
-                          unit="1", description="orientation of C in world")
-    chassis_offset = Vector(Causality.OUTPUT, "chassis.offset", ("x", "y", "yaw"), 0.0,
-                            unit="m|m|rad", description="C from its nominal placement, "
-                            "counterpart axes")
-    chassis_twist = Vector(Causality.OUTPUT, "chassis.twist", ("vx", "vy", "wz"), 0.0,
-                           unit="m/s|m/s|rad/s", description="chassis COM twist, "
-                           "counterpart axes")
-    chassis_stuck = Output(True, name="chassis.stuck", type="boolean",
-                           description="the chassis sticks to the floor (always for a fixed "
-                           "counterpart)")
+    chassis_pos = Vector(
+        Causality.OUTPUT,
+        "chassis.pos",
+        XYZ,
+        0.0,
+        unit="m",
+        description="counterpart frame C (on the chassis) in world",
+    )
+    chassis_quat = Vector(
+        Causality.OUTPUT,
+        "chassis.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="orientation of C in world",
+    )
+    chassis_offset = Vector(
+        Causality.OUTPUT,
+        "chassis.offset",
+        ("x", "y", "yaw"),
+        0.0,
+        unit="m|m|rad",
+        description="C from its nominal placement, counterpart axes",
+    )
+    chassis_twist = Vector(
+        Causality.OUTPUT,
+        "chassis.twist",
+        ("vx", "vy", "wz"),
+        0.0,
+        unit="m/s|m/s|rad/s",
+        description="chassis COM twist, counterpart axes",
+    )
+    chassis_stuck = Output(
+        True,
+        name="chassis.stuck",
+        type="boolean",
+        description="the chassis sticks to the floor (always for a fixed counterpart)",
+    )
     substeps = Output(0, type="integer", description="contact substeps in the last step")
-    substeps_limited = Output(0, name="substeps.limited", type="integer",
-                              description="of which shortened by the event control")
+    substeps_limited = Output(
+        0,
+        name="substeps.limited",
+        type="integer",
+        description="of which shortened by the event control",
+    )
     sleeping = Local(False, type="boolean", description="step skipped at rest")
 
     # ------------------------------------------------------------ life cycle
@@ -270,57 +473,101 @@ class ContactUnit(Unit):
         """The chassis of this unit's parameters (used when ``counterpart_mount`` is
         ``chassis``)."""
         return ChassisParams(
-            mass=self.chassis_mass, inertia=self.chassis_inertia, size=self.chassis_size,
-            lever=self.chassis_lever, mu_s=self.chassis_mu_s, mu_k=self.chassis_mu_k,
-            rolling_resistance=self.chassis_rr, g=self.chassis_g,
-            ring_x=self.chassis_ring[0], ring_y=self.chassis_ring[1])
+            mass=self.chassis_mass,
+            inertia=self.chassis_inertia,
+            size=self.chassis_size,
+            lever=self.chassis_lever,
+            mu_s=self.chassis_mu_s,
+            mu_k=self.chassis_mu_k,
+            rolling_resistance=self.chassis_rr,
+            g=self.chassis_g,
+            ring_x=self.chassis_ring[0],
+            ring_y=self.chassis_ring[1],
+        )
 
     def setup(self, parameters):
         super().setup(parameters)
         try:
-            design = GuideRingDesign(R_o=self.R_o, R_i=self.R_i, H=self.H, h=self.h,
-                                     beta=self.beta)
+            design = GuideRingDesign(R_o=self.R_o, R_i=self.R_i, H=self.H, h=self.h, beta=self.beta)
         except ConfigError as exc:
             raise ConfigError(exc.detail, field=exc.field) from None
         if self.counterpart not in ("passive", "lightweight"):
-            raise ConfigError(f"'{self.counterpart}': expected 'passive' or 'lightweight'",
-                              field="counterpart")
+            raise ConfigError(
+                f"'{self.counterpart}': expected 'passive' or 'lightweight'", field="counterpart"
+            )
         if self.mount_frame not in ("seated", "world"):
-            raise ConfigError(f"'{self.mount_frame}': expected 'seated' or 'world'",
-                              field="mount_frame")
+            raise ConfigError(
+                f"'{self.mount_frame}': expected 'seated' or 'world'", field="mount_frame"
+            )
         if self.counterpart_mount not in ("fixed", "chassis"):
-            raise ConfigError(f"'{self.counterpart_mount}': expected 'fixed' or 'chassis'",
-                              field="counterpart_mount")
-        for name in ("K", "n", "K_line", "n_line", "substep", "edge_spacing", "rim_spacing",
-                     "bridge_spacing", "mass"):
+            raise ConfigError(
+                f"'{self.counterpart_mount}': expected 'fixed' or 'chassis'",
+                field="counterpart_mount",
+            )
+        for name in (
+            "K",
+            "n",
+            "K_line",
+            "n_line",
+            "substep",
+            "edge_spacing",
+            "rim_spacing",
+            "bridge_spacing",
+            "mass",
+        ):
             if not getattr(self, name) > 0.0:
                 raise ConfigError(f"must be > 0, got {getattr(self, name)!r}", field=name)
         if not 0.5 <= self.theta <= 1.0:
-            raise ConfigError(f"must be in [0.5, 1] (below 1/2 the step is not L-stable), got "
-                              f"{self.theta!r}", field="theta")
+            raise ConfigError(
+                f"must be in [0.5, 1] (below 1/2 the step is not L-stable), got {self.theta!r}",
+                field="theta",
+            )
         for name in ("mu", "touch_force", "resolve", "v_impact", "c_hc", "v_eps"):
             if not getattr(self, name) >= 0.0:
                 raise ConfigError(f"must be >= 0, got {getattr(self, name)!r}", field=name)
-        cp = ContactParams(K=self.K, n=self.n, K_line=self.K_line, n_line=self.n_line,
-                           c_hc=self.c_hc, mu=self.mu, v_eps=self.v_eps,
-                           substep=self.substep, edge_spacing=self.edge_spacing,
-                           rim_spacing=self.rim_spacing,
-                           bridge_spacing=self.bridge_spacing, at_clearance=self.at_clearance,
-                           edge_radius=self.edge_radius, touch_force=self.touch_force,
-                           resolve=self.resolve, v_impact=self.v_impact, theta=self.theta,
-                           sleep_time=ContactParams.sleep_time if self.sleep else 0.0)
+        cp = ContactParams(
+            K=self.K,
+            n=self.n,
+            K_line=self.K_line,
+            n_line=self.n_line,
+            c_hc=self.c_hc,
+            mu=self.mu,
+            v_eps=self.v_eps,
+            substep=self.substep,
+            edge_spacing=self.edge_spacing,
+            rim_spacing=self.rim_spacing,
+            bridge_spacing=self.bridge_spacing,
+            at_clearance=self.at_clearance,
+            edge_radius=self.edge_radius,
+            touch_force=self.touch_force,
+            resolve=self.resolve,
+            v_impact=self.v_impact,
+            theta=self.theta,
+            sleep_time=ContactParams.sleep_time if self.sleep else 0.0,
+        )
         chassis = None
         if self.counterpart_mount == "chassis":
             chassis = self.chassis_params()
         elif any(self.chassis_start):
-            raise ConfigError("a fixed counterpart cannot start displaced; set "
-                              "counterpart_mount: chassis", field="chassis.start")
-        mp = MountParams(self.k_lat, self.k_ax, self.k_tilt, self.k_yaw, self.c_lat, self.c_ax,
-                         self.c_tilt, self.c_yaw)
+            raise ConfigError(
+                "a fixed counterpart cannot start displaced; set counterpart_mount: chassis",
+                field="chassis.start",
+            )
+        mp = MountParams(
+            self.k_lat,
+            self.k_ax,
+            self.k_tilt,
+            self.k_yaw,
+            self.c_lat,
+            self.c_ax,
+            self.c_tilt,
+            self.c_yaw,
+        )
         body = BodyParams(mass=self.mass, front_z=design.H)
-        self.model = ContactModel(design, self.counterpart, cp, body, mp,
-                                  tuple(float(g) for g in self.gravity), chassis)
-        self._Rw = quat_to_rot(*self.counterpart_quat)       # W0 -> world
+        self.model = ContactModel(
+            design, self.counterpart, cp, body, mp, tuple(float(g) for g in self.gravity), chassis
+        )
+        self._Rw = quat_to_rot(*self.counterpart_quat)  # W0 -> world
         self._pw = np.array(self.counterpart_pos, dtype=float)
         self._seat_R, self._seat_x = self.model.sensor_pose_of(*self.model.seated_pose())
         ring = self.model.ring
@@ -328,8 +575,13 @@ class ContactUnit(Unit):
         if self.counterpart == "passive":
             self._mag = np.array([0.0, 0.0, zc if math.isnan(self.magnet_z) else self.magnet_z])
         else:
-            self._mag = np.array([0.0, 0.0, self.model.plate.magnet_z
-                                  if math.isnan(self.magnet_z) else self.magnet_z])
+            self._mag = np.array(
+                [
+                    0.0,
+                    0.0,
+                    self.model.plate.magnet_z if math.isnan(self.magnet_z) else self.magnet_z,
+                ]
+            )
         self._hall_local = np.array([0.0, 0.0, zc if math.isnan(self.hall_z) else self.hall_z])
         self._moment = np.array([0.0, 0.0, self.magnet_moment])
         R0, x0 = self.model.seated_pose(0.0, 0.0, self.docked_margin, 0.0)
@@ -337,13 +589,24 @@ class ContactUnit(Unit):
         self._ix = {var.name: var.index for var in self.variables}
         m = self.model
         self._cu = unit_constants(
-            self.mount_frame == "world", self.start_at_mount, self._Rw, self._pw, self._seat_R,
-            self._seat_x, m.body.com, m.body.sensor, self._hall_local, self._mag,
-            self._moment, self._b_docked,
+            self.mount_frame == "world",
+            self.start_at_mount,
+            self._Rw,
+            self._pw,
+            self._seat_R,
+            self._seat_x,
+            m.body.com,
+            m.body.sensor,
+            self._hall_local,
+            self._mag,
+            self._moment,
+            self._b_docked,
             [self.k_lat, self.k_lat, self.k_ax, self.k_tilt, self.k_tilt, self.k_yaw],
             [self.c_lat, self.c_lat, self.c_ax, self.c_tilt, self.c_tilt, self.c_yaw],
-            m.seat_R, m.seat_p)
-        self._us = np.array([1.0, 0.0])       # first step pending, last input valid
+            m.seat_R,
+            m.seat_p,
+        )
+        self._us = np.array([1.0, 0.0])  # first step pending, last input valid
         self._last_in = np.zeros(N_IN)
         self._res = np.zeros(RES.SIZE)
         self._out = np.zeros(N_OUT)
@@ -359,12 +622,12 @@ class ContactUnit(Unit):
 
     def _inputs(self) -> np.ndarray:
         i = self._i_in
-        return np.array(self.v[i:i + N_IN], dtype=float)
+        return np.array(self.v[i : i + N_IN], dtype=float)
 
     def _publish(self) -> None:
         v, o = self.v, self._i_out
         out = self._out
-        v[o:o + N_OUT] = out.tolist()
+        v[o : o + N_OUT] = out.tolist()
         v[o + OUT.COUNT] = int(out[OUT.COUNT])
         v[o + OUT.DOCKED] = bool(out[OUT.DOCKED])
         v[o + OUT.CHASSIS_STUCK] = bool(out[OUT.CHASSIS_STUCK])
@@ -378,8 +641,20 @@ class ContactUnit(Unit):
         st = self.chassis_start
         if self.counterpart_mount == "chassis":
             m.set_chassis_pose(float(st[0]), float(st[1]), float(st[2]))
-        if not unit_init(self._inputs(), self._cu, self._us, self._last_in, m.s, m.q, m.mvec,
-                         m._fl, m.p, m.out, self._res, self._out):
+        if not unit_init(
+            self._inputs(),
+            self._cu,
+            self._us,
+            self._last_in,
+            m.s,
+            m.q,
+            m.mvec,
+            m._fl,
+            m.p,
+            m.out,
+            self._res,
+            self._out,
+        ):
             raise ValueError("zero quaternion on mount.quat")
         self._publish()
 
@@ -391,13 +666,43 @@ class ContactUnit(Unit):
         (:meth:`get_state`, restored in place)."""
         m = self.model
 
-        def on_code(code, t, h):            # StepCode.INVALID
+        def on_code(code, t, h):  # StepCode.INVALID
             raise ValueError("zero quaternion on mount.quat")
-        return KernelStep(unit_kernel, (
-            self._i_in, self._i_out, self._cu, self._us, self._last_in, m.s, m.q, m.mvec,
-            m._m_last, m._fl, m.p, m.ga, m.kind, m.gc, m.pts_a, m.law_a, m.pts_c, m.law_c,
-            float(m.contact.substep), m._sleep, m.out, m._dep, m._nrm, m._cpt, m._cm,
-            m._claw, self._res, self._out), on_code=on_code)
+
+        return KernelStep(
+            unit_kernel,
+            (
+                self._i_in,
+                self._i_out,
+                self._cu,
+                self._us,
+                self._last_in,
+                m.s,
+                m.q,
+                m.mvec,
+                m._m_last,
+                m._fl,
+                m.p,
+                m.ga,
+                m.kind,
+                m.gc,
+                m.pts_a,
+                m.law_a,
+                m.pts_c,
+                m.law_c,
+                float(m.contact.substep),
+                m._sleep,
+                m.out,
+                m._dep,
+                m._nrm,
+                m._cpt,
+                m._cm,
+                m._claw,
+                self._res,
+                self._out,
+            ),
+            on_code=on_code,
+        )
 
     # -------------------------------------------------------------- outputs
     def scene_entities(self, t: float) -> list[dict]:
@@ -407,6 +712,7 @@ class ContactUnit(Unit):
         contact model uses (``geometry.GuideRing`` / ``LightweightPlate``), built once."""
         if getattr(self, "_scene", None) is None:
             from ..cosim import scene
+
             model = self.model
             ring = model.ring
             d = ring.design
@@ -427,24 +733,44 @@ class ContactUnit(Unit):
 
             if self.counterpart == "lightweight":
                 plate = model.plate
-                cv, cf = surface(lambda r, t: plate.height(r), 0.5 * plate.island_radius,
-                                 plate.slot_outer_radius + 0.01, n_r=9)
+                cv, cf = surface(
+                    lambda r, t: plate.height(r),
+                    0.5 * plate.island_radius,
+                    plate.slot_outer_radius + 0.01,
+                    n_r=9,
+                )
             else:
                 cv, cf = surface(ring.height, d.R_i, d.R_o)
             av, af = surface(ring.height, d.R_i, d.R_o)
             self._scene = [
-                scene.entity(f"{self.name}/chassis", f"{self.name}/counterpart",
-                             triangles=[scene.mesh(cv, cf, scene.rgba(0.6, 0.65, 0.7))]),
-                scene.entity(f"{self.name}/active", f"{self.name}/active-ring",
-                             triangles=[scene.mesh(av, af, scene.rgba(0.85, 0.55, 0.2, 0.9))]),
+                scene.entity(
+                    f"{self.name}/chassis",
+                    f"{self.name}/counterpart",
+                    triangles=[scene.mesh(cv, cf, scene.rgba(0.6, 0.65, 0.7))],
+                ),
+                scene.entity(
+                    f"{self.name}/active",
+                    f"{self.name}/active-ring",
+                    triangles=[scene.mesh(av, af, scene.rgba(0.85, 0.55, 0.2, 0.9))],
+                ),
             ]
         return self._scene
 
     # ---------------------------------------------------------------- state
     def get_state(self):
         m = self.model
-        return (list(self.v), (m.s.copy(), m.q.copy(), m.mvec.copy(), m.out.copy(),
-                               m._m_last.copy(), m._fl.copy(), self._us[0]))
+        return (
+            list(self.v),
+            (
+                m.s.copy(),
+                m.q.copy(),
+                m.mvec.copy(),
+                m.out.copy(),
+                m._m_last.copy(),
+                m._fl.copy(),
+                self._us[0],
+            ),
+        )
 
     def set_state(self, state):
         values, (s, q, mv, out, ml, fl, first) = state
@@ -457,7 +783,7 @@ class ContactUnit(Unit):
         m._m_last[:] = ml
         m._fl[:] = fl
         self._us[0] = first
-        self._us[1] = 0.0         # re-read the mount input after a restore
+        self._us[1] = 0.0  # re-read the mount input after a restore
 
 
 @register_unit
@@ -482,12 +808,20 @@ class ApproachUnit(Unit):
     speed = Parameter(0.03, unit="m/s", description="approach speed along -Z")
     overtravel = Parameter(6.0e-3, unit="m", description="end below the seat")
 
-    mount_pos = Vector(Causality.OUTPUT, "mount.pos", XYZ, 0.0, unit="m",
-                       description="mount position from seated")
-    mount_quat = Vector(Causality.OUTPUT, "mount.quat", QUAT, (1.0, 0.0, 0.0, 0.0), unit="1",
-                        description="mount rotation from seated")
-    mount_twist = Vector(Causality.OUTPUT, "mount.twist", TWIST, 0.0, unit="m/s|rad/s",
-                         description="mount twist")
+    mount_pos = Vector(
+        Causality.OUTPUT, "mount.pos", XYZ, 0.0, unit="m", description="mount position from seated"
+    )
+    mount_quat = Vector(
+        Causality.OUTPUT,
+        "mount.quat",
+        QUAT,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="mount rotation from seated",
+    )
+    mount_twist = Vector(
+        Causality.OUTPUT, "mount.twist", TWIST, 0.0, unit="m/s|rad/s", description="mount twist"
+    )
 
     def _write(self, t: float) -> None:
         z_end = -self.overtravel
@@ -496,11 +830,11 @@ class ApproachUnit(Unit):
         z = self.z0 - self.speed * t if moving else z_end
         v = self.v
         i = self.index_of("mount.pos.x")
-        v[i:i + 3] = [self.dx, self.dy, z]
+        v[i : i + 3] = [self.dx, self.dy, z]
         i = self.index_of("mount.quat.w")
-        v[i:i + 4] = [math.cos(0.5 * self.yaw), 0.0, 0.0, math.sin(0.5 * self.yaw)]
+        v[i : i + 4] = [math.cos(0.5 * self.yaw), 0.0, 0.0, math.sin(0.5 * self.yaw)]
         i = self.index_of("mount.twist.vx")
-        v[i:i + 6] = [0.0, 0.0, -self.speed if moving else 0.0, 0.0, 0.0, 0.0]
+        v[i : i + 6] = [0.0, 0.0, -self.speed if moving else 0.0, 0.0, 0.0, 0.0]
 
     def initialize(self, t0):
         self._write(t0)

@@ -47,8 +47,9 @@ class Sine(Unit):
     state_attributes = ()
 
     def _value(self, t):
-        return self.offset + self.amplitude * math.sin(2 * math.pi * self.frequency * t
-                                                       + self.phase)
+        return self.offset + self.amplitude * math.sin(
+            2 * math.pi * self.frequency * t + self.phase
+        )
 
     def initialize(self, t0):
         self.y = self._value(t0)
@@ -95,6 +96,7 @@ class FirstOrderLag(Unit):
     def initialize(self, t0):
         if not self.tau > 0:
             from ..errors import ConfigError
+
             raise ConfigError(f"tau must be > 0 s, got {self.tau}", field="parameters.tau")
         self.y = self.y0
 
@@ -137,6 +139,7 @@ class Oscillator(Unit):
         super().setup(parameters)
         if not self.m > 0:
             from ..errors import ConfigError
+
             raise ConfigError(f"mass must be > 0 kg, got {self.m}", field="parameters.m")
         self._phi: dict[float, np.ndarray] = {}
 
@@ -187,12 +190,11 @@ class NormMonitor(Unit):
     norm = Output(0.0, unit="m", description="|u| now")
     peak = Output(0.0, unit="m", description="largest |u| so far")
     ok = Output(1.0, description="1 while |u| has stayed within the limit")
-    feedthrough = {"norm": ("u1", "u2", "u3"), "peak": ("u1", "u2", "u3"),
-                   "ok": ("u1", "u2", "u3")}
+    feedthrough = {"norm": ("u1", "u2", "u3"), "peak": ("u1", "u2", "u3"), "ok": ("u1", "u2", "u3")}
     state_attributes = ()
 
     def _update(self):
-        n = math.sqrt(self.u1 ** 2 + self.u2 ** 2 + self.u3 ** 2)
+        n = math.sqrt(self.u1**2 + self.u2**2 + self.u3**2)
         self.norm = n
         if n > self.peak:
             self.peak = n

@@ -39,8 +39,17 @@ class EvidenceWriter(Protocol):
     """Writes the evidence of a finished campaign next to its results.json and returns
     the result with each requirement's ``evidence`` (files relative to ``out``)."""
 
-    def __call__(self, out: Path, result: CampaignResult, *, mcap: str, scenarios_dir: Path,
-                 requirements_dir: Path, jobs: int, report: bool) -> CampaignResult: ...
+    def __call__(
+        self,
+        out: Path,
+        result: CampaignResult,
+        *,
+        mcap: str,
+        scenarios_dir: Path,
+        requirements_dir: Path,
+        jobs: int,
+        report: bool,
+    ) -> CampaignResult: ...
 
 
 def _load(spec: str):
@@ -67,14 +76,25 @@ def evidence_writer() -> EvidenceWriter | None:
         raise
 
 
-def verify(requirements: str | Path | None = None, scenarios: str | Path | None = None, *,
-           out: str | Path | None = None, profile: str = "default",
-           req: Sequence[str] | None = None, jobs: int | None = None,
-           scheduler: str | None = None, seed: int = 0,
-           overrides: Mapping[str, Any] | None = None, resume: bool = False,
-           mcap: str = "failures", report: bool = True, run_timeout: float = 600.0,
-           backend: str = "native", evidence: EvidenceWriter | None | str = "auto",
-           progress: Callable[[str, int], None] | None = None) -> CampaignResult:
+def verify(
+    requirements: str | Path | None = None,
+    scenarios: str | Path | None = None,
+    *,
+    out: str | Path | None = None,
+    profile: str = "default",
+    req: Sequence[str] | None = None,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    seed: int = 0,
+    overrides: Mapping[str, Any] | None = None,
+    resume: bool = False,
+    mcap: str = "failures",
+    report: bool = True,
+    run_timeout: float = 600.0,
+    backend: str = "native",
+    evidence: EvidenceWriter | None | str = "auto",
+    progress: Callable[[str, int], None] | None = None,
+) -> CampaignResult:
     """Run the campaign and write ``out/results.json`` (and the evidence); return it.
 
     ``requirements`` / ``scenarios``: the folders (default: the project's); ``out``:
@@ -97,22 +117,36 @@ def verify(requirements: str | Path | None = None, scenarios: str | Path | None 
         known = {r.uid for r in reqs}
         for u in req:
             if u not in known:
-                raise ConfigError(f"unknown requirement '{u}' (known: {', '.join(sorted(known))})",
-                                  source="<cli>", field="--req")
+                raise ConfigError(
+                    f"unknown requirement '{u}' (known: {', '.join(sorted(known))})",
+                    source="<cli>",
+                    field="--req",
+                )
         reqs = [r for r in reqs if r.uid in req]
     overrides = dict(overrides or {})
     if not run_timeout > 0:
-        raise ConfigError("expected a positive number of seconds", source="<cli>",
-                          field="--run-timeout")
+        raise ConfigError(
+            "expected a positive number of seconds", source="<cli>", field="--run-timeout"
+        )
     if jobs is not None and jobs < 1:
         raise ConfigError("expected a positive number", source="<cli>", field="--jobs")
     if profile not in PROFILES:
-        raise ConfigError(f"expected one of {', '.join(PROFILES)}, got {profile!r}",
-                          source="<cli>", field="--profile")
+        raise ConfigError(
+            f"expected one of {', '.join(PROFILES)}, got {profile!r}",
+            source="<cli>",
+            field="--profile",
+        )
     prof = PROFILES[profile]
     # every check before anything is written
-    probe = Campaign(reqs, scn_dir, profile=prof, seed=seed, executor=None,
-                     store=RunStore(None, False), overrides=overrides)
+    probe = Campaign(
+        reqs,
+        scn_dir,
+        profile=prof,
+        seed=seed,
+        executor=None,
+        store=RunStore(None, False),
+        overrides=overrides,
+    )
     probe.check()
     used: set[str] = set()
     for r in reqs:
@@ -122,13 +156,19 @@ def verify(requirements: str | Path | None = None, scenarios: str | Path | None 
                 used |= set(space.parameters) | set(space.space)
     for k in overrides:
         if "." not in k and k not in used and k != "seed":
-            raise ConfigError(f"no scenario of these requirements has a parameter '{k}' "
-                              f"(known: {', '.join(sorted(used)) or 'none'})", source="<cli>",
-                              field=f"--set {k}")
+            raise ConfigError(
+                f"no scenario of these requirements has a parameter '{k}' "
+                f"(known: {', '.join(sorted(used)) or 'none'})",
+                source="<cli>",
+                field=f"--set {k}",
+            )
     writer = evidence_writer() if evidence == "auto" else evidence
     if isinstance(writer, str):
-        raise ConfigError(f"expected 'auto', None or a writer, got {writer!r}",
-                          source="verify()", field="evidence")
+        raise ConfigError(
+            f"expected 'auto', None or a writer, got {writer!r}",
+            source="verify()",
+            field="evidence",
+        )
     executor = make_executor(jobs, scheduler)
     out_dir.mkdir(parents=True, exist_ok=True)
     runs_path = out_dir / "runs.jsonl"
@@ -139,30 +179,55 @@ def verify(requirements: str | Path | None = None, scenarios: str | Path | None 
     t0 = time.perf_counter()
     report_progress = progress or (lambda what, n: None)
     report_progress("total", len(reqs))
-    campaign = Campaign(reqs, scn_dir, profile=prof, seed=seed, executor=executor,
-                        store=store, overrides=overrides, progress=report_progress,
-                        backend=backend, run_timeout_s=run_timeout)
+    campaign = Campaign(
+        reqs,
+        scn_dir,
+        profile=prof,
+        seed=seed,
+        executor=executor,
+        store=store,
+        overrides=overrides,
+        progress=report_progress,
+        backend=backend,
+        run_timeout_s=run_timeout,
+    )
     try:
         verdicts = campaign.run()
     finally:
         executor.close()
     wall = time.perf_counter() - t0
     import resource
+
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     peak_children_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
     info = CampaignInfo(
-        profile=prof.name, seed=seed, started=started, wall_time_s=wall,
-        version=__version__, overrides=overrides, executor=executor.name,
-        workers=executor.workers, backend=backend, runs_executed=campaign.executed,
+        profile=prof.name,
+        seed=seed,
+        started=started,
+        wall_time_s=wall,
+        version=__version__,
+        overrides=overrides,
+        executor=executor.name,
+        workers=executor.workers,
+        backend=backend,
+        runs_executed=campaign.executed,
         runs_reused=store.reused,
         runs_per_second=(campaign.executed / wall) if wall > 0 else None,
         peak_rss_mb={"main": peak_mb, "largest_worker": peak_children_mb},
-        timing_s={r.uid: r.wall_time_s for r in verdicts})
+        timing_s={r.uid: r.wall_time_s for r in verdicts},
+    )
     result = CampaignResult(tuple(verdicts), info, summary_of(verdicts))
     result.write(out_dir / "results.json")
     if writer is not None:
-        result = writer(out_dir, result, mcap=mcap, scenarios_dir=scn_dir,
-                        requirements_dir=req_dir, jobs=jobs or 2, report=report)
+        result = writer(
+            out_dir,
+            result,
+            mcap=mcap,
+            scenarios_dir=scn_dir,
+            requirements_dir=req_dir,
+            jobs=jobs or 2,
+            report=report,
+        )
     return result
 
 

@@ -52,7 +52,6 @@ from .space import doe, strategy
 log = logging.getLogger(__name__)
 
 
-
 @dataclass(frozen=True)
 class Profile:
     """Budget of a campaign: DOE size, hypothesis examples, rays of an extent search."""
@@ -78,8 +77,9 @@ def stable_seed(*parts: Any) -> int:
     return int.from_bytes(h[:4], "little") & 0x7FFFFFFF
 
 
-def run_seed_for(campaign_seed: int, uid: str, scenario: str | Path,
-                 point: Mapping[str, Any]) -> int:
+def run_seed_for(
+    campaign_seed: int, uid: str, scenario: str | Path, point: Mapping[str, Any]
+) -> int:
     """The seed the campaign gives a run of requirement ``uid`` at ``point``."""
     if not prepared(str(scenario))[1].seed_to:
         return 0
@@ -98,13 +98,17 @@ class _no_local_constants:
         self._saved = None
         try:
             from hypothesis.internal.conjecture import providers as p
+
             empty = p.Constants()
             self._p, self._saved = p, p._get_local_constants
             p._get_local_constants = lambda: empty
             p.CONSTANTS_CACHE.cache.clear()
         except (ImportError, AttributeError) as exc:  # pragma: no cover
-            log.warning("cannot pin hypothesis' local constants (%s); searches may differ "
-                        "between working directories", exc)
+            log.warning(
+                "cannot pin hypothesis' local constants (%s); searches may differ "
+                "between working directories",
+                exc,
+            )
         return self
 
     def __exit__(self, *exc):
@@ -149,11 +153,20 @@ class RunStore:
 class Campaign:
     """Runs requirements against scenarios with one executor, profile and seed."""
 
-    def __init__(self, requirements: Sequence[Requirement], scenarios_dir: Path, *,
-                 profile: Profile, seed: int, executor, store: RunStore,
-                 overrides: Mapping[str, Any] | None = None,
-                 progress: Callable[[str, int], None] | None = None, backend: str = "native",
-                 run_timeout_s: float | None = None):
+    def __init__(
+        self,
+        requirements: Sequence[Requirement],
+        scenarios_dir: Path,
+        *,
+        profile: Profile,
+        seed: int,
+        executor,
+        store: RunStore,
+        overrides: Mapping[str, Any] | None = None,
+        progress: Callable[[str, int], None] | None = None,
+        backend: str = "native",
+        run_timeout_s: float | None = None,
+    ):
         self.requirements = list(requirements)
         self.by_uid = {r.uid: r for r in self.requirements}
         self.scenarios_dir = Path(scenarios_dir)
@@ -171,20 +184,26 @@ class Campaign:
     # ------------------------------------------------------------- plumbing
     def scenario_path(self, name: str | None, req: Requirement, fld: str) -> str:
         if name is None:  # load_requirement requires the scenarios a quantifier runs
-            raise ConfigError("required field is missing (a scenario file name)",
-                              source=req.path, field=fld)
+            raise ConfigError(
+                "required field is missing (a scenario file name)", source=req.path, field=fld
+            )
         p = Path(name)
         if not p.is_absolute():
             p = self.scenarios_dir / p
         if not p.exists():
-            raise ConfigError(f"unknown scenario '{name}' (not in {self.scenarios_dir})",
-                              source=req.path, field=fld)
+            raise ConfigError(
+                f"unknown scenario '{name}' (not in {self.scenarios_dir})",
+                source=req.path,
+                field=fld,
+            )
         return str(p)
 
     def budget(self, req: Requirement) -> Profile:
         over = (req.campaign or {}).get(self.profile.name) or {}
-        return replace(self.profile, **{k: v for k, v in over.items()
-                                        if k in Profile.__dataclass_fields__ and k != "name"})
+        return replace(
+            self.profile,
+            **{k: v for k, v in over.items() if k in Profile.__dataclass_fields__ and k != "name"},
+        )
 
     def run_seed(self, req: Requirement, point: Mapping[str, Any]) -> int:
         """The seed of one run: a hash of (campaign seed, requirement, point); 0 when the
@@ -193,10 +212,24 @@ class Campaign:
             return run_seed_for(self.seed, req.uid, self._primary(req), point)
         return stable_seed(self.seed, req.uid, {k: repr(v) for k, v in sorted(point.items())})
 
-    def task(self, scenario: str, point: Mapping[str, Any], seed: int,
-             step_scale: float = 1.0, refine: str = "") -> Task:
-        return Task(scenario, dict(point), seed, step_scale, self.overrides,
-                    backend=self.backend, timeout_s=self.run_timeout_s, refine=refine)
+    def task(
+        self,
+        scenario: str,
+        point: Mapping[str, Any],
+        seed: int,
+        step_scale: float = 1.0,
+        refine: str = "",
+    ) -> Task:
+        return Task(
+            scenario,
+            dict(point),
+            seed,
+            step_scale,
+            self.overrides,
+            backend=self.backend,
+            timeout_s=self.run_timeout_s,
+            refine=refine,
+        )
 
     def evaluate(self, req: Requirement, tasks: Sequence[Task]) -> list[dict]:
         """Run tasks (reusing stored runs), store each, return results in task order."""
@@ -207,8 +240,11 @@ class Campaign:
             if r is None and keys[i] not in todo:
                 todo[keys[i]] = i
         if todo:
-            results = self.executor.map(run_task, [tasks[i] for i in todo.values()],
-                                        progress=lambda n: self.progress("run", n))
+            results = self.executor.map(
+                run_task,
+                [tasks[i] for i in todo.values()],
+                progress=lambda n: self.progress("run", n),
+            )
             for r in results:
                 self.store.put(req.uid, r)
             self.executed += len(todo)
@@ -221,8 +257,11 @@ class Campaign:
             return None
         name = metric or req.criterion.metric
         if name not in run["metrics"]:
-            raise ConfigError(f"metric '{name}' is not computed by the scenario",
-                              source=req.path, field="criterion.metric")
+            raise ConfigError(
+                f"metric '{name}' is not computed by the scenario",
+                source=req.path,
+                field="criterion.metric",
+            )
         v = run["metrics"][name]
         unit = (run.get("metric_units") or {}).get(name, "")
         if not unit and req.criterion.unit in ("", "1"):
@@ -230,8 +269,11 @@ class Campaign:
         try:
             return v * factor(unit, req.criterion.unit)
         except ValueError as exc:
-            raise ConfigError(f"metric '{name}' is in {unit or 'no unit'}: {exc}",
-                              source=req.path, field="criterion.unit") from None
+            raise ConfigError(
+                f"metric '{name}' is in {unit or 'no unit'}: {exc}",
+                source=req.path,
+                field="criterion.unit",
+            ) from None
 
     def _primary(self, req: Requirement) -> str:
         return self.scenario_path(req.scenario, req, "verification.scenario")
@@ -264,8 +306,9 @@ class Campaign:
                 raise
             except Exception as exc:  # the campaign goes on
                 log.exception("requirement %s could not be verified", req.uid)
-                res = self._result(req, ERROR, None, None, 0, diagnostics=[
-                    f"{type(exc).__name__}: {exc}"])
+                res = self._result(
+                    req, ERROR, None, None, 0, diagnostics=[f"{type(exc).__name__}: {exc}"]
+                )
             res = replace(res, wall_time_s=time.perf_counter() - t0)
             self.results[req.uid] = res
             self.progress("requirement", 1)
@@ -275,19 +318,46 @@ class Campaign:
         """The verdict of one requirement, by its quantifier's class (``QUANTIFIERS``)."""
         return quantifier_of(req).verify(self, req)
 
-    def _result(self, req, verdict, value, margin, runs, *, worst=None, counter=None,
-                errors=0, diagnostics=None, details=None, scenario=None) -> RequirementVerdict:
+    def _result(
+        self,
+        req,
+        verdict,
+        value,
+        margin,
+        runs,
+        *,
+        worst=None,
+        counter=None,
+        errors=0,
+        diagnostics=None,
+        details=None,
+        scenario=None,
+    ) -> RequirementVerdict:
         c = req.criterion
         return RequirementVerdict(
-            uid=req.uid, title=req.title, text=req.text, method=req.method,
-            quantifier=c.quantifier, criterion=c.describe(), metric=c.metric,
-            comparator=c.comparator, threshold=c.threshold, unit=c.unit,
-            verdict=verdict, value=value, margin=margin, runs=runs, errors=errors,
+            uid=req.uid,
+            title=req.title,
+            text=req.text,
+            method=req.method,
+            quantifier=c.quantifier,
+            criterion=c.describe(),
+            metric=c.metric,
+            comparator=c.comparator,
+            threshold=c.threshold,
+            unit=c.unit,
+            verdict=verdict,
+            value=value,
+            margin=margin,
+            runs=runs,
+            errors=errors,
             scenario=scenario if scenario is not None else req.scenario,
             baseline_scenario=req.baseline_scenario,
-            worst_case=Case.from_dict(worst), counterexample=Case.from_dict(counter),
-            diagnostics=diagnostics or [], details=details or {},
-            links=list(req.links), rationale=req.rationale,
+            worst_case=Case.from_dict(worst),
+            counterexample=Case.from_dict(counter),
+            diagnostics=diagnostics or [],
+            details=details or {},
+            links=list(req.links),
+            rationale=req.rationale,
         )
 
     def _verdict(self, req, margin, errors, failed_ok) -> str:
@@ -310,9 +380,14 @@ class Campaign:
             shown = str(path.resolve().relative_to(Path.cwd()))
         except ValueError:
             shown = str(path)
-        return {"parameters": dict(point), "value": value, "margin": margin, "seed": seed,
-                "run": key,
-                "replay": replay_command(shown, point, seed, self.overrides)}
+        return {
+            "parameters": dict(point),
+            "value": value,
+            "margin": margin,
+            "seed": seed,
+            "run": key,
+            "replay": replay_command(shown, point, seed, self.overrides),
+        }
 
     def _errors(self, runs) -> list[str]:
         return [f"run {r['key']} {r['point']}: {r['error']}" for r in runs if r["status"] != "ok"]
@@ -329,6 +404,7 @@ class Campaign:
         :class:`FailedPair` (a failure without a margin)."""
         from hypothesis import HealthCheck, Phase, Verbosity, given, seed, settings
         from hypothesis import target as hyp_target
+
         b = self.budget(req)
         cache: dict[str, Any] = {}
         stats = {"evaluations": 0, "errors": 0, "worst": None, "fails": []}
@@ -352,8 +428,9 @@ class Campaign:
                 stats["errors"] += 1
                 return
             if isinstance(r, FailedPair):  # a failure without a margin
-                stats["fails"].append({"point": dict(point), "value": None, "margin": None,
-                                       "failed_pair": r})
+                stats["fails"].append(
+                    {"point": dict(point), "value": None, "margin": None, "failed_pair": r}
+                )
                 raise AssertionError("failed pair")
             value, margin = r
             if stats["worst"] is None or margin < stats["worst"]["margin"]:
@@ -366,11 +443,16 @@ class Campaign:
         # The batch's worst case is not given as an explicit example: hypothesis does not
         # shrink explicit examples, and a shrunk counterexample is what this search is for.
         test = given(strategy(space, restrict=restrict))(prop)
-        test = settings(max_examples=max(1, b.examples), deadline=None, database=None,
-                        derandomize=False, verbosity=Verbosity.quiet,
-                        suppress_health_check=list(HealthCheck),
-                        phases=[Phase.explicit, Phase.generate, Phase.target, Phase.shrink],
-                        report_multiple_bugs=False)(test)
+        test = settings(
+            max_examples=max(1, b.examples),
+            deadline=None,
+            database=None,
+            derandomize=False,
+            verbosity=Verbosity.quiet,
+            suppress_health_check=list(HealthCheck),
+            phases=[Phase.explicit, Phase.generate, Phase.target, Phase.shrink],
+            report_multiple_bugs=False,
+        )(test)
         test = seed(stable_seed(self.seed, req.uid, "hypothesis"))(test)
         found = None
         try:
@@ -381,8 +463,9 @@ class Campaign:
         except Exception as exc:  # hypothesis' own complaints must not stop the campaign
             log.warning("%s: hypothesis search stopped: %s: %s", req.uid, type(exc).__name__, exc)
             if stats["fails"]:  # a failed pair (no margin) counts as the worst
-                found = min(stats["fails"], key=lambda f: -np.inf if f["margin"] is None
-                            else f["margin"])
+                found = min(
+                    stats["fails"], key=lambda f: -np.inf if f["margin"] is None else f["margin"]
+                )
         return found, stats
 
     # paired ratio ------------------------------------------------------------

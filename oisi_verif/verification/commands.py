@@ -26,26 +26,46 @@ def add_commands(sub) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--out", metavar="DIR", help="output folder (default reports/latest)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="scenario parameter for every scenario that has it (e.g. R_o_mm=40)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="scenario parameter for every scenario that has it (e.g. R_o_mm=40)",
+    )
     p.add_argument("--resume", action="store_true", help="reuse the finished runs in DIR")
     p.add_argument("--requirements", metavar="DIR")
     p.add_argument("--scenarios", metavar="DIR")
-    p.add_argument("--mcap", choices=["all", "failures", "none"], default="failures",
-                   help="which runs to log as MCAP (evidence layer)")
+    p.add_argument(
+        "--mcap",
+        choices=["all", "failures", "none"],
+        default="failures",
+        help="which runs to log as MCAP (evidence layer)",
+    )
     p.add_argument("--no-report", action="store_true", help="write results.json only")
-    p.add_argument("--run-timeout", type=float, default=600.0, metavar="S",
-                   help="wall-clock limit of one run; a run still going is an ERROR run "
-                        "(default 600 s)")
-    p.add_argument("--backend", choices=["native", "fmu"], default="native",
-                   help="run the units natively or each as its FMU (oisi_verif.fmus)")
+    p.add_argument(
+        "--run-timeout",
+        type=float,
+        default=600.0,
+        metavar="S",
+        help="wall-clock limit of one run; a run still going is an ERROR run (default 600 s)",
+    )
+    p.add_argument(
+        "--backend",
+        choices=["native", "fmu"],
+        default="native",
+        help="run the units natively or each as its FMU (oisi_verif.fmus)",
+    )
     p.set_defaults(func=cmd_verify)
 
     g = sub.add_parser("gate", help="fail on a spec regression against a baseline")
     g.add_argument("--baseline", required=True)
     g.add_argument("--current", required=True)
-    g.add_argument("--margin-tolerance", type=float, default=0.05,
-                   help="allowed relative shrink of a margin (default 0.05)")
+    g.add_argument(
+        "--margin-tolerance",
+        type=float,
+        default=0.05,
+        help="allowed relative shrink of a margin (default 0.05)",
+    )
     g.set_defaults(func=cmd_gate)
 
 
@@ -54,10 +74,18 @@ def cmd_verify(args) -> int:
     bar, then the summary table; the exit code from the verdicts."""
     from ..cosim.commands import parse_sets
     from .api import verify
+
     overrides = parse_sets(args.set)
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}"),
-                  TimeElapsedColumn(), disable=not sys.stderr.isatty(), transient=True) as prog:
+
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed}"),
+        TimeElapsedColumn(),
+        disable=not sys.stderr.isatty(),
+        transient=True,
+    ) as prog:
         tasks: dict[str, Any] = {}
 
         def progress(what, n):
@@ -67,11 +95,23 @@ def cmd_verify(args) -> int:
                 return
             prog.advance(tasks["requirement" if what == "requirement" else "run"], n)
 
-        result = verify(args.requirements, args.scenarios, out=args.out, profile=args.profile,
-                        req=args.req, jobs=args.jobs, scheduler=args.scheduler, seed=args.seed,
-                        overrides=overrides, resume=args.resume, mcap=args.mcap,
-                        report=not args.no_report, run_timeout=args.run_timeout,
-                        backend=args.backend, progress=progress)
+        result = verify(
+            args.requirements,
+            args.scenarios,
+            out=args.out,
+            profile=args.profile,
+            req=args.req,
+            jobs=args.jobs,
+            scheduler=args.scheduler,
+            seed=args.seed,
+            overrides=overrides,
+            resume=args.resume,
+            mcap=args.mcap,
+            report=not args.no_report,
+            run_timeout=args.run_timeout,
+            backend=args.backend,
+            progress=progress,
+        )
     out = Path(args.out) if args.out else default_dir("reports") / "latest"
     _print_summary(result.requirements, out, result.campaign.wall_time_s or 0.0)
     return 0 if result.passed else 1
@@ -83,8 +123,7 @@ def _print_summary(results, out, wall) -> None:
     for r in results:
         m = r.margin
         ms = "-" if m is None else f"{m:.4g}"
-        w(f"{r.uid:10s} {r.verdict:13s} {ms:>10s} {r.unit:5s} {r.runs:5d}  "
-          f"{r.title}\n")
+        w(f"{r.uid:10s} {r.verdict:13s} {ms:>10s} {r.unit:5s} {r.runs:5d}  {r.title}\n")
         if r.verdict != "PASS":
             ce = r.shown_case
             if ce and ce.replay:
@@ -96,9 +135,11 @@ def _print_summary(results, out, wall) -> None:
 
 def cmd_gate(args) -> int:
     from .gate import compare, format_table, gate_failed, load_results
+
     if not args.margin_tolerance >= 0:
-        raise ConfigError("expected a non-negative number", source="<cli>",
-                          field="--margin-tolerance")
+        raise ConfigError(
+            "expected a non-negative number", source="<cli>", field="--margin-tolerance"
+        )
     base = load_results(args.baseline)
     cur = load_results(args.current)
     rows = compare(base, cur, args.margin_tolerance)

@@ -22,8 +22,9 @@ class SerialExecutor:
     name = "serial"
     workers = 1
 
-    def map(self, fn: Callable, tasks: Sequence, progress: Callable[[int], None] | None = None
-            ) -> list:
+    def map(
+        self, fn: Callable, tasks: Sequence, progress: Callable[[int], None] | None = None
+    ) -> list:
         out = []
         for t in tasks:
             out.append(fn(t))
@@ -67,14 +68,19 @@ class DaskExecutor:
         try:
             from distributed import Client
         except ImportError:
-            raise ConfigError("the Dask executor needs the 'dask' extra "
-                              "(pip install 'oisi-verif[dask]')", source="<cli>",
-                              field="--scheduler") from None
+            raise ConfigError(
+                "the Dask executor needs the 'dask' extra (pip install 'oisi-verif[dask]')",
+                source="<cli>",
+                field="--scheduler",
+            ) from None
         try:
             self._client = Client(address, timeout="10s")
         except Exception as exc:
-            raise ConfigError(f"cannot connect to the Dask scheduler {address}: {exc}",
-                              source="<cli>", field="--scheduler") from None
+            raise ConfigError(
+                f"cannot connect to the Dask scheduler {address}: {exc}",
+                source="<cli>",
+                field="--scheduler",
+            ) from None
         self.workers = max(1, len(self._client.scheduler_info().get("workers", {})))
 
     def map(self, fn, tasks, progress=None):

@@ -34,8 +34,12 @@ def load_results(path: str | Path) -> CampaignResult:
     return CampaignResult.load(path)
 
 
-def compare(baseline: CampaignResult | Mapping, current: CampaignResult | Mapping,
-            tolerance: float = 0.05, abs_tolerance: float = 1e-9) -> list[GateRow]:
+def compare(
+    baseline: CampaignResult | Mapping,
+    current: CampaignResult | Mapping,
+    tolerance: float = 0.05,
+    abs_tolerance: float = 1e-9,
+) -> list[GateRow]:
     cur = as_campaign_result(current, source="current").by_uid()
     base = as_campaign_result(baseline, source="baseline").by_uid()
     rows = []
@@ -43,8 +47,11 @@ def compare(baseline: CampaignResult | Mapping, current: CampaignResult | Mappin
         bm = as_float(b.margin)
         c = cur.get(uid)
         if c is None:
-            rows.append(GateRow(uid, b.verdict, "-", bm, None, b.unit, "MISSING",
-                                "not in the current results"))
+            rows.append(
+                GateRow(
+                    uid, b.verdict, "-", bm, None, b.unit, "MISSING", "not in the current results"
+                )
+            )
             continue
         cm = as_float(c.margin)
         bv, cv = b.verdict, c.verdict
@@ -54,8 +61,10 @@ def compare(baseline: CampaignResult | Mapping, current: CampaignResult | Mappin
         elif bm is not None and cm is not None and math.isfinite(bm) and math.isfinite(cm):
             allowed = max(tolerance * abs(bm), abs_tolerance)
             if bm - cm > allowed:
-                status, reason = "REGRESSION", (f"margin shrank by {bm - cm:.4g} {b.unit}"
-                                                f" (allowed {allowed:.3g})")
+                status, reason = (
+                    "REGRESSION",
+                    (f"margin shrank by {bm - cm:.4g} {b.unit} (allowed {allowed:.3g})"),
+                )
             elif cv == "PASS" and bv != "PASS":
                 status, reason = "improved", f"verdict {bv} -> {cv}"
             elif cm - bm > allowed:
@@ -64,25 +73,43 @@ def compare(baseline: CampaignResult | Mapping, current: CampaignResult | Mappin
             status, reason = "REGRESSION", "margin missing"
         elif cv == "PASS" and bv != "PASS":
             status, reason = "improved", f"verdict {bv} -> {cv}"
-        rows.append(GateRow(uid, bv, cv, bm, cm, c.unit if "unit" not in c.absent else b.unit,
-                            status, reason))
+        rows.append(
+            GateRow(
+                uid, bv, cv, bm, cm, c.unit if "unit" not in c.absent else b.unit, status, reason
+            )
+        )
     for uid, c in cur.items():
         if uid not in base:
-            rows.append(GateRow(uid, "-", c.verdict, None, as_float(c.margin), c.unit, "new",
-                                "not in the baseline"))
+            rows.append(
+                GateRow(
+                    uid,
+                    "-",
+                    c.verdict,
+                    None,
+                    as_float(c.margin),
+                    c.unit,
+                    "new",
+                    "not in the baseline",
+                )
+            )
     return rows
 
 
 def format_table(rows: list[GateRow]) -> str:
     def f(x):
         return "-" if x is None else f"{x:.4g}"
-    head = f"{'UID':10s} {'baseline':>12s} {'current':>12s} {'margin b':>10s} {'margin c':>10s} " \
-           f"{'unit':6s} status"
+
+    head = (
+        f"{'UID':10s} {'baseline':>12s} {'current':>12s} {'margin b':>10s} {'margin c':>10s} "
+        f"{'unit':6s} status"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r.uid:10s} {r.baseline_verdict:>12s} {r.current_verdict:>12s} "
-                     f"{f(r.baseline_margin):>10s} {f(r.current_margin):>10s} {r.unit:6s} "
-                     f"{r.status}{'  (' + r.reason + ')' if r.reason else ''}")
+        lines.append(
+            f"{r.uid:10s} {r.baseline_verdict:>12s} {r.current_verdict:>12s} "
+            f"{f(r.baseline_margin):>10s} {f(r.current_margin):>10s} {r.unit:6s} "
+            f"{r.status}{'  (' + r.reason + ')' if r.reason else ''}"
+        )
     return "\n".join(lines)
 
 

@@ -31,8 +31,14 @@ from ..quantities import factor
 
 SIGNAL, SIGNALS, NUMBER, STRING = "signal", "signals", "number", "string"
 
-WINDOW_ARGS = {"start_s": NUMBER, "end_s": NUMBER, "start_when": SIGNAL,
-               "start_delay_s": NUMBER, "duration_s": NUMBER, "empty_value": NUMBER}
+WINDOW_ARGS = {
+    "start_s": NUMBER,
+    "end_s": NUMBER,
+    "start_when": SIGNAL,
+    "start_delay_s": NUMBER,
+    "duration_s": NUMBER,
+    "empty_value": NUMBER,
+}
 
 
 @dataclass(frozen=True)
@@ -52,10 +58,13 @@ _FUNCTIONS: dict[str, MetricFunction] = {}
 
 def metric_function(name: str, args: Mapping[str, str], required=(), unit: str = "signal"):
     """Decorator registering a metric function under ``name``."""
+
     def deco(fn):
-        _FUNCTIONS[name] = MetricFunction(name, fn, dict(args), tuple(required), unit,
-                                          (fn.__doc__ or "").strip().splitlines()[0])
+        _FUNCTIONS[name] = MetricFunction(
+            name, fn, dict(args), tuple(required), unit, (fn.__doc__ or "").strip().splitlines()[0]
+        )
         return fn
+
     return deco
 
 
@@ -147,8 +156,9 @@ def _settled(time, sig, signal, window_s):
     return float(np.mean(x[m]))
 
 
-@metric_function("time_to", {"signal": SIGNAL, "above": NUMBER, "below": NUMBER}, ["signal"],
-                 unit="s")
+@metric_function(
+    "time_to", {"signal": SIGNAL, "above": NUMBER, "below": NUMBER}, ["signal"], unit="s"
+)
 def _time_to(time, sig, signal, above=None, below=None):
     """First time [s] the signal is above (or below) a level; +inf if never."""
     x = sig[signal]
@@ -172,14 +182,18 @@ def _ever(time, sig, signal):
     return 1.0 if len(x) and np.any(x > 0.5) else 0.0
 
 
-@metric_function("error_norm", {"signals": SIGNALS, "references": SIGNALS, "at": STRING,
-                                **WINDOW_ARGS}, ["signals", "references"])
+@metric_function(
+    "error_norm",
+    {"signals": SIGNALS, "references": SIGNALS, "at": STRING, **WINDOW_ARGS},
+    ["signals", "references"],
+)
 def _error_norm(time, sig, signals, references, at="max", **a):
     """Euclidean norm of (signals - references): its maximum over the window, or final."""
     if len(signals) != len(references):
         raise ValueError("signals and references must have the same length")
-    d = np.stack([np.asarray(sig[s], float) - np.asarray(sig[r], float)
-                  for s, r in zip(signals, references)])
+    d = np.stack(
+        [np.asarray(sig[s], float) - np.asarray(sig[r], float) for s, r in zip(signals, references)]
+    )
     n = np.sqrt(np.sum(d * d, axis=0))
     if at == "final":
         return float(n[-1]) if n.size else math.nan
@@ -215,7 +229,7 @@ def _all_of(values: Mapping[str, float], spec: MetricSpec) -> float:
             if not values[cond] >= 0.5:
                 return 0.0
             continue
-        (name, rel), = cond.items()
+        ((name, rel),) = cond.items()
         v = values[name]
         if "below" in rel and not v < rel["below"]:
             return 0.0
@@ -259,38 +273,60 @@ def parse_metrics(spec: Any, source: str) -> dict[str, MetricSpec]:
     for name, m in spec.items():
         fld = f"metrics.{name}"
         if not isinstance(m, dict) or "fn" not in m:
-            raise ConfigError("expected a mapping with 'fn' (a registered metric)", source=source,
-                              field=fld)
+            raise ConfigError(
+                "expected a mapping with 'fn' (a registered metric)", source=source, field=fld
+            )
         fn = m["fn"]
         if fn in COMPOSITE:
             conds = m.get("conditions")
-            ok = isinstance(conds, list) and conds and all(
-                isinstance(c, str) or (isinstance(c, dict) and len(c) == 1
-                                       and isinstance(next(iter(c.values())), dict)
-                                       and set(next(iter(c.values()))) <= {"below", "above"})
-                for c in conds)
+            ok = (
+                isinstance(conds, list)
+                and conds
+                and all(
+                    isinstance(c, str)
+                    or (
+                        isinstance(c, dict)
+                        and len(c) == 1
+                        and isinstance(next(iter(c.values())), dict)
+                        and set(next(iter(c.values()))) <= {"below", "above"}
+                    )
+                    for c in conds
+                )
+            )
             if not ok or set(m) - {"fn", "conditions", "unit"}:
-                raise ConfigError("expected conditions: [flag_metric, {metric: {below: x}}, ...]",
-                                  source=source, field=f"{fld}.conditions")
+                raise ConfigError(
+                    "expected conditions: [flag_metric, {metric: {below: x}}, ...]",
+                    source=source,
+                    field=f"{fld}.conditions",
+                )
             out[name] = MetricSpec(name, fn, {"conditions": conds}, "1", fld)
             continue
         if fn not in _FUNCTIONS:
-            raise ConfigError(f"unknown metric function '{fn}' (known: "
-                              f"{', '.join(sorted(_FUNCTIONS))})", source=source,
-                              field=f"{fld}.fn")
+            raise ConfigError(
+                f"unknown metric function '{fn}' (known: {', '.join(sorted(_FUNCTIONS))})",
+                source=source,
+                field=f"{fld}.fn",
+            )
         f = _FUNCTIONS[fn]
         args = {k: v for k, v in m.items() if k not in ("fn", "unit")}
         for k, v in args.items():
             kind = f.args.get(k)
             if kind is None:
-                raise ConfigError(f"'{fn}' takes no argument '{k}' (arguments: "
-                                  f"{', '.join(f.args)})", source=source, field=f"{fld}.{k}")
-            ok = {SIGNAL: isinstance(v, str), STRING: isinstance(v, str),
-                  NUMBER: isinstance(v, (int, float)) and not isinstance(v, bool),
-                  SIGNALS: isinstance(v, list) and all(isinstance(x, str) for x in v)}[kind]
+                raise ConfigError(
+                    f"'{fn}' takes no argument '{k}' (arguments: {', '.join(f.args)})",
+                    source=source,
+                    field=f"{fld}.{k}",
+                )
+            ok = {
+                SIGNAL: isinstance(v, str),
+                STRING: isinstance(v, str),
+                NUMBER: isinstance(v, (int, float)) and not isinstance(v, bool),
+                SIGNALS: isinstance(v, list) and all(isinstance(x, str) for x in v),
+            }[kind]
             if not ok:
-                raise ConfigError(f"expected a {kind}, got {v!r}", source=source,
-                                  field=f"{fld}.{k}")
+                raise ConfigError(
+                    f"expected a {kind}, got {v!r}", source=source, field=f"{fld}.{k}"
+                )
         for r in f.required:
             if r not in args:
                 raise ConfigError(f"'{fn}' needs argument '{r}'", source=source, field=fld)
@@ -311,8 +347,9 @@ def natural_unit(spec: MetricSpec, units: Mapping[str, str]) -> str:
     return units.get(sig, "") if sig else ""
 
 
-def compute(spec: MetricSpec, time: np.ndarray, signals: Mapping[str, np.ndarray],
-            units: Mapping[str, str]) -> float:
+def compute(
+    spec: MetricSpec, time: np.ndarray, signals: Mapping[str, np.ndarray], units: Mapping[str, str]
+) -> float:
     """Value of one metric, in ``spec.unit`` (or the natural unit)."""
     if spec.fn in COMPOSITE:
         raise ValueError("composite metrics are computed by compute_all")
@@ -329,15 +366,17 @@ def compute(spec: MetricSpec, time: np.ndarray, signals: Mapping[str, np.ndarray
 
 def compute_all(specs: Mapping[str, MetricSpec], time, signals, units) -> dict[str, float]:
     """Every metric of a scenario: the signal metrics, then the composites over them."""
-    values = {n: compute(s, time, signals, units) for n, s in specs.items()
-              if s.fn not in COMPOSITE}
+    values = {
+        n: compute(s, time, signals, units) for n, s in specs.items() if s.fn not in COMPOSITE
+    }
     for n, s in specs.items():
         if s.fn in COMPOSITE:
             missing = [c if isinstance(c, str) else next(iter(c)) for c in s.args["conditions"]]
             missing = [m for m in missing if m not in values]
             if missing:
-                raise ConfigError(f"unknown metric(s) {', '.join(missing)} in conditions",
-                                  field=s.field)
+                raise ConfigError(
+                    f"unknown metric(s) {', '.join(missing)} in conditions", field=s.field
+                )
             values[n] = _all_of(values, s)
     return values
 
@@ -345,6 +384,7 @@ def compute_all(specs: Mapping[str, MetricSpec], time, signals, units) -> dict[s
 def evaluate_scenario_metrics(scenario, result) -> dict[str, float] | None:
     """Metrics of a scenario file (path, mapping or Scenario) for one SimulationResult."""
     from ..cosim.scenario import Scenario, load_scenario
+
     scn = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     specs = parse_metrics(scn.raw.get("metrics"), scn.source)
     if not specs:

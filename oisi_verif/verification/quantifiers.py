@@ -32,13 +32,16 @@ class FailedPair:
     ``pair_success`` metric (>= 0.5): it fails the requirement, it is never left out."""
 
     did_not_succeed: tuple[str, ...]  # the scenario file(s) whose run did not succeed
-    success: tuple[float, float]      # the success metric in (scenario, baseline scenario)
-    run: str                          # key of the (first) run that did not succeed
+    success: tuple[float, float]  # the success metric in (scenario, baseline scenario)
+    run: str  # key of the (first) run that did not succeed
 
     def describe(self, metric: str | None) -> dict:
-        return {"success_metric": metric, "did_not_succeed": list(self.did_not_succeed),
-                "success": {"scenario": self.success[0], "baseline_scenario": self.success[1]},
-                "run": self.run}
+        return {
+            "success_metric": metric,
+            "did_not_succeed": list(self.did_not_succeed),
+            "success": {"scenario": self.success[0], "baseline_scenario": self.success[1]},
+            "run": self.run,
+        }
 
 
 class Quantifier:
@@ -63,22 +66,31 @@ class Quantifier:
         the threshold's."""
         c = req.criterion
         if c.metric not in metrics:
-            raise ConfigError(f"unknown metric '{c.metric}' (scenario {name} has: "
-                              f"{', '.join(metrics) or 'none'})", source=req.path,
-                              field="criterion.metric")
+            raise ConfigError(
+                f"unknown metric '{c.metric}' (scenario {name} has: "
+                f"{', '.join(metrics) or 'none'})",
+                source=req.path,
+                field="criterion.metric",
+            )
         if c.pair_success and c.pair_success not in metrics:
-            raise ConfigError(f"unknown metric '{c.pair_success}' (scenario {name} "
-                              f"has: {', '.join(metrics) or 'none'})", source=req.path,
-                              field="criterion.pair_success")
+            raise ConfigError(
+                f"unknown metric '{c.pair_success}' (scenario {name} "
+                f"has: {', '.join(metrics) or 'none'})",
+                source=req.path,
+                field="criterion.pair_success",
+            )
         spec = metrics[c.metric]
         mu = "1" if self.baseline else spec.unit
         if mu is not None and (mu or c.unit not in ("", "1")):
             try:
                 factor(mu, c.unit)
             except ValueError as exc:
-                raise ConfigError(f"metric '{c.metric}' is in {mu or 'no unit'}, the "
-                                  f"threshold in {c.unit}: {exc}", source=req.path,
-                                  field="criterion.unit") from None
+                raise ConfigError(
+                    f"metric '{c.metric}' is in {mu or 'no unit'}, the "
+                    f"threshold in {c.unit}: {exc}",
+                    source=req.path,
+                    field="criterion.unit",
+                ) from None
 
     def verify(self, cp: Campaign, req: Requirement) -> RequirementVerdict:
         raise NotImplementedError
@@ -102,15 +114,18 @@ def quantifier_of(req: Requirement) -> Quantifier:
     try:
         return QUANTIFIERS[q]
     except KeyError:
-        raise ConfigError(f"unknown quantifier '{q}' (known: {', '.join(sorted(QUANTIFIERS))})",
-                          source=req.path, field="criterion.quantifier") from None
+        raise ConfigError(
+            f"unknown quantifier '{q}' (known: {', '.join(sorted(QUANTIFIERS))})",
+            source=req.path,
+            field="criterion.quantifier",
+        ) from None
 
 
 @register_quantifier
 class Value(Quantifier):
     """One run at the nominal point (analysis, inspection, review)."""
 
-    names = ('value',)
+    names = ("value",)
 
     def verify(self, cp: Campaign, req: Requirement) -> RequirementVerdict:
         path = cp._primary(req)
@@ -120,14 +135,13 @@ class Value(Quantifier):
         run = cp.evaluate(req, [cp.task(path, point, seed)])[0]
         v = cp.metric_value(req, run)
         if v is None:
-            return cp._result(req, ERROR, None, None, 1, errors=1,
-                                diagnostics=cp._errors([run]))
+            return cp._result(req, ERROR, None, None, 1, errors=1, diagnostics=cp._errors([run]))
         m = req.criterion.margin(v)
         worst = cp._case(req, req.scenario, point, seed, v, m, run["key"])
         bad = not req.criterion.satisfied(m)
-        return cp._result(req, cp._verdict(req, m, 0, bad), v, m, 1, worst=worst,
-                            counter=worst if bad else None)
-
+        return cp._result(
+            req, cp._verdict(req, m, 0, bad), v, m, 1, worst=worst, counter=worst if bad else None
+        )
 
 
 @register_quantifier
@@ -135,7 +149,7 @@ class Batch(Quantifier):
     """``forall``: a DOE batch then a hypothesis search for the smallest margin;
     ``percentile``: the batch and the q-th percentile of the metric."""
 
-    names = ('forall', 'percentile')
+    names = ("forall", "percentile")
 
     def verify(self, cp: Campaign, req: Requirement) -> RequirementVerdict:
         path = cp._primary(req)
@@ -148,8 +162,9 @@ class Batch(Quantifier):
         errors = len(runs) - len(ok)
         c = req.criterion
         if not ok:
-            return cp._result(req, ERROR, None, None, len(runs), errors=errors,
-                                diagnostics=cp._errors(runs))
+            return cp._result(
+                req, ERROR, None, None, len(runs), errors=errors, diagnostics=cp._errors(runs)
+            )
         margins = [c.margin(v) for _, _, v, _ in ok]
         k = int(np.argmin(margins))
         p, s, v, r = ok[k]
@@ -163,31 +178,61 @@ class Batch(Quantifier):
             value = float(np.percentile(values, q))
             margin = c.margin(value)
             verdict = cp._verdict(req, margin, errors, not c.satisfied(margin))
-            return cp._result(req, verdict, value, margin, len(runs), worst=worst,
-                                errors=errors, diagnostics=cp._errors(runs), details=details)
+            return cp._result(
+                req,
+                verdict,
+                value,
+                margin,
+                len(runs),
+                worst=worst,
+                errors=errors,
+                diagnostics=cp._errors(runs),
+                details=details,
+            )
         n_runs = len(runs)
         counter = None
         if space.names():
-            found, extra = cp._search(req, space, lambda pt: self._forall_margin(cp, req, path, pt),
-                                        start=p)
+            found, extra = cp._search(
+                req, space, lambda pt: self._forall_margin(cp, req, path, pt), start=p
+            )
             n_runs += extra["evaluations"]
             if extra["worst"] is not None and extra["worst"]["margin"] < margins[k]:
                 wp = extra["worst"]
-                worst = cp._case(req, req.scenario, wp["point"], cp.run_seed(req, wp["point"]),
-                                   wp["value"], wp["margin"])
+                worst = cp._case(
+                    req,
+                    req.scenario,
+                    wp["point"],
+                    cp.run_seed(req, wp["point"]),
+                    wp["value"],
+                    wp["margin"],
+                )
             if found is not None:
-                counter = cp._case(req, req.scenario, found["point"],
-                                     cp.run_seed(req, found["point"]), found["value"],
-                                     found["margin"])
+                counter = cp._case(
+                    req,
+                    req.scenario,
+                    found["point"],
+                    cp.run_seed(req, found["point"]),
+                    found["value"],
+                    found["margin"],
+                )
             errors += extra["errors"]
         margin = worst["margin"]
         failed = not c.satisfied(margin)
         verdict = cp._verdict(req, margin, errors, failed)
         if failed and counter is None:
             counter = worst
-        return cp._result(req, verdict, worst["value"], margin, n_runs, worst=worst,
-                            counter=counter, errors=errors, diagnostics=cp._errors(runs),
-                            details=details)
+        return cp._result(
+            req,
+            verdict,
+            worst["value"],
+            margin,
+            n_runs,
+            worst=worst,
+            counter=counter,
+            errors=errors,
+            diagnostics=cp._errors(runs),
+            details=details,
+        )
 
     def _forall_margin(self, cp, req, path, point):
         seed = cp.run_seed(req, point)
@@ -196,13 +241,12 @@ class Batch(Quantifier):
         return None if v is None else (v, req.criterion.margin(v))
 
 
-
 @register_quantifier
 class PairedRatio(Quantifier):
     """The batch on two scenarios with common random numbers; the reduction
     per pair, aggregated (``min`` searched by hypothesis too); failed pairs fail it."""
 
-    names = ('paired_ratio',)
+    names = ("paired_ratio",)
     baseline = True
 
     def verify(self, cp: Campaign, req: Requirement) -> RequirementVerdict:
@@ -230,8 +274,15 @@ class PairedRatio(Quantifier):
                     got = tuple(float(r["metrics"][c.pair_success]) for r in (a, b))
                     bad = tuple(k for k, v in enumerate(got) if not v >= 0.5)
                     if bad:  # counted, never left out: the comparison needs both to succeed
-                        out.append((FailedPair(tuple(names[k] for k in bad), got,
-                                               (a["key"], b["key"])[bad[0]]), a, b))
+                        out.append(
+                            (
+                                FailedPair(
+                                    tuple(names[k] for k in bad), got, (a["key"], b["key"])[bad[0]]
+                                ),
+                                a,
+                                b,
+                            )
+                        )
                         continue
                 va, vb = a["metrics"][c.metric], b["metrics"][c.metric]
                 if not vb:  # no reference effect: the ratio says nothing here
@@ -241,8 +292,9 @@ class PairedRatio(Quantifier):
             return out, runs
 
         def failed_case(pt, fp):
-            case = cp._case(req, fp.did_not_succeed[0], pt, cp.run_seed(req, pt), None,
-                              None, fp.run)
+            case = cp._case(
+                req, fp.did_not_succeed[0], pt, cp.run_seed(req, pt), None, None, fp.run
+            )
             case["failed_pair"] = fp.describe(c.pair_success)
             return case
 
@@ -253,8 +305,10 @@ class PairedRatio(Quantifier):
         diag = cp._errors(runs)
         undefined = [p for p, (r, _, _) in zip(points, pairs) if r == "undefined"]
         if undefined:
-            diag.append(f"{len(undefined)} pair(s) with a zero reference metric left out "
-                        f"(ratio undefined), e.g. {undefined[0]}")
+            diag.append(
+                f"{len(undefined)} pair(s) with a zero reference metric left out "
+                f"(ratio undefined), e.g. {undefined[0]}"
+            )
         if not ok and not failed:
             return cp._result(req, ERROR, None, None, len(runs), errors=errors, diagnostics=diag)
         worst = None
@@ -262,20 +316,24 @@ class PairedRatio(Quantifier):
         margins = [c.margin(v) for v in values]
         if ok:
             k = int(np.argmin(margins))
-            worst = cp._case(req, req.scenario, ok[k][0], cp.run_seed(req, ok[k][0]),
-                               values[k], margins[k])
+            worst = cp._case(
+                req, req.scenario, ok[k][0], cp.run_seed(req, ok[k][0]), values[k], margins[k]
+            )
             worst["pair"] = {"metric": ok[k][1][1], "baseline_metric": ok[k][1][2]}
-        details = {"pairs": [{"point": p, "value": r[0], "metric": r[1], "baseline": r[2]}
-                             for p, r in ok]}
+        details = {
+            "pairs": [{"point": p, "value": r[0], "metric": r[1], "baseline": r[2]} for p, r in ok]
+        }
         n_runs = len(runs)
         counter = None
         if c.aggregate == "min" and space.names():
+
             def margin_of(pt):
                 out, _ = pair([pt])
                 r = out[0][0]
                 if r == "undefined":
                     return "skip"
                 return r if r is None or isinstance(r, FailedPair) else (r[0], c.margin(r[0]))
+
             start = ok[k][0] if ok else failed[0][0]
             found, extra = cp._search(req, space, margin_of, start=start)
             n_runs += 2 * extra["evaluations"]
@@ -283,17 +341,31 @@ class PairedRatio(Quantifier):
             for f in extra["fails"]:  # each point once (hypothesis may revisit one)
                 if f.get("failed_pair") is not None and f["point"] not in [p for p, _ in failed]:
                     failed.append((f["point"], f["failed_pair"]))
-            if extra["worst"] is not None and (worst is None or
-                                               extra["worst"]["margin"] < worst["margin"]):
+            if extra["worst"] is not None and (
+                worst is None or extra["worst"]["margin"] < worst["margin"]
+            ):
                 wp = extra["worst"]
-                worst = cp._case(req, req.scenario, wp["point"],
-                                   cp.run_seed(req, wp["point"]), wp["value"], wp["margin"])
+                worst = cp._case(
+                    req,
+                    req.scenario,
+                    wp["point"],
+                    cp.run_seed(req, wp["point"]),
+                    wp["value"],
+                    wp["margin"],
+                )
             if found is not None:
-                counter = (failed_case(found["point"], found["failed_pair"])
-                           if found.get("failed_pair") is not None else
-                           cp._case(req, req.scenario, found["point"],
-                                      cp.run_seed(req, found["point"]), found["value"],
-                                      found["margin"]))
+                counter = (
+                    failed_case(found["point"], found["failed_pair"])
+                    if found.get("failed_pair") is not None
+                    else cp._case(
+                        req,
+                        req.scenario,
+                        found["point"],
+                        cp.run_seed(req, found["point"]),
+                        found["value"],
+                        found["margin"],
+                    )
+                )
         if worst is None:
             value = margin = None
         elif c.aggregate == "min":
@@ -308,25 +380,51 @@ class PairedRatio(Quantifier):
             # a pair where a run did not succeed fails the requirement whatever the ratios
             # of the others: no number is claimed for it (the successful pairs' aggregate
             # is in the diagnostics, first since it is the reason, and the worst case)
-            details["failed_pairs"] = [{"point": p, **fp.describe(c.pair_success)}
-                                       for p, fp in failed]
-            diag.insert(0, f"{len(failed)} failed pair(s) ({c.pair_success} < 0.5 in "
-                        f"{' / '.join(failed[0][1].did_not_succeed)} at {failed[0][0]})"
-                        + (f"; over the {len(ok)} pair(s) where both runs succeeded the "
-                           f"{c.aggregate} is {value:.6g} {c.unit} (margin {margin:.6g})"
-                           if value is not None else "; no pair where both runs succeeded"))
+            details["failed_pairs"] = [
+                {"point": p, **fp.describe(c.pair_success)} for p, fp in failed
+            ]
+            diag.insert(
+                0,
+                f"{len(failed)} failed pair(s) ({c.pair_success} < 0.5 in "
+                f"{' / '.join(failed[0][1].did_not_succeed)} at {failed[0][0]})"
+                + (
+                    f"; over the {len(ok)} pair(s) where both runs succeeded the "
+                    f"{c.aggregate} is {value:.6g} {c.unit} (margin {margin:.6g})"
+                    if value is not None
+                    else "; no pair where both runs succeeded"
+                ),
+            )
             if counter is None or counter.get("failed_pair") is None:
                 counter = failed_case(*failed[0])
-            return cp._result(req, FAIL, None, None, n_runs, worst=worst, counter=counter,
-                                errors=errors, diagnostics=diag, details=details)
+            return cp._result(
+                req,
+                FAIL,
+                None,
+                None,
+                n_runs,
+                worst=worst,
+                counter=counter,
+                errors=errors,
+                diagnostics=diag,
+                details=details,
+            )
         assert margin is not None  # no pair failed, so ok is not empty and worst is set
         failed_margin = not c.satisfied(margin)
         verdict = cp._verdict(req, margin, errors, failed_margin)
         if failed_margin and counter is None:
             counter = worst
-        return cp._result(req, verdict, value, margin, n_runs, worst=worst, counter=counter,
-                            errors=errors, diagnostics=diag, details=details)
-
+        return cp._result(
+            req,
+            verdict,
+            value,
+            margin,
+            n_runs,
+            worst=worst,
+            counter=counter,
+            errors=errors,
+            diagnostics=diag,
+            details=details,
+        )
 
 
 @register_quantifier
@@ -334,7 +432,7 @@ class Extent(Quantifier):
     """The largest radius of the success region, by bisection along rays, then a
     search inside the required disk."""
 
-    names = ('extent',)
+    names = ("extent",)
 
     def check_scenario(self, req: Requirement, name: str, space, metrics) -> None:
         """The radius (and angle) are dimensions of the space, the success metric is
@@ -344,18 +442,23 @@ class Extent(Quantifier):
         for k in ("radius", "angle"):
             n = ext.get(k)
             if n is not None and n not in space.space:
-                raise ConfigError(f"'{n}' is not a dimension of the space of {name}",
-                                  source=req.path, field=f"criterion.extent.{k}")
+                raise ConfigError(
+                    f"'{n}' is not a dimension of the space of {name}",
+                    source=req.path,
+                    field=f"criterion.extent.{k}",
+                )
         if ext["success"] not in metrics:
-            raise ConfigError(f"unknown metric '{ext['success']}' (scenario {name} "
-                              f"has: {', '.join(metrics) or 'none'})",
-                              source=req.path, field="criterion.extent.success")
+            raise ConfigError(
+                f"unknown metric '{ext['success']}' (scenario {name} "
+                f"has: {', '.join(metrics) or 'none'})",
+                source=req.path,
+                field="criterion.extent.success",
+            )
         r_unit = space.space[ext["radius"]].unit
         try:
             factor(r_unit, c.unit)
         except ValueError as exc:
-            raise ConfigError(str(exc), source=req.path, field="criterion.unit") \
-                from None
+            raise ConfigError(str(exc), source=req.path, field="criterion.unit") from None
 
     def verify(self, cp: Campaign, req: Requirement) -> RequirementVerdict:
         path = cp._primary(req)
@@ -394,8 +497,9 @@ class Extent(Quantifier):
             seeds = [cp.run_seed(req, p) for p in pts]
             runs = cp.evaluate(req, [cp.task(path, p, s) for p, s in zip(pts, seeds)])
             runs_all.extend(runs)
-            return [(r["status"] == "ok" and r["metrics"].get(success, 0.0) >= 0.5, r)
-                    for r in runs]
+            return [
+                (r["status"] == "ok" and r["metrics"].get(success, 0.0) >= 0.5, r) for r in runs
+            ]
 
         # bisection, one parallel batch per level
         lo = [0.0] * len(rays)
@@ -429,28 +533,42 @@ class Extent(Quantifier):
         worst = cp._case(req, req.scenario, wpt, cp.run_seed(req, wpt), value, margin)
         fail_pt = point(rays[k], min(hi[k], r_max))
         worst["first_failure"] = None if censored else fail_pt
-        details = {"boundary": [[(a if a is not None else 0.0), s * bnd * to_req]
-                                for (a, s), bnd in zip(rays, boundary)],
-                   "angle_unit": adim.unit if adim else None,
-                   "radius_unit": c.unit, "resolution": resolution * to_req, "rays": len(rays)}
+        details = {
+            "boundary": [
+                [(a if a is not None else 0.0), s * bnd * to_req]
+                for (a, s), bnd in zip(rays, boundary)
+            ],
+            "angle_unit": adim.unit if adim else None,
+            "radius_unit": c.unit,
+            "resolution": resolution * to_req,
+            "rays": len(rays),
+        }
         counter = None
         # property search inside the required disk: every point there must succeed
         need_r = c.threshold / to_req
-        restrict = {rdim.name: (max(min(r_lo, 0.0), -need_r) if adim is None else 0.0,
-                                min(need_r, r_max))}
+        restrict = {
+            rdim.name: (max(min(r_lo, 0.0), -need_r) if adim is None else 0.0, min(need_r, r_max))
+        }
         if restrict[rdim.name][1] > 0:
+
             def margin_of(pt):
                 got = ok_at([pt])[0]
                 if got[1]["status"] != "ok":
                     return None
                 r_here = abs(pt[rdim.name]) * to_req
                 return (r_here, 1.0 if got[0] else -(c.threshold - r_here) - 1e-9)
+
             found, _ = cp._search(req, space, margin_of, start=None, restrict=restrict)
             if found is not None:
                 r_fail = abs(found["point"][rdim.name]) * to_req
-                counter = cp._case(req, req.scenario, found["point"],
-                                     cp.run_seed(req, found["point"]), r_fail,
-                                     c.margin(r_fail))
+                counter = cp._case(
+                    req,
+                    req.scenario,
+                    found["point"],
+                    cp.run_seed(req, found["point"]),
+                    r_fail,
+                    c.margin(r_fail),
+                )
                 if r_fail < value:
                     value, margin = r_fail, c.margin(r_fail)
                     worst = counter
@@ -458,16 +576,33 @@ class Extent(Quantifier):
         errors = sum(1 for r in runs_all if r["status"] != "ok")
         diag = cp._errors(runs_all)
         if censored:
-            diag.append(f"every ray succeeded up to the end of the searched range "
-                        f"({r_max:g} {rdim.unit}): the extent is at least this")
+            diag.append(
+                f"every ray succeeded up to the end of the searched range "
+                f"({r_max:g} {rdim.unit}): the extent is at least this"
+            )
         failed = not c.satisfied(margin)
         verdict = cp._verdict(req, margin, errors, failed and errors == 0)
         if failed and counter is None:
-            counter = cp._case(req, req.scenario, fail_pt, cp.run_seed(req, fail_pt),
-                                 abs(fail_pt[rdim.name]) * to_req, margin)
-        return cp._result(req, verdict, value, margin, len(runs_all), worst=worst,
-                            counter=counter, errors=errors, diagnostics=diag, details=details)
-
+            counter = cp._case(
+                req,
+                req.scenario,
+                fail_pt,
+                cp.run_seed(req, fail_pt),
+                abs(fail_pt[rdim.name]) * to_req,
+                margin,
+            )
+        return cp._result(
+            req,
+            verdict,
+            value,
+            margin,
+            len(runs_all),
+            worst=worst,
+            counter=counter,
+            errors=errors,
+            diagnostics=diag,
+            details=details,
+        )
 
 
 @register_quantifier
@@ -475,7 +610,7 @@ class Convergence(Quantifier):
     """The worst cases of other requirements re-run refined; the largest
     relative change of their metric, in %."""
 
-    names = ('convergence',)
+    names = ("convergence",)
     needs_scenario = False
     runs_last = True
 
@@ -516,13 +651,19 @@ class Convergence(Quantifier):
             seed = cp.run_seed(other, pt)
             paths = [path]
             if oc.quantifier == "paired_ratio":
-                paths.append(cp.scenario_path(other.baseline_scenario, other,
-                                                "verification.baseline_scenario"))
+                paths.append(
+                    cp.scenario_path(
+                        other.baseline_scenario, other, "verification.baseline_scenario"
+                    )
+                )
             for axis, (scale, refine) in zip(axes, variants):
                 if not self._refinable(cp, paths, other, axis, diag):
                     continue
-                tasks = [cp.task(p, pt, seed, k, r) for p in paths
-                         for k, r in ((1.0, ""), (scale, refine))]
+                tasks = [
+                    cp.task(p, pt, seed, k, r)
+                    for p in paths
+                    for k, r in ((1.0, ""), (scale, refine))
+                ]
                 got = cp.evaluate(req, tasks)
                 runs += len(got)
                 if any(g["status"] != "ok" for g in got):
@@ -532,40 +673,73 @@ class Convergence(Quantifier):
                 if oc.quantifier == "paired_ratio" and oc.pair_success:
                     for t, g in zip(tasks, got):
                         if not g["metrics"][oc.pair_success] >= 0.5:
-                            diag.append(f"{uid}@{axis}: the run of {Path(t.scenario).name} "
-                                        f"{'refined' if t.refine else 'at the scenario'} did "
-                                        f"not succeed ({oc.pair_success} < 0.5): its metric is "
-                                        f"compared anyway")
+                            diag.append(
+                                f"{uid}@{axis}: the run of {Path(t.scenario).name} "
+                                f"{'refined' if t.refine else 'at the scenario'} did "
+                                f"not succeed ({oc.pair_success} < 0.5): its metric is "
+                                f"compared anyway"
+                            )
                 if oc.quantifier == "paired_ratio":
                     # the verified metric in each scenario; the reduction is reported beside
                     # it (a relative change of a reduction near zero would say nothing)
-                    for name, full, fine in ((other.scenario, m[0], m[1]),
-                                             (other.baseline_scenario, m[2], m[3])):
-                        diag.append(f"{uid}@{axis}: {oc.metric} of {name}: {full:.6g}, "
-                                    f"{fine:.6g} refined")
-                        changes.append((f"{uid}:{name}@{axis}", abs(full - fine)
-                                        / max(abs(full), abs(fine), 1e-12) * 100.0))
+                    for name, full, fine in (
+                        (other.scenario, m[0], m[1]),
+                        (other.baseline_scenario, m[2], m[3]),
+                    ):
+                        diag.append(
+                            f"{uid}@{axis}: {oc.metric} of {name}: {full:.6g}, {fine:.6g} refined"
+                        )
+                        changes.append(
+                            (
+                                f"{uid}:{name}@{axis}",
+                                abs(full - fine) / max(abs(full), abs(fine), 1e-12) * 100.0,
+                            )
+                        )
                     if m[2] and m[3]:
-                        diag.append(f"{uid}@{axis}: reduction {100 * (1 - m[0] / m[2]):.4g} %, "
-                                    f"{100 * (1 - m[1] / m[3]):.4g} % refined")
+                        diag.append(
+                            f"{uid}@{axis}: reduction {100 * (1 - m[0] / m[2]):.4g} %, "
+                            f"{100 * (1 - m[1] / m[3]):.4g} % refined"
+                        )
                     continue
                 a, b = m[0], m[1]
                 changes.append((f"{uid}@{axis}", abs(a - b) / max(abs(a), abs(b), 1e-12) * 100.0))
         if not changes:
-            return cp._result(req, ERROR, None, None, runs, diagnostics=diag or [
-                "nothing to compare"], scenario="")
+            return cp._result(
+                req,
+                ERROR,
+                None,
+                None,
+                runs,
+                diagnostics=diag or ["nothing to compare"],
+                scenario="",
+            )
         name, worst_change = max(changes, key=lambda x: x[1])
-        value = worst_change * factor("%", req.criterion.unit) if req.criterion.unit != "%" \
+        value = (
+            worst_change * factor("%", req.criterion.unit)
+            if req.criterion.unit != "%"
             else worst_change
+        )
         margin = req.criterion.margin(value)
         failed = not req.criterion.satisfied(margin)
         verdict = cp._verdict(req, margin, 0, failed)
-        worst = {"parameters": {"requirement": name}, "value": value, "margin": margin,
-                 "replay": f"oisi-verif verify --req {name.split(':')[0].split('@')[0]} "
-                           f"--req {req.uid}"}
-        return cp._result(req, verdict, value, margin, runs, worst=worst,
-                            counter=worst if failed else None, diagnostics=diag,
-                            details={"changes_percent": dict(changes)}, scenario="")
+        worst = {
+            "parameters": {"requirement": name},
+            "value": value,
+            "margin": margin,
+            "replay": f"oisi-verif verify --req {name.split(':')[0].split('@')[0]} --req {req.uid}",
+        }
+        return cp._result(
+            req,
+            verdict,
+            value,
+            margin,
+            runs,
+            worst=worst,
+            counter=worst if failed else None,
+            diagnostics=diag,
+            details={"changes_percent": dict(changes)},
+            scenario="",
+        )
 
     def _refinable(self, cp, paths, other, axis, diag) -> bool:
         """Whether every scenario of the requirement (``paths``: the scenario, and the
@@ -575,8 +749,10 @@ class Convergence(Quantifier):
             return True
         for path in paths:
             if axis not in (prepared(path)[0].raw.get("discretisation") or {}):
-                diag.append(f"{other.uid}@{axis}: {Path(path).name} declares no "
-                            f"discretisation '{axis}': not refined")
+                diag.append(
+                    f"{other.uid}@{axis}: {Path(path).name} declares no "
+                    f"discretisation '{axis}': not refined"
+                )
                 return False
         return True
 
@@ -589,18 +765,30 @@ class Convergence(Quantifier):
         outcome = []
         for s, ref in ((1.0, ""), (scale, refine)):
             run = cp.evaluate(other, [cp.task(path, pt, cp.run_seed(other, pt), s, ref)])[0]
-            outcome.append(run["status"] == "ok"
-                           and run["metrics"].get(ext["success"], 0) >= 0.5)
-        where = ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-                          for k, v in pt.items())
+            outcome.append(run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5)
+        where = ", ".join(
+            f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in pt.items()
+        )
         if not outcome[0] and not outcome[1]:
-            return 0.0, 2, [f"{other.uid}@{axis}: the failure inside the boundary at "
-                            f"{where} fails refined too"]
+            return (
+                0.0,
+                2,
+                [
+                    f"{other.uid}@{axis}: the failure inside the boundary at "
+                    f"{where} fails refined too"
+                ],
+            )
         got = "docks" if outcome[1] else "fails"
         base = "docks" if outcome[0] else "fails"
-        return 100.0, 2, [f"{other.uid}@{axis}: the failure inside the boundary at {where} "
-                          f"{base} at the base discretisation and {got} refined: not "
-                          "converged"]
+        return (
+            100.0,
+            2,
+            [
+                f"{other.uid}@{axis}: the failure inside the boundary at {where} "
+                f"{base} at the base discretisation and {got} refined: not "
+                "converged"
+            ],
+        )
 
     def _extent_convergence(self, cp, other, res, scale=0.5, refine="step", axis="step"):
         """Relative change [%] of the boundary radius along the worst ray, refined
@@ -619,8 +807,14 @@ class Convergence(Quantifier):
         if first_fail is None and ce is not None and dict(ce.parameters or {}) == pt:
             return self._island_convergence(cp, other, path, ext, pt, scale, refine, axis)
         if first_fail is None:
-            return 0.0, 0, [f"{other.uid}: extent censored at the search range; convergence "
-                            "checked on nothing"]
+            return (
+                0.0,
+                0,
+                [
+                    f"{other.uid}: extent censored at the search range; convergence "
+                    "checked on nothing"
+                ],
+            )
         r_bad = abs(first_fail[rname])
         sign = 1.0 if pt[rname] >= 0 else -1.0
         rdim = space.space[rname]
@@ -634,8 +828,7 @@ class Convergence(Quantifier):
             lo, hi = max(0.0, r_ok - 2 * (r_bad - r_ok)), min(r_max, r_bad + 2 * (r_bad - r_ok))
             for edge, want in ((lo, True), (hi, False)):
                 p = {**pt, rname: sign * edge}
-                run = cp.evaluate(other, [cp.task(path, p, cp.run_seed(other, p),
-                                                      s, ref)])[0]
+                run = cp.evaluate(other, [cp.task(path, p, cp.run_seed(other, p), s, ref)])[0]
                 n += 1
                 good = run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5
                 if good != want:  # the boundary moved out of the bracket: widen it
@@ -644,8 +837,7 @@ class Convergence(Quantifier):
             while hi - lo > tol:
                 mid = 0.5 * (lo + hi)
                 p = {**pt, rname: sign * mid}
-                run = cp.evaluate(other, [cp.task(path, p, cp.run_seed(other, p),
-                                                      s, ref)])[0]
+                run = cp.evaluate(other, [cp.task(path, p, cp.run_seed(other, p), s, ref)])[0]
                 n += 1
                 if run["status"] == "ok" and run["metrics"].get(ext["success"], 0) >= 0.5:
                     lo = mid
@@ -653,6 +845,11 @@ class Convergence(Quantifier):
                     hi = mid
             found.append(0.5 * (lo + hi))
         base, fine = found
-        return abs(fine - base) / max(base, 1e-12) * 100.0, n, [
-            f"{other.uid}@{axis}: boundary along the worst ray {base:.6g} {rdim.unit}, "
-            f"{fine:.6g} {rdim.unit} refined"]
+        return (
+            abs(fine - base) / max(base, 1e-12) * 100.0,
+            n,
+            [
+                f"{other.uid}@{axis}: boundary along the worst ray {base:.6g} {rdim.unit}, "
+                f"{fine:.6g} {rdim.unit} refined"
+            ],
+        )

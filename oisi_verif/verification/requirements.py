@@ -42,8 +42,18 @@ from ..errors import ConfigError
 METHODS = ("test", "analysis", "inspection", "review")
 COMPARATORS = (">=", ">", "<=", "<", "==")
 QUANTIFIERS = ("forall", "percentile", "paired_ratio", "extent", "value", "convergence")
-DOORSTOP_FIELDS = {"active", "derived", "header", "level", "links", "normative", "ref",
-                   "reviewed", "text", "references"}
+DOORSTOP_FIELDS = {
+    "active",
+    "derived",
+    "header",
+    "level",
+    "links",
+    "normative",
+    "ref",
+    "reviewed",
+    "text",
+    "references",
+}
 OUR_FIELDS = {"title", "rationale", "verification", "criterion", "campaign"}
 _UID = re.compile(r"^(?P<prefix>[A-Za-z][A-Za-z0-9_]*)(?P<sep>[-_.]?)(?P<num>\d+)$")
 
@@ -80,8 +90,7 @@ class Criterion:
         q = self.quantifier
         extra = f" (p{self.percentile:g})" if q == "percentile" else ""
         pairs = f"; both runs of a pair {self.pair_success}" if self.pair_success else ""
-        return (f"{q}{extra}: {self.metric} {self.comparator} {self.threshold:g} "
-                f"{self.unit}{pairs}")
+        return f"{q}{extra}: {self.metric} {self.comparator} {self.threshold:g} {self.unit}{pairs}"
 
 
 @dataclass(frozen=True)
@@ -130,13 +139,15 @@ def load_document_settings(folder: Path) -> dict:
         raise ConfigError("not a Doorstop document: .doorstop.yml is missing", source=str(folder))
     data = load_yaml(cfg)
     if not isinstance(data, dict) or not isinstance(data.get("settings"), dict):
-        raise ConfigError("expected a 'settings' mapping (prefix, digits, sep)", source=str(cfg),
-                          field="settings")
+        raise ConfigError(
+            "expected a 'settings' mapping (prefix, digits, sep)", source=str(cfg), field="settings"
+        )
     s = data["settings"]
     for key, kind in (("prefix", str), ("digits", int)):
         if not isinstance(s.get(key), kind):
-            raise ConfigError(f"expected {key} ({kind.__name__})", source=str(cfg),
-                              field=f"settings.{key}")
+            raise ConfigError(
+                f"expected {key} ({kind.__name__})", source=str(cfg), field=f"settings.{key}"
+            )
     return s
 
 
@@ -148,12 +159,14 @@ def load_requirement(path: Path, settings: Mapping) -> Requirement:
     uid = path.stem
     parsed = normalize_uid(uid, settings["digits"])
     if parsed is None or parsed[0] != settings["prefix"]:
-        raise ConfigError(f"file name '{path.name}' is not a UID of prefix "
-                          f"{settings['prefix']}", source=src)
+        raise ConfigError(
+            f"file name '{path.name}' is not a UID of prefix {settings['prefix']}", source=src
+        )
     unknown = set(data) - DOORSTOP_FIELDS - OUR_FIELDS
     if unknown:
-        raise ConfigError(f"unknown field(s) {', '.join(sorted(unknown))}", source=src,
-                          field=sorted(unknown)[0])
+        raise ConfigError(
+            f"unknown field(s) {', '.join(sorted(unknown))}", source=src, field=sorted(unknown)[0]
+        )
     text = _need(data, "text", str, src, "text", "a 'shall' sentence")
     title = _need(data, "title", str, src, "title", "a short title")
     rationale = data.get("rationale", "")
@@ -162,37 +175,64 @@ def load_requirement(path: Path, settings: Mapping) -> Requirement:
     ver = _need(data, "verification", dict, src, "verification", "a mapping")
     method = _need(ver, "method", str, src, "verification.method", "a method")
     if method not in METHODS:
-        raise ConfigError(f"expected one of {', '.join(METHODS)}, got {method!r}", source=src,
-                          field="verification.method")
+        raise ConfigError(
+            f"expected one of {', '.join(METHODS)}, got {method!r}",
+            source=src,
+            field="verification.method",
+        )
     cri = _need(data, "criterion", dict, src, "criterion", "a mapping")
-    bad = set(cri) - {"metric", "comparator", "threshold", "unit", "quantifier", "percentile",
-                      "aggregate", "resolution", "tolerance", "extent", "pair_success",
-                      "axes"}
+    bad = set(cri) - {
+        "metric",
+        "comparator",
+        "threshold",
+        "unit",
+        "quantifier",
+        "percentile",
+        "aggregate",
+        "resolution",
+        "tolerance",
+        "extent",
+        "pair_success",
+        "axes",
+    }
     if bad:
-        raise ConfigError(f"unknown key(s) {', '.join(sorted(bad))}", source=src,
-                          field=f"criterion.{sorted(bad)[0]}")
+        raise ConfigError(
+            f"unknown key(s) {', '.join(sorted(bad))}",
+            source=src,
+            field=f"criterion.{sorted(bad)[0]}",
+        )
     metric = _need(cri, "metric", str, src, "criterion.metric", "a metric name")
     comp = _need(cri, "comparator", str, src, "criterion.comparator", "a comparator")
     if comp not in COMPARATORS:
-        raise ConfigError(f"expected one of {' '.join(COMPARATORS)}, got {comp!r}", source=src,
-                          field="criterion.comparator")
+        raise ConfigError(
+            f"expected one of {' '.join(COMPARATORS)}, got {comp!r}",
+            source=src,
+            field="criterion.comparator",
+        )
     thr = _need(cri, "threshold", float, src, "criterion.threshold", "a number")
     if "unit" not in cri:
-        raise ConfigError("a threshold needs its unit (use '1' for a dimensionless number)",
-                          source=src, field="criterion.unit")
+        raise ConfigError(
+            "a threshold needs its unit (use '1' for a dimensionless number)",
+            source=src,
+            field="criterion.unit",
+        )
     unit = cri["unit"]
     if not isinstance(unit, str):
         raise ConfigError("expected a unit string", source=src, field="criterion.unit")
     quant = _need(cri, "quantifier", str, src, "criterion.quantifier", "a quantifier")
     if quant not in QUANTIFIERS:
-        raise ConfigError(f"expected one of {', '.join(QUANTIFIERS)}, got {quant!r}", source=src,
-                          field="criterion.quantifier")
+        raise ConfigError(
+            f"expected one of {', '.join(QUANTIFIERS)}, got {quant!r}",
+            source=src,
+            field="criterion.quantifier",
+        )
     pct = None
     if quant == "percentile":
         pct = _need(cri, "percentile", float, src, "criterion.percentile", "a number in (0, 100)")
         if not 0 < pct < 100:
-            raise ConfigError("expected a number in (0, 100)", source=src,
-                              field="criterion.percentile")
+            raise ConfigError(
+                "expected a number in (0, 100)", source=src, field="criterion.percentile"
+            )
     agg = cri.get("aggregate", "min")
     if agg not in ("min", "mean", "max"):
         raise ConfigError("expected min, mean or max", source=src, field="criterion.aggregate")
@@ -201,42 +241,65 @@ def load_requirement(path: Path, settings: Mapping) -> Requirement:
     ext = cri.get("extent") or {}
     if quant == "extent":
         if not isinstance(ext, dict):
-            raise ConfigError("expected a mapping {success, radius[, angle, rays]}", source=src,
-                              field="criterion.extent")
+            raise ConfigError(
+                "expected a mapping {success, radius[, angle, rays]}",
+                source=src,
+                field="criterion.extent",
+            )
         for name in ("success", "radius"):
             if not isinstance(ext.get(name), str):
-                raise ConfigError(f"expected '{name}' (a name)", source=src,
-                                  field=f"criterion.extent.{name}")
+                raise ConfigError(
+                    f"expected '{name}' (a name)", source=src, field=f"criterion.extent.{name}"
+                )
     pair_success = cri.get("pair_success")
     if pair_success is not None:
         if quant != "paired_ratio":
-            raise ConfigError(f"only a paired_ratio criterion has a pair success metric (this "
-                              f"one is {quant})", source=src, field="criterion.pair_success")
+            raise ConfigError(
+                f"only a paired_ratio criterion has a pair success metric (this one is {quant})",
+                source=src,
+                field="criterion.pair_success",
+            )
         if not isinstance(pair_success, str) or not pair_success:
-            raise ConfigError(f"expected the name of a metric of both scenarios, got "
-                              f"{pair_success!r}", source=src, field="criterion.pair_success")
+            raise ConfigError(
+                f"expected the name of a metric of both scenarios, got {pair_success!r}",
+                source=src,
+                field="criterion.pair_success",
+            )
     axes = cri.get("axes", ["step"])
     if "axes" in cri and quant != "convergence":
-        raise ConfigError(f"only a convergence criterion has discretisation axes (this one is "
-                          f"{quant})", source=src, field="criterion.axes")
+        raise ConfigError(
+            f"only a convergence criterion has discretisation axes (this one is {quant})",
+            source=src,
+            field="criterion.axes",
+        )
     if not (isinstance(axes, list) and axes and all(isinstance(a, str) and a for a in axes)):
-        raise ConfigError(f"expected a list of discretisation names (step, or a name of the "
-                          f"scenarios' discretisation sections), got {axes!r}", source=src,
-                          field="criterion.axes")
+        raise ConfigError(
+            f"expected a list of discretisation names (step, or a name of the "
+            f"scenarios' discretisation sections), got {axes!r}",
+            source=src,
+            field="criterion.axes",
+        )
     scenario = ver.get("scenario")
     base = ver.get("baseline_scenario")
     of = ver.get("of") or []
     if quant == "convergence":
         if not isinstance(of, list) or not of or not all(isinstance(x, str) for x in of):
-            raise ConfigError("expected a list of requirement UIDs", source=src,
-                              field="verification.of")
+            raise ConfigError(
+                "expected a list of requirement UIDs", source=src, field="verification.of"
+            )
     else:
         if not isinstance(scenario, str):
-            raise ConfigError("expected the file name of the scenario that verifies it",
-                              source=src, field="verification.scenario")
+            raise ConfigError(
+                "expected the file name of the scenario that verifies it",
+                source=src,
+                field="verification.scenario",
+            )
     if quant == "paired_ratio" and not isinstance(base, str):
-        raise ConfigError("paired_ratio needs the reference scenario", source=src,
-                          field="verification.baseline_scenario")
+        raise ConfigError(
+            "paired_ratio needs the reference scenario",
+            source=src,
+            field="verification.baseline_scenario",
+        )
     links = data.get("links") or []
     if not isinstance(links, list):
         raise ConfigError("expected a list", source=src, field="links")
@@ -254,13 +317,25 @@ def load_requirement(path: Path, settings: Mapping) -> Requirement:
     if not isinstance(camp, dict):
         raise ConfigError("expected a mapping profile -> budget", source=src, field="campaign")
     return Requirement(
-        uid=uid, text=text.strip(), title=title, rationale=rationale.strip(), method=method,
-        scenario=scenario, baseline_scenario=base, of=tuple(of),
-        criterion=Criterion(metric, comp, thr, unit, quant, pct, agg, res, tol, dict(ext),
-                            pair_success, tuple(axes)),
-        level=str(data.get("level", "")), links=tuple(link_uids),
-        active=data.get("active", True), normative=data.get("normative", True), path=src,
-        campaign=camp, raw=data)
+        uid=uid,
+        text=text.strip(),
+        title=title,
+        rationale=rationale.strip(),
+        method=method,
+        scenario=scenario,
+        baseline_scenario=base,
+        of=tuple(of),
+        criterion=Criterion(
+            metric, comp, thr, unit, quant, pct, agg, res, tol, dict(ext), pair_success, tuple(axes)
+        ),
+        level=str(data.get("level", "")),
+        links=tuple(link_uids),
+        active=data.get("active", True),
+        normative=data.get("normative", True),
+        path=src,
+        campaign=camp,
+        raw=data,
+    )
 
 
 def load_requirements(folder: str | Path) -> list[Requirement]:
@@ -288,9 +363,12 @@ def load_requirements(folder: str | Path) -> list[Requirement]:
     for r in items:
         for k, ln in enumerate(r.links):
             if ln not in uids:
-                raise ConfigError(f"link to unknown item '{ln}'", source=r.path, field=f"links[{k}]")
+                raise ConfigError(
+                    f"link to unknown item '{ln}'", source=r.path, field=f"links[{k}]"
+                )
         for k, u in enumerate(r.of):
             if u not in uids:
-                raise ConfigError(f"unknown requirement '{u}'", source=r.path,
-                                  field=f"verification.of[{k}]")
+                raise ConfigError(
+                    f"unknown requirement '{u}'", source=r.path, field=f"verification.of[{k}]"
+                )
     return [r for r in items if r.active]

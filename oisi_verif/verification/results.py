@@ -74,8 +74,8 @@ class _Record:
     """Shared ``from_dict`` / ``to_dict``: the dataclass fields are the schema's keys in
     order (minus ``NOT_KEYS``); ``absent`` names the keys the input did not have."""
 
-    extra: Mapping[str, Any]   # keys of the input this class does not know
-    absent: frozenset[str]     # keys the input did not have
+    extra: Mapping[str, Any]  # keys of the input this class does not know
+    absent: frozenset[str]  # keys the input did not have
 
     NOT_KEYS: ClassVar[tuple[str, ...]] = ("extra", "absent")
     #: fields read through :func:`number` (non-finite strings back to floats)
@@ -83,8 +83,8 @@ class _Record:
 
     @classmethod
     def _keys(cls) -> list[str]:
-        return [f.name for f in fields(cls) if f.name not in cls.NOT_KEYS  # type: ignore[arg-type]
-                and not f.name.startswith("_")]
+        fs = fields(cls)  # type: ignore[arg-type]  # every subclass is a dataclass
+        return [f.name for f in fs if f.name not in cls.NOT_KEYS and not f.name.startswith("_")]
 
     @classmethod
     def _kwargs(cls, d: Mapping[str, Any]) -> dict[str, Any]:
@@ -221,17 +221,20 @@ class RequirementVerdict(_Record):
     NUMBERS = ("threshold", "value", "margin")
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any], *, source: str = "results.json",
-                  where: str = "requirements") -> RequirementVerdict:
+    def from_dict(
+        cls, d: Mapping[str, Any], *, source: str = "results.json", where: str = "requirements"
+    ) -> RequirementVerdict:
         if not isinstance(d, Mapping) or "uid" not in d or "verdict" not in d:
-            raise ConfigError("each requirement needs 'uid' and 'verdict'", source=source,
-                              field=where)
+            raise ConfigError(
+                "each requirement needs 'uid' and 'verdict'", source=source, field=where
+            )
         kw = cls._kwargs(d)
         for k in ("worst_case", "counterexample"):
             if k in kw:
                 if kw[k] is not None and not isinstance(kw[k], Mapping):
-                    raise ConfigError("expected an object or null", source=source,
-                                      field=f"{where}.{k}")
+                    raise ConfigError(
+                        "expected an object or null", source=source, field=f"{where}.{k}"
+                    )
                 kw[k] = Case.from_dict(kw[k])
         return cls(**kw)
 
@@ -274,8 +277,13 @@ class CampaignInfo(_Record):
     absent: frozenset[str] = frozenset()
 
     #: fields that change from one invocation to the next (left out of comparisons)
-    WALL_CLOCK: ClassVar[tuple[str, ...]] = ("started", "wall_time_s", "runs_per_second",
-                                             "peak_rss_mb", "timing_s")
+    WALL_CLOCK: ClassVar[tuple[str, ...]] = (
+        "started",
+        "wall_time_s",
+        "runs_per_second",
+        "peak_rss_mb",
+        "timing_s",
+    )
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any] | None) -> CampaignInfo:
@@ -297,17 +305,25 @@ class CampaignResult:
     @classmethod
     def from_dict(cls, d: Any, *, source: str = "results.json") -> CampaignResult:
         if not isinstance(d, Mapping) or not isinstance(d.get("requirements"), list):
-            raise ConfigError("expected a results.json with a 'requirements' list",
-                              source=source, field="requirements")
-        reqs = tuple(RequirementVerdict.from_dict(r, source=source, where=f"requirements[{k}]")
-                     for k, r in enumerate(d["requirements"]))
+            raise ConfigError(
+                "expected a results.json with a 'requirements' list",
+                source=source,
+                field="requirements",
+            )
+        reqs = tuple(
+            RequirementVerdict.from_dict(r, source=source, where=f"requirements[{k}]")
+            for k, r in enumerate(d["requirements"])
+        )
         camp = d.get("campaign")
         if camp is not None and not isinstance(camp, Mapping):
             raise ConfigError("expected an object", source=source, field="campaign")
-        return cls(reqs, CampaignInfo.from_dict(camp), d.get("summary"),
-                   {k: v for k, v in d.items() if k not in ("campaign", "summary",
-                                                            "requirements")},
-                   "campaign" in d)
+        return cls(
+            reqs,
+            CampaignInfo.from_dict(camp),
+            d.get("summary"),
+            {k: v for k, v in d.items() if k not in ("campaign", "summary", "requirements")},
+            "campaign" in d,
+        )
 
     @classmethod
     def load(cls, path: str | Path) -> CampaignResult:
@@ -322,8 +338,9 @@ class CampaignResult:
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise ConfigError(f"not valid JSON: {exc.msg} at line {exc.lineno}, column "
-                              f"{exc.colno}", source=str(p)) from None
+            raise ConfigError(
+                f"not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}", source=str(p)
+            ) from None
         return cls.from_dict(data, source=str(p))
 
     def to_dict(self) -> dict[str, Any]:
@@ -355,8 +372,10 @@ class CampaignResult:
         return all(r.verdict == PASS for r in self.requirements)
 
     def with_evidence(self, files: Mapping[str, Sequence[str]]) -> CampaignResult:
-        return replace(self, requirements=tuple(r.with_evidence(files.get(r.uid, []))
-                                                for r in self.requirements))
+        return replace(
+            self,
+            requirements=tuple(r.with_evidence(files.get(r.uid, [])) for r in self.requirements),
+        )
 
 
 def summary_of(verdicts: Sequence[RequirementVerdict]) -> dict[str, int]:
@@ -367,8 +386,8 @@ def summary_of(verdicts: Sequence[RequirementVerdict]) -> dict[str, int]:
     return out
 
 
-def as_campaign_result(doc: CampaignResult | Mapping[str, Any], *,
-                       source: str = "results.json") -> CampaignResult:
+def as_campaign_result(
+    doc: CampaignResult | Mapping[str, Any], *, source: str = "results.json"
+) -> CampaignResult:
     """``doc`` as a :class:`CampaignResult` (a results.json dict is read and validated)."""
-    return doc if isinstance(doc, CampaignResult) else CampaignResult.from_dict(doc,
-                                                                                source=source)
+    return doc if isinstance(doc, CampaignResult) else CampaignResult.from_dict(doc, source=source)

@@ -32,24 +32,32 @@ log = logging.getLogger(__name__)
 class Task:
     """Everything a run needs, picklable."""
 
-    scenario: str                       # path of the scenario file
-    point: Mapping[str, Any]            # scenario parameters (edge units)
+    scenario: str  # path of the scenario file
+    point: Mapping[str, Any]  # scenario parameters (edge units)
     seed: int
-    step_scale: float = 1.0             # 0.5 halves the base step (convergence checks)
+    step_scale: float = 1.0  # 0.5 halves the base step (convergence checks)
     overrides: Mapping[str, Any] = field(default_factory=dict)  # campaign-wide --set values
-    metrics: tuple[str, ...] = ()       # which metrics to compute (empty: all)
-    backend: str = "native"             # "fmu": every unit runs as its FMU
-    timeout_s: float | None = None      # wall-clock limit of the run (not part of its key)
-    refine: str = ""                    # a discretisation of the scenario refined (convergence)
+    metrics: tuple[str, ...] = ()  # which metrics to compute (empty: all)
+    backend: str = "native"  # "fmu": every unit runs as its FMU
+    timeout_s: float | None = None  # wall-clock limit of the run (not part of its key)
+    refine: str = ""  # a discretisation of the scenario refined (convergence)
 
     def key(self) -> str:
         """Stable identity of the run (content of the scenario file included)."""
-        payload = json.dumps({"s": file_digest(self.scenario), "p": _plain(self.point),
-                              "seed": self.seed, "k": self.step_scale,
-                              "o": _plain(self.overrides), "m": list(self.metrics),
-                              **({"r": self.refine} if self.refine else {}),
-                              **({"b": self.backend} if self.backend != "native" else {})},
-                             sort_keys=True, default=str)
+        payload = json.dumps(
+            {
+                "s": file_digest(self.scenario),
+                "p": _plain(self.point),
+                "seed": self.seed,
+                "k": self.step_scale,
+                "o": _plain(self.overrides),
+                "m": list(self.metrics),
+                **({"r": self.refine} if self.refine else {}),
+                **({"b": self.backend} if self.backend != "native" else {}),
+            },
+            sort_keys=True,
+            default=str,
+        )
         return hashlib.sha1(payload.encode()).hexdigest()[:16]
 
 
@@ -111,24 +119,37 @@ def discretisation(scn: Scenario, name: str) -> dict[str, float]:
     if sec is None or name not in (sec or {}):
         if name == "step":
             return {}
-        raise ConfigError(f"no discretisation '{name}' to refine (a mapping unit.param: "
-                          f"factor under 'discretisation.{name}')", source=scn.source,
-                          field=f"discretisation.{name}")
+        raise ConfigError(
+            f"no discretisation '{name}' to refine (a mapping unit.param: "
+            f"factor under 'discretisation.{name}')",
+            source=scn.source,
+            field=f"discretisation.{name}",
+        )
     if not isinstance(sec, dict):
-        raise ConfigError("expected a mapping name -> {unit.param: factor}", source=scn.source,
-                          field="discretisation")
+        raise ConfigError(
+            "expected a mapping name -> {unit.param: factor}",
+            source=scn.source,
+            field="discretisation",
+        )
     body = sec[name]
     if not isinstance(body, dict) or not body:
-        raise ConfigError("expected a mapping unit.param -> factor", source=scn.source,
-                          field=f"discretisation.{name}")
+        raise ConfigError(
+            "expected a mapping unit.param -> factor",
+            source=scn.source,
+            field=f"discretisation.{name}",
+        )
     out = {}
     for k, f in body.items():
         if not isinstance(k, str) or "." not in k:
-            raise ConfigError(f"'{k}': expected unit.param", source=scn.source,
-                              field=f"discretisation.{name}")
+            raise ConfigError(
+                f"'{k}': expected unit.param", source=scn.source, field=f"discretisation.{name}"
+            )
         if isinstance(f, bool) or not isinstance(f, (int, float)) or not 0.0 < f:
-            raise ConfigError(f"expected a positive factor, got {f!r}", source=scn.source,
-                              field=f"discretisation.{name}.{k}")
+            raise ConfigError(
+                f"expected a positive factor, got {f!r}",
+                source=scn.source,
+                field=f"discretisation.{name}.{k}",
+            )
         out[k] = float(f)
     return out
 
@@ -137,6 +158,7 @@ def refined_values(scn: Scenario, name: str, values: Mapping[str, Any]) -> dict[
     """Unit-parameter values of the refined discretisation ``name``: each parameter's value
     in this run (an override, the scenario's, or the unit's default) times its factor."""
     from ..cosim.registry import get_unit_class
+
     units = scn.raw["system"]["units"]
     out = {}
     for k, f in discretisation(scn, name).items():
@@ -146,8 +168,11 @@ def refined_values(scn: Scenario, name: str, values: Mapping[str, Any]) -> dict[
         else:
             spec = units.get(uname)
             if spec is None or "type" not in spec:
-                raise ConfigError(f"'{uname}': not a unit of the scenario", source=scn.source,
-                                  field=f"discretisation.{name}.{k}")
+                raise ConfigError(
+                    f"'{uname}': not a unit of the scenario",
+                    source=scn.source,
+                    field=f"discretisation.{name}.{k}",
+                )
             pars = spec.get("parameters") or {}
             if par in pars:
                 base = pars[par]
@@ -155,8 +180,11 @@ def refined_values(scn: Scenario, name: str, values: Mapping[str, Any]) -> dict[
                 cls = get_unit_class(spec["type"])
                 var = next((v for v in cls.variables if v.name == par), None)
                 if var is None:
-                    raise ConfigError(f"unit type {spec['type']} has no parameter '{par}'",
-                                      source=scn.source, field=f"discretisation.{name}.{k}")
+                    raise ConfigError(
+                        f"unit type {spec['type']} has no parameter '{par}'",
+                        source=scn.source,
+                        field=f"discretisation.{name}.{k}",
+                    )
                 base = var.start
         out[k] = float(base) * f
     return out
@@ -165,9 +193,14 @@ def refined_values(scn: Scenario, name: str, values: Mapping[str, Any]) -> dict[
 def run_task(task: Task) -> dict:
     """Run one point; never raises for a model failure (ERROR result with diagnostics)."""
     from ..cosim.simulate import simulate
+
     t0 = time.perf_counter()
-    base = {"key": task.key(), "point": dict(task.point), "seed": task.seed,
-            "step_scale": task.step_scale}
+    base = {
+        "key": task.key(),
+        "point": dict(task.point),
+        "seed": task.seed,
+        "step_scale": task.step_scale,
+    }
     try:
         scn, space, metrics = prepared(task.scenario)
         wanted = {n: m for n, m in metrics.items() if not task.metrics or n in task.metrics}
@@ -177,11 +210,13 @@ def run_task(task: Task) -> dict:
         raw = scn.raw
         if task.timeout_s and not scn.raw["system"].get("max_wall_time_s"):
             import copy
+
             raw = copy.deepcopy(scn.raw)
             raw["system"]["max_wall_time_s"] = task.timeout_s
             scn = Scenario(scn.name, raw, scn.source, scn.base_dir)
         if task.step_scale != 1.0:
             import copy
+
             raw = copy.deepcopy(raw)
             # Units at the base step (the continuous physics) get the finer step; units
             # with a step multiple are sampled-data units at a design rate (sensors,
@@ -195,36 +230,54 @@ def run_task(task: Task) -> dict:
         if task.refine:
             values.update(refined_values(scn, task.refine, values))
         record = campaign_record(task.scenario)
-        res = simulate(scn, overrides=values, record=record, strict=False,
-                       backend=task.backend)
+        res = simulate(scn, overrides=values, record=record, strict=False, backend=task.backend)
         from .metrics import compute_all
+
         values = compute_all(metrics, res.time, res.signals, res.units)
         values = {n: v for n, v in values.items() if n in wanted}
         from .metrics import natural_unit
-        munits = {n: (m.unit if m.unit is not None else natural_unit(m, res.units))
-                  for n, m in wanted.items()}
+
+        munits = {
+            n: (m.unit if m.unit is not None else natural_unit(m, res.units))
+            for n, m in wanted.items()
+        }
         bad = [n for n, v in values.items() if isinstance(v, float) and math.isnan(v)]
         if bad:
             raise OisiError(f"metric(s) {', '.join(bad)} undefined (NaN)")
-        return {**base, "status": "ok", "metrics": values, "metric_units": munits,
-                "sim_time_s": res.sim_time_s, "wall_time_s": time.perf_counter() - t0,
-                "stopped_by": res.info.stopped_by}
+        return {
+            **base,
+            "status": "ok",
+            "metrics": values,
+            "metric_units": munits,
+            "sim_time_s": res.sim_time_s,
+            "wall_time_s": time.perf_counter() - t0,
+            "stopped_by": res.info.stopped_by,
+        }
     except Exception as exc:  # an ERROR run: keep the message, go on
         msg = f"{type(exc).__name__}: {exc}"
         tb = traceback.format_exc(limit=6)
         log.debug("run %s failed: %s", base["key"], tb)
-        return {**base, "status": "error", "error": msg, "traceback": tb,
-                "wall_time_s": time.perf_counter() - t0}
+        return {
+            **base,
+            "status": "error",
+            "error": msg,
+            "traceback": tb,
+            "wall_time_s": time.perf_counter() - t0,
+        }
 
 
-def replay_command(scenario: str, point: Mapping[str, Any], seed: int,
-                   overrides: Mapping[str, Any] | None = None) -> str:
+def replay_command(
+    scenario: str, point: Mapping[str, Any], seed: int, overrides: Mapping[str, Any] | None = None
+) -> str:
     """The shell command that re-runs one point of a campaign."""
     sets = {**(overrides or {}), **point}
     parts = ["oisi-verif", "simulate", scenario, "--json"]
     for k, v in sets.items():
-        val = repr(float(v)) if isinstance(v, float) else (
-            str(v).lower() if isinstance(v, bool) else str(v))
+        val = (
+            repr(float(v))
+            if isinstance(v, float)
+            else (str(v).lower() if isinstance(v, bool) else str(v))
+        )
         parts += ["--set", f"{k}={val}"]
     parts += ["--set", f"seed={seed}"]
     return " ".join(parts)

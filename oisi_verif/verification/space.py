@@ -25,7 +25,9 @@ def parse_space(raw: Mapping[str, Any], source: str) -> ScenarioSpace:
 
 
 # -------------------------------------------------------------------- DOE
-def doe(space: ScenarioSpace, n_sobol: int, seed: int, max_corners: int = 64) -> list[dict[str, Any]]:
+def doe(
+    space: ScenarioSpace, n_sobol: int, seed: int, max_corners: int = 64
+) -> list[dict[str, Any]]:
     """Corners of the box (all, or the axis extremes when there are too many) plus
     ``n_sobol`` scrambled Sobol points (``scipy.stats.qmc``), in a fixed order."""
     dims = [d for d in space.space.values() if d.kind != "value"]
@@ -37,6 +39,7 @@ def doe(space: ScenarioSpace, n_sobol: int, seed: int, max_corners: int = 64) ->
     n_corners = int(np.prod([len(c) for c in corner_lists]))
     if n_corners <= max_corners:
         import itertools
+
         for combo in itertools.product(*corner_lists):
             points.append({**fixed, **{d.name: v for d, v in zip(dims, combo)}})
     else:
@@ -47,6 +50,7 @@ def doe(space: ScenarioSpace, n_sobol: int, seed: int, max_corners: int = 64) ->
                 points.append({**fixed, **centre, d.name: v})
     if n_sobol > 0:
         from scipy.stats import qmc
+
         m = max(0, int(math.ceil(math.log2(n_sobol))))
         sob = qmc.Sobol(d=len(dims), scramble=True, seed=np.random.default_rng(seed))
         u = sob.random_base2(m)[:n_sobol]
@@ -61,9 +65,15 @@ def doe(space: ScenarioSpace, n_sobol: int, seed: int, max_corners: int = 64) ->
             unique.append(p)
     return unique
 
-def strategy(space: ScenarioSpace, names: list[str] | None = None, restrict: Mapping[str, tuple] | None = None):
+
+def strategy(
+    space: ScenarioSpace,
+    names: list[str] | None = None,
+    restrict: Mapping[str, tuple] | None = None,
+):
     """A hypothesis strategy drawing points of the space (shrinks towards simple values)."""
     from hypothesis import strategies as st
+
     parts = {}
     for d in space.space.values():
         if names is not None and d.name not in names:
@@ -80,8 +90,7 @@ def strategy(space: ScenarioSpace, names: list[str] | None = None, restrict: Map
             if d.integer:
                 parts[d.name] = st.integers(int(math.ceil(lo)), int(math.floor(hi)))
             else:
-                parts[d.name] = st.floats(float(lo), float(hi), allow_nan=False,
-                                          allow_infinity=False)
+                parts[d.name] = st.floats(
+                    float(lo), float(hi), allow_nan=False, allow_infinity=False
+                )
     return st.fixed_dictionaries(parts)
-
-

@@ -74,8 +74,9 @@ class Intrinsics:
         yd = yn * radial + p1 * (r2 + 2.0 * yn * yn) + 2.0 * p2 * xn * yn
         return xd, yd
 
-    def undistort_normalized(self, xd: np.ndarray, yd: np.ndarray,
-                             max_iter: int = 50, tol: float = 1e-13) -> tuple[np.ndarray, np.ndarray]:
+    def undistort_normalized(
+        self, xd: np.ndarray, yd: np.ndarray, max_iter: int = 50, tol: float = 1e-13
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Inverse of ``distort_normalized`` by fixed-point iteration (OpenCV's scheme),
         run until the update is below ``tol``; exact to round-off for the mild
         distortion of the D405 (checked in the tests by a round trip)."""
@@ -98,8 +99,9 @@ class Intrinsics:
 
     def undistort_pixels(self, uv: np.ndarray) -> np.ndarray:
         """Ideal (undistorted) pixel coordinates of observed pixels ``uv`` ``(N, 2)``."""
-        x, y = self.undistort_normalized((uv[:, 0] - self.cx) / self.fx,
-                                         (uv[:, 1] - self.cy) / self.fy)
+        x, y = self.undistort_normalized(
+            (uv[:, 0] - self.cx) / self.fx, (uv[:, 1] - self.cy) / self.fy
+        )
         return np.column_stack((self.fx * x + self.cx, self.fy * y + self.cy))
 
     def project(self, X_C: np.ndarray) -> np.ndarray:
@@ -115,17 +117,29 @@ class Intrinsics:
 
     def fov_deg(self) -> tuple[float, float]:
         """Full horizontal and vertical field of view [deg] of the undistorted pinhole."""
-        return (float(np.degrees(2 * np.arctan((self.width / 2) / self.fx))),
-                float(np.degrees(2 * np.arctan((self.height / 2) / self.fy))))
+        return (
+            float(np.degrees(2 * np.arctan((self.width / 2) / self.fx))),
+            float(np.degrees(2 * np.arctan((self.height / 2) / self.fy))),
+        )
 
 
-def d405_intrinsics(width: int = 1280, height: int = 720,
-                    dist: tuple[float, float, float, float, float] = (0.0,) * 5) -> Intrinsics:
+def d405_intrinsics(
+    width: int = 1280,
+    height: int = 720,
+    dist: tuple[float, float, float, float, float] = (0.0,) * 5,
+) -> Intrinsics:
     """Nominal D405 colour intrinsics from the published field of view (module docstring)."""
     fx = (width / 2) / np.tan(np.radians(D405_HFOV_DEG / 2))
     fy = (height / 2) / np.tan(np.radians(D405_VFOV_DEG / 2))
-    return Intrinsics(width, height, float(fx), float(fy), (width - 1) / 2, (height - 1) / 2,
-                      tuple(float(d) for d in dist))
+    return Intrinsics(
+        width,
+        height,
+        float(fx),
+        float(fy),
+        (width - 1) / 2,
+        (height - 1) / 2,
+        tuple(float(d) for d in dist),
+    )
 
 
 @dataclass(frozen=True)
@@ -159,8 +173,12 @@ class StereoRig:
         return len(self.cameras)
 
 
-def d405_rig(baseline: float = 0.14, convergence_distance: float = 0.25,
-             setback: float = 0.0, intrinsics: Intrinsics | None = None) -> StereoRig:
+def d405_rig(
+    baseline: float = 0.14,
+    convergence_distance: float = 0.25,
+    setback: float = 0.0,
+    intrinsics: Intrinsics | None = None,
+) -> StereoRig:
     """Two D405 cameras on either side of the active interface (module docstring).
 
     ``baseline`` [m]: distance between the optical centres, along ``x_E``.

@@ -39,9 +39,15 @@ class MarkerDetector:
       default window is the robust choice.
     """
 
-    def __init__(self, dictionary: str = "DICT_4X4_50", *, win_size: int = 5,
-                 relative_win_size: float = 0.3, max_iterations: int = 50,
-                 min_accuracy: float = 0.01):
+    def __init__(
+        self,
+        dictionary: str = "DICT_4X4_50",
+        *,
+        win_size: int = 5,
+        relative_win_size: float = 0.3,
+        max_iterations: int = 50,
+        min_accuracy: float = 0.01,
+    ):
         self.dictionary_name = dictionary
         params = cv2.aruco.DetectorParameters()
         params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
@@ -56,5 +62,7 @@ class MarkerDetector:
         corners, ids, _rejected = self._detector.detectMarkers(image)
         if ids is None:
             return []
-        return [Detection(int(i), np.asarray(c, dtype=np.float64).reshape(4, 2))
-                for i, c in zip(ids.ravel(), corners)]
+        return [
+            Detection(int(i), np.asarray(c, dtype=np.float64).reshape(4, 2))
+            for i, c in zip(ids.ravel(), corners)
+        ]

@@ -107,8 +107,9 @@ def _residuals(T_G_W: np.ndarray, data, kappa: float = 1.0) -> np.ndarray:
     return _residuals_jacobian(T_G_W, data, kappa, jacobian=False)[0]
 
 
-def _residuals_jacobian(T_G_W: np.ndarray, data, kappa: float = 1.0, *,
-                        jacobian: bool = True, with_scale: bool = False):
+def _residuals_jacobian(
+    T_G_W: np.ndarray, data, kappa: float = 1.0, *, jacobian: bool = True, with_scale: bool = False
+):
     """Residuals ``r`` (2 per corner) and their Jacobian ``J`` with respect to
     ``(omega, delta_p[, delta_kappa])``: the pose is perturbed on the left in W,
     ``X_W = exp([omega]) R kappa X_G + p + delta_p``, so at zero perturbation
@@ -120,7 +121,7 @@ def _residuals_jacobian(T_G_W: np.ndarray, data, kappa: float = 1.0, *,
     rs, Js = [], []
     for cam, T_W_C, X_G, uv in data:
         intr = cam.intrinsics
-        A = X_G @ R.T                                   # R X_G
+        A = X_G @ R.T  # R X_G
         X_W = kappa * A + p
         R_CW = T_W_C[:3, :3]
         X_C = X_W @ R_CW.T + T_W_C[:3, 3]
@@ -131,8 +132,9 @@ def _residuals_jacobian(T_G_W: np.ndarray, data, kappa: float = 1.0, *,
             continue
         x, y = X_C[:, 0] / z, X_C[:, 1] / z
         xd, yd = intr.distort_normalized(x, y)
-        r = np.column_stack((intr.fx * xd + intr.cx - uv[:, 0],
-                             intr.fy * yd + intr.cy - uv[:, 1])).ravel()
+        r = np.column_stack(
+            (intr.fx * xd + intr.cx - uv[:, 0], intr.fy * yd + intr.cy - uv[:, 1])
+        ).ravel()
         rs.append(r)
         if not jacobian:
             continue
@@ -159,7 +161,7 @@ def _residuals_jacobian(T_G_W: np.ndarray, data, kappa: float = 1.0, *,
         Fc[:, 1, 0] = intr.fy * a21 * iz
         Fc[:, 1, 1] = intr.fy * a22 * iz
         Fc[:, 1, 2] = -intr.fy * (a21 * x + a22 * y) * iz
-        G = Fc @ R_CW                                   # d(u, v)/dX_W, (N, 2, 3)
+        G = Fc @ R_CW  # d(u, v)/dX_W, (N, 2, 3)
         q = (X_W - p)[:, None, :]
         J = np.empty((N, 2, n))
         # each row g of G: g (-[q]_x) = -(g x q) = q x g
@@ -193,8 +195,9 @@ def _lm(T0: np.ndarray, data, with_scale: bool, max_iter: int = 50):
         r_new, J_new = _residuals_jacobian(T_new, data, k_new, with_scale=with_scale)
         c_new = float(r_new @ r_new)
         if c_new < cost:
-            small = cost - c_new < 1e-12 * (1.0 + cost) or \
-                (np.linalg.norm(delta[:3]) < 1e-10 and np.linalg.norm(delta[3:6]) < 1e-12)
+            small = cost - c_new < 1e-12 * (1.0 + cost) or (
+                np.linalg.norm(delta[:3]) < 1e-10 and np.linalg.norm(delta[3:6]) < 1e-12
+            )
             T, kappa, r, J, cost = T_new, k_new, r_new, J_new, c_new
             mu = max(mu / 3.0, 1e-9)
             if small:
@@ -217,7 +220,7 @@ def _refine(T0: np.ndarray, data, method: str, estimate_scale: bool = False) -> 
     n = 7 if estimate_scale else 6
     T, kappa, r, J = _lm(T0, data, estimate_scale)
     m = r.size
-    rms = float(np.sqrt(r @ r / (m // 2)))          # RMS image distance per corner [px]
+    rms = float(np.sqrt(r @ r / (m // 2)))  # RMS image distance per corner [px]
     s2 = float(r @ r) / (m - n) if m > n else float("nan")
     try:
         cov = (s2 * np.linalg.inv(J.T @ J))[:6, :6]
@@ -226,8 +229,9 @@ def _refine(T0: np.ndarray, data, method: str, estimate_scale: bool = False) -> 
     return PoseEstimate(T, rms, cov, len(data), m // 2, method, float(kappa))
 
 
-def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
-                           T_E_W: np.ndarray) -> PoseEstimate | None:
+def single_camera_estimate(
+    view: CameraView, markers: dict[int, MarkerSpec], T_E_W: np.ndarray
+) -> PoseEstimate | None:
     """One camera, ``cv2.solvePnP`` (IPPE-square) on its largest marker, chained by eq (5).
 
     This is the estimator the paper describes ("simplified to the PnP problem"); no
@@ -259,8 +263,13 @@ def single_camera_estimate(view: CameraView, markers: dict[int, MarkerSpec],
     return PoseEstimate(T_G_W, mp.rms_px, cov, 1, 4, f"ippe-square:{view.camera.name}")
 
 
-def fuse(views, markers: dict[int, MarkerSpec], T_E_W: np.ndarray,
-         max_rms_px: float = 1.0, estimate_scale: bool = True) -> PoseEstimate | None:
+def fuse(
+    views,
+    markers: dict[int, MarkerSpec],
+    T_E_W: np.ndarray,
+    max_rms_px: float = 1.0,
+    estimate_scale: bool = True,
+) -> PoseEstimate | None:
     """Joint Levenberg-Marquardt refinement of ``T_G^W`` over every detected corner of
     the module's markers in every camera (module docstring). Starts from the IPPE
     candidates of each camera (both solutions of the planar ambiguity) chained by eq (5)
@@ -289,8 +298,7 @@ def fuse(views, markers: dict[int, MarkerSpec], T_E_W: np.ndarray,
     costs = [float(np.sum(_residuals(T, data) ** 2)) for T in starts]
     T0 = starts[int(np.argmin(costs))]
     if len(data) > 1:
-        est = _refine(T0, data, "joint-lm+scale" if estimate_scale else "joint-lm",
-                      estimate_scale)
+        est = _refine(T0, data, "joint-lm+scale" if estimate_scale else "joint-lm", estimate_scale)
     else:
         est = _refine(T0, data, "lm:" + data[0][0].name)
     if len(data) == 1 or est.rms_px <= max_rms_px:

@@ -43,7 +43,7 @@ class Led:
         """``I(theta)`` [cd] from ``cos(theta)`` to the LED axis (cone, ``cos^m`` profile)."""
         c = np.clip(cos_theta, 0.0, 1.0)
         inside = cos_theta >= np.cos(self.half_angle)
-        return np.where(inside, self.intensity_cd * c ** self.exponent, 0.0)
+        return np.where(inside, self.intensity_cd * c**self.exponent, 0.0)
 
 
 @dataclass(frozen=True)
@@ -66,11 +66,11 @@ class Lighting:
         p_led = T_E_W[:3, :3] @ np.asarray(self.led.position_E) + T_E_W[:3, 3]
         a_led = T_E_W[:3, :3] @ np.asarray(self.led.axis_E, dtype=float)
         a_led = a_led / np.linalg.norm(a_led)
-        d = X_W - p_led                       # LED -> surface
+        d = X_W - p_led  # LED -> surface
         r2 = np.einsum("ij,ij->i", d, d)
         r = np.sqrt(r2)
         cos_theta = (d @ a_led) / r
         n = np.broadcast_to(np.asarray(n_W, dtype=float), X_W.shape)
-        cos_i = -np.einsum("ij,ij->i", d, n) / r   # normal towards the LED is lit
+        cos_i = -np.einsum("ij,ij->i", d, n) / r  # normal towards the LED is lit
         E_led = self.led.intensity(cos_theta) * np.clip(cos_i, 0.0, None) / r2
         return E + E_led

@@ -49,11 +49,17 @@ def _names(*groups) -> tuple[str, ...]:
     return tuple(f"{p}.{c}" for p, cs in groups for c in cs)
 
 
-_PBVS_INPUTS = _names(("est.pos", _XYZ), ("est.quat", _WXYZ), ("ee.pos", _XYZ),
-                      ("ee.quat", _WXYZ)) + ("valid",)
-_PBVS_OUTPUTS = _names(("cmd.vel", _XYZ), ("cmd.omega", _XYZ), ("target.pos", _XYZ),
-                       ("target.quat", _WXYZ), ("setpoint.pos", _XYZ),
-                       ("setpoint.quat", _WXYZ)) + ("err.pos", "err.rot", "converged")
+_PBVS_INPUTS = _names(
+    ("est.pos", _XYZ), ("est.quat", _WXYZ), ("ee.pos", _XYZ), ("ee.quat", _WXYZ)
+) + ("valid",)
+_PBVS_OUTPUTS = _names(
+    ("cmd.vel", _XYZ),
+    ("cmd.omega", _XYZ),
+    ("target.pos", _XYZ),
+    ("target.quat", _WXYZ),
+    ("setpoint.pos", _XYZ),
+    ("setpoint.quat", _WXYZ),
+) + ("err.pos", "err.rot", "converged")
 #: every output depends on every input in the same instant
 _FEEDTHROUGH = {o: _PBVS_INPUTS for o in _PBVS_OUTPUTS}
 
@@ -68,9 +74,14 @@ def _saturate(x: np.ndarray, limit: float) -> np.ndarray:
     return x * (limit / n) if limit > 0.0 and n > limit else x
 
 
-def pbvs_twist(T_E_W: np.ndarray, T_target_W: np.ndarray, K_p: float, K_r: float,
-               v_max: float, omega_max: float) -> tuple[np.ndarray, np.ndarray, np.ndarray,
-                                                        np.ndarray]:
+def pbvs_twist(
+    T_E_W: np.ndarray,
+    T_target_W: np.ndarray,
+    K_p: float,
+    K_r: float,
+    v_max: float,
+    omega_max: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(v [m/s], omega [rad/s], e_t [m], theta_u [rad])`` of the PBVS law, all in W."""
     e_t = T_target_W[:3, 3] - T_E_W[:3, 3]
     theta_u = R_to_rotvec(T_target_W[:3, :3] @ T_E_W[:3, :3].T)
@@ -89,33 +100,90 @@ class PbvsController(Unit):
     v_max = Parameter(0.05, unit="m/s", description="largest commanded speed")
     omega_max = Parameter(0.2, unit="rad/s", description="largest commanded angular speed")
     tol_pos = Parameter(1e-3, unit="m", description="position tolerance of 'converged'")
-    tol_rot = Parameter(np.radians(0.5), unit="rad",
-                        description="orientation tolerance of 'converged'")
-    control_period = Parameter(1.0 / 30.0, unit="s",
-                               description="h_c, look-ahead of the pose set-point")
+    tol_rot = Parameter(
+        np.radians(0.5), unit="rad", description="orientation tolerance of 'converged'"
+    )
+    control_period = Parameter(
+        1.0 / 30.0, unit="s", description="h_c, look-ahead of the pose set-point"
+    )
 
-    est_pos = Vector(Causality.INPUT, "est.pos", _XYZ, 0.0, unit="m",
-                     description="estimated module position in W")
-    est_quat = Vector(Causality.INPUT, "est.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                      description="estimated module orientation in W (scalar first)")
+    est_pos = Vector(
+        Causality.INPUT,
+        "est.pos",
+        _XYZ,
+        0.0,
+        unit="m",
+        description="estimated module position in W",
+    )
+    est_quat = Vector(
+        Causality.INPUT,
+        "est.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="estimated module orientation in W (scalar first)",
+    )
     valid = Input(False, type="boolean", description="the estimate is valid")
-    ee_pos = Vector(Causality.INPUT, "ee.pos", _XYZ, 0.0, unit="m",
-                    description="measured end-effector position in W")
-    ee_quat = Vector(Causality.INPUT, "ee.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                     description="measured end-effector orientation in W (scalar first)")
+    ee_pos = Vector(
+        Causality.INPUT,
+        "ee.pos",
+        _XYZ,
+        0.0,
+        unit="m",
+        description="measured end-effector position in W",
+    )
+    ee_quat = Vector(
+        Causality.INPUT,
+        "ee.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="measured end-effector orientation in W (scalar first)",
+    )
 
-    vel = Vector(Causality.OUTPUT, "cmd.vel", _XYZ, 0.0, unit="m/s",
-                 description="commanded linear velocity in W")
-    omega = Vector(Causality.OUTPUT, "cmd.omega", _XYZ, 0.0, unit="rad/s",
-                   description="commanded angular velocity in W")
-    target_pos = Vector(Causality.OUTPUT, "target.pos", _XYZ, 0.0, unit="m",
-                        description="pre-docking position in W")
-    target_quat = Vector(Causality.OUTPUT, "target.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                         description="pre-docking orientation in W (scalar first)")
-    sp_pos = Vector(Causality.OUTPUT, "setpoint.pos", _XYZ, 0.0, unit="m",
-                    description="pose set-point one control period ahead: position")
-    sp_quat = Vector(Causality.OUTPUT, "setpoint.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                     description="pose set-point one control period ahead: orientation")
+    vel = Vector(
+        Causality.OUTPUT,
+        "cmd.vel",
+        _XYZ,
+        0.0,
+        unit="m/s",
+        description="commanded linear velocity in W",
+    )
+    omega = Vector(
+        Causality.OUTPUT,
+        "cmd.omega",
+        _XYZ,
+        0.0,
+        unit="rad/s",
+        description="commanded angular velocity in W",
+    )
+    target_pos = Vector(
+        Causality.OUTPUT, "target.pos", _XYZ, 0.0, unit="m", description="pre-docking position in W"
+    )
+    target_quat = Vector(
+        Causality.OUTPUT,
+        "target.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="pre-docking orientation in W (scalar first)",
+    )
+    sp_pos = Vector(
+        Causality.OUTPUT,
+        "setpoint.pos",
+        _XYZ,
+        0.0,
+        unit="m",
+        description="pose set-point one control period ahead: position",
+    )
+    sp_quat = Vector(
+        Causality.OUTPUT,
+        "setpoint.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="pose set-point one control period ahead: orientation",
+    )
     err_pos = Output(0.0, unit="m", name="err.pos", description="|p* - p|")
     err_rot = Output(0.0, unit="rad", name="err.rot", description="|theta u|")
     converged = Output(False, type="boolean", description="within tol_pos and tol_rot")
@@ -127,8 +195,9 @@ class PbvsController(Unit):
         super().setup(parameters)
         for name in ("standoff", "K_p", "K_r", "v_max", "omega_max", "control_period"):
             if not getattr(self, name) >= 0.0:
-                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}",
-                                  field=f"parameters.{name}")
+                raise ConfigError(
+                    f"{name} must be >= 0, got {getattr(self, name)}", field=f"parameters.{name}"
+                )
 
     def initialize(self, t0):
         self.update_outputs(t0)

@@ -37,18 +37,30 @@ class FrameResult:
 class VisionSystem:
     """The stereo D405 rig with its renderer (the simulated world) and its pipeline."""
 
-    def __init__(self, rig: StereoRig | None = None, sensor: SensorParams | None = None,
-                 dictionary: str = "DICT_4X4_50", max_rms_px: float = 1.0,
-                 estimate_scale: bool = True):
+    def __init__(
+        self,
+        rig: StereoRig | None = None,
+        sensor: SensorParams | None = None,
+        dictionary: str = "DICT_4X4_50",
+        max_rms_px: float = 1.0,
+        estimate_scale: bool = True,
+    ):
         self.rig = rig or d405_rig()
         self.renderer = Renderer(sensor or SensorParams())
         self.detector = MarkerDetector(dictionary)
         self.max_rms_px = float(max_rms_px)
         self.estimate_scale = bool(estimate_scale)
 
-    def observe(self, T_E_W: np.ndarray, scene: Scene, module_name: str,
-                rng: np.random.Generator | None, *, keep_images: bool = False,
-                compare_fixed_scale: bool = False) -> FrameResult:
+    def observe(
+        self,
+        T_E_W: np.ndarray,
+        scene: Scene,
+        module_name: str,
+        rng: np.random.Generator | None,
+        *,
+        keep_images: bool = False,
+        compare_fixed_scale: bool = False,
+    ) -> FrameResult:
         """Images of both cameras at ``T_E_W`` and the estimate of ``module_name``'s pose.
 
         ``compare_fixed_scale`` also computes the 6-parameter joint fit (for the study).
@@ -63,13 +75,15 @@ class VisionSystem:
             views.append(view)
             detected.append(bool(dets))
             singles.append(single_camera_estimate(view, markers, T_E_W) if dets else None)
-            images.append(img if keep_images else RenderedImage(None, img.exposure, img.roi,
-                                                                img.sigma_px))
+            images.append(
+                img if keep_images else RenderedImage(None, img.exposure, img.roi, img.sigma_px)
+            )
         fused = fixed = None
         if any(detected):
             fused = fuse(views, markers, T_E_W, self.max_rms_px, self.estimate_scale)
             if compare_fixed_scale:
                 fixed = fuse(views, markers, T_E_W, self.max_rms_px, False)
         valid = fused is not None and np.isfinite(fused.rms_px) and fused.rms_px <= self.max_rms_px
-        return FrameResult(tuple(images), tuple(views), tuple(singles), fused, bool(valid),
-                           tuple(detected), fixed)
+        return FrameResult(
+            tuple(images), tuple(views), tuple(singles), fused, bool(valid), tuple(detected), fixed
+        )

@@ -18,8 +18,13 @@ from .transforms import make_T, rotvec_to_R
 
 log = logging.getLogger(__name__)
 
-__all__ = ["MarkerPose", "marker_object_points", "solve_marker_pose", "marker_pose_candidates",
-           "reprojection_rms"]
+__all__ = [
+    "MarkerPose",
+    "marker_object_points",
+    "solve_marker_pose",
+    "marker_pose_candidates",
+    "reprojection_rms",
+]
 
 
 @dataclass(frozen=True)
@@ -36,8 +41,9 @@ def marker_object_points(size: float) -> np.ndarray:
     return np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]])
 
 
-def reprojection_rms(intr: Intrinsics, T_M_C: np.ndarray, obj: np.ndarray,
-                     corners: np.ndarray) -> float:
+def reprojection_rms(
+    intr: Intrinsics, T_M_C: np.ndarray, obj: np.ndarray, corners: np.ndarray
+) -> float:
     X = obj @ T_M_C[:3, :3].T + T_M_C[:3, 3]
     if np.any(X[:, 2] <= 0.0):
         return float("inf")
@@ -55,8 +61,7 @@ def solve_marker_pose(corners: np.ndarray, size: float, intr: Intrinsics) -> Mar
     """
     obj = marker_object_points(size)
     uv = corners.reshape(4, 1, 2).astype(np.float64)
-    ok, rvec, tvec = cv2.solvePnP(obj, uv, intr.K, intr.dist_coeffs,
-                                  flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    ok, rvec, tvec = cv2.solvePnP(obj, uv, intr.K, intr.dist_coeffs, flags=cv2.SOLVEPNP_IPPE_SQUARE)
     if ok and not (np.all(np.isfinite(rvec)) and np.all(np.isfinite(tvec))):
         log.debug("IPPE-square gave a NaN pose for corners %s; using IPPE", corners.tolist())
         ok, rvec, tvec = cv2.solvePnP(obj, uv, intr.K, intr.dist_coeffs, flags=cv2.SOLVEPNP_IPPE)
@@ -66,21 +71,22 @@ def solve_marker_pose(corners: np.ndarray, size: float, intr: Intrinsics) -> Mar
     return MarkerPose(T, reprojection_rms(intr, T, obj, corners))
 
 
-def marker_pose_candidates(corners: np.ndarray, size: float,
-                           intr: Intrinsics) -> list[MarkerPose]:
+def marker_pose_candidates(corners: np.ndarray, size: float, intr: Intrinsics) -> list[MarkerPose]:
     """Both IPPE-square solutions (the planar pose ambiguity), best first (NaN solutions
     dropped, general IPPE when IPPE-square gives none; see ``solve_marker_pose``)."""
     obj = marker_object_points(size)
     uv = corners.reshape(4, 1, 2).astype(np.float64)
-    n, rvecs, tvecs, _err = cv2.solvePnPGeneric(obj, uv, intr.K, intr.dist_coeffs,
-                                                flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    n, rvecs, tvecs, _err = cv2.solvePnPGeneric(
+        obj, uv, intr.K, intr.dist_coeffs, flags=cv2.SOLVEPNP_IPPE_SQUARE
+    )
     if not any(np.all(np.isfinite(r)) for r in rvecs[:n]):
-        n, rvecs, tvecs, _err = cv2.solvePnPGeneric(obj, uv, intr.K, intr.dist_coeffs,
-                                                    flags=cv2.SOLVEPNP_IPPE)
+        n, rvecs, tvecs, _err = cv2.solvePnPGeneric(
+            obj, uv, intr.K, intr.dist_coeffs, flags=cv2.SOLVEPNP_IPPE
+        )
     out = []
     for r, t in zip(rvecs[:n], tvecs[:n]):
         if not (np.all(np.isfinite(r)) and np.all(np.isfinite(t))):
-            continue                      # degenerate second solution (fronto-parallel)
+            continue  # degenerate second solution (fronto-parallel)
         T = make_T(rotvec_to_R(np.ravel(r)), np.ravel(t))
         out.append(MarkerPose(T, reprojection_rms(intr, T, obj, corners)))
     return sorted(out, key=lambda p: p.rms_px)

@@ -86,19 +86,26 @@ class Renderer:
 
     # ------------------------------------------------------------------ textures
     def _texture(self, marker: MarkerSpec, cell_px: int) -> np.ndarray:
-        key = (marker.dictionary, marker.marker_id, marker.margin_cells, marker.rho_black,
-               marker.rho_white, cell_px)
+        key = (
+            marker.dictionary,
+            marker.marker_id,
+            marker.margin_cells,
+            marker.rho_black,
+            marker.rho_white,
+            cell_px,
+        )
         tex = self._textures.get(key)
         if tex is None:
-            if len(self._textures) > 256:   # bounded: distances sweep many cell sizes
+            if len(self._textures) > 256:  # bounded: distances sweep many cell sizes
                 self._textures.clear()
             tex = marker.texture(cell_px)
             self._textures[key] = tex
         return tex
 
     # -------------------------------------------------------------------- render
-    def render(self, camera: Camera, T_E_W: np.ndarray, scene: Scene,
-               rng: np.random.Generator | None) -> RenderedImage:
+    def render(
+        self, camera: Camera, T_E_W: np.ndarray, scene: Scene, rng: np.random.Generator | None
+    ) -> RenderedImage:
         """Image seen by ``camera`` with the end effector at ``T_E_W``."""
         intr = camera.intrinsics
         W, H = intr.width, intr.height
@@ -110,7 +117,7 @@ class Renderer:
             for marker in module.markers:
                 T_M_C = T_W_C @ module.T_M_W(marker)
                 n_C = T_M_C[:3, 2]
-                if -n_C @ T_M_C[:3, 3] <= 0.0:       # seen from behind
+                if -n_C @ T_M_C[:3, 3] <= 0.0:  # seen from behind
                     continue
                 outline = self._label_outline(marker) @ T_M_C[:3, :3].T + T_M_C[:3, 3]
                 if np.any(outline[:, 2] < NEAR_CLIP):
@@ -126,8 +133,11 @@ class Renderer:
                 if x1 <= x0 or y1 <= y0:
                     continue
                 items.append(_Item(marker, T_M_C, module.T_M_W(marker)[:3, 2], depth, sigma))
-                bbox = (x0, y0, x1, y1) if bbox is None else (
-                    min(bbox[0], x0), min(bbox[1], y0), max(bbox[2], x1), max(bbox[3], y1))
+                bbox = (
+                    (x0, y0, x1, y1)
+                    if bbox is None
+                    else (min(bbox[0], x0), min(bbox[1], y0), max(bbox[2], x1), max(bbox[3], y1))
+                )
 
         rate = None
         if bbox is not None:
@@ -144,7 +154,7 @@ class Renderer:
         sigma_bg = background_noise_sigma_dn(self.sensor, exposure)
         if sigma_bg >= 0.5:
             bg = np.float32(sigma_bg) * rng.standard_normal((H, W), dtype=np.float32)
-            image = np.clip(np.rint(bg), 0, 2 ** self.sensor.bits - 1).astype(np.uint8)
+            image = np.clip(np.rint(bg), 0, 2**self.sensor.bits - 1).astype(np.uint8)
         else:
             image = np.zeros((H, W), np.uint8)
         if rate is not None:
@@ -161,8 +171,15 @@ class Renderer:
         t = np.linspace(0.0, 1.0, per_edge, endpoint=False)[:, None]
         return np.vstack([c[i] + t * (c[(i + 1) % 4] - c[i]) for i in range(4)])
 
-    def _marker_rate(self, camera: Camera, T_C_W: np.ndarray, scene: Scene, it: _Item,
-                     bbox: tuple[int, int, int, int], T_E_W: np.ndarray) -> np.ndarray:
+    def _marker_rate(
+        self,
+        camera: Camera,
+        T_C_W: np.ndarray,
+        scene: Scene,
+        it: _Item,
+        bbox: tuple[int, int, int, int],
+        T_E_W: np.ndarray,
+    ) -> np.ndarray:
         """Electron rate [e-/s] of one marker over the region ``bbox`` (after the PSF)."""
         intr = camera.intrinsics
         x0, y0, x1, y1 = bbox
@@ -172,8 +189,12 @@ class Renderer:
         n = marker.cells
         # texture resolution ~ one texture pixel per image pixel (module docstring)
         if intr.has_distortion:
-            uv_ideal = np.column_stack((intr.fx * corners_C[:, 0] / corners_C[:, 2] + intr.cx,
-                                        intr.fy * corners_C[:, 1] / corners_C[:, 2] + intr.cy))
+            uv_ideal = np.column_stack(
+                (
+                    intr.fx * corners_C[:, 0] / corners_C[:, 2] + intr.cx,
+                    intr.fy * corners_C[:, 1] / corners_C[:, 2] + intr.cy,
+                )
+            )
         else:
             uv_ideal = intr.project(corners_C)
         edge_px = np.mean(np.linalg.norm(np.roll(uv_ideal, -1, axis=0) - uv_ideal, axis=1))
@@ -182,21 +203,28 @@ class Renderer:
         m = (tex.shape[0] - n * c) // 2
         a, b = m - 0.5, m + n * c - 0.5
         tex_pts = np.array([[a, a], [b, a], [b, b], [a, b]], np.float64)
-        Hm = cv2.getPerspectiveTransform(tex_pts.astype(np.float32),
-                                         uv_ideal.astype(np.float32))
+        Hm = cv2.getPerspectiveTransform(tex_pts.astype(np.float32), uv_ideal.astype(np.float32))
         if not intr.has_distortion:
             T = np.array([[1.0, 0.0, -x0], [0.0, 1.0, -y0], [0.0, 0.0, 1.0]])
-            rho = cv2.warpPerspective(tex, T @ Hm, (w, h), flags=cv2.INTER_LINEAR,
-                                      borderMode=cv2.BORDER_CONSTANT, borderValue=0.0)
+            rho = cv2.warpPerspective(
+                tex,
+                T @ Hm,
+                (w, h),
+                flags=cv2.INTER_LINEAR,
+                borderMode=cv2.BORDER_CONSTANT,
+                borderValue=0.0,
+            )
         else:
-            gx, gy = np.meshgrid(np.arange(x0, x1, dtype=np.float64),
-                                 np.arange(y0, y1, dtype=np.float64))
+            gx, gy = np.meshgrid(
+                np.arange(x0, x1, dtype=np.float64), np.arange(y0, y1, dtype=np.float64)
+            )
             ideal = self._undistort_px(intr, np.column_stack((gx.ravel(), gy.ravel())))
             src = cv2.perspectiveTransform(ideal.reshape(-1, 1, 2), np.linalg.inv(Hm))
             mx = src[:, 0, 0].reshape(h, w).astype(np.float32)
             my = src[:, 0, 1].reshape(h, w).astype(np.float32)
-            rho = cv2.remap(tex, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                            borderValue=0.0)
+            rho = cv2.remap(
+                tex, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0.0
+            )
         shading = self._shading(intr, T_C_W, scene, it, bbox, T_E_W)
         return blur(rho * shading, it.sigma)
 
@@ -212,14 +240,15 @@ class Renderer:
         w, h = x1 - x0, y1 - y0
         gw = max(2, int(np.ceil(w / SHADING_STEP_PX)))
         gh = max(2, int(np.ceil(h / SHADING_STEP_PX)))
-        xs = x0 + (np.arange(gw) + 0.5) * w / gw - 0.5     # centres as cv2.resize sees them
+        xs = x0 + (np.arange(gw) + 0.5) * w / gw - 0.5  # centres as cv2.resize sees them
         ys = y0 + (np.arange(gh) + 0.5) * h / gh - 0.5
         gx, gy = np.meshgrid(xs, ys)
         uv = np.column_stack((gx.ravel(), gy.ravel()))
         if intr.has_distortion:
             uv = self._undistort_px(intr, uv)
-        rays = np.column_stack(((uv[:, 0] - intr.cx) / intr.fx, (uv[:, 1] - intr.cy) / intr.fy,
-                                np.ones(len(uv))))
+        rays = np.column_stack(
+            ((uv[:, 0] - intr.cx) / intr.fx, (uv[:, 1] - intr.cy) / intr.fy, np.ones(len(uv)))
+        )
         n_C = it.T_M_C[:3, 2]
         denom = rays @ n_C
         with np.errstate(divide="ignore", invalid="ignore"):

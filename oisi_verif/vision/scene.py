@@ -30,8 +30,11 @@ def aruco_dictionary(name: str):
     """``cv2.aruco`` predefined dictionary by name (``"DICT_4X4_50"``)."""
     code = getattr(cv2.aruco, name, None) if name.startswith("DICT_") else None
     if not isinstance(code, int):
-        raise ConfigError(f"unknown ArUco dictionary '{name}' (expected a cv2.aruco "
-                          "predefined name such as DICT_4X4_50)", field="dictionary")
+        raise ConfigError(
+            f"unknown ArUco dictionary '{name}' (expected a cv2.aruco "
+            "predefined name such as DICT_4X4_50)",
+            field="dictionary",
+        )
     return cv2.aruco.getPredefinedDictionary(code)
 
 
@@ -57,8 +60,10 @@ class MarkerSpec:
         d = aruco_dictionary(self.dictionary)
         n = d.bytesList.shape[0]
         if not 0 <= self.marker_id < n:
-            raise ConfigError(f"marker id {self.marker_id} not in {self.dictionary} "
-                              f"(0..{n - 1})", field="marker_id")
+            raise ConfigError(
+                f"marker id {self.marker_id} not in {self.dictionary} (0..{n - 1})",
+                field="marker_id",
+            )
 
     @property
     def cells(self) -> int:

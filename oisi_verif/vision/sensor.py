@@ -78,13 +78,18 @@ class SensorParams:
     @property
     def electrons_per_lux_second(self) -> float:
         """``QE k_ph A tau / (4 N^2)``: electrons per (lx of scene illuminance x s x rho)."""
-        return (self.quantum_efficiency * self.photons_per_lumen_second * self.pixel_pitch ** 2
-                * self.transmission / (4.0 * self.f_number ** 2))
+        return (
+            self.quantum_efficiency
+            * self.photons_per_lumen_second
+            * self.pixel_pitch**2
+            * self.transmission
+            / (4.0 * self.f_number**2)
+        )
 
     @property
     def dn_per_electron(self) -> float:
         """Digital numbers per electron at analog gain 1."""
-        return (2 ** self.bits - 1) / self.full_well_e
+        return (2**self.bits - 1) / self.full_well_e
 
 
 @dataclass(frozen=True)
@@ -118,7 +123,7 @@ def defocus_sigma_px(sensor: SensorParams, Z: float) -> float:
     Zf = sensor.focus_distance
     c = A * f * abs(Z - Zf) / (max(Z, 1e-6) * (Zf - f))
     c_px = c / sensor.pixel_pitch
-    return float(np.sqrt(sensor.sigma0_px ** 2 + (c_px / 4.0) ** 2))
+    return float(np.sqrt(sensor.sigma0_px**2 + (c_px / 4.0) ** 2))
 
 
 def blur(radiance: np.ndarray, sigma_px: float) -> np.ndarray:
@@ -129,8 +134,12 @@ def blur(radiance: np.ndarray, sigma_px: float) -> np.ndarray:
     return cv2.GaussianBlur(radiance, (k, k), sigma_px, borderType=cv2.BORDER_CONSTANT)
 
 
-def expose(rate_e_per_s: np.ndarray, sensor: SensorParams, exposure: Exposure,
-           rng: np.random.Generator | None) -> np.ndarray:
+def expose(
+    rate_e_per_s: np.ndarray,
+    sensor: SensorParams,
+    exposure: Exposure,
+    rng: np.random.Generator | None,
+) -> np.ndarray:
     """Electron rate image [e-/s] -> uint8 image: shot noise, read noise, full well, gain.
 
     ``rng`` is required when ``sensor.noise`` is on (explicit generator, no global RNG).
@@ -145,7 +154,7 @@ def expose(rate_e_per_s: np.ndarray, sensor: SensorParams, exposure: Exposure,
         e = mean_e.astype(np.float32, copy=False)
     np.clip(e, 0.0, sensor.full_well_e, out=e)
     dn = e * np.float32(exposure.gain * sensor.dn_per_electron)
-    return np.clip(np.rint(dn), 0, 2 ** sensor.bits - 1).astype(np.uint8)
+    return np.clip(np.rint(dn), 0, 2**sensor.bits - 1).astype(np.uint8)
 
 
 def background_noise_sigma_dn(sensor: SensorParams, exposure: Exposure) -> float:

@@ -11,8 +11,19 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 __all__ = [
-    "make_T", "inv_T", "skew", "quat_to_R", "R_to_quat", "rotvec_to_R", "R_to_rotvec", "rot_x",
-    "rot_y", "rot_z", "rotation_angle", "pose_to_T", "T_to_pose",
+    "make_T",
+    "inv_T",
+    "skew",
+    "quat_to_R",
+    "R_to_quat",
+    "rotvec_to_R",
+    "R_to_rotvec",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "rotation_angle",
+    "pose_to_T",
+    "T_to_pose",
 ]
 
 

@@ -54,38 +54,78 @@ class CameraPairUnit(Unit):
     marker_size = Parameter(0.04, unit="m", description="side of the marker's black square")
     dictionary = Parameter("DICT_4X4_50", type="string", description="cv2.aruco dictionary")
     baseline = Parameter(0.14, unit="m", description="distance between the optical centres")
-    convergence_distance = Parameter(0.25, unit="m",
-                                     description="distance at which the optical axes cross")
-    led_on = Parameter(True, type="boolean", description="LED switched on",
-                       variability="tunable")
+    convergence_distance = Parameter(
+        0.25, unit="m", description="distance at which the optical axes cross"
+    )
+    led_on = Parameter(True, type="boolean", description="LED switched on", variability="tunable")
     led_intensity = Parameter(30.0, unit="cd", description="LED on-axis luminous intensity")
-    ambient = Parameter(0.0, unit="lx", description="uniform ambient illuminance",
-                        variability="tunable")
+    ambient = Parameter(
+        0.0, unit="lx", description="uniform ambient illuminance", variability="tunable"
+    )
     noise = Parameter(True, type="boolean", description="shot and read noise on")
     blur = Parameter(True, type="boolean", description="optical blur on")
     max_rms = Parameter(1.0, unit="px", description="largest reprojection RMS of a valid frame")
 
-    ee_pos = Vector(Causality.INPUT, "ee.pos", _XYZ, 0.0, unit="m",
-                    description="end-effector position in W")
-    ee_quat = Vector(Causality.INPUT, "ee.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                     description="end-effector orientation in W (scalar first)")
-    module_pos = Vector(Causality.INPUT, "module.pos", _XYZ, (0.0, 0.0, 0.25), unit="m",
-                        description="true module position in W")
-    module_quat = Vector(Causality.INPUT, "module.quat", _WXYZ, (0.0, 1.0, 0.0, 0.0), unit="1",
-                         description="true module orientation in W (scalar first)")
+    ee_pos = Vector(
+        Causality.INPUT, "ee.pos", _XYZ, 0.0, unit="m", description="end-effector position in W"
+    )
+    ee_quat = Vector(
+        Causality.INPUT,
+        "ee.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="end-effector orientation in W (scalar first)",
+    )
+    module_pos = Vector(
+        Causality.INPUT,
+        "module.pos",
+        _XYZ,
+        (0.0, 0.0, 0.25),
+        unit="m",
+        description="true module position in W",
+    )
+    module_quat = Vector(
+        Causality.INPUT,
+        "module.quat",
+        _WXYZ,
+        (0.0, 1.0, 0.0, 0.0),
+        unit="1",
+        description="true module orientation in W (scalar first)",
+    )
 
-    est_pos = Vector(Causality.OUTPUT, "est.pos", _XYZ, 0.0, unit="m",
-                     description="estimated module position in W")
-    est_quat = Vector(Causality.OUTPUT, "est.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                      description="estimated module orientation in W (scalar first)")
+    est_pos = Vector(
+        Causality.OUTPUT,
+        "est.pos",
+        _XYZ,
+        0.0,
+        unit="m",
+        description="estimated module position in W",
+    )
+    est_quat = Vector(
+        Causality.OUTPUT,
+        "est.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="estimated module orientation in W (scalar first)",
+    )
     valid = Output(False, type="boolean", description="the last frame gave a valid estimate")
     latency = Output(0.0, unit="s", description="age of the published estimate")
     rms = Output(0.0, unit="px", description="reprojection RMS of the published estimate")
     n_cameras = Output(0, type="integer", description="cameras that saw the marker")
-    err_pos = Output(0.0, unit="m", name="err.pos",
-                     description="position error of the published estimate (truth)")
-    err_rot = Output(0.0, unit="rad", name="err.rot",
-                     description="orientation error of the published estimate (truth)")
+    err_pos = Output(
+        0.0,
+        unit="m",
+        name="err.pos",
+        description="position error of the published estimate (truth)",
+    )
+    err_rot = Output(
+        0.0,
+        unit="rad",
+        name="err.rot",
+        description="orientation error of the published estimate (truth)",
+    )
 
     feedthrough = {}
     state_attributes = ("_rng", "_capture_time")
@@ -93,21 +133,29 @@ class CameraPairUnit(Unit):
     def setup(self, parameters):
         super().setup(parameters)
         try:
-            self._marker = MarkerSpec(int(self.marker_id), float(self.marker_size),
-                                      str(self.dictionary))
+            self._marker = MarkerSpec(
+                int(self.marker_id), float(self.marker_size), str(self.dictionary)
+            )
         except ConfigError as exc:
             raise ConfigError(exc.detail, field=f"parameters.{exc.field}") from None
         for name in ("marker_size", "baseline", "led_intensity"):
             if not getattr(self, name) >= 0.0:
-                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}",
-                                  field=f"parameters.{name}")
+                raise ConfigError(
+                    f"{name} must be >= 0, got {getattr(self, name)}", field=f"parameters.{name}"
+                )
         if self.ambient < 0.0:
-            raise ConfigError(f"ambient must be >= 0 lx, got {self.ambient}",
-                              field="parameters.ambient")
-        rig = d405_rig(baseline=float(self.baseline),
-                       convergence_distance=float(self.convergence_distance))
-        self._vision = VisionSystem(rig, SensorParams(noise=bool(self.noise), blur=bool(self.blur)),
-                                    dictionary=str(self.dictionary), max_rms_px=float(self.max_rms))
+            raise ConfigError(
+                f"ambient must be >= 0 lx, got {self.ambient}", field="parameters.ambient"
+            )
+        rig = d405_rig(
+            baseline=float(self.baseline), convergence_distance=float(self.convergence_distance)
+        )
+        self._vision = VisionSystem(
+            rig,
+            SensorParams(noise=bool(self.noise), blur=bool(self.blur)),
+            dictionary=str(self.dictionary),
+            max_rms_px=float(self.max_rms),
+        )
         self._led = Led(intensity_cd=float(self.led_intensity))
         self._rng = np.random.default_rng(int(self.seed))
         self._capture_time = None
@@ -121,8 +169,10 @@ class CameraPairUnit(Unit):
     def do_step(self, t, h):
         T_E_W = pose_to_T(self.ee_pos, self.ee_quat)
         T_G_W = pose_to_T(self.module_pos, self.module_quat)
-        scene = Scene((Module("target", T_G_W, (self._marker,)),),
-                      Lighting(self._led, bool(self.led_on), float(self.ambient)))
+        scene = Scene(
+            (Module("target", T_G_W, (self._marker,)),),
+            Lighting(self._led, bool(self.led_on), float(self.ambient)),
+        )
         frame = self._vision.observe(T_E_W, scene, "target", self._rng)
         self.valid = frame.valid
         self.n_cameras = int(sum(frame.detected))
@@ -149,17 +199,42 @@ class KinematicEndEffector(Unit):
 
     type_name = "oisi.vision.kinematic_ee"
 
-    pos0 = Vector(Causality.PARAMETER, "pos0", _XYZ, 0.0, unit="m",
-                  description="initial position in W")
-    quat0 = Vector(Causality.PARAMETER, "quat0", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                   description="initial orientation in W (scalar first)")
-    vel = Vector(Causality.INPUT, "cmd.vel", _XYZ, 0.0, unit="m/s",
-                 description="commanded linear velocity in W")
-    omega = Vector(Causality.INPUT, "cmd.omega", _XYZ, 0.0, unit="rad/s",
-                   description="commanded angular velocity in W")
+    pos0 = Vector(
+        Causality.PARAMETER, "pos0", _XYZ, 0.0, unit="m", description="initial position in W"
+    )
+    quat0 = Vector(
+        Causality.PARAMETER,
+        "quat0",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="initial orientation in W (scalar first)",
+    )
+    vel = Vector(
+        Causality.INPUT,
+        "cmd.vel",
+        _XYZ,
+        0.0,
+        unit="m/s",
+        description="commanded linear velocity in W",
+    )
+    omega = Vector(
+        Causality.INPUT,
+        "cmd.omega",
+        _XYZ,
+        0.0,
+        unit="rad/s",
+        description="commanded angular velocity in W",
+    )
     pos = Vector(Causality.OUTPUT, "ee.pos", _XYZ, 0.0, unit="m", description="position in W")
-    quat = Vector(Causality.OUTPUT, "ee.quat", _WXYZ, (1.0, 0.0, 0.0, 0.0), unit="1",
-                  description="orientation in W (scalar first)")
+    quat = Vector(
+        Causality.OUTPUT,
+        "ee.quat",
+        _WXYZ,
+        (1.0, 0.0, 0.0, 0.0),
+        unit="1",
+        description="orientation in W (scalar first)",
+    )
 
     feedthrough = {}
     state_attributes = ()
@@ -174,4 +249,3 @@ class KinematicEndEffector(Unit):
         self.pos = T[:3, 3]
         self.quat = R_to_quat(T[:3, :3], ref=self.quat)
         return True
-

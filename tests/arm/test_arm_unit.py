@@ -11,8 +11,15 @@ from oisi_verif.arm.units import IiwaArm
 from oisi_verif.errors import ConfigError
 
 H = 1e-3
-FREE_SPIN = {"dq0.a1": 0.3, "dq0.a2": -0.4, "dq0.a3": 0.2, "dq0.a4": 0.5, "dq0.a5": -0.3,
-             "dq0.a6": 0.6, "dq0.a7": 1.0}
+FREE_SPIN = {
+    "dq0.a1": 0.3,
+    "dq0.a2": -0.4,
+    "dq0.a3": 0.2,
+    "dq0.a4": 0.5,
+    "dq0.a5": -0.3,
+    "dq0.a6": 0.6,
+    "dq0.a7": 1.0,
+}
 
 
 def make(**params):
@@ -30,15 +37,22 @@ def run(u, n, t0=0.0):
 @pytest.mark.parametrize("integrator,substeps", [("rk4", 1), ("euler", 8)])
 def test_free_arm_conserves_energy_over_2_s(integrator, substeps):
     # gravity, damping and control off; the arm spins freely from a non-zero velocity
-    u = make(mode="torque", gravity=False, damping=0.0, compute_energy=True,
-             integrator=integrator, n_substeps=substeps, **FREE_SPIN)
+    u = make(
+        mode="torque",
+        gravity=False,
+        damping=0.0,
+        compute_energy=True,
+        integrator=integrator,
+        n_substeps=substeps,
+        **FREE_SPIN,
+    )
     e0 = u.energy_kinetic
     worst = 0.0
     for k in range(2000):
         u.do_step(k * H, H)
         worst = max(worst, abs(u.energy_kinetic / e0 - 1.0))
     assert e0 > 0.5
-    assert u.at_stop == 0          # no joint stop touched (they would dissipate)
+    assert u.at_stop == 0  # no joint stop touched (they would dissipate)
     assert worst < 1e-3
 
 
@@ -55,8 +69,8 @@ def test_hanging_arm_conserves_kinetic_plus_potential_energy():
         ke_max = max(ke_max, u.energy_kinetic)
         worst = max(worst, abs(u.energy_kinetic + u.energy_potential - e0))
     assert u.at_stop == 0
-    assert ke_max > 1.0            # it really swings: joules of kinetic energy
-    assert worst < 1e-3 * ke_max   # 0.1 % of the energy exchanged
+    assert ke_max > 1.0  # it really swings: joules of kinetic energy
+    assert worst < 1e-3 * ke_max  # 0.1 % of the energy exchanged
 
 
 def test_joint_stop_holds_joint_at_limit_and_warns_once(caplog):
@@ -95,8 +109,9 @@ def test_external_wrench_acts_at_tool_origin_in_world_axes():
     arm = load_arm()
     d = arm.model.createData()
     q = u.q
-    J = pin.computeFrameJacobian(arm.model, d, q, arm.tool_id,
-                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    J = pin.computeFrameJacobian(
+        arm.model, d, q, arm.tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )
     M = pin.crba(arm.model, d, q)
     M = np.triu(M) + np.triu(M, 1).T
     ddq_expected = np.linalg.solve(M, J.T @ W)
@@ -120,8 +135,9 @@ def test_position_mode_static_deflection_is_J_Kp_inv_Jt_W():
     u.wrench_ext = W
     run(u, 2000)  # the servo is critically damped at 20 Hz: settled after 2 s
     arm = load_arm()
-    J = pin.computeFrameJacobian(arm.model, arm.model.createData(), u.q0, arm.tool_id,
-                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    J = pin.computeFrameJacobian(
+        arm.model, arm.model.createData(), u.q0, arm.tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    )
     dx = J @ np.linalg.solve(u.servo.kp, J.T @ W)
     p0 = pin.framesForwardKinematics(arm.model, d := arm.model.createData(), u.q0)
     p0 = d.oMf[arm.tool_id].translation
@@ -135,10 +151,14 @@ def test_servo_puts_every_joint_mode_at_the_servo_frequency():
     arm = load_arm()
     M = pin.crba(arm.model, arm.model.createData(), u.q0)
     M = np.triu(M) + np.triu(M, 1).T
-    A = np.block([[np.zeros((7, 7)), np.eye(7)],
-                  [-np.linalg.solve(M, u.servo.kp), -np.linalg.solve(M, u.servo.kd)]])
+    A = np.block(
+        [
+            [np.zeros((7, 7)), np.eye(7)],
+            [-np.linalg.solve(M, u.servo.kp), -np.linalg.solve(M, u.servo.kd)],
+        ]
+    )
     ev = np.linalg.eigvals(A)
-    np.testing.assert_allclose(np.abs(ev), 100.0, rtol=1e-6)          # natural frequency
+    np.testing.assert_allclose(np.abs(ev), 100.0, rtol=1e-6)  # natural frequency
     np.testing.assert_allclose(-ev.real / np.abs(ev), 0.7, rtol=1e-6)  # damping ratio
 
 
@@ -162,11 +182,13 @@ def test_tool_pose_and_twist_outputs_match_pinocchio():
     pin.forwardKinematics(arm.model, d, u.q, u.dq)
     oMf = pin.updateFramePlacement(arm.model, d, arm.tool_id)
     np.testing.assert_allclose(u.tool_pos, oMf.translation, atol=1e-12)
-    Rq = pin.Quaternion(np.array([u.tool_quat[1], u.tool_quat[2], u.tool_quat[3],
-                                  u.tool_quat[0]])).toRotationMatrix()
+    Rq = pin.Quaternion(
+        np.array([u.tool_quat[1], u.tool_quat[2], u.tool_quat[3], u.tool_quat[0]])
+    ).toRotationMatrix()
     np.testing.assert_allclose(Rq, oMf.rotation, atol=1e-12)
-    tw = pin.getFrameVelocity(arm.model, d, arm.tool_id,
-                              pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).vector
+    tw = pin.getFrameVelocity(
+        arm.model, d, arm.tool_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    ).vector
     np.testing.assert_allclose(u.tool_twist, tw, atol=1e-12)
 
 
@@ -195,12 +217,16 @@ def test_sensor_frame_outputs_match_pinocchio_frame():
     d = arm.model.createData()
     pin.forwardKinematics(arm.model, d, u.q, u.dq)
     oMs = pin.updateFramePlacement(arm.model, d, arm.sensor_id)
-    np.testing.assert_allclose(u.v[u.index_of("sensor.pos.x"):u.index_of("sensor.pos.x") + 3],
-                               oMs.translation, atol=1e-12)
-    tw = pin.getFrameVelocity(arm.model, d, arm.sensor_id,
-                              pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).vector
+    np.testing.assert_allclose(
+        u.v[u.index_of("sensor.pos.x") : u.index_of("sensor.pos.x") + 3],
+        oMs.translation,
+        atol=1e-12,
+    )
+    tw = pin.getFrameVelocity(
+        arm.model, d, arm.sensor_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    ).vector
     i = u.index_of("sensor.twist.vx")
-    np.testing.assert_allclose(u.v[i:i + 6], tw, atol=1e-12)
+    np.testing.assert_allclose(u.v[i : i + 6], tw, atol=1e-12)
 
 
 def test_wrench_given_at_the_sensor_point_equals_the_same_wrench_moved_to_the_tool():
@@ -209,9 +235,9 @@ def test_wrench_given_at_the_sensor_point_equals_the_same_wrench_moved_to_the_to
     f = np.array([3.0, -2.0, 5.0])
     a.wrench_ext = np.concatenate([f, [0.1, 0.0, 0.0]])
     # the sensor origin is 86 mm behind the tool along the tool z (pointing down: world -z)
-    r = a.v[a.index_of("sensor.pos.x"):a.index_of("sensor.pos.x") + 3] - a.tool_pos
+    r = a.v[a.index_of("sensor.pos.x") : a.index_of("sensor.pos.x") + 3] - a.tool_pos
     b.wrench_ext = np.concatenate([f, np.array([0.1, 0.0, 0.0]) + np.cross(r, f)])
-    run(a, 1)    # one step: afterwards the lever arm turns with the tool in a, not in b
+    run(a, 1)  # one step: afterwards the lever arm turns with the tool in a, not in b
     run(b, 1)
     np.testing.assert_allclose(a._ddq, b._ddq, rtol=1e-12, atol=1e-12)
     assert np.abs(a._ddq).max() > 1e-3

@@ -46,8 +46,9 @@ def test_uncoupled_euler_step_equals_the_aba_step(t_s):
         W = np.concatenate([30.0 * rng.standard_normal(3), 3.0 * rng.standard_normal(3)])
         pin.framesForwardKinematics(dyn.model, dyn.data, q)
         R = dyn.data.oMf[dyn._tool].rotation.copy()
-        q1, dq1, _, _ = dyn.step(q, dq, 1e-3, 1, W, R, tau_cmd=tau, integrator="euler",
-                                 wrench_offset=t_s)
+        q1, dq1, _, _ = dyn.step(
+            q, dq, 1e-3, 1, W, R, tau_cmd=tau, integrator="euler", wrench_offset=t_s
+        )
         q2, dq2 = _aba_euler(dyn, q, dq, tau, W, t_s, 1e-3)
         np.testing.assert_allclose(dq1, dq2, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(q1, q2, rtol=1e-12, atol=1e-12)
@@ -63,7 +64,7 @@ def _spring_run(coupled, h, k, c, n=400):
     t_s = -0.086
     q = np.array(DEFAULT_Q0)
     dq = np.zeros(7)
-    dq[5] = 0.05                               # a small initial swing of the wrist
+    dq[5] = 0.05  # a small initial swing of the wrist
     p0, R0, J = dyn.tool_placement_jacobian(q)
     anchor = p0 + t_s * R0[:, 2]
     k6, c6 = np.array(k, dtype=float), np.array(c, dtype=float)
@@ -81,8 +82,18 @@ def _spring_run(coupled, h, k, c, n=400):
         f = -R @ (k6[:3] * e_pos + c6[:3] * (R.T @ v_s))
         m = -R @ (k6[3:] * e_rot + c6[3:] * (R.T @ w))
         W = np.concatenate([f, m])
-        q, dq, _, _ = dyn.step(q, dq, h, 1, W, R, tau_cmd=np.zeros(7), integrator="euler",
-                               wrench_offset=t_s, coupling=(k6, c6) if coupled else None)
+        q, dq, _, _ = dyn.step(
+            q,
+            dq,
+            h,
+            1,
+            W,
+            R,
+            tau_cmd=np.zeros(7),
+            integrator="euler",
+            wrench_offset=t_s,
+            coupling=(k6, c6) if coupled else None,
+        )
         worst = max(worst, float(np.abs(dq).max()))
         if not np.isfinite(worst) or worst > 1e3:
             return np.inf
@@ -115,15 +126,18 @@ def _dock_impedance(coupled: bool):
     raw = copy.deepcopy(scn.raw)
     if not coupled:
         raw["system"]["connections"] = [
-            c for c in raw["system"]["connections"]
-            if "stiffness" not in c["to"] and "damping" not in c["to"]]
+            c
+            for c in raw["system"]["connections"]
+            if "stiffness" not in c["to"] and "damping" not in c["to"]
+        ]
     # the lateral stiffness this test was written for (K_lat = K_t = 2000 N/m, KUKA's
     # common default): with the scenario's calibrated K_lat (39 N/m since 29c67f2) the
     # held-wrench run does not reach a saturated joint within the 0.1 s
     raw["system"]["units"]["ctrl"]["parameters"]["K_lat"] = 2000.0
     scn = load_scenario(raw, source=scn.source, base_dir=scn.base_dir)
-    return simulate(scn, stop_time=0.1, record=["arm.saturated", "arm.sensor.twist.wz",
-                                                "arm.sensor.twist.wx"])
+    return simulate(
+        scn, stop_time=0.1, record=["arm.saturated", "arm.sensor.twist.wz", "arm.sensor.twist.wx"]
+    )
 
 
 def test_docking_arm_at_1_ms_needs_the_coupling():

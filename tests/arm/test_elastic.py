@@ -61,7 +61,7 @@ def test_free_arm_under_gravity_settles_at_the_set_point():
     np.testing.assert_allclose(u.dq, 0.0, atol=1e-8)
     np.testing.assert_allclose(u.tau_J, g, atol=1e-6)
     np.testing.assert_allclose(u.theta, q_d + g / u.joints.K, atol=1e-9)
-    assert abs(g[1]) > 40.0            # A2 really carries the arm
+    assert abs(g[1]) > 40.0  # A2 really carries the arm
     assert u.saturated == 0 and u.at_stop == 0
 
 
@@ -80,8 +80,10 @@ def test_static_tool_deflection_is_the_compliance_times_the_wrench():
     np.testing.assert_allclose(d, C @ W, rtol=0.01, atol=2e-7)
     assert np.linalg.norm(d[:3]) > 1e-4
     # not the rigid servo's, nor the bound of an infinitely stiff motor loop
-    for other in (tool_stiffness(DOCKING_Q, "rigid").compliance_world(),
-                  tool_stiffness(DOCKING_Q, "elastic", motor_stiff=True).compliance_world()):
+    for other in (
+        tool_stiffness(DOCKING_Q, "rigid").compliance_world(),
+        tool_stiffness(DOCKING_Q, "elastic", motor_stiff=True).compliance_world(),
+    ):
         assert np.linalg.norm(other @ W - d) > 0.1 * np.linalg.norm(d)
 
 
@@ -92,13 +94,26 @@ def test_one_joint_oscillates_at_its_two_inertia_frequency(joint):
     held = {}
     for i in range(7):
         if i != joint:
-            held.update({f"rotor_inertia.a{i + 1}": 10.0, f"gear_stiffness.a{i + 1}": 1e9,
-                         f"sensor_stiffness.a{i + 1}": 1e9})
-    u = make(mode="torque", gravity=False, joint_zeta=0.0, n_substeps=10, compute_acc=False,
-             **ELASTIC, **DOCK, **held)
+            held.update(
+                {
+                    f"rotor_inertia.a{i + 1}": 10.0,
+                    f"gear_stiffness.a{i + 1}": 1e9,
+                    f"sensor_stiffness.a{i + 1}": 1e9,
+                }
+            )
+    u = make(
+        mode="torque",
+        gravity=False,
+        joint_zeta=0.0,
+        n_substeps=10,
+        compute_acc=False,
+        **ELASTIC,
+        **DOCK,
+        **held,
+    )
     j = u.joints
     w = math.sqrt(j.K[joint] * (1.0 / j.B[joint] + 1.0 / mass_matrix(u.q0)[joint, joint]))
-    u._theta[joint] += 1e-4                       # a twist of the spring, released at rest
+    u._theta[joint] += 1e-4  # a twist of the spring, released at rest
     n = int(12 * 2 * math.pi / w / H)
     t = (np.arange(n) + 1) * H
     tj = np.empty(n)
@@ -117,10 +132,8 @@ def test_one_joint_oscillates_at_its_two_inertia_frequency(joint):
 def test_free_spinning_elastic_arm_does_not_gain_energy():
     # torque mode, zero torque, gravity off, no joint damping: links + motors + springs;
     # the implicit springs may only lose energy (numerical damping), never gain it
-    spin = {f"dq0.a{i + 1}": v for i, v in enumerate((0.1, -0.12, 0.06, 0.15, -0.1, 0.2,
-                                                        0.3))}
-    u = make(mode="torque", gravity=False, joint_zeta=0.0, compute_energy=True, **ELASTIC,
-             **spin)
+    spin = {f"dq0.a{i + 1}": v for i, v in enumerate((0.1, -0.12, 0.06, 0.15, -0.1, 0.2, 0.3))}
+    u = make(mode="torque", gravity=False, joint_zeta=0.0, compute_energy=True, **ELASTIC, **spin)
     e0 = u.energy_kinetic + u.energy_potential
     e = np.empty(2000)
     for k in range(2000):
@@ -130,7 +143,7 @@ def test_free_spinning_elastic_arm_does_not_gain_energy():
     assert e0 > 0.1
     assert e.max() <= e0 * (1.0 + 1e-6)
     assert np.diff(e).max() <= 1e-6 * e0
-    assert e[-1] > 0.5 * e0               # and it is a spin, not a crash into damping
+    assert e[-1] > 0.5 * e0  # and it is a spin, not a crash into damping
 
 
 def test_rollback_replays_the_elastic_arm_bit_identically():
@@ -146,7 +159,7 @@ def test_rollback_replays_the_elastic_arm_bit_identically():
     u.do_step(0.01, H)
     assert list(u.v) == a
     assert np.array_equal(u._theta, th)
-    assert not np.array_equal(u.theta, u.q)        # the motors are their own state
+    assert not np.array_equal(u.theta, u.q)  # the motors are their own state
 
 
 def test_general_elastic_step_equals_the_fast_step():
@@ -165,8 +178,12 @@ def test_general_elastic_step_equals_the_fast_step():
 
 def _outputs(path, overrides):
     _, master, _ = prepare(path, stop_time=0.01, overrides=overrides)
-    return [f"{n}.{v.name}" for n, e in master.system.entries.items()
-            for v in e.unit.variables if v.causality is Causality.OUTPUT]
+    return [
+        f"{n}.{v.name}"
+        for n, e in master.system.entries.items()
+        for v in e.unit.variables
+        if v.causality is Causality.OUTPUT
+    ]
 
 
 @pytest.mark.parametrize("ctrl", ["compliant", "impedance"])
@@ -185,17 +202,20 @@ def test_elastic_arm_compiled_equals_python(ctrl):
 
 
 # ------------------------------------------------------------------ refusals
-@pytest.mark.parametrize("param,value,field", [
-    ("gear_stiffness.a2", -1.0e4, "gear_stiffness.a2"),
-    ("sensor_stiffness.a6", 0.0, "sensor_stiffness.a6"),
-    ("rotor_inertia.a3", -1.0e-4, "rotor_inertia.a3"),
-    ("gear_ratio.a1", 0.0, "gear_ratio.a1"),
-    ("joint_zeta", -0.1, "joint_zeta"),
-    ("motor_omega", 0.0, "motor_omega"),
-    ("motor_zeta", float("nan"), "motor_zeta"),
-    ("integrator", "rk4", "integrator"),
-    ("joint_model", "flexible", "joint_model"),
-])
+@pytest.mark.parametrize(
+    "param,value,field",
+    [
+        ("gear_stiffness.a2", -1.0e4, "gear_stiffness.a2"),
+        ("sensor_stiffness.a6", 0.0, "sensor_stiffness.a6"),
+        ("rotor_inertia.a3", -1.0e-4, "rotor_inertia.a3"),
+        ("gear_ratio.a1", 0.0, "gear_ratio.a1"),
+        ("joint_zeta", -0.1, "joint_zeta"),
+        ("motor_omega", 0.0, "motor_omega"),
+        ("motor_zeta", float("nan"), "motor_zeta"),
+        ("integrator", "rk4", "integrator"),
+        ("joint_model", "flexible", "joint_model"),
+    ],
+)
 def test_non_physical_joint_parameters_are_config_errors_naming_the_field(param, value, field):
     params = {**ELASTIC, param: value}
     with pytest.raises(ConfigError) as exc:
@@ -208,9 +228,13 @@ def test_a_scenarios_bad_arm_parameter_names_its_field_once():
     """The unit names the parameter, the master says where in the file it is: the field
     is system.units.<unit>.<parameter> (the unit's name not repeated)."""
     from oisi_verif.cosim.simulate import simulate
+
     with pytest.raises(ConfigError) as exc:
-        simulate("scenarios/dock_compliant.yml", overrides={"arm.joint_model": "flexible"},
-                 stop_time=0.01)
+        simulate(
+            "scenarios/dock_compliant.yml",
+            overrides={"arm.joint_model": "flexible"},
+            stop_time=0.01,
+        )
     assert exc.value.field == "system.units.arm.joint_model"
 
 
@@ -227,8 +251,9 @@ def test_drive_data_are_the_catalogue_and_assumption_values():
     # typed again: CSG 32 K2 and the sensor's 0.1 deg at 320 N m, in series (A2)
     k_gear, k_sensor = 11.0e4, 320.0 / math.radians(0.1)
     assert data.DEFAULT_DRIVES.joint_stiffness[1] == pytest.approx(
-        k_gear * k_sensor / (k_gear + k_sensor))
-    assert data.DEFAULT_DRIVES.reflected_inertia[0] == pytest.approx(1.737e-4 * 160 ** 2)
+        k_gear * k_sensor / (k_gear + k_sensor)
+    )
+    assert data.DEFAULT_DRIVES.reflected_inertia[0] == pytest.approx(1.737e-4 * 160**2)
     for k, (a, b) in zip(data.GEAR_STIFFNESS, data.GEAR_STIFFNESS_RANGE):
         assert a <= k <= b
     for j, (a, b) in zip(data.ROTOR_INERTIA, data.ROTOR_INERTIA_RANGE):
@@ -237,8 +262,7 @@ def test_drive_data_are_the_catalogue_and_assumption_values():
 
 def test_gear_segments_follow_the_gravity_torque_at_the_docking_pose():
     arm = load_arm()
-    g = pin.computeGeneralizedGravity(arm.model, arm.model.createData(),
-                                      np.array(DOCKING_Q))
+    g = pin.computeGeneralizedGravity(arm.model, arm.model.createData(), np.array(DOCKING_Q))
     for i, (size, kg) in enumerate(zip(data.HD_SIZE, data.GEAR_STIFFNESS)):
         t1, t2, k1, k2, _ = data.HD_STIFFNESS[size]
         assert kg == (k1 if abs(g[i]) < t1 else k2), i
@@ -251,20 +275,21 @@ def test_rigid_tool_stiffness_is_omega_squared_times_the_cartesian_inertia():
     J = pin.computeFrameJacobian(arm.model, d, q, arm.tool_id, pin.ReferenceFrame.LOCAL)
     Lam = np.linalg.inv(J @ np.linalg.solve(mass_matrix(q), J.T))
     ts = tool_stiffness(q, "rigid")
-    np.testing.assert_allclose(ts.K, (2 * math.pi * 20.0) ** 2 * Lam, rtol=1e-6,
-                               atol=1e-6 * np.abs(ts.K).max())
-    np.testing.assert_allclose(natural_frequencies(q, "rigid"), 2 * math.pi * 20.0,
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        ts.K, (2 * math.pi * 20.0) ** 2 * Lam, rtol=1e-6, atol=1e-6 * np.abs(ts.K).max()
+    )
+    np.testing.assert_allclose(natural_frequencies(q, "rigid"), 2 * math.pi * 20.0, rtol=1e-9)
 
 
 def test_elastic_tool_stiffness_is_the_series_joint_compliance_mapped_to_the_tool():
     q = np.array(DOCKING_Q)
     j = data.DEFAULT_DRIVES
     B = np.array(j.reflected_inertia)
-    c = 1.0 / np.array(j.joint_stiffness) + 1.0 / (j.motor_omega ** 2 * B)
+    c = 1.0 / np.array(j.joint_stiffness) + 1.0 / (j.motor_omega**2 * B)
     arm = load_arm()
-    J = pin.computeFrameJacobian(arm.model, arm.model.createData(), q, arm.tool_id,
-                                 pin.ReferenceFrame.LOCAL)
+    J = pin.computeFrameJacobian(
+        arm.model, arm.model.createData(), q, arm.tool_id, pin.ReferenceFrame.LOCAL
+    )
     ts = tool_stiffness(q, "elastic")
     np.testing.assert_allclose(ts.C, J @ np.diag(c) @ J.T, rtol=1e-12, atol=1e-18)
     assert ts.k_force[0] == pytest.approx(1.0 / ts.C[0, 0])
@@ -282,9 +307,26 @@ def test_arm_stiffness_command_prints_the_tool_stiffness(capsys):
     assert rep["k_force"]["x"] == pytest.approx(ts.k_force[0], rel=1e-12)
     assert rep["k_force"]["rz"] == pytest.approx(ts.k_force[5], rel=1e-12)
     assert rep["lowest_natural_frequency_hz"] == pytest.approx(
-        natural_frequencies(DOCKING_Q, "elastic")[0] / (2 * math.pi))
-    assert main(["arm-stiffness", "--joint-model", "rigid", "--q", "0", "30", "0", "-80",
-                 "0", "60", "0"]) == 0
+        natural_frequencies(DOCKING_Q, "elastic")[0] / (2 * math.pi)
+    )
+    assert (
+        main(
+            [
+                "arm-stiffness",
+                "--joint-model",
+                "rigid",
+                "--q",
+                "0",
+                "30",
+                "0",
+                "-80",
+                "0",
+                "60",
+                "0",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "rigid joints" in out and "20.00 Hz" in out
 

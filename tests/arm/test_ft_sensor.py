@@ -11,7 +11,7 @@ from oisi_verif.arm.units import FTSensor
 from oisi_verif.errors import SimulationError
 
 H = 1e-3
-DOWN = np.diag([-1.0, 1.0, -1.0])       # tool z along world -z (docking pose)
+DOWN = np.diag([-1.0, 1.0, -1.0])  # tool z along world -z (docking pose)
 
 
 def rot_y(a):
@@ -54,22 +54,28 @@ def test_tilted_payload_gives_the_lever_arm_torque():
 
 
 def test_processing_removes_gravity_and_zero_shift_in_any_orientation():
-    shift = {"zero_shift.fx": 1.5, "zero_shift.fy": -0.7, "zero_shift.fz": 3.0,
-             "zero_shift.tx": 0.05, "zero_shift.ty": -0.02, "zero_shift.tz": 0.01}
+    shift = {
+        "zero_shift.fx": 1.5,
+        "zero_shift.fy": -0.7,
+        "zero_shift.fz": 3.0,
+        "zero_shift.tx": 0.05,
+        "zero_shift.ty": -0.02,
+        "zero_shift.tz": 0.01,
+    }
     u = make(**shift)
-    run(u, 30)                       # tare (20 samples) in free space
+    run(u, 30)  # tare (20 samples) in free space
     np.testing.assert_allclose(u.F_r, 0.0, atol=1e-12)
-    for a in (0.2, -0.5, 0.9):       # the arm turns: compensation follows the orientation
+    for a in (0.2, -0.5, 0.9):  # the arm turns: compensation follows the orientation
         u.tool_quat = quat_wxyz(DOWN @ rot_y(a))
-        run(u, 50, 1.0)              # let the filter settle
+        run(u, 50, 1.0)  # let the filter settle
         np.testing.assert_allclose(u.F_r, 0.0, atol=1e-9)
-        assert np.linalg.norm(u.F_s[:3] - [1.5, -0.7, 3.0]) > 9.0   # the raw reading is not
+        assert np.linalg.norm(u.F_s[:3] - [1.5, -0.7, 3.0]) > 9.0  # the raw reading is not
 
 
 def test_processed_force_is_the_contact_wrench_at_the_tool():
     u = make(**{"zero_shift.fz": 2.0})
     run(u, 25)
-    Wc = np.array([4.0, -3.0, 12.0, 0.1, 0.0, -0.05])   # on the tool, world axes, tool origin
+    Wc = np.array([4.0, -3.0, 12.0, 0.1, 0.0, -0.05])  # on the tool, world axes, tool origin
     u.wrench_c = Wc
     run(u, 50, 1.0)
     np.testing.assert_allclose(u.F_r_world, Wc, atol=1e-9)
@@ -81,7 +87,7 @@ def test_processed_force_is_the_contact_wrench_at_the_tool():
 def test_lateral_contact_force_shows_as_torque_at_the_sensor():
     u = make(filter_order=0)
     run(u, 25)
-    u.wrench_c = np.array([10.0, 0, 0, 0, 0, 0])   # +x world = -x_s in the docking pose
+    u.wrench_c = np.array([10.0, 0, 0, 0, 0, 0])  # +x world = -x_s in the docking pose
     run(u, 1, 1.0)
     # r_t = 0.086 z_s, f = -10 x_s: tau = r_t x f = 0.086 * -10 (z_s x x_s = y_s)
     assert u.F_s[0] == pytest.approx(-10.0, abs=1e-12)
@@ -92,7 +98,7 @@ def test_lateral_contact_force_shows_as_torque_at_the_sensor():
 
 def test_wrong_payload_mass_leaves_the_gravity_error_after_turning():
     u = make(payload_mass_est=0.9)
-    run(u, 25)                              # the tare absorbs the error in this orientation
+    run(u, 25)  # the tare absorbs the error in this orientation
     np.testing.assert_allclose(u.F_r, 0.0, atol=1e-9)
     u.tool_quat = quat_wxyz(DOWN @ rot_y(math.pi / 2))  # turned 90 deg
     run(u, 60, 1.0)
@@ -119,15 +125,22 @@ def test_noise_is_seeded_and_has_the_configured_sigma():
 
 @pytest.mark.parametrize("order", [1, 2, 4])
 def test_butterworth_filter_is_3_db_down_at_cutoff(order):
-    p = FTSensorParams(noise_force=0.0, noise_torque=0.0, filter_order=order, cutoff=100.0,
-                       payload_mass=0.0, gravity=(0.0, 0.0, 0.0), tare_samples=0)
+    p = FTSensorParams(
+        noise_force=0.0,
+        noise_torque=0.0,
+        filter_order=order,
+        cutoff=100.0,
+        payload_mass=0.0,
+        gravity=(0.0, 0.0, 0.0),
+        tare_samples=0,
+    )
     m = FTSensorModel(p, np.random.default_rng(0))
     f = 100.0
     ys = []
     for k in range(3000):
         w = np.array([math.sin(2 * math.pi * f * k * H), 0, 0, 0, 0, 0])
         ys.append(m.sample(w, np.eye(3))[0][0])
-    amp = math.sqrt(2.0) * np.array(ys[1000:]).std()   # 200 whole periods
+    amp = math.sqrt(2.0) * np.array(ys[1000:]).std()  # 200 whole periods
     # digital Butterworth (bilinear, pre-warped cut-off): |H| = 1/sqrt(2) at the cut-off
     assert amp == pytest.approx(1 / math.sqrt(2), rel=0.01)
 

@@ -13,11 +13,11 @@ from oisi_verif.arm.urdf import URDF_PATH, urdf_xml
 
 # Published data, typed here again on purpose (REFERENCES.md), so that a typo in the
 # data module shows up as a failing test.
-IDENTIFIED = [3.948, 4.503, 2.455, 2.612, 3.410, 3.388, 0.354]   # links 1..7 [kg]
+IDENTIFIED = [3.948, 4.503, 2.455, 2.612, 3.410, 3.388, 0.354]  # links 1..7 [kg]
 TUNED = [5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2]
 OFFSETS = [0.1575, 0.2025, 0.2045, 0.2155, 0.1845, 0.2155, 0.081, 0.045]  # to the flange
-SENSOR_MASS, SENSOR_H = 0.3, 0.035          # assumed F/T sensor
-IFACE_MASS, IFACE_H = 1.0, 0.086            # Table II active interface
+SENSOR_MASS, SENSOR_H = 0.3, 0.035  # assumed F/T sensor
+IFACE_MASS, IFACE_H = 1.0, 0.086  # Table II active interface
 G = 9.81
 
 
@@ -46,8 +46,7 @@ def test_joint_limits_are_the_data_sheet_ones(arm):
     np.testing.assert_allclose(arm.q_max, np.radians(deg), atol=1e-9)
     np.testing.assert_allclose(arm.q_min, -np.radians(deg), atol=1e-9)
     np.testing.assert_allclose(arm.model.effortLimit, [320, 320, 176, 176, 110, 40, 40])
-    np.testing.assert_allclose(arm.dq_max, np.radians([85, 85, 100, 75, 130, 135, 135]),
-                               atol=1e-9)
+    np.testing.assert_allclose(arm.dq_max, np.radians([85, 85, 100, 75, 130, 135, 135]), atol=1e-9)
 
 
 def test_stretched_arm_height_is_dh_sum(arm):
@@ -55,8 +54,7 @@ def test_stretched_arm_height_is_dh_sum(arm):
     pin.framesForwardKinematics(arm.model, d, np.zeros(7))
     # DH: 0.36 + 0.42 + 0.40 + 0.126 = 1.306 m to the flange
     assert d.oMf[arm.flange_id].translation[2] == pytest.approx(1.306, abs=1e-12)
-    assert d.oMf[arm.tool_id].translation[2] == pytest.approx(1.306 + SENSOR_H + IFACE_H,
-                                                              abs=1e-12)
+    assert d.oMf[arm.tool_id].translation[2] == pytest.approx(1.306 + SENSOR_H + IFACE_H, abs=1e-12)
 
 
 def test_reach_shoulder_to_wrist_is_820_mm(arm):
@@ -91,21 +89,22 @@ def planar_gravity_torques(q2, q4, q6):
         pts.append(pts[-1] + L * np.array([math.sin(th), math.cos(th)]))
     # pts[i] = joint A_i for i = 1..7, pts[8] = flange
     masses = []  # (m, x)
-    for i in range(7):   # link i+1 spans pts[i+1] -> pts[i+2]
+    for i in range(7):  # link i+1 spans pts[i+1] -> pts[i+2]
         masses.append((IDENTIFIED[i], 0.5 * (pts[i + 1][0] + pts[i + 2][0])))
     th = th_of_seg[7]
     for m, z in ((SENSOR_MASS, SENSOR_H / 2), (IFACE_MASS, SENSOR_H + IFACE_H / 2)):
         masses.append((m, pts[8][0] + z * math.sin(th)))
     tau = np.zeros(7)
-    for j, sign in ((1, -1.0), (3, 1.0), (5, -1.0)):   # A2, A4, A6 (0-based index)
+    for j, sign in ((1, -1.0), (3, 1.0), (5, -1.0)):  # A2, A4, A6 (0-based index)
         xj = pts[j + 1][0]
         # masses beyond joint j: links j+1.. (0-based index j..) plus the tool stack
         tau[j] = sign * sum(m * G * (x - xj) for m, x in masses[j:])
     return tau
 
 
-@pytest.mark.parametrize("q2,q4,q6", [(math.pi / 2, 0.0, 0.0), (0.4, -1.4, 1.3),
-                                      (-0.8, 0.6, -1.0), (0.0, 1.2, 0.0)])
+@pytest.mark.parametrize(
+    "q2,q4,q6", [(math.pi / 2, 0.0, 0.0), (0.4, -1.4, 1.3), (-0.8, 0.6, -1.0), (0.0, 1.2, 0.0)]
+)
 def test_gravity_torques_match_hand_calculation(arm, q2, q4, q6):
     q = np.array([0.0, q2, 0.0, q4, 0.0, q6, 0.0])
     model = pin.Model(arm.model)

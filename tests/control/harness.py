@@ -53,33 +53,56 @@ def connections(ctrl: str, wall: bool = False, sensor: bool = True):
     if sensor:
         c += [{"from": f"arm.tool.quat.{k}", "to": f"ft.tool.quat.{k}"} for k in "wxyz"]
         c += [{"from": f"arm.tool.pos.{k}", "to": f"ft.tool.pos.{k}"} for k in "xyz"]
-        c += [{"from": f"arm.tool.acc.{k}", "to": f"ft.tool.acc.{k}"}
-              for k in ("ax", "ay", "az", "alx", "aly", "alz")]
+        c += [
+            {"from": f"arm.tool.acc.{k}", "to": f"ft.tool.acc.{k}"}
+            for k in ("ax", "ay", "az", "alx", "aly", "alz")
+        ]
     if ctrl == "compliant":
         c += [{"from": f"ft.F_r.{w}", "to": f"ctrl.F_r.{w}"} for w in WRENCH]
     if wall:
         c += [{"from": f"arm.tool.pos.{k}", "to": f"wall.tool.pos.{k}"} for k in "xyz"]
-        c += [{"from": f"arm.tool.twist.{k}", "to": f"wall.tool.twist.{k}"}
-              for k in ("vx", "vy", "vz", "wx", "wy", "wz")]
+        c += [
+            {"from": f"arm.tool.twist.{k}", "to": f"wall.tool.twist.{k}"}
+            for k in ("vx", "vy", "vz", "wx", "wy", "wz")
+        ]
         c += [{"from": f"wall.wrench.{w}", "to": f"arm.wrench_ext.{w}"} for w in WRENCH]
         if sensor:
             c += [{"from": f"wall.wrench.{w}", "to": f"ft.wrench_c.{w}"} for w in WRENCH]
     return c
 
 
-def scenario(ctrl: str, *, stop_time: float, ctrl_params=None, arm_params=None,
-             wall_params=None, ft_params=None, record=()):
+def scenario(
+    ctrl: str,
+    *,
+    stop_time: float,
+    ctrl_params=None,
+    arm_params=None,
+    wall_params=None,
+    ft_params=None,
+    record=(),
+):
     units = {
-        "arm": {"type": "oisi.arm.iiwa",
-                "parameters": {"mode": "torque" if ctrl == "impedance" else "position",
-                               **(arm_params or {})}},
+        "arm": {
+            "type": "oisi.arm.iiwa",
+            "parameters": {
+                "mode": "torque" if ctrl == "impedance" else "position",
+                **(arm_params or {}),
+            },
+        },
         "ft": {"type": "oisi.arm.ft_sensor", "parameters": dict(ft_params or {})},
         "ctrl": {"type": f"oisi.control.{ctrl}", "parameters": dict(ctrl_params or {})},
     }
     wall = wall_params is not None
     if wall:
         units["wall"] = {"type": SpringWall.type_name, "parameters": dict(wall_params)}
-    return {"name": f"test-{ctrl}",
-            "system": {"step": 0.001, "stop_time": stop_time, "rollback": False,
-                       "units": units, "connections": connections(ctrl, wall),
-                       "record": list(record)}}
+    return {
+        "name": f"test-{ctrl}",
+        "system": {
+            "step": 0.001,
+            "stop_time": stop_time,
+            "rollback": False,
+            "units": units,
+            "connections": connections(ctrl, wall),
+            "record": list(record),
+        },
+    }

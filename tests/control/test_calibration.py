@@ -14,6 +14,7 @@ def _counted(f):
     def evaluate(x):
         calls.append(x)
         return f(x), {"fz": 3.0 * x}
+
     return evaluate, calls
 
 
@@ -42,7 +43,7 @@ def test_a_decreasing_ratio_and_a_band_reaching_the_end_of_the_range():
     cal = calibrate(evaluate, 0.0, 10.0, x_tol=1e-3)
     assert cal.value == pytest.approx(2.0, abs=1e-3) and cal.crossings[0][1] == -1
     assert cal.band[0] == 0.0 and cal.band_censored == (True, False)
-    assert cal.band[1] == pytest.approx(4.5, abs=1e-3)     # r = 0.75
+    assert cal.band[1] == pytest.approx(4.5, abs=1e-3)  # r = 0.75
 
 
 def test_a_ratio_with_a_dip_is_calibrated_on_its_rising_branch():
@@ -52,6 +53,7 @@ def test_a_ratio_with_a_dip_is_calibrated_on_its_rising_branch():
     # falling crossing at k = 30, rising at k = 80; 1.25 at 17.5 and 130
     def r(k):
         return 1.6 - k / 50.0 if k <= 40.0 else 0.8 + (k - 40.0) / 200.0
+
     evaluate, _ = _counted(r)
     cal = calibrate(evaluate, 0.0, 5000.0, x_tol=0.05, levels=8)
     assert [d for _, d in cal.crossings] == [-1, +1]

@@ -13,8 +13,12 @@ from oisi_verif.cosim.variables import Causality
 
 def _all_outputs(path):
     _, master, _ = prepare(path, stop_time=0.01)
-    return [f"{n}.{v.name}" for n, e in master.system.entries.items()
-            for v in e.unit.variables if v.causality is Causality.OUTPUT]
+    return [
+        f"{n}.{v.name}"
+        for n, e in master.system.entries.items()
+        for v in e.unit.variables
+        if v.causality is Causality.OUTPUT
+    ]
 
 
 @pytest.mark.parametrize("ctrl", ["compliant", "impedance"])
@@ -52,8 +56,32 @@ def test_monitor_kernel_equals_do_step_through_a_rebound():
     and a lateral offset interrupt the hold. The kernel over the value array and the
     Python step give the same outputs bit for bit, every sample."""
     rng = np.random.default_rng(7)
-    depth = [2e-3, 5e-4, 5e-5, -3e-5, 9e-5, 1.5e-4, 8e-5, 2e-5, 1e-6, -4e-7, 3e-7, 1e-6,
-             2e-6, 1e-6, np.nan, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6]
+    depth = [
+        2e-3,
+        5e-4,
+        5e-5,
+        -3e-5,
+        9e-5,
+        1.5e-4,
+        8e-5,
+        2e-5,
+        1e-6,
+        -4e-7,
+        3e-7,
+        1e-6,
+        2e-6,
+        1e-6,
+        np.nan,
+        1e-6,
+        1e-6,
+        1e-6,
+        1e-6,
+        1e-6,
+        1e-6,
+        1e-6,
+        1e-6,
+        1e-6,
+    ]
     lat = [1e-3] * 3 + [1e-4] * 14 + [3e-4] + [1e-5] * 6
     py, ke = _monitor(), _monitor()
     x = values_to_x(ke)
@@ -66,13 +94,13 @@ def test_monitor_kernel_equals_do_step_through_a_rebound():
         py.F_r, py.n_contacts, py.seat_depth, py.lateral_error = F, n, d, e
         py.do_step(k * 1e-3, 1e-3)
         i = cls.F_r.index
-        x[i:i + 6] = F
+        x[i : i + 6] = F
         x[cls.n_contacts.index], x[cls.seat_depth.index], x[cls.lateral_error.index] = n, d, e
         assert step.kernel(k * 1e-3, 1e-3, x, *step.args) == 0
         for name in ("seated", "in_contact", "t_contact"):
             assert float(py.get_value(name)) == x[cls.__dict__[name].index], (k, name)
         o = cls.F_qs.index
-        assert (np.asarray(py.F_qs) == x[o:o + 6]).all()
+        assert (np.asarray(py.F_qs) == x[o : o + 6]).all()
         seen.append(bool(py.seated))
     # within tolerance from sample 3 on; out at 5 (0.15 mm), at 14 (NaN) and at 17
     # (lateral 0.3 mm); four samples in a row are needed (4 ms at 1 kHz)
@@ -81,6 +109,7 @@ def test_monitor_kernel_equals_do_step_through_a_rebound():
 
 def test_monitor_refuses_a_negative_tolerance():
     from oisi_verif.errors import ConfigError
+
     with pytest.raises(ConfigError, match="seat_tol") as exc:
         _monitor(seat_tol=-1e-4)
     assert exc.value.field == "seat_tol"

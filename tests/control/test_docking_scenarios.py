@@ -17,7 +17,8 @@ IMP = ROOT / "scenarios" / "dock_impedance.yml"
 
 pytestmark = pytest.mark.skipif(
     not (ROOT / "oisi_verif" / "interface" / "units.py").exists(),
-    reason="needs the interface contact unit (oisi.interface.contact)")
+    reason="needs the interface contact unit (oisi.interface.contact)",
+)
 
 
 def _raw(path):
@@ -34,12 +35,22 @@ def test_scenarios_differ_only_in_the_controller():
     for unit in ("ft", "contact", "mon"):
         assert sa["units"][unit] == sb["units"][unit]
     pa, pb = sa["units"]["arm"]["parameters"], sb["units"]["arm"]["parameters"]
-    assert {k: v for k, v in pa.items() if k != "mode"} == \
-        {k: v for k, v in pb.items() if k != "mode"}
+    assert {k: v for k, v in pa.items() if k != "mode"} == {
+        k: v for k, v in pb.items() if k != "mode"
+    }
     # the approach (target, plan timing, speed, start pose) is the same
     ca, cb = sa["units"]["ctrl"]["parameters"], sb["units"]["ctrl"]["parameters"]
-    shared = ("target.pos.x", "target.pos.y", "target.pos.z", "yaw", "t_start", "T1",
-              "d_standoff", "v_feed", "t_acc") + tuple(f"q0.a{i}" for i in range(1, 8))
+    shared = (
+        "target.pos.x",
+        "target.pos.y",
+        "target.pos.z",
+        "yaw",
+        "t_start",
+        "T1",
+        "d_standoff",
+        "v_feed",
+        "t_acc",
+    ) + tuple(f"q0.a{i}" for i in range(1, 8))
     for k in shared:
         assert ca[k] == cb[k], k
     # the compliant free-space feed speed K_f F_d / T equals the plan's
@@ -50,8 +61,10 @@ def test_scenarios_differ_only_in_the_controller():
     assert 0.0 <= cb["K_lat"] <= 5000.0
     # both stop once seated, the monitor reading the contact's seat depth and lateral error
     assert sa["stop_when"] == {"signal": "mon.seated", "above": 0.5}
-    for c in ({"from": "contact.seat_depth", "to": "mon.seat_depth"},
-              {"from": "contact.lateral_error", "to": "mon.lateral_error"}):
+    for c in (
+        {"from": "contact.seat_depth", "to": "mon.seat_depth"},
+        {"from": "contact.lateral_error", "to": "mon.lateral_error"},
+    ):
         assert c in sa["connections"] and c in sb["connections"]
 
 
@@ -70,9 +83,9 @@ def test_monitor_boxcar_average_and_contact_latch():
         m.n_contacts = 1.0 if 10 <= k < 12 else 0.0
         m.do_step(k * 1e-3, 1e-3)
         if k == 12:
-            assert m.F_qs[2] == pytest.approx(6.0)       # 3 of the last 5 samples at 10 N
+            assert m.F_qs[2] == pytest.approx(6.0)  # 3 of the last 5 samples at 10 N
     assert m.F_qs[2] == pytest.approx(10.0)
-    assert m.in_contact                                   # latched after the count fell
+    assert m.in_contact  # latched after the count fell
     assert m.t_contact == pytest.approx(0.009)
 
 
@@ -82,6 +95,7 @@ def test_both_controllers_dock_at_the_papers_10_mm_x_error(path):
     from oisi_verif.cosim.simulate import simulate
     from oisi_verif.verification.metrics import evaluate_scenario_metrics
     from oisi_verif.verification.runner import metric_signals
+
     scn = load_scenario(path)
     res = simulate(scn, extra_record=metric_signals(scn))
     m = evaluate_scenario_metrics(scn, res)

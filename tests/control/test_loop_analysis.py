@@ -67,22 +67,34 @@ def test_predicted_gain_limit_matches_the_co_simulation():
 
     def ripple(K):
         wall = {"z_wall": 0.3995, "k": 2e5, "c": 100.0}
-        res = simulate(scenario("compliant", stop_time=0.8, wall_params=wall,
-                                ctrl_params={"target.pos.z": 0.39, "d_standoff": 0.01,
-                                             "T1": 0.05, "K_f": K, "F_d": 10.0},
-                                ft_params={"noise_force": 0.0, "noise_torque": 0.0},
-                                record=["wall.wrench.fz"]))
+        res = simulate(
+            scenario(
+                "compliant",
+                stop_time=0.8,
+                wall_params=wall,
+                ctrl_params={
+                    "target.pos.z": 0.39,
+                    "d_standoff": 0.01,
+                    "T1": 0.05,
+                    "K_f": K,
+                    "F_d": 10.0,
+                },
+                ft_params={"noise_force": 0.0, "noise_torque": 0.0},
+                record=["wall.wrench.fz"],
+            )
+        )
         f = res.signals["wall.wrench.fz"]
         return np.ptp(f[500:600]), np.ptp(f[700:800])
 
     early, late = ripple(0.85 * k_max)
-    assert late < 0.5 * early and late < 0.1      # decays: stable
+    assert late < 0.5 * early and late < 0.1  # decays: stable
     early, late = ripple(1.5 * k_max)
-    assert late > 5.0                             # bounces on the wall: unstable
+    assert late > 5.0  # bounces on the wall: unstable
 
 
 def test_loop_margins_unit_gives_the_analysis_as_outputs_for_a_requirement():
     from oisi_verif.control.loop_unit import LoopMarginsUnit
+
     u = LoopMarginsUnit("loop")
     u.setup({"K": 1e-6, "axis": 2, "n_points": 7})
     u.initialize(0.0)
@@ -90,6 +102,7 @@ def test_loop_margins_unit_gives_the_analysis_as_outputs_for_a_requirement():
     assert u.m_eff == pytest.approx(lm.m)
     assert u.stable
     assert u.gain_margin_min_db == pytest.approx(
-        min(r.gain_margin_db for r in sweep(lm, np.logspace(3, 9, 7))))
+        min(r.gain_margin_db for r in sweep(lm, np.logspace(3, 9, 7)))
+    )
     assert u.gain_factor == pytest.approx(u.K_max_rigid / 1e-6)
     assert 2.0 < u.gain_factor < 10.0

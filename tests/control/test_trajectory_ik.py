@@ -15,8 +15,16 @@ DOWN = np.diag([-1.0, 1.0, -1.0])
 
 
 def plan(**kw):
-    base = dict(p0=np.array([0.5, 0.1, 0.45]), R0=DOWN, p_T=np.array([0.55, 0.0, 0.30]),
-                R_T=np.eye(3), d_standoff=0.02, T1=1.0, v=0.01, t_acc=0.1)
+    base = dict(
+        p0=np.array([0.5, 0.1, 0.45]),
+        R0=DOWN,
+        p_T=np.array([0.55, 0.0, 0.30]),
+        R_T=np.eye(3),
+        d_standoff=0.02,
+        T1=1.0,
+        v=0.01,
+        t_acc=0.1,
+    )
     base.update(kw)
     return ApproachPlan(**base)
 
@@ -32,7 +40,7 @@ def test_transfer_ends_at_standoff_facing_the_target_at_rest():
     p = plan()
     ref = p.at(1.0)
     np.testing.assert_allclose(ref.p, [0.55, 0.0, 0.32], atol=1e-12)
-    np.testing.assert_allclose(ref.R, DOWN, atol=1e-12)     # R_T R_y(pi)
+    np.testing.assert_allclose(ref.R, DOWN, atol=1e-12)  # R_T R_y(pi)
     np.testing.assert_allclose(ref.v, 0.0, atol=1e-12)
     # just before T1 the min-jerk velocity has come down to (almost) zero too
     assert np.linalg.norm(p.at(1.0 - 1e-4).v) < 1e-6

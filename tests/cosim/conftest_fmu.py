@@ -48,8 +48,14 @@ def msd_python_fmu(fmu_build_dir) -> Path:
     return _built(build.build_python_fmu, "py_msd", fmu_build_dir)
 
 
-def rewrite_fmu(src: Path, dest: Path, *, xml=None, drop_prefix: str | None = None,
-                add: dict[str, bytes] | None = None) -> Path:
+def rewrite_fmu(
+    src: Path,
+    dest: Path,
+    *,
+    xml=None,
+    drop_prefix: str | None = None,
+    add: dict[str, bytes] | None = None,
+) -> Path:
     """A copy of an FMU with its modelDescription.xml edited (``xml(text) -> text``),
     members under ``drop_prefix`` left out and ``add`` members added."""
     with zipfile.ZipFile(src) as zin, zipfile.ZipFile(dest, "w") as zout:

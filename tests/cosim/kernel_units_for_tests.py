@@ -22,9 +22,9 @@ from oisi_verif.cosim.unit import Input, Output, Parameter, Unit
 @njit(cache=True)
 def _integrate(t, h, x, i_u, i_y, i_n, a, b, every, fail_at, nan_at, count):
     if every > 0 and (count[0] + 1) % every == 0:
-        return 1                                  # this step in Python
+        return 1  # this step in Python
     if t >= fail_at:
-        return 3                                  # StepCode.INVALID: on_code raises
+        return 3  # StepCode.INVALID: on_code raises
     count[0] += 1
     x[i_y] = x[i_y] + h * (a * x[i_u] + b)
     if t >= nan_at:
@@ -67,10 +67,22 @@ class Integrator(Unit):
 
         def on_code(code, t, h):
             raise ValueError("failing on purpose")
-        return KernelStep(_integrate, (cls.u.index, cls.y.index, cls.n.index, float(self.a),
-                                       float(self.b), int(self.fallback_every),
-                                       float(self.fail_at), float(self.nan_at), self._count),
-                          on_code=on_code)
+
+        return KernelStep(
+            _integrate,
+            (
+                cls.u.index,
+                cls.y.index,
+                cls.n.index,
+                float(self.a),
+                float(self.b),
+                int(self.fallback_every),
+                float(self.fail_at),
+                float(self.nan_at),
+                self._count,
+            ),
+            on_code=on_code,
+        )
 
 
 @njit(cache=True)
@@ -117,8 +129,15 @@ class Hooked(Unit):
         def finish(t, h):
             y = float(x[cls.y.index])
             sq[0] = y * y
-        return KernelStep(_hooked_kernel, (cls.y.index, buf, self._state), prepare=prepare,
-                          finish=finish, post=_hooked_post, post_args=(cls.z.index, sq))
+
+        return KernelStep(
+            _hooked_kernel,
+            (cls.y.index, buf, self._state),
+            prepare=prepare,
+            finish=finish,
+            post=_hooked_post,
+            post_args=(cls.z.index, sq),
+        )
 
 
 @register_unit
@@ -134,7 +153,7 @@ class PythonOnly(Unit):
 
 @njit(cache=False)
 def _broken(t, h, x, i_y):
-    x[i_y] = len(object())            # numba cannot type this
+    x[i_y] = len(object())  # numba cannot type this
     return 0
 
 
@@ -157,9 +176,9 @@ class Broken(Unit):
 @njit(cache=True)
 def _only_kernel(t, h, x, i_u, i_y, i_n, acc, n, discard_at):
     if t >= discard_at and h > 0.0015:
-        return 2                                  # DISCARD: only steps of at most 1.5 ms
+        return 2  # DISCARD: only steps of at most 1.5 ms
     if n[0] % 4 == 3:
-        return 1                                  # FALLBACK: this step in Python
+        return 1  # FALLBACK: this step in Python
     acc[0] += h * x[i_u]
     n[0] += 1
     x[i_y] = acc[0]
@@ -195,6 +214,8 @@ class KernelOnly(Unit):
 
     def kernel_step(self, x):
         cls = type(self)
-        return KernelStep(_only_kernel, (cls.u.index, cls.y.index, cls.n.index, self._acc,
-                                         self._n, float(self.discard_at)),
-                          fallback=self._in_python)
+        return KernelStep(
+            _only_kernel,
+            (cls.u.index, cls.y.index, cls.n.index, self._acc, self._n, float(self.discard_at)),
+            fallback=self._in_python,
+        )

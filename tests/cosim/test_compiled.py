@@ -15,21 +15,32 @@ from oisi_verif.cosim.scenario import load_scenario
 from oisi_verif.cosim.simulate import prepare, simulate
 from oisi_verif.errors import ConfigError, SimulationError
 
-SYSTEM = {"name": "kernels",
-          "system": {"step": 0.001, "stop_time": 0.3,
-                     "units": {"src": {"type": "test.kernel.integrator",
-                                       "parameters": {"b": 1.0}},
-                               "mid": {"type": "test.kernel.hooked"},
-                               "slow": {"type": "test.kernel.integrator", "period": 0.003,
-                                        "parameters": {"a": -2.0, "fallback_every": 7}},
-                               "end": {"type": "test.kernel.integrator",
-                                       "parameters": {"a": 0.5, "fallback_every": 5}}},
-                     "connections": [{"from": "src.y", "to": "mid.u"},
-                                     {"from": "mid.z", "to": "slow.u", "gain": 3.0,
-                                      "offset": -0.25},
-                                     {"from": "slow.y", "to": "end.u"}],
-                     "record": ["src.y", "mid.y", "mid.z", "slow.y", "slow.n", "end.y",
-                                "end.n", "end.u"]}}
+SYSTEM = {
+    "name": "kernels",
+    "system": {
+        "step": 0.001,
+        "stop_time": 0.3,
+        "units": {
+            "src": {"type": "test.kernel.integrator", "parameters": {"b": 1.0}},
+            "mid": {"type": "test.kernel.hooked"},
+            "slow": {
+                "type": "test.kernel.integrator",
+                "period": 0.003,
+                "parameters": {"a": -2.0, "fallback_every": 7},
+            },
+            "end": {
+                "type": "test.kernel.integrator",
+                "parameters": {"a": 0.5, "fallback_every": 5},
+            },
+        },
+        "connections": [
+            {"from": "src.y", "to": "mid.u"},
+            {"from": "mid.z", "to": "slow.u", "gain": 3.0, "offset": -0.25},
+            {"from": "slow.y", "to": "end.u"},
+        ],
+        "record": ["src.y", "mid.y", "mid.z", "slow.y", "slow.n", "end.y", "end.n", "end.u"],
+    },
+}
 
 
 def _scn(**system):
@@ -63,15 +74,15 @@ def test_the_compiled_execution_runs_the_kernels_and_falls_back_where_asked():
     master.run()
     assert master.compiled is not None and master.compiled_why == ""
     units = {n: e.unit for n, e in master.system.entries.items()}
-    assert units["src"].python_steps == 0          # all its steps compiled
-    assert units["end"].python_steps == 300 // 5   # every 5th step in Python
+    assert units["src"].python_steps == 0  # all its steps compiled
+    assert units["end"].python_steps == 300 // 5  # every 5th step in Python
     # after the run the value lists hold the arrays' values, with their declared types
     assert isinstance(units["end"].n, int) and units["end"].n == 300
     assert units["end"].y == master.compiled.members[3].x[type(units["end"]).y.index]
 
 
 def test_recording_grows_its_buffer_and_decimates():
-    scn = _scn(stop_time=10.0, record_every=3)   # 3333 rows, and 10000 > 4096 below
+    scn = _scn(stop_time=10.0, record_every=3)  # 3333 rows, and 10000 > 4096 below
     py, co = _both(scn)
     _same(py, co)
     py, co = _both(_scn(stop_time=10.0))
@@ -92,7 +103,7 @@ def test_an_observer_reading_any_value_sees_the_same_values():
     for ob, ex in zip(obs, ("python", "compiled")):
         simulate(_scn(stop_time=0.05), execution=ex, observers=[ob])
     assert obs[0].rows == obs[1].rows
-    assert type(obs[1].rows[-1][3][-1]) is int     # end.n keeps its type
+    assert type(obs[1].rows[-1][3][-1]) is int  # end.n keeps its type
 
 
 def test_auto_uses_python_and_says_why():
@@ -175,6 +186,7 @@ def test_editing_a_kernel_file_gives_new_blocks(tmp_path, monkeypatch):
     """numba caches the blocks with the kernels' machine code: a kernel file that changes
     must change the generated module's name (a fresh compile), not reuse stale code."""
     from oisi_verif.cosim import compiled
+
     monkeypatch.setenv("OISI_VERIF_CACHE_DIR", str(tmp_path / "cache"))
     f = tmp_path / "k.py"
     f.write_text("a = 1\n")
@@ -206,13 +218,19 @@ def test_kernels_that_do_not_compile_fall_back_or_are_refused(caplog):
     assert err.value.field == "system.execution" and "compiling" in str(err.value)
 
 
-ONLY = {"name": "kernel-only",
-        "system": {"step": 0.001, "stop_time": 0.05,
-                   "units": {"src": {"type": "test.kernel.integrator",
-                                     "parameters": {"b": 1.0}},
-                             "k": {"type": "test.kernel.only"}},
-                   "connections": [{"from": "src.y", "to": "k.u"}],
-                   "record": ["src.y", "k.y", "k.n"]}}
+ONLY = {
+    "name": "kernel-only",
+    "system": {
+        "step": 0.001,
+        "stop_time": 0.05,
+        "units": {
+            "src": {"type": "test.kernel.integrator", "parameters": {"b": 1.0}},
+            "k": {"type": "test.kernel.only"},
+        },
+        "connections": [{"from": "src.y", "to": "k.u"}],
+        "record": ["src.y", "k.y", "k.n"],
+    },
+}
 
 
 def _only(**system):
@@ -226,6 +244,7 @@ def test_a_unit_with_only_a_kernel_step_runs_it_in_both_executions():
     (fallback phase included), the same bit for bit as the compiled blocks."""
     from oisi_verif.cosim.unit import Unit
     from tests.cosim.kernel_units_for_tests import KernelOnly
+
     assert KernelOnly.do_step is Unit.do_step
     scn = _only(rollback=False)
     py, co = _both(scn)
@@ -240,16 +259,22 @@ def test_rollback_restores_a_kernel_units_arrays_in_place():
     """A 2 ms step of the kernel-only unit is discarded from t = 20 ms and retried as two
     halves: the declared state arrays are restored in place (the kernel keeps them), so
     the run equals one with the same unit at 1 ms after 20 ms."""
-    scn = _only(step=0.002, stop_time=0.04, rollback=True,
-                units={"src": {"type": "test.kernel.integrator", "parameters": {"b": 1.0}},
-                       "k": {"type": "test.kernel.only", "parameters": {"discard_at": 0.02}}})
+    scn = _only(
+        step=0.002,
+        stop_time=0.04,
+        rollback=True,
+        units={
+            "src": {"type": "test.kernel.integrator", "parameters": {"b": 1.0}},
+            "k": {"type": "test.kernel.only", "parameters": {"discard_at": 0.02}},
+        },
+    )
     _, master, _ = prepare(scn, execution="python")
     k = master.system.entries["k"].unit
     info = master.run()
     assert info.rejected_steps == 10
     acc = k._acc
-    assert k._kernel_runner.ks.args[3] is acc        # still the kernel's array
-    assert k.n == 20 + 10                              # 10 steps of 2 ms, 20 of 1 ms
+    assert k._kernel_runner.ks.args[3] is acc  # still the kernel's array
+    assert k.n == 20 + 10  # 10 steps of 2 ms, 20 of 1 ms
 
 
 def test_auto_falls_back_with_a_warning(caplog):
@@ -260,12 +285,14 @@ def test_auto_falls_back_with_a_warning(caplog):
     with caplog.at_level("WARNING"):
         res = simulate(scn, execution="auto")
     assert res.info.execution == "python"
-    assert any(r.levelname == "WARNING" and "has no kernel step" in r.getMessage()
-               for r in caplog.records)
+    assert any(
+        r.levelname == "WARNING" and "has no kernel step" in r.getMessage() for r in caplog.records
+    )
 
 
 def test_the_python_execution_steps_through_algorithm_strategies():
     from oisi_verif.cosim.algorithms import GaussSeidel, Jacobi, Rollback, Strict
+
     _, m, _ = prepare(_scn(algorithm="jacobi", rollback=False), execution="python")
     assert isinstance(m._algorithm, Jacobi) and isinstance(m._policy, Strict)
     _, m, _ = prepare(_only(rollback=True), execution="python")

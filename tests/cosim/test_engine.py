@@ -16,10 +16,14 @@ def two_mass(step, algorithm="gauss-seidel", stop=2.0, **extra):
     return {
         "name": "two-mass",
         "system": {
-            "step": step, "stop_time": stop, "algorithm": algorithm,
+            "step": step,
+            "stop_time": stop,
+            "algorithm": algorithm,
             "units": {
-                "m1": {"type": "oisi.lib.oscillator",
-                       "parameters": {"m": M1, "k": K, "k_c": KC, "x0": X0, **extra}},
+                "m1": {
+                    "type": "oisi.lib.oscillator",
+                    "parameters": {"m": M1, "k": K, "k_c": KC, "x0": X0, **extra},
+                },
                 "m2": {"type": "oisi.lib.oscillator", "parameters": {"m": M2, "k_c": KC}},
             },
             "connections": [{"from": "m1.x", "to": "m2.x_c"}, {"from": "m2.x", "to": "m1.x_c"}],
@@ -68,10 +72,17 @@ def test_time_grid_has_no_drift_after_ten_thousand_steps():
 
 
 def logger_system(step=0.01, stop=0.1, multiples=(1, 3), algorithm="gauss-seidel", events=None):
-    units = {f"u{k}": {"type": "test.step_logger", "step_multiple": m}
-             for k, m in enumerate(multiples)}
-    sysm = {"step": step, "stop_time": stop, "algorithm": algorithm, "units": units,
-            "connections": [{"from": "u0.y", "to": "u1.u"}], "record": ["u0.y", "u1.y"]}
+    units = {
+        f"u{k}": {"type": "test.step_logger", "step_multiple": m} for k, m in enumerate(multiples)
+    }
+    sysm = {
+        "step": step,
+        "stop_time": stop,
+        "algorithm": algorithm,
+        "units": units,
+        "connections": [{"from": "u0.y", "to": "u1.u"}],
+        "record": ["u0.y", "u1.y"],
+    }
     if events:
         sysm["events"] = events
     return {"name": "loggers", "system": sysm}
@@ -79,6 +90,7 @@ def logger_system(step=0.01, stop=0.1, multiples=(1, 3), algorithm="gauss-seidel
 
 def _run_and_get_units(spec):
     from oisi_verif.cosim.simulate import prepare
+
     scn, master, rec = prepare(spec)
     master.run()
     return master.system.units, rec
@@ -101,11 +113,20 @@ def test_jacobi_takes_inputs_from_the_start_of_the_step():
 
 def test_event_fires_at_exactly_its_tick():
     units, rec = _run_and_get_units(
-        {"name": "ev", "system": {
-            "step": 0.001, "stop_time": 1.0,
-            "units": {"u": {"type": "test.step_logger"}},
-            "events": [{"at": 0.5, "set": {"u.u": 7.0}}, {"at": 0.75, "bias": {"u.u": 1.0}},
-                       {"at": 0.9, "reset": "u.u"}]}})
+        {
+            "name": "ev",
+            "system": {
+                "step": 0.001,
+                "stop_time": 1.0,
+                "units": {"u": {"type": "test.step_logger"}},
+                "events": [
+                    {"at": 0.5, "set": {"u.u": 7.0}},
+                    {"at": 0.75, "bias": {"u.u": 1.0}},
+                    {"at": 0.9, "reset": "u.u"},
+                ],
+            },
+        }
+    )
     log = units["u"].log
     first = next(k for k, (_, _, u) in enumerate(log) if u == 7.0)
     assert first == 500 and log[first][0] == 0.5
@@ -120,8 +141,12 @@ def test_event_off_the_time_grid_is_rejected_naming_the_field():
 
 
 def test_set_overrides_a_connected_input_until_reset():
-    units, _ = _run_and_get_units(logger_system(
-        multiples=(1, 1), events=[{"at": 0.05, "set": {"u1.u": -1.0}}, {"at": 0.08, "reset": "u1.u"}]))
+    units, _ = _run_and_get_units(
+        logger_system(
+            multiples=(1, 1),
+            events=[{"at": 0.05, "set": {"u1.u": -1.0}}, {"at": 0.08, "reset": "u1.u"}],
+        )
+    )
     us = [u for _, _, u in units["u1"].log]
     assert us[:5] == [1.0, 2.0, 3.0, 4.0, 5.0]
     assert us[5:8] == [-1.0] * 3
@@ -129,12 +154,23 @@ def test_set_overrides_a_connected_input_until_reset():
 
 
 def test_algebraic_loop_is_reported_with_the_units_that_form_it():
-    spec = {"name": "loop", "system": {
-        "step": 0.01, "stop_time": 0.1,
-        "units": {"g1": {"type": "oisi.lib.gain"}, "g2": {"type": "oisi.lib.gain"},
-                  "lag": {"type": "oisi.lib.lag"}},
-        "connections": [{"from": "g1.y", "to": "g2.u"}, {"from": "g2.y", "to": "g1.u"},
-                        {"from": "g2.y", "to": "lag.u"}]}}
+    spec = {
+        "name": "loop",
+        "system": {
+            "step": 0.01,
+            "stop_time": 0.1,
+            "units": {
+                "g1": {"type": "oisi.lib.gain"},
+                "g2": {"type": "oisi.lib.gain"},
+                "lag": {"type": "oisi.lib.lag"},
+            },
+            "connections": [
+                {"from": "g1.y", "to": "g2.u"},
+                {"from": "g2.y", "to": "g1.u"},
+                {"from": "g2.y", "to": "lag.u"},
+            ],
+        },
+    }
     with pytest.raises(AlgebraicLoopError) as exc:
         simulate(spec)
     assert set(exc.value.units) >= {"g1", "g2"} and "lag" not in exc.value.units
@@ -142,11 +178,18 @@ def test_algebraic_loop_is_reported_with_the_units_that_form_it():
 
 
 def test_loop_through_a_unit_without_feedthrough_is_not_algebraic():
-    spec = {"name": "ok", "system": {
-        "step": 0.01, "stop_time": 1.0,
-        "units": {"g": {"type": "oisi.lib.gain", "parameters": {"k": -1.0}},
-                  "lag": {"type": "oisi.lib.lag", "parameters": {"tau": 0.1, "y0": 1.0}}},
-        "connections": [{"from": "lag.y", "to": "g.u"}, {"from": "g.y", "to": "lag.u"}]}}
+    spec = {
+        "name": "ok",
+        "system": {
+            "step": 0.01,
+            "stop_time": 1.0,
+            "units": {
+                "g": {"type": "oisi.lib.gain", "parameters": {"k": -1.0}},
+                "lag": {"type": "oisi.lib.lag", "parameters": {"tau": 0.1, "y0": 1.0}},
+            },
+            "connections": [{"from": "lag.y", "to": "g.u"}, {"from": "g.y", "to": "lag.u"}],
+        },
+    }
     res = simulate(spec)
     # y' = -2 y / tau: decays with time constant tau/2 (Gauss-Seidel, lag first)
     assert res["lag.y"][-1] < 1e-6
@@ -184,8 +227,10 @@ def test_stop_condition_ends_the_run_at_the_first_crossing():
 
 
 def test_a_unit_that_raises_becomes_a_simulation_error_and_keeps_the_partial_record():
-    spec = {"name": "x", "system": {"step": 0.01, "stop_time": 1.0,
-                                    "units": {"e": {"type": "test.exploder"}}}}
+    spec = {
+        "name": "x",
+        "system": {"step": 0.01, "stop_time": 1.0, "units": {"e": {"type": "test.exploder"}}},
+    }
     with pytest.raises(SimulationError, match=r"unit 'e'.*boom") as exc:
         simulate(spec)
     part = exc.value.result
@@ -193,9 +238,14 @@ def test_a_unit_that_raises_becomes_a_simulation_error_and_keeps_the_partial_rec
 
 
 def test_divergence_is_detected_by_the_recorder():
-    spec = {"name": "x", "system": {"step": 0.01, "stop_time": 1.0,
-                                    "units": {"e": {"type": "test.exploder",
-                                                    "parameters": {"nan": True}}}}}
+    spec = {
+        "name": "x",
+        "system": {
+            "step": 0.01,
+            "stop_time": 1.0,
+            "units": {"e": {"type": "test.exploder", "parameters": {"nan": True}}},
+        },
+    }
     with pytest.raises(SimulationError, match="diverged.*e.y"):
         simulate(spec)
 
@@ -208,9 +258,16 @@ def test_record_decimation_keeps_every_nth_point():
 
 
 def test_a_run_past_its_wall_clock_limit_is_a_simulation_error_with_its_partial_record():
-    spec = {"name": "long", "system": {"step": 1e-3, "stop_time": 1e5, "max_wall_time_s": 0.05,
-                                       "units": {"u": {"type": "test.step_logger"}},
-                                       "record": ["u.y"]}}
+    spec = {
+        "name": "long",
+        "system": {
+            "step": 1e-3,
+            "stop_time": 1e5,
+            "max_wall_time_s": 0.05,
+            "units": {"u": {"type": "test.step_logger"}},
+            "record": ["u.y"],
+        },
+    }
     with pytest.raises(SimulationError, match="wall-clock limit of 0.05 s") as exc:
         simulate(spec)
     assert 0 < len(exc.value.result.time) < 1e8

@@ -29,8 +29,12 @@ def fmpy_reference(path, **kw):
     md = read_model_description(str(path))
     unzipdir = fmpy.extract(str(path))
     cls = FMU3Slave if md.fmiVersion.startswith("3") else FMU2Slave
-    fmu = cls(guid=md.guid, unzipDirectory=unzipdir, instanceName="reference",
-              modelIdentifier=md.coSimulation.modelIdentifier)
+    fmu = cls(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        instanceName="reference",
+        modelIdentifier=md.coSimulation.modelIdentifier,
+    )
     fmu.instantiate()
     try:
         return fmpy.simulate_fmu(unzipdir, model_description=md, fmu_instance=fmu, **kw)
@@ -41,25 +45,46 @@ def fmpy_reference(path, **kw):
 
 
 def scenario(units, *, step, stop_time, record, connections=(), events=(), **extra):
-    return {"name": "fmu-test",
-            "system": {"step": step, "stop_time": stop_time, "units": units,
-                       "connections": list(connections), "record": record,
-                       "events": list(events), **extra}}
+    return {
+        "name": "fmu-test",
+        "system": {
+            "step": step,
+            "stop_time": stop_time,
+            "units": units,
+            "connections": list(connections),
+            "record": record,
+            "events": list(events),
+            **extra,
+        },
+    }
 
 
 @pytest.mark.parametrize("which", ["oscillator3", "msd", "integrator2"])
-def test_single_fmu_equals_fmpy_simulate_fmu_at_the_same_step(which, oscillator3_fmu,
-                                                              msd_python_fmu, integrator2_fmu):
+def test_single_fmu_equals_fmpy_simulate_fmu_at_the_same_step(
+    which, oscillator3_fmu, msd_python_fmu, integrator2_fmu
+):
     path, params, outputs = {
         "oscillator3": (oscillator3_fmu, {"F": 1.5, "x0": 0.2, "c": 2.0}, ["x", "v", "a"]),
         "msd": (msd_python_fmu, {"F": -0.5, "k": 80.0}, ["x", "v", "n_steps"]),
         "integrator2": (integrator2_fmu, {"u": 3.0, "k": 0.5}, ["y"]),
     }[which]
     step, stop = 0.01, 2.0
-    res = simulate(scenario({"f": {"fmu": str(path), "parameters": params}}, step=step,
-                            stop_time=stop, record=[f"f.{o}" for o in outputs]))
-    ref = fmpy_reference(path, start_time=0.0, stop_time=stop, output_interval=step,
-                         start_values=params, output=outputs)
+    res = simulate(
+        scenario(
+            {"f": {"fmu": str(path), "parameters": params}},
+            step=step,
+            stop_time=stop,
+            record=[f"f.{o}" for o in outputs],
+        )
+    )
+    ref = fmpy_reference(
+        path,
+        start_time=0.0,
+        stop_time=stop,
+        output_interval=step,
+        start_values=params,
+        output=outputs,
+    )
     assert len(res.time) == len(ref["time"]) == 201
     np.testing.assert_allclose(res.time, ref["time"], rtol=0, atol=1e-12)
     for o in outputs:
@@ -71,24 +96,41 @@ def test_single_fmu_equals_fmpy_simulate_fmu_at_the_same_step(which, oscillator3
 def test_chain_of_fmus_is_stepped_in_gauss_seidel_order(integrator2_fmu):
     # y1 = u t; y2 takes y1 after y1 has stepped: y2(t_n) = u h^2 n (n + 1) / 2
     u, h = 2.0, 0.01
-    units = {"i1": {"fmu": str(integrator2_fmu), "parameters": {"u": u}},
-             "i2": {"fmu": str(integrator2_fmu)}}
-    res = simulate(scenario(units, step=h, stop_time=1.0, record=["i1.y", "i2.y"],
-                            connections=[{"from": "i1.y", "to": "i2.u"}]))
+    units = {
+        "i1": {"fmu": str(integrator2_fmu), "parameters": {"u": u}},
+        "i2": {"fmu": str(integrator2_fmu)},
+    }
+    res = simulate(
+        scenario(
+            units,
+            step=h,
+            stop_time=1.0,
+            record=["i1.y", "i2.y"],
+            connections=[{"from": "i1.y", "to": "i2.u"}],
+        )
+    )
     n = np.arange(len(res.time))
     np.testing.assert_allclose(res.signals["i1.y"], u * n * h, rtol=1e-12, atol=1e-14)
-    np.testing.assert_allclose(res.signals["i2.y"], u * h * h * n * (n + 1) / 2, rtol=1e-12,
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        res.signals["i2.y"], u * h * h * n * (n + 1) / 2, rtol=1e-12, atol=1e-14
+    )
 
 
 def test_discarding_fmu_is_rolled_back_and_stepped_in_halves(oscillator3_fmu):
     # the FMU refuses steps longer than 5 ms: every 10 ms step is rejected once and redone
     # as two 5 ms steps, which is what fmpy computes at a 5 ms step
     params = {"h_max": 0.005, "F": 1.0}
-    res = simulate(scenario({"osc": {"fmu": str(oscillator3_fmu), "parameters": params}},
-                            step=0.01, stop_time=1.0, record=["osc.x", "osc.n_steps"]))
-    ref = fmpy_reference(oscillator3_fmu, stop_time=1.0, output_interval=0.005,
-                         start_values=params, output=["x"])
+    res = simulate(
+        scenario(
+            {"osc": {"fmu": str(oscillator3_fmu), "parameters": params}},
+            step=0.01,
+            stop_time=1.0,
+            record=["osc.x", "osc.n_steps"],
+        )
+    )
+    ref = fmpy_reference(
+        oscillator3_fmu, stop_time=1.0, output_interval=0.005, start_values=params, output=["x"]
+    )
     np.testing.assert_allclose(res.signals["osc.x"], ref["x"][::2], rtol=1e-12, atol=1e-14)
     assert res.info.rejected_steps == 100
     assert res.signals["osc.n_steps"][-1] == 200
@@ -98,9 +140,15 @@ def test_scenario_event_sets_a_tunable_fmu_parameter(oscillator3_fmu):
     # k = c = 0, F = 2 N, m = 1: v = 2 t; from t = 0.5 s damping c = 1:
     # v(t) = F/c + (v(0.5) - F/c) exp(-c (t - 0.5))
     params = {"k": 0.0, "c": 0.0, "x0": 0.0, "F": 2.0}
-    res = simulate(scenario({"osc": {"fmu": str(oscillator3_fmu), "parameters": params}},
-                            step=0.01, stop_time=1.0, record=["osc.v"],
-                            events=[{"at": 0.5, "set": {"osc.c": 1.0}}]))
+    res = simulate(
+        scenario(
+            {"osc": {"fmu": str(oscillator3_fmu), "parameters": params}},
+            step=0.01,
+            stop_time=1.0,
+            record=["osc.v"],
+            events=[{"at": 0.5, "set": {"osc.c": 1.0}}],
+        )
+    )
     t = res.time
     v = res.signals["osc.v"]
     before = t <= 0.5 + 1e-12
@@ -112,7 +160,10 @@ def test_scenario_event_sets_a_tunable_fmu_parameter(oscillator3_fmu):
 
 def test_missing_fmu_in_a_scenario_names_the_file_and_field(tmp_path):
     with pytest.raises(ConfigError) as err:
-        simulate(scenario({"m": {"fmu": str(tmp_path / "absent.fmu")}}, step=0.01,
-                          stop_time=0.1, record=[]))
+        simulate(
+            scenario(
+                {"m": {"fmu": str(tmp_path / "absent.fmu")}}, step=0.01, stop_time=0.1, record=[]
+            )
+        )
     assert err.value.field == "system.units.m.fmu"
     assert "absent.fmu" in str(err.value) and "not found" in str(err.value)

@@ -51,7 +51,7 @@ def exact_oscillator(t, m, k, c, F, x0, v0):
     """Closed-form solution of m x'' + c x' + k x = F (under-damped), x and v at t."""
     wn = math.sqrt(k / m)
     zeta = c / (2.0 * math.sqrt(k * m))
-    wd = wn * math.sqrt(1.0 - zeta ** 2)
+    wd = wn * math.sqrt(1.0 - zeta**2)
     s = zeta * wn
     y0 = x0 - F / k
     a, b = y0, (v0 + s * y0) / wd
@@ -98,12 +98,12 @@ def test_fmi2_dependencies_attribute_decides_feedthrough():
     md = read_model_description(str(FIXTURES / "feedthrough2" / "modelDescription.xml"))
     iface = describe_fmu(md)
     assert iface.feedthrough == {
-        "y_none": (),                   # dependencies=""
-        "y_both": ("u1", "u2"),         # dependencies="2 3"
+        "y_none": (),  # dependencies=""
+        "y_both": ("u1", "u2"),  # dependencies="2 3"
         "y_u2": ("u2",),
-        "y_param": (),                  # depends on a parameter only: no feed-through
-        "y_default": ("u1", "u2"),      # no dependencies attribute: every input
-        "y_unlisted": ("u1", "u2"),     # not in ModelStructure: conservative
+        "y_param": (),  # depends on a parameter only: no feed-through
+        "y_default": ("u1", "u2"),  # no dependencies attribute: every input
+        "y_unlisted": ("u1", "u2"),  # not in ModelStructure: conservative
     }
     assert [v.name for v in iface.variables][:3] == ["p", "u1", "u2"]
 
@@ -176,7 +176,7 @@ def test_parameters_of_every_type_reach_the_fmu(msd_python_fmu, running):
     for n in range(10):
         u.do_step(n * 0.01, 0.01)
     x, n_steps, frozen, label, m = values(u, "x", "n_steps", "frozen", "label", "m")
-    assert x == 0.05                       # frozen: the state is held
+    assert x == 0.05  # frozen: the state is held
     assert n_steps == 10 and isinstance(n_steps, int)
     assert frozen is True and label == "dock" and m == 3.0
 
@@ -204,11 +204,14 @@ def test_tunable_parameter_changed_during_a_run_reaches_the_fmu(oscillator3_fmu,
 
 # --------------------------------------------------------------------- state
 @pytest.mark.parametrize("which", ["oscillator3", "integrator2", "msd"])
-def test_restoring_a_state_reproduces_the_run_bit_for_bit(which, oscillator3_fmu,
-                                                          integrator2_fmu, msd_python_fmu,
-                                                          running):
-    path, inp = {"oscillator3": (oscillator3_fmu, "F"), "integrator2": (integrator2_fmu, "u"),
-                 "msd": (msd_python_fmu, "F")}[which]
+def test_restoring_a_state_reproduces_the_run_bit_for_bit(
+    which, oscillator3_fmu, integrator2_fmu, msd_python_fmu, running
+):
+    path, inp = {
+        "oscillator3": (oscillator3_fmu, "F"),
+        "integrator2": (integrator2_fmu, "u"),
+        "msd": (msd_python_fmu, "F"),
+    }[which]
     u = running(path)
     i = u.index_of(inp)
     h = 0.01
@@ -247,9 +250,11 @@ def test_dropped_states_are_freed_and_terminate_frees_the_rest(integrator2_fmu):
 
 
 def test_fmu_without_state_capability_says_so(integrator2_fmu, tmp_path):
-    path = rewrite_fmu(integrator2_fmu, tmp_path / "nostate.fmu",
-                       xml=lambda t: t.replace('canGetAndSetFMUstate="true"',
-                                               'canGetAndSetFMUstate="false"'))
+    path = rewrite_fmu(
+        integrator2_fmu,
+        tmp_path / "nostate.fmu",
+        xml=lambda t: t.replace('canGetAndSetFMUstate="true"', 'canGetAndSetFMUstate="false"'),
+    )
     u = FmuUnit("i", path)
     try:
         assert not u.supports_state
@@ -260,8 +265,7 @@ def test_fmu_without_state_capability_says_so(integrator2_fmu, tmp_path):
 
 
 # ------------------------------------------------------------- discard and error
-def test_discarded_step_returns_false_and_leaves_the_unit_at_the_start(oscillator3_fmu,
-                                                                       running):
+def test_discarded_step_returns_false_and_leaves_the_unit_at_the_start(oscillator3_fmu, running):
     u = running(oscillator3_fmu, {"h_max": 0.005})
     before = list(u.v)
     assert u.do_step(0.0, 0.01) is False
@@ -278,7 +282,8 @@ def test_pythonfmu_discard_returns_false(msd_python_fmu, running):
 
 @pytest.mark.parametrize("which", ["oscillator3", "msd"])
 def test_fmu_error_raises_simulation_error_with_unit_time_and_fmu_message(
-        which, oscillator3_fmu, msd_python_fmu):
+    which, oscillator3_fmu, msd_python_fmu
+):
     path = oscillator3_fmu if which == "oscillator3" else msd_python_fmu
     # pythonfmu turns a Python exception into fmi2Fatal and logs it only with logging on
     status = "error" if which == "oscillator3" else "fatal"
@@ -320,8 +325,10 @@ def test_archive_without_model_description_is_not_an_fmu(integrator2_fmu, tmp_pa
 
 def test_model_exchange_only_fmu_is_refused(oscillator3_fmu, tmp_path):
     def me_only(text):
-        return re.sub(r"<CoSimulation[^>]*/>", '<ModelExchange modelIdentifier="oscillator3"/>',
-                      text)
+        return re.sub(
+            r"<CoSimulation[^>]*/>", '<ModelExchange modelIdentifier="oscillator3"/>', text
+        )
+
     path = rewrite_fmu(oscillator3_fmu, tmp_path / "me.fmu", xml=me_only)
     with pytest.raises(FmuError, match="does not support co-simulation.*model exchange") as err:
         FmuUnit("m", path)
@@ -329,8 +336,12 @@ def test_model_exchange_only_fmu_is_refused(oscillator3_fmu, tmp_path):
 
 
 def test_fmu_without_a_binary_for_this_platform_lists_what_it_has(integrator2_fmu, tmp_path):
-    path = rewrite_fmu(integrator2_fmu, tmp_path / "win.fmu", drop_prefix="binaries/",
-                       add={"binaries/win64/integrator2.dll": b"MZ"})
+    path = rewrite_fmu(
+        integrator2_fmu,
+        tmp_path / "win.fmu",
+        drop_prefix="binaries/",
+        add={"binaries/win64/integrator2.dll": b"MZ"},
+    )
     with pytest.raises(FmuError, match=r"no binary for this platform.*win64") as err:
         FmuUnit("m", path)
     assert str(path) in str(err.value)
@@ -382,22 +393,29 @@ def test_terminate_removes_the_extracted_files(integrator2_fmu):
 def real_only_oscillator3(oscillator3_fmu, tmp_path):
     """oscillator3 with its string, integer and boolean variables left out of the model
     description: every variable a Float64, so it steps through the native path."""
+
     def drop(text):
         text = re.sub(r'\s*<String name="label".*?</String>', "", text, flags=re.S)
         return re.sub(r'\s*<(Int32|Boolean) name="\w+"[^>]*/>', "", text)
+
     return rewrite_fmu(oscillator3_fmu, tmp_path / "osc_real.fmu", xml=drop)
 
 
 native_available = pytest.mark.skipif(
-    not __import__("importlib").util.find_spec("numba"), reason="numba not installed")
+    not __import__("importlib").util.find_spec("numba"), reason="numba not installed"
+)
 
 
 @native_available
 @pytest.mark.parametrize("which", ["integrator2", "oscillator3-real"])
-def test_native_and_ctypes_stepping_agree_bit_for_bit(which, integrator2_fmu, oscillator3_fmu,
-                                                      tmp_path, running):
-    path, inp = ((integrator2_fmu, "u") if which == "integrator2"
-                 else (real_only_oscillator3(oscillator3_fmu, tmp_path), "F"))
+def test_native_and_ctypes_stepping_agree_bit_for_bit(
+    which, integrator2_fmu, oscillator3_fmu, tmp_path, running
+):
+    path, inp = (
+        (integrator2_fmu, "u")
+        if which == "integrator2"
+        else (real_only_oscillator3(oscillator3_fmu, tmp_path), "F")
+    )
     runs = []
     for native in (True, False):
         u = running(path, native=native)
@@ -417,10 +435,14 @@ def test_native_and_ctypes_stepping_agree_bit_for_bit(which, integrator2_fmu, os
 
 @native_available
 @pytest.mark.parametrize("which", ["integrator2", "oscillator3-real"])
-def test_native_stepping_reports_discard_and_error(which, integrator2_fmu, oscillator3_fmu,
-                                                   tmp_path, running):
-    path = integrator2_fmu if which == "integrator2" else real_only_oscillator3(oscillator3_fmu,
-                                                                                tmp_path)
+def test_native_stepping_reports_discard_and_error(
+    which, integrator2_fmu, oscillator3_fmu, tmp_path, running
+):
+    path = (
+        integrator2_fmu
+        if which == "integrator2"
+        else real_only_oscillator3(oscillator3_fmu, tmp_path)
+    )
     u = running(path, {"h_max": 0.005, "t_fail": 0.02}, name="probe")
     assert u.native
     before = list(u.v)
@@ -451,14 +473,17 @@ def test_process_using_a_pythonfmu_fmu_exits_cleanly(msd_python_fmu):
     # (release_pythonfmu_state). The unit is deliberately not terminated.
     import subprocess
     import sys
+
     script = (
         "import oisi_verif.cosim.fmu as F\n"
         f"u = F.FmuUnit('m', {str(msd_python_fmu)!r})\n"
         "u.setup({}); u.initialize(0.0)\n"
         "[u.do_step(k * 0.01, 0.01) for k in range(10)]\n"
         "import numba\n"
-        "print('ok')\n")
+        "print('ok')\n"
+    )
     for _ in range(2):
-        res = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                             timeout=120)
+        res = subprocess.run(
+            [sys.executable, "-c", script], capture_output=True, text=True, timeout=120
+        )
         assert res.returncode == 0 and res.stdout.strip() == "ok", res.stderr[-500:]

@@ -12,11 +12,18 @@ from oisi_verif.cosim.simulate import prepare
 from oisi_verif.errors import ConfigError
 from oisi_verif.verification.runner import Task, run_task
 
-BASE = {"name": "period",
-        "system": {"step": 0.001, "stop_time": 0.01,
-                   "units": {"fast": {"type": "test.step_logger"},
-                             "slow": {"type": "test.step_logger", "period": 0.002}},
-                   "connections": [{"from": "fast.y", "to": "slow.u"}]}}
+BASE = {
+    "name": "period",
+    "system": {
+        "step": 0.001,
+        "stop_time": 0.01,
+        "units": {
+            "fast": {"type": "test.step_logger"},
+            "slow": {"type": "test.step_logger", "period": 0.002},
+        },
+        "connections": [{"from": "fast.y", "to": "slow.u"}],
+    },
+}
 
 
 def _with(**units):
@@ -37,12 +44,15 @@ def test_period_sets_the_step_multiple_and_follows_the_base_step():
     assert [round(h, 12) for _, h, _ in log] == [0.002] * 5
 
 
-@pytest.mark.parametrize("spec,field,text", [
-    ({"period": 0.0015}, "system.units.slow.period", "whole multiple"),
-    ({"period": -1.0}, "system.units.slow.period", "positive"),
-    ({"period": "fast"}, "system.units.slow.period", "positive"),
-    ({"period": 0.002, "step_multiple": 2}, "system.units.slow", "not both"),
-])
+@pytest.mark.parametrize(
+    "spec,field,text",
+    [
+        ({"period": 0.0015}, "system.units.slow.period", "whole multiple"),
+        ({"period": -1.0}, "system.units.slow.period", "positive"),
+        ({"period": "fast"}, "system.units.slow.period", "positive"),
+        ({"period": 0.002, "step_multiple": 2}, "system.units.slow", "not both"),
+    ],
+)
 def test_a_bad_period_names_the_field(spec, field, text):
     raw = copy.deepcopy(BASE)
     raw["system"]["units"]["slow"] = {"type": "test.step_logger", **spec}
@@ -55,9 +65,12 @@ def test_a_bad_period_names_the_field(spec, field, text):
 def test_halving_the_base_step_keeps_a_period_unit_at_its_rate(tmp_path):
     """The convergence check halves the base step; a unit with a period keeps it."""
     import yaml
+
     raw = copy.deepcopy(BASE)
-    raw["metrics"] = {"n_slow": {"fn": "final", "signal": "slow.y"},
-                      "n_fast": {"fn": "final", "signal": "fast.y"}}
+    raw["metrics"] = {
+        "n_slow": {"fn": "final", "signal": "slow.y"},
+        "n_fast": {"fn": "final", "signal": "fast.y"},
+    }
     path = tmp_path / "p.yml"
     path.write_text(yaml.safe_dump(raw))
     full = run_task(Task(str(path), {}, 0, 1.0, {}))
@@ -69,10 +82,15 @@ def test_halving_the_base_step_keeps_a_period_unit_at_its_rate(tmp_path):
 def test_consecutive_plain_copies_merge_into_slices_with_the_same_effect():
     src, dst = list(range(10)), [None] * 10
     other = [100, 101]
-    plain = [(src, 3, dst, 0), (src, 4, dst, 1), (src, 5, dst, 2),   # a run of 3
-             (src, 9, dst, 7),                                       # alone
-             (other, 0, dst, 8), (other, 1, dst, 9),                 # another source
-             (src, 7, dst, 5)]                                       # not consecutive
+    plain = [
+        (src, 3, dst, 0),
+        (src, 4, dst, 1),
+        (src, 5, dst, 2),  # a run of 3
+        (src, 9, dst, 7),  # alone
+        (other, 0, dst, 8),
+        (other, 1, dst, 9),  # another source
+        (src, 7, dst, 5),
+    ]  # not consecutive
     runs = _runs(plain)
     slices = [r for r in runs if isinstance(r[1], slice)]
     assert len(slices) == 2 and len(runs) == 4

@@ -28,8 +28,11 @@ def _write(tmp_path, name, text):
 
 def test_a_child_changes_one_parameter_and_keeps_the_rest(tmp_path):
     _write(tmp_path, "base.yml", BASE)
-    child = _write(tmp_path, "child.yml", "extends: base.yml\nname: child\n"
-                   "system: {units: {m1: {parameters: {k: 16.0}}}}\n")
+    child = _write(
+        tmp_path,
+        "child.yml",
+        "extends: base.yml\nname: child\nsystem: {units: {m1: {parameters: {k: 16.0}}}}\n",
+    )
     scn = load_scenario(child)
     assert scn.name == "child"
     assert scn.raw["system"]["units"]["m1"]["parameters"] == {"m": 1.0, "k": 16.0, "x0": 1.0}
@@ -42,8 +45,9 @@ def test_a_child_changes_one_parameter_and_keeps_the_rest(tmp_path):
 
 def test_null_removes_a_key_and_lists_are_replaced(tmp_path):
     _write(tmp_path, "base.yml", BASE)
-    child = _write(tmp_path, "child.yml", "extends: base.yml\nmetrics: null\n"
-                   "system: {record: [m1.v]}\n")
+    child = _write(
+        tmp_path, "child.yml", "extends: base.yml\nmetrics: null\nsystem: {record: [m1.v]}\n"
+    )
     raw = load_scenario(child).raw
     assert "metrics" not in raw and raw["system"]["record"] == ["m1.v"]
 
@@ -59,6 +63,7 @@ def test_a_chain_of_bases_and_its_digest(tmp_path):
     # a change in the base changes the run key's digest and what prepared() reads
     import os
     import time
+
     base.write_text(BASE.replace("k: 4.0", "k: 9.0"))
     st = base.stat()
     os.utime(base, (st.st_atime, st.st_mtime + 5))

@@ -36,8 +36,8 @@ def polygon_signed_distance(poly, points):
     points = np.atleast_2d(points)
     a = poly
     b = np.roll(poly, -1, axis=0)
-    ab = b - a                                                  # (E, 2)
-    ap = points[:, None, :] - a[None, :, :]                     # (N, E, 2)
+    ab = b - a  # (E, 2)
+    ap = points[:, None, :] - a[None, :, :]  # (N, E, 2)
     t = np.clip((ap * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
     d = np.linalg.norm(ap - t[..., None] * ab, axis=-1).min(axis=1)
     cross = ab[None, :, 0] * ap[..., 1] - ab[None, :, 1] * ap[..., 0]

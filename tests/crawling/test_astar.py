@@ -44,8 +44,9 @@ def path_cost(path):
     return sum(move_cost((b[0] - a[0], b[1] - a[1])) for a, b in zip(path, path[1:]))
 
 
-maps = st.tuples(st.integers(2, 14), st.integers(2, 14), st.floats(0.0, 0.45),
-                 st.integers(0, 2 ** 32 - 1))
+maps = st.tuples(
+    st.integers(2, 14), st.integers(2, 14), st.floats(0.0, 0.45), st.integers(0, 2**32 - 1)
+)
 
 
 @settings(max_examples=150, deadline=None)

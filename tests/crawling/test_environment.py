@@ -65,30 +65,48 @@ def brute_classify(truss, obstacles, envelope, params, map_):
                 continue
             c = truss.xy((i, j))
             for b in BRANCHES:
-                if not any(support[n] and analytic_ik(params, b, truss.xy(n) - c)[1] > 0
-                           for n in all_nodes):
+                if not any(
+                    support[n] and analytic_ik(params, b, truss.xy(n) - c)[1] > 0 for n in all_nodes
+                ):
                     suspending[i, j] = True
     return colliding, suspending, support, near_c | near_s
 
 
 obstacle = st.builds(
-    Superellipse, a=st.floats(0.2, 2.0), b=st.floats(0.2, 2.0), eps=st.floats(0.2, 1.8),
-    theta=st.floats(-math.pi, math.pi), cx=st.floats(0.0, 5.0), cy=st.floats(0.0, 4.0))
+    Superellipse,
+    a=st.floats(0.2, 2.0),
+    b=st.floats(0.2, 2.0),
+    eps=st.floats(0.2, 1.8),
+    theta=st.floats(-math.pi, math.pi),
+    cx=st.floats(0.0, 5.0),
+    cy=st.floats(0.0, 4.0),
+)
 
 
 @settings(max_examples=12, deadline=None)
-@example(obstacles=[Superellipse(1.2, 0.6, 0.5, 0.3, 2.6, 2.1)], nx=11, ny=9, env_eps=0.6,
-         holes={(3, 7), (8, 1), (9, 2)})
-@given(st.lists(obstacle, min_size=0, max_size=2), st.integers(5, 11), st.integers(5, 9),
-       st.floats(0.3, 1.9), st.sets(st.tuples(st.integers(0, 10), st.integers(0, 8)),
-                                     max_size=8))
-def test_node_classification_matches_brute_force(crawler, workspaces, obstacles, nx, ny,
-                                                 env_eps, holes):
+@example(
+    obstacles=[Superellipse(1.2, 0.6, 0.5, 0.3, 2.6, 2.1)],
+    nx=11,
+    ny=9,
+    env_eps=0.6,
+    holes={(3, 7), (8, 1), (9, 2)},
+)
+@given(
+    st.lists(obstacle, min_size=0, max_size=2),
+    st.integers(5, 11),
+    st.integers(5, 9),
+    st.floats(0.3, 1.9),
+    st.sets(st.tuples(st.integers(0, 10), st.integers(0, 8)), max_size=8),
+)
+def test_node_classification_matches_brute_force(
+    crawler, workspaces, obstacles, nx, ny, env_eps, holes
+):
     truss = Truss(nx, ny, PITCH, missing=frozenset(h for h in holes if h[0] < nx and h[1] < ny))
     envelope = Superellipse(1.1, 0.9, env_eps)
     m = build_map(truss, obstacles, envelope, workspaces, interface_radius=R_IFACE)
-    colliding, suspending, support, near = brute_classify(truss, obstacles, envelope,
-                                                          crawler.params, m)
+    colliding, suspending, support, near = brute_classify(
+        truss, obstacles, envelope, crawler.params, m
+    )
     assert np.array_equal(m.colliding[~near], colliding[~near])
     assert np.array_equal(m.support[~near], support[~near])
     assert np.array_equal(m.suspending, suspending)

@@ -40,7 +40,7 @@ def workspaces(crawler):
 
 
 def test_transition_points_are_the_intersection_of_current_and_target_sets():
-    w = [(0, 0), (1, 0), (0, 1), (1, 1)]       # a 2 x 2 block of support points
+    w = [(0, 0), (1, 0), (0, 1), (1, 1)]  # a 2 x 2 block of support points
     assert transition_offsets(w, (1, 0)) == ((1, 0), (1, 1))
     assert transition_offsets(w, (1, 1)) == ((1, 1),)
     assert transition_offsets(w, (2, 0)) == ()
@@ -61,15 +61,25 @@ def test_computed_table_matches_table_iv_cell_by_cell(crawler, workspaces):
     assert cmp["structure_match"]
     assert cmp["cell_matches"] == cmp["cells"] == 32
     text = format_transition_table(table, labels)
-    assert text.splitlines()[2].split() == ["1", "A_2,", "A_4", "B_1,", "B_5", "C_2,", "C_3",
-                                            "D_3,", "D_4"]
+    assert text.splitlines()[2].split() == [
+        "1",
+        "A_2,",
+        "A_4",
+        "B_1,",
+        "B_5",
+        "C_2,",
+        "C_3",
+        "D_3,",
+        "D_4",
+    ]
 
 
 def test_corner_mounted_branches_give_a_different_table():
     """The table is computed: branches on the body diagonals change it."""
-    params = RobotParameters(shoulder_offset=0.5 * math.sqrt(2),
-                             azimuth=(3 * math.pi / 4, -math.pi / 4, math.pi / 4,
-                                      -3 * math.pi / 4))
+    params = RobotParameters(
+        shoulder_offset=0.5 * math.sqrt(2),
+        azimuth=(3 * math.pi / 4, -math.pi / 4, math.pi / 4, -3 * math.pi / 4),
+    )
     model = CrawlerModel(params)
     ws = {b: model.workspace(b, PITCH) for b in BRANCHES}
     cmp = compare_with_table_iv(transition_table(ws), point_labels(params, ws, PITCH))
@@ -100,20 +110,20 @@ def check_gait(m, path, gait):
     for s in gait.steps:
         if s.kind == "branch":
             assert foot[s.branch] == s.start
-            assert s.end in m.available(centre, s.branch)       # reachable where it stands
+            assert s.end in m.available(centre, s.branch)  # reachable where it stands
             assert s.end not in [foot[o] for o in BRANCHES if o != s.branch]
             foot[s.branch] = s.end
             assert s.attached == 3
         else:
             assert s.start == centre
-            for b in BRANCHES:   # every foothold is reachable before and after the move
+            for b in BRANCHES:  # every foothold is reachable before and after the move
                 assert foot[b] in m.available(centre, b) and foot[b] in m.available(s.end, b)
             centre = s.end
             assert s.attached == 4
     assert centre == path[-1]
 
 
-maps = st.tuples(st.integers(0, 2 ** 32 - 1), st.floats(0.0, 0.25))
+maps = st.tuples(st.integers(0, 2**32 - 1), st.floats(0.0, 0.25))
 
 
 @settings(max_examples=40, deadline=None)
@@ -122,13 +132,20 @@ def test_planned_gait_keeps_three_attached_and_every_foothold_reachable(workspac
     seed, hole_density = spec
     rng = np.random.default_rng(seed)
     nx, ny = 14, 12
-    holes = frozenset((int(i), int(j)) for i, j in zip(*np.nonzero(rng.random((nx, ny))
-                                                                    < hole_density)))
-    obstacle = Superellipse(float(rng.uniform(0.3, 1.0)), float(rng.uniform(0.3, 1.0)), 0.7,
-                            float(rng.uniform(-3, 3)), float(rng.uniform(1, 6)),
-                            float(rng.uniform(1, 5)))
-    m = build_map(Truss(nx, ny, PITCH, missing=holes), [obstacle],
-                  Superellipse(1.2, 1.2, 0.6), workspaces)
+    holes = frozenset(
+        (int(i), int(j)) for i, j in zip(*np.nonzero(rng.random((nx, ny)) < hole_density))
+    )
+    obstacle = Superellipse(
+        float(rng.uniform(0.3, 1.0)),
+        float(rng.uniform(0.3, 1.0)),
+        0.7,
+        float(rng.uniform(-3, 3)),
+        float(rng.uniform(1, 6)),
+        float(rng.uniform(1, 5)),
+    )
+    m = build_map(
+        Truss(nx, ny, PITCH, missing=holes), [obstacle], Superellipse(1.2, 1.2, 0.6), workspaces
+    )
     free = np.argwhere(m.free)
     if len(free) < 2:
         return
@@ -143,10 +160,10 @@ def test_planned_gait_keeps_three_attached_and_every_foothold_reachable(workspac
 
 
 def test_locomotion_mask_forbids_a_move_whose_transition_points_are_missing(workspaces):
-    truss = Truss(9, 9, PITCH, missing=frozenset({(2, 3), (2, 5)}))   # A's left-move points
+    truss = Truss(9, 9, PITCH, missing=frozenset({(2, 3), (2, 5)}))  # A's left-move points
     m = build_map(truss, [], Superellipse(1.0, 1.0, 1.0), workspaces)
     mask = locomotion_mask(m)
-    assert not mask[4, 4, 0]      # left from (4, 4): A needs (2, 3) or (2, 5)
+    assert not mask[4, 4, 0]  # left from (4, 4): A needs (2, 3) or (2, 5)
     assert mask[4, 4, 4] and mask[4, 4, 2]
     gait = plan_gait(m, [(4, 4), (3, 4)])
     assert not gait.feasible and "branch A has no transition support point" in gait.reason

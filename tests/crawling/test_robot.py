@@ -33,13 +33,13 @@ def analytic_ik(params: RobotParameters, branch: str, target_xy):
     psi = params.azimuth[BRANCHES.index(branch)]
     r = math.hypot(*rel)
     yaw = (math.atan2(rel[1], rel[0]) - psi + math.pi) % (2 * math.pi) - math.pi
-    dz = params.body_height - br.l3          # wrist pitch axis sits l3 above the face
-    c3 = (r * r + dz * dz - br.l1 ** 2 - br.l2 ** 2) / (2 * br.l1 * br.l2)
+    dz = params.body_height - br.l3  # wrist pitch axis sits l3 above the face
+    c3 = (r * r + dz * dz - br.l1**2 - br.l2**2) / (2 * br.l1 * br.l2)
     if abs(c3) > 1.0:
         return None, -(abs(c3) - 1.0)
-    q3 = math.acos(c3)                       # elbow up: forearm turned further down
+    q3 = math.acos(c3)  # elbow up: forearm turned further down
     q2 = math.atan2(dz, r) - math.atan2(br.l2 * math.sin(q3), br.l1 + br.l2 * math.cos(q3))
-    q4 = math.pi / 2 - q2 - q3               # interface pointing straight down
+    q4 = math.pi / 2 - q2 - q3  # interface pointing straight down
     q = (yaw, q2, q3, q4)
     margin = min(min(v - lo, hi - v) for v, lo, hi in zip(q, br.q_min, br.q_max))
     return q, margin
@@ -54,18 +54,25 @@ def test_tree_has_a_planar_body_and_five_joints_per_branch(crawler):
         while jid != 0:
             chain.append(model.names[jid])
             jid = model.parents[jid]
-        assert chain == [f"{b}_roll", f"{b}_wrist", f"{b}_elbow", f"{b}_shoulder", f"{b}_yaw",
-                         "body"]
+        assert chain == [
+            f"{b}_roll",
+            f"{b}_wrist",
+            f"{b}_elbow",
+            f"{b}_shoulder",
+            f"{b}_yaw",
+            "body",
+        ]
 
 
 def test_stretched_branch_reaches_offset_plus_link_lengths(crawler):
     p = crawler.params
     q = crawler.neutral(1.0, -2.0, 0.3)
-    q[crawler.q_index["C"]] = 0.0          # all pitches zero: arm horizontal, straight out
+    q[crawler.q_index["C"]] = 0.0  # all pitches zero: arm horizontal, straight out
     x = crawler.interface_pose(q, "C").translation
     reach = p.shoulder_offset + p.branch.l1 + p.branch.l2 + p.branch.l3
-    expected = np.array([1.0, -2.0]) + reach * np.array([math.cos(0.3 + math.pi / 2),
-                                                         math.sin(0.3 + math.pi / 2)])
+    expected = np.array([1.0, -2.0]) + reach * np.array(
+        [math.cos(0.3 + math.pi / 2), math.sin(0.3 + math.pi / 2)]
+    )
     np.testing.assert_allclose(x[:2], expected, atol=1e-12)
     assert x[2] == pytest.approx(p.body_height)
 
@@ -97,16 +104,15 @@ def test_ik_agrees_with_the_closed_form_elbow_up_solution(crawler, branch):
         res = crawler.reachable(branch, target)
         assert res.success == (margin > 0.0), (target, expect, margin)
         if res.success:
-            np.testing.assert_allclose(crawler.branch_angles(res.q, branch)[:4], expect,
-                                       atol=1e-3)
+            np.testing.assert_allclose(crawler.branch_angles(res.q, branch)[:4], expect, atol=1e-3)
             agree += 1
     assert agree > 10
 
 
 def test_ik_refuses_targets_beyond_reach_or_behind_the_yaw_limit(crawler):
-    assert not crawler.reachable("A", np.array([-2.0, 0.0])).success     # 1.5 m from shoulder
-    assert not crawler.reachable("A", np.array([0.0, 0.0])).success      # 180 deg behind
-    assert not crawler.reachable("A", np.array([-0.5, 0.0])).success     # under the shoulder
+    assert not crawler.reachable("A", np.array([-2.0, 0.0])).success  # 1.5 m from shoulder
+    assert not crawler.reachable("A", np.array([0.0, 0.0])).success  # 180 deg behind
+    assert not crawler.reachable("A", np.array([-0.5, 0.0])).success  # under the shoulder
 
 
 def test_paper_like_workspace_holds_five_nodes_per_branch(crawler):
@@ -135,8 +141,9 @@ def test_attach_rotation_points_z_down_with_x_at_yaw():
     assert np.linalg.det(R) == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize("kw", [dict(l1=0.0), dict(q_min=(0.0,) * 5, q_max=(0.0,) * 5),
-                                dict(q_min=(0.0,) * 4)])
+@pytest.mark.parametrize(
+    "kw", [dict(l1=0.0), dict(q_min=(0.0,) * 5, q_max=(0.0,) * 5), dict(q_min=(0.0,) * 4)]
+)
 def test_invalid_branch_parameters_are_refused(kw):
     with pytest.raises(ValueError):
         BranchParameters(**kw)

@@ -27,8 +27,12 @@ from .brute import (
 
 bodies = st.builds(
     Superellipse,
-    a=st.floats(0.05, 3.0), b=st.floats(0.05, 3.0), eps=st.floats(0.15, 1.85),
-    theta=st.floats(-math.pi, math.pi), cx=st.floats(-3.0, 3.0), cy=st.floats(-3.0, 3.0),
+    a=st.floats(0.05, 3.0),
+    b=st.floats(0.05, 3.0),
+    eps=st.floats(0.15, 1.85),
+    theta=st.floats(-math.pi, math.pi),
+    cx=st.floats(-3.0, 3.0),
+    cy=st.floats(-3.0, 3.0),
 )
 
 
@@ -48,7 +52,7 @@ def test_ellipse_case_matches_sigma_n_over_sqrt_nt_sigma_n():
     # REFERENCES.md: eps = 1, Sigma = diag(a^2, b^2): x(n) = Sigma n / sqrt(n^T Sigma n)
     body = Superellipse(1.3, 0.4, 1.0)
     n = unit_normals(np.linspace(0.0, 2 * np.pi, 37))
-    sigma = np.diag([1.3 ** 2, 0.4 ** 2])
+    sigma = np.diag([1.3**2, 0.4**2])
     expected = (n @ sigma) / np.sqrt(np.einsum("ij,jk,ik->i", n, sigma, n))[:, None]
     np.testing.assert_allclose(body.boundary_point(n), expected, atol=1e-12)
 
@@ -56,12 +60,12 @@ def test_ellipse_case_matches_sigma_n_over_sqrt_nt_sigma_n():
 def test_small_eps_approaches_the_rectangle_support_a_nx_plus_b_ny():
     body = Superellipse(2.0, 1.0, 0.02)
     n = unit_normals(np.array([0.3, 1.0, 2.5]))
-    np.testing.assert_allclose(body.support(n), 2.0 * np.abs(n[:, 0]) + np.abs(n[:, 1]),
-                               rtol=2e-2)
+    np.testing.assert_allclose(body.support(n), 2.0 * np.abs(n[:, 0]) + np.abs(n[:, 1]), rtol=2e-2)
 
 
-@pytest.mark.parametrize("field,value", [("a", 0.0), ("b", -1.0), ("eps", 2.0),
-                                         ("eps", 0.0), ("cx", math.nan)])
+@pytest.mark.parametrize(
+    "field,value", [("a", 0.0), ("b", -1.0), ("eps", 2.0), ("eps", 0.0), ("cx", math.nan)]
+)
 def test_invalid_body_parameters_are_refused(field, value):
     kw = dict(a=1.0, b=1.0, eps=1.0, theta=0.0, cx=0.0, cy=0.0)
     kw[field] = value
@@ -94,7 +98,7 @@ def test_minkowski_boundary_lies_on_the_brute_force_hull_of_pairwise_sums(A, B):
 
 
 @settings(max_examples=30, deadline=None)
-@given(bodies, bodies, st.integers(0, 2 ** 32 - 1))
+@given(bodies, bodies, st.integers(0, 2**32 - 1))
 def test_signed_distance_to_a_sum_matches_brute_force_polygon(A, B, seed):
     rng = np.random.default_rng(seed)
     C = MinkowskiSum((A, B))
@@ -109,7 +113,7 @@ def test_signed_distance_to_a_sum_matches_brute_force_polygon(A, B, seed):
 
 
 @settings(max_examples=30, deadline=None)
-@given(bodies, bodies, st.integers(0, 2 ** 32 - 1))
+@given(bodies, bodies, st.integers(0, 2**32 - 1))
 def test_configuration_obstacle_gap_is_the_clearance_between_the_bodies(O, B, seed):
     """p outside O (+) (-B) by g iff the body B moved by p is g away from O (eq. S4/S5)."""
     rng = np.random.default_rng(seed)
@@ -133,13 +137,13 @@ def test_configuration_obstacle_gap_is_the_clearance_between_the_bodies(O, B, se
 
 
 def test_refinement_never_lowers_and_agrees_with_very_dense_sampling():
-    A = Superellipse(3.0, 0.3, 0.2, 0.4)      # long, nearly rectangular: sharp kinks in g
-    B = Superellipse(0.5, 0.5, 1.9, 0.1)      # nearly a rhombus
+    A = Superellipse(3.0, 0.3, 0.2, 0.4)  # long, nearly rectangular: sharp kinks in g
+    B = Superellipse(0.5, 0.5, 1.9, 0.1)  # nearly a rhombus
     C = configuration_obstacle(A, B)
     pts = np.random.default_rng(7).uniform(-5.0, 5.0, (400, 2))
     coarse = C.signed_distance(pts, refine=0)
     refined = C.signed_distance(pts)
     dense = C.signed_distance(pts, samples=65536, refine=0)
     assert np.all(refined >= coarse)
-    assert np.all(refined >= dense - 1e-12)          # every value found is a true value
+    assert np.all(refined >= dense - 1e-12)  # every value found is a true value
     assert np.abs(refined - dense).max() < 1e-4

@@ -22,9 +22,24 @@ def campaign_dir(tmp_path_factory) -> Path:
     """A verify output folder: results.json, runs.jsonl (MCAP and reports not yet)."""
     out = tmp_path_factory.mktemp("campaign")
     # --jobs 1: serial in this process, where the test units are registered
-    rc = main(["verify", "--requirements", str(REQS), "--scenarios", str(SCNS),
-               "--profile", "ci", "--out", str(out), "--no-report", "--mcap", "none",
-               "--jobs", "1"])
+    rc = main(
+        [
+            "verify",
+            "--requirements",
+            str(REQS),
+            "--scenarios",
+            str(SCNS),
+            "--profile",
+            "ci",
+            "--out",
+            str(out),
+            "--no-report",
+            "--mcap",
+            "none",
+            "--jobs",
+            "1",
+        ]
+    )
     assert rc == 1  # FAIL, ERROR and INCONCLUSIVE requirements are in the fixture
     return out
 
@@ -34,6 +49,7 @@ def evidence_dir(campaign_dir) -> Path:
     """The campaign folder with its MCAP files (as ``verify`` will write them) and reports."""
     from oisi_verif.evidence.policy import log_campaign_runs
     from oisi_verif.evidence.report import build_reports
+
     doc = json.loads((campaign_dir / "results.json").read_text())
     files = log_campaign_runs(campaign_dir, doc, "failures", SCNS, requirements_dir=REQS)
     for r in doc["requirements"]:

@@ -35,16 +35,20 @@ def summary_of(path):
 
 def test_fixture_run_has_one_channel_per_unit_with_every_tick_and_the_recorded_values(tmp_path):
     path = tmp_path / "osc.mcap"
-    obs = McapObserver(path, metadata={"scenario": "osc2d.yml", "seed": 7,
-                                       "requirement": "FIX-003"},
-                       attachments=[OSC2D, REQ])
+    obs = McapObserver(
+        path,
+        metadata={"scenario": "osc2d.yml", "seed": 7, "requirement": "FIX-003"},
+        attachments=[OSC2D, REQ],
+    )
     res = simulate(OSC2D, overrides={"r0_mm": 40.0, "seed": 7}, observers=[obs])
     s, topics, n = summary_of(path)
     # 1 s at 5 ms: ticks 0..200
-    assert topics == {"/signals/x": ("oisi.lib.oscillator", 201),
-                      "/signals/y": ("oisi.lib.oscillator", 201),
-                      "/signals/mon": ("oisi.lib.norm_monitor", 201),
-                      "/events": ("oisi.Event", 1)}
+    assert topics == {
+        "/signals/x": ("oisi.lib.oscillator", 201),
+        "/signals/y": ("oisi.lib.oscillator", 201),
+        "/signals/mon": ("oisi.lib.norm_monitor", 201),
+        "/events": ("oisi.Event", 1),
+    }
     assert n == 604
     run = read_run(path)
     # the schema is generated from the declared variables: name, unit, description
@@ -57,12 +61,13 @@ def test_fixture_run_has_one_channel_per_unit_with_every_tick_and_the_recorded_v
     np.testing.assert_array_equal(t, res.time)
     np.testing.assert_array_equal(x, res.signals["x.x"])
     assert run.series("mon.peak")[1][-1] == res.final["mon.peak"] == pytest.approx(0.04)
-    assert run.record("oisi.run") == {"scenario": "osc2d.yml", "seed": 7,
-                                      "requirement": "FIX-003"}
+    assert run.record("oisi.run") == {"scenario": "osc2d.yml", "seed": 7, "requirement": "FIX-003"}
     assert run.record("oisi.parameters")["x.x0"] == pytest.approx(0.04)
-    assert run.record("oisi.system")["units"] == {"x": "oisi.lib.oscillator",
-                                                  "y": "oisi.lib.oscillator",
-                                                  "mon": "oisi.lib.norm_monitor"}
+    assert run.record("oisi.system")["units"] == {
+        "x": "oisi.lib.oscillator",
+        "y": "oisi.lib.oscillator",
+        "mon": "oisi.lib.norm_monitor",
+    }
     assert "mcap" in run.record("oisi.versions")
     assert run.result["status"] == "ok" and run.result["ticks"] == 200
     assert run.attachments["osc2d.yml"] == OSC2D.read_bytes()
@@ -80,20 +85,21 @@ def test_poses_go_to_tf_with_the_declared_parents_and_discrete_changes_to_events
     tf = []
     scenes = []
     with open(path, "rb") as f:
-        for _, ch, m in make_reader(f, validate_crcs=True).iter_messages(topics=["/tf",
-                                                                                 "/scene"]):
+        for _, ch, m in make_reader(f, validate_crcs=True).iter_messages(topics=["/tf", "/scene"]):
             (tf if ch.topic == "/tf" else scenes).append((m.log_time, json.loads(m.data)))
     frames = {(d["parent_frame_id"], d["child_frame_id"]) for _, d in tf}
     assert frames == {("world", "body/tool"), ("body/tool", "body/tip")}
     # at t = 0.3 s the tool is at angle 0.6 pi on the 0.1 m circle, turned by the same
-    ns, d = next((ns, d) for ns, d in tf if d["child_frame_id"] == "body/tool"
-                 and ns == 300_000_000)
+    ns, d = next(
+        (ns, d) for ns, d in tf if d["child_frame_id"] == "body/tool" and ns == 300_000_000
+    )
     a = 2 * math.pi * 0.3
     assert d["timestamp"] == {"sec": 0, "nsec": 300_000_000}
     assert d["translation"]["x"] == pytest.approx(0.1 * math.cos(a))
     assert d["translation"]["y"] == pytest.approx(0.1 * math.sin(a))
-    assert d["rotation"] == pytest.approx({"x": 0.0, "y": 0.0, "z": math.sin(a / 2),
-                                           "w": math.cos(a / 2)})
+    assert d["rotation"] == pytest.approx(
+        {"x": 0.0, "y": 0.0, "z": math.sin(a / 2), "w": math.cos(a / 2)}
+    )
     ent = scenes[0][1]["entities"]
     assert [e["id"] for e in ent] == ["disk", "circle"]
     assert ent[0]["frame_id"] == "body/tool" and ent[0]["cylinders"][0]["size"]["x"] == 0.04
@@ -103,8 +109,13 @@ def test_poses_go_to_tf_with_the_declared_parents_and_discrete_changes_to_events
     # quarter turns at 0.25, 0.5, 0.75 s; facing +x lost at the first (cos = 6e-17 counts
     # as zero) and regained one tick after the third; then the end of the run
     assert texts == [
-        "body.quadrant: 0 -> 1", "body.facing_x: True -> False", "body.quadrant: 1 -> 2",
-        "body.quadrant: 2 -> 3", "body.facing_x: False -> True", "run finished"]
+        "body.quadrant: 0 -> 1",
+        "body.facing_x: True -> False",
+        "body.quadrant: 1 -> 2",
+        "body.quadrant: 2 -> 3",
+        "body.facing_x: False -> True",
+        "run finished",
+    ]
     assert [round(e["t"], 2) for e in run.events[:5]] == [0.25, 0.25, 0.5, 0.75, 0.76]
 
 
@@ -112,7 +123,7 @@ def test_decimation_thins_signals_and_tf_but_every_event_is_kept(tmp_path):
     path = tmp_path / "dec.mcap"
     simulate(spinner_scenario(), observers=[McapObserver(path, decimation=10)])
     _, topics, _ = summary_of(path)
-    assert topics["/signals/body"][1] == 10      # ticks 0, 10, ..., 90
+    assert topics["/signals/body"][1] == 10  # ticks 0, 10, ..., 90
     assert topics["/tf"][1] == 20
     assert topics["/events"][1] == 6
 
@@ -123,8 +134,9 @@ def test_two_runs_of_the_same_point_write_the_same_messages(tmp_path):
         p = tmp_path / f"r{k}.mcap"
         simulate(OSC2D, overrides={"r0_mm": 33.0}, observers=[McapObserver(p)])
         with open(p, "rb") as f:
-            data.append([(c.topic, m.log_time, m.data)
-                         for _, c, m in make_reader(f).iter_messages()])
+            data.append(
+                [(c.topic, m.log_time, m.data) for _, c, m in make_reader(f).iter_messages()]
+            )
     assert data[0] == data[1]
 
 

@@ -1,6 +1,5 @@
 """Which runs a campaign logs as MCAP, and that they are the campaign's own runs."""
 
-
 import pytest
 
 from oisi_verif.errors import ConfigError
@@ -15,7 +14,8 @@ def by_uid(results):
 
 
 def test_failures_policy_logs_worst_cases_counterexamples_error_runs_and_both_paired_sides(
-        evidence_dir, results):
+    evidence_dir, results
+):
     files = {r["uid"]: r["evidence"] for r in results["requirements"]}
     assert files["EV-001"] == ["mcap/EV-001-worst.mcap"]
     assert files["EV-003"] == ["mcap/EV-003-worst.mcap", "mcap/EV-003-counterexample.mcap"]
@@ -31,8 +31,7 @@ def test_the_logged_worst_case_is_the_campaigns_run(evidence_dir, results):
     r = by_uid(results)["EV-003"]
     run = read_run(evidence_dir / "mcap/EV-003-worst.mcap")
     # the campaign's worst value (mm) is the final peak radius of the logged run (m)
-    assert run.series("mon.peak")[1][-1] * 1e3 == pytest.approx(r["worst_case"]["value"],
-                                                                rel=1e-12)
+    assert run.series("mon.peak")[1][-1] * 1e3 == pytest.approx(r["worst_case"]["value"], rel=1e-12)
     meta = run.record("oisi.run")
     assert meta["seed"] == r["worst_case"]["seed"]
     assert meta["point"] == r["worst_case"]["parameters"]
@@ -40,19 +39,22 @@ def test_the_logged_worst_case_is_the_campaigns_run(evidence_dir, results):
     assert set(run.attachments) == {"osc2d.yml", "EV-003.yml"}
     ce = read_run(evidence_dir / "mcap/EV-003-counterexample.mcap")
     assert ce.series("mon.peak")[1][-1] * 1e3 == pytest.approx(
-        r["counterexample"]["value"], rel=1e-12)
+        r["counterexample"]["value"], rel=1e-12
+    )
 
 
 def test_paired_worst_case_reproduces_the_pair_ratio(evidence_dir, results):
     import numpy as np
+
     r = by_uid(results)["EV-004"]
     a = read_run(evidence_dir / "mcap/EV-004-worst.mcap")
     b = read_run(evidence_dir / "mcap/EV-004-worst-baseline.mcap")
     assert a.record("oisi.system")["source"].endswith("osc2d_damped.yml")
     assert b.record("oisi.system")["source"].endswith("osc2d.yml")
     rms = [float(np.sqrt(np.mean(run.series("x.x")[1] ** 2))) * 1e3 for run in (a, b)]
-    assert rms == pytest.approx([r["worst_case"]["pair"]["metric"],
-                                 r["worst_case"]["pair"]["baseline_metric"]], rel=1e-9)
+    assert rms == pytest.approx(
+        [r["worst_case"]["pair"]["metric"], r["worst_case"]["pair"]["baseline_metric"]], rel=1e-9
+    )
 
 
 def test_error_runs_leave_files_recording_the_error(evidence_dir):
@@ -74,6 +76,7 @@ def test_poses_of_a_campaign_run_reach_tf(evidence_dir):
 
 def test_all_policy_adds_nominal_first_failure_and_a_capped_sample(campaign_dir, results):
     from oisi_verif.evidence.policy import read_runs
+
     cases = select_cases(results, "all", SCNS, runs=read_runs(campaign_dir), cap=2)
     kinds = {}
     for c in cases:

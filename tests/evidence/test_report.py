@@ -14,18 +14,27 @@ import pytest
 
 from oisi_verif.cli import main
 
-VERDICTS = {"EV-001": "PASS", "EV-002": "PASS", "EV-003": "FAIL", "EV-004": "PASS",
-            "EV-005": "INCONCLUSIVE", "EV-006": "ERROR", "EV-007": "PASS"}
+VERDICTS = {
+    "EV-001": "PASS",
+    "EV-002": "PASS",
+    "EV-003": "FAIL",
+    "EV-004": "PASS",
+    "EV-005": "INCONCLUSIVE",
+    "EV-006": "ERROR",
+    "EV-007": "PASS",
+}
 
 
 def test_campaign_fixture_has_every_verdict(results):
     assert {r["uid"]: r["verdict"] for r in results["requirements"]} == VERDICTS
 
 
-def test_junit_has_one_case_per_requirement_with_failures_errors_and_properties(evidence_dir,
-                                                                                results):
+def test_junit_has_one_case_per_requirement_with_failures_errors_and_properties(
+    evidence_dir, results
+):
     from junitparser import Error, Failure
     from junitparser.xunit2 import JUnitXml
+
     xml = JUnitXml.fromfile(str(evidence_dir / "junit.xml"))
     suites = list(xml)
     assert len(suites) == 1
@@ -33,8 +42,15 @@ def test_junit_has_one_case_per_requirement_with_failures_errors_and_properties(
     assert set(cases) == set(VERDICTS)
     assert suites[0].tests == 7 and suites[0].failures == 2 and suites[0].errors == 1
     kinds = {uid: [type(x).__name__ for x in c.result] for uid, c in cases.items()}
-    assert kinds == {"EV-001": [], "EV-002": [], "EV-003": ["Failure"], "EV-004": [],
-                     "EV-005": ["Failure"], "EV-006": ["Error"], "EV-007": []}
+    assert kinds == {
+        "EV-001": [],
+        "EV-002": [],
+        "EV-003": ["Failure"],
+        "EV-004": [],
+        "EV-005": ["Failure"],
+        "EV-006": ["Error"],
+        "EV-007": [],
+    }
     fail = cases["EV-003"].result[0]
     assert isinstance(fail, Failure) and fail.type == "FAIL"
     assert "replay: oisi-verif simulate" in fail.text
@@ -56,7 +72,10 @@ def test_vcd_lists_every_requirement_with_method_verdict_margin_and_evidence(evi
     assert row["EV-002"]["method"] == "test" and row["EV-001"]["method"] == "analysis"
     assert row["EV-003"]["text"].endswith("below 40 mm.")
     assert row["EV-003"]["evidence"].split("; ") == [
-        "mcap/EV-003-worst.mcap", "mcap/EV-003-counterexample.mcap", "results.json#EV-003"]
+        "mcap/EV-003-worst.mcap",
+        "mcap/EV-003-counterexample.mcap",
+        "results.json#EV-003",
+    ]
 
 
 def test_summary_fits_a_pull_request_comment_and_says_how_to_replay(evidence_dir):
@@ -125,17 +144,28 @@ def _chromium():
 
 
 def _run_chromium(exe, tmp_path, *args):
-    cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-           "--disable-component-update", "--disable-sync", "--no-first-run",
-           f"--user-data-dir={tmp_path / 'profile'}", *args]
+    cmd = [
+        exe,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        f"--user-data-dir={tmp_path / 'profile'}",
+        *args,
+    ]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
 
 
 def test_html_report_renders_in_headless_chromium_with_table_and_plots(evidence_dir, tmp_path):
     exe = _chromium()
     if exe is None:
-        pytest.skip("chromium not installed (Debian: apt-get install chromium); the HTML "
-                    "report is not rendered by a browser in this run")
+        pytest.skip(
+            "chromium not installed (Debian: apt-get install chromium); the HTML "
+            "report is not rendered by a browser in this run"
+        )
     url = (evidence_dir / "report.html").as_uri()
     dom = _run_chromium(exe, tmp_path, "--virtual-time-budget=5000", "--dump-dom", url)
     assert dom.returncode == 0, dom.stderr[-2000:]
@@ -157,13 +187,15 @@ def test_html_report_renders_in_headless_chromium_with_table_and_plots(evidence_
     assert "Tolerance boundary" in alts and "both scenarios" in alts and "Margin" in alts
     # the screenshot is not blank: the table and the plots put ink on the page
     shot = tmp_path / "report.png"
-    res = _run_chromium(exe, tmp_path, f"--screenshot={shot}", "--window-size=1200,3000",
-                        "--hide-scrollbars", url)
+    res = _run_chromium(
+        exe, tmp_path, f"--screenshot={shot}", "--window-size=1200,3000", "--hide-scrollbars", url
+    )
     assert res.returncode == 0 and shot.exists(), res.stderr[-2000:]
     import matplotlib.image as mpimg
+
     px = mpimg.imread(str(shot))[..., :3]
     assert px.shape[:2] == (3000, 1200)
     assert float(px.std()) > 0.05
-    ink = (px.mean(axis=2) < 0.5).mean()       # dark pixels: text, lines, plot axes
+    ink = (px.mean(axis=2) < 0.5).mean()  # dark pixels: text, lines, plot axes
     colour = (np.ptp(px, axis=2) > 0.25).mean()  # saturated pixels: verdict cells, curves
     assert ink > 0.005 and colour > 0.001

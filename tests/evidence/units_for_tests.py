@@ -18,14 +18,38 @@ class Spinner(Unit):
     r = Parameter(0.1, unit="m", description="radius of the circle")
     omega = Parameter(2.0 * math.pi, unit="rad/s", description="turn rate")
     tip_offset = Parameter(0.05, unit="m", description="tip position in the tool frame")
-    tool_pos = Vector(Causality.OUTPUT, "tool.pos", ("x", "y", "z"), 0.0, unit="m",
-                      description="tool position in world")
-    tool_quat = Vector(Causality.OUTPUT, "tool.quat", ("w", "x", "y", "z"), (1.0, 0, 0, 0),
-                       unit="1", description="tool orientation in world")
-    tip_pos = Vector(Causality.OUTPUT, "tip.pos", ("x", "y", "z"), 0.0, unit="m",
-                     description="tip position in the tool frame")
-    tip_quat = Vector(Causality.OUTPUT, "tip.quat", ("w", "x", "y", "z"), (1.0, 0, 0, 0),
-                      unit="1", description="tip orientation in the tool frame")
+    tool_pos = Vector(
+        Causality.OUTPUT,
+        "tool.pos",
+        ("x", "y", "z"),
+        0.0,
+        unit="m",
+        description="tool position in world",
+    )
+    tool_quat = Vector(
+        Causality.OUTPUT,
+        "tool.quat",
+        ("w", "x", "y", "z"),
+        (1.0, 0, 0, 0),
+        unit="1",
+        description="tool orientation in world",
+    )
+    tip_pos = Vector(
+        Causality.OUTPUT,
+        "tip.pos",
+        ("x", "y", "z"),
+        0.0,
+        unit="m",
+        description="tip position in the tool frame",
+    )
+    tip_quat = Vector(
+        Causality.OUTPUT,
+        "tip.quat",
+        ("w", "x", "y", "z"),
+        (1.0, 0, 0, 0),
+        unit="1",
+        description="tip orientation in the tool frame",
+    )
     quadrant = Output(0, type="integer", description="completed quarter turns")
     facing_x = Output(True, type="boolean", description="tool x axis towards world +x")
     frame_parents = {"tip": "{unit}/tool"}
@@ -48,16 +72,30 @@ class Spinner(Unit):
 
     def scene_entities(self, t):
         grey = scene.rgba(0.7, 0.7, 0.7)
-        return [scene.entity(f"{self.name}/tool", "disk",
-                             cylinders=[scene.cylinder(0.04, 0.01, grey)]),
-                scene.entity("world", "circle", lines=[scene.line_loop(
-                    [(self.r * math.cos(k * math.pi / 8), self.r * math.sin(k * math.pi / 8),
-                      0.0) for k in range(16)], scene.rgba(0, 0.5, 1))])]
+        return [
+            scene.entity(f"{self.name}/tool", "disk", cylinders=[scene.cylinder(0.04, 0.01, grey)]),
+            scene.entity(
+                "world",
+                "circle",
+                lines=[
+                    scene.line_loop(
+                        [
+                            (
+                                self.r * math.cos(k * math.pi / 8),
+                                self.r * math.sin(k * math.pi / 8),
+                                0.0,
+                            )
+                            for k in range(16)
+                        ],
+                        scene.rgba(0, 0.5, 1),
+                    )
+                ],
+            ),
+        ]
 
 
 def spinner_scenario(stop_time=0.9, step=0.01, exploder_at=None):
     units = {"body": {"type": "test.evidence_spinner"}}
     if exploder_at is not None:
         units["bomb"] = {"type": "test.exploder", "parameters": {"t_fail": exploder_at}}
-    return {"name": "spinner", "system": {"step": step, "stop_time": stop_time,
-                                          "units": units}}
+    return {"name": "spinner", "system": {"step": step, "stop_time": stop_time, "units": units}}

@@ -48,8 +48,12 @@ def fmu_cache(tmp_path_factory):
 def fmpy_simulate(path: Path, stop_time: float, step: float, start: dict | None = None) -> dict:
     """fmpy.simulate_fmu on one FMU in a fresh process (see tests/fmus/fmpy_run.py)."""
     args = [f"{k}={json.dumps(v)}" for k, v in (start or {}).items()]
-    res = subprocess.run([sys.executable, "-m", "tests.fmus.fmpy_run", str(stop_time),
-                          str(step), str(path), *args], capture_output=True, text=True,
-                         cwd=ROOT, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "tests.fmus.fmpy_run", str(stop_time), str(step), str(path), *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     return json.loads(res.stdout.strip().splitlines()[-1])

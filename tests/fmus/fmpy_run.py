@@ -23,21 +23,35 @@ from oisi_verif.cosim.fmu import release_pythonfmu_state
 def run(path: str, stop_time: float, step: float, start_values: dict) -> dict:
     md = read_model_description(path, validate=True)
     unzip = extract(path)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="probe")
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzip,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="probe",
+    )
     fmu.instantiate()
     try:
-        res = simulate_fmu(unzip, model_description=md, fmu_instance=fmu, stop_time=stop_time,
-                           output_interval=step, validate=True,
-                           start_values=start_values)
+        res = simulate_fmu(
+            unzip,
+            model_description=md,
+            fmu_instance=fmu,
+            stop_time=stop_time,
+            output_interval=step,
+            validate=True,
+            start_values=start_values,
+        )
     finally:
         fmu.freeInstance()
         release_pythonfmu_state(fmu.dll, md)
         fmu.freeLibrary()
     names = [n for n in res.dtype.names if n != "time"]
     last = {n: float(res[n][-1]) for n in names}
-    return {"fmu": path, "rows": int(len(res)), "time_end": float(res["time"][-1]),
-            "outputs": {k: (v if math.isfinite(v) else str(v)) for k, v in last.items()}}
+    return {
+        "fmu": path,
+        "rows": int(len(res)),
+        "time_end": float(res["time"][-1]),
+        "outputs": {k: (v if math.isfinite(v) else str(v)) for k, v in last.items()},
+    }
 
 
 def main(argv: list[str]) -> int:

@@ -24,8 +24,9 @@ def max_relative_difference(a, b) -> float:
     return worst
 
 
-@pytest.mark.parametrize("scenario,stop_time", [("interface_docking_trial.yml", None),
-                                                ("interface_lock.yml", 2.0)])
+@pytest.mark.parametrize(
+    "scenario,stop_time", [("interface_docking_trial.yml", None), ("interface_lock.yml", 2.0)]
+)
 def test_scenario_with_every_unit_as_fmu_gives_the_native_signals(scenario, stop_time):
     path = ROOT / "scenarios" / scenario
     native = simulate(str(path), stop_time=stop_time)

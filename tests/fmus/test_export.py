@@ -20,8 +20,13 @@ from .conftest import FAST_UNITS, PROBE_START, fmpy_simulate
 
 def test_model_units_are_the_oisi_units_without_the_generic_library():
     names = model_units()
-    assert {"oisi.interface.contact", "oisi.arm.iiwa", "oisi.control.impedance",
-            "oisi.vision.pbvs", "oisi.crawling.gait"} <= set(names)
+    assert {
+        "oisi.interface.contact",
+        "oisi.arm.iiwa",
+        "oisi.control.impedance",
+        "oisi.vision.pbvs",
+        "oisi.crawling.gait",
+    } <= set(names)
     assert not [n for n in names if n.startswith("oisi.lib.")]
 
 
@@ -35,20 +40,19 @@ def test_fmu_variables_are_the_units_declared_variables(fast_fmus, type_name):
     cls = get_unit_class(type_name)
     md = read_model_description(str(fast_fmus[type_name]))
     got = [(v.name, v.causality, v.type, v.valueReference) for v in md.modelVariables]
-    want = [(v.name, v.causality.value, v.type.value.capitalize(), v.index)
-            for v in cls.variables]
+    want = [(v.name, v.causality.value, v.type.value.capitalize(), v.index) for v in cls.variables]
     assert got == want
     units = {v.name: v.unit for v in md.modelVariables if v.type == "Real"}
-    assert all(units[v.name] == (v.unit or None) for v in cls.variables
-               if v.type.value == "real")
+    assert all(units[v.name] == (v.unit or None) for v in cls.variables if v.type.value == "real")
     for v, mv in zip(cls.variables, md.modelVariables):
         if v.causality is Causality.PARAMETER:
             assert mv.variability == v.default_variability
             if isinstance(v.start, float) and math.isnan(v.start):
                 assert math.isnan(float(mv.start))  # a "derive it" sentinel survives
             else:
-                assert str(mv.start).lower() == str(v.start).lower() or \
-                    float(mv.start) == pytest.approx(v.start, rel=1e-15)
+                assert str(mv.start).lower() == str(v.start).lower() or float(
+                    mv.start
+                ) == pytest.approx(v.start, rel=1e-15)
     assert fmu_type_name(fast_fmus[type_name]) == type_name
 
 
@@ -109,8 +113,9 @@ def test_every_model_unit_builds_validates_and_runs_in_fmpy(tmp_path):
     assert all(not v for v in problems.values()), problems
     names = {p: fmu_type_name(p) for p in paths}
     with ThreadPoolExecutor(2) as ex:
-        outs = list(ex.map(lambda p: fmpy_simulate(p, 0.01, 0.001,
-                                                   PROBE_START.get(names[p])), paths))
+        outs = list(
+            ex.map(lambda p: fmpy_simulate(p, 0.01, 0.001, PROBE_START.get(names[p])), paths)
+        )
     errors = [o for o in outs if "error" in o]
     assert not errors, errors
     with zipfile.ZipFile(paths[0]) as zf:

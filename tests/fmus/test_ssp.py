@@ -28,10 +28,12 @@ def test_ssp_package_holds_the_components_connections_parameters_and_fmus(dock_s
     with zipfile.ZipFile(dock_ssp) as zf:
         names = set(zf.namelist())
         root = ET.fromstring(zf.read("SystemStructure.ssd"))
-    assert {"SystemStructure.ssd", "resources/oisi_interface_approach.fmu",
-            "resources/oisi_interface_contact.fmu"} <= names
-    comps = {c.get("name"): c for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component",
-                                                     NS)}
+    assert {
+        "SystemStructure.ssd",
+        "resources/oisi_interface_approach.fmu",
+        "resources/oisi_interface_contact.fmu",
+    } <= names
+    comps = {c.get("name"): c for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", NS)}
     assert set(comps) == {"approach", "contact"}
     assert len(root.findall("ssd:System/ssd:Connections/ssd:Connection", NS)) == 13
     mu = comps["contact"].find(".//ssv:Parameter[@name='mu']/ssv:Real", NS)
@@ -50,6 +52,7 @@ def test_simulating_the_ssp_gives_the_scenarios_signals(dock_ssp):
 def test_exported_ssp_runs_in_libcosim_like_the_engines_jacobi_run(dock_ssp):
     pytest.importorskip("libcosimpy")
     from oisi_verif.fmus.libcosim_run import run_ssp_in_libcosim
+
     eng = simulate(str(DOCK), stop_time=STOP_CONTACT, algorithm="jacobi")
     reals = [k for k in eng.signals if k not in ("contact.contact.count", "contact.docked")]
     n = int(round(STOP_CONTACT / 0.005))
@@ -60,7 +63,7 @@ def test_exported_ssp_runs_in_libcosim_like_the_engines_jacobi_run(dock_ssp):
     assert np.asarray(eng.signals["contact.contact.count"]).max() > 0
     assert np.abs(fz).max() > 1.0
     for k in reals:
-        x = np.asarray(eng.signals[k], float)[1:n + 1]
+        x = np.asarray(eng.signals[k], float)[1 : n + 1]
         # relative to the signal's range (1e-6); signals that stay at rounding noise
         # (|x| < 1e-9 in SI, e.g. the lateral pose of a centred trial) to 1e-12 absolute:
         # through the contact phase the nominal step convention drifts by ulps that
@@ -77,6 +80,7 @@ def test_the_whole_trial_in_libcosim_equals_the_engine_with_libcosims_step_conve
     pytest.importorskip("libcosimpy")
     from oisi_verif.cosim.scenario import load_scenario
     from oisi_verif.fmus.libcosim_run import run_ssp_in_libcosim
+
     scn = load_scenario(DOCK)
     scn.raw["system"]["step_convention"] = "endpoint"
     eng = simulate(scn, algorithm="jacobi")
@@ -85,6 +89,6 @@ def test_the_whole_trial_in_libcosim_equals_the_engine_with_libcosims_step_conve
     _, sig, _ = run_ssp_in_libcosim(dock_ssp, reals, 0.005, n)
     assert np.abs(np.asarray(eng.signals["contact.contact.wrench.fz"])).max() > 10.0
     for k in reals:
-        x = np.asarray(eng.signals[k], float)[1:n + 1]
+        x = np.asarray(eng.signals[k], float)[1 : n + 1]
         scale = max(np.abs(x).max(), 1e-9)
         assert np.max(np.abs(x - sig[k][1:])) / scale <= 1e-6, k

@@ -22,8 +22,9 @@ from oisi_verif.interface.chassis import (
 from oisi_verif.interface.contact import ContactModel, MountParams
 from oisi_verif.interface.contact_layout import P, Q
 
-MOUNT = MountParams(k_lat=1.0e4, k_ax=1.0e4, k_tilt=50.0, k_yaw=50.0, c_lat=200.0,
-                    c_ax=200.0, c_tilt=1.0, c_yaw=1.0)
+MOUNT = MountParams(
+    k_lat=1.0e4, k_ax=1.0e4, k_tilt=50.0, k_yaw=50.0, c_lat=200.0, c_ax=200.0, c_tilt=1.0, c_yaw=1.0
+)
 
 
 def _seated(chassis=ChassisParams(), push_z=2.0e-3):  # noqa: B008 (frozen dataclass)
@@ -54,7 +55,7 @@ def test_limit_surface_kernels_are_an_ellipsoid_with_normality():
     # on the kinetic surface, opposite the twist, its normal parallel to the twist
     assert (w[0] / ax[0]) ** 2 + (w[1] / ax[1]) ** 2 + (w[2] / ax[2]) ** 2 == pytest.approx(1.0)
     assert np.dot(w, [0.01, -0.02, 0.05]) < 0
-    n = -w / ax ** 2
+    n = -w / ax**2
     assert np.cross(n, [0.01, -0.02, 0.05]) == pytest.approx(np.zeros(3), abs=1e-12)
     assert not friction_wrench(ax, 0.0, 0.0, 0.0, w)
     # a pure push along x breaks away along x, the kinetic force opposing it
@@ -74,7 +75,7 @@ def test_a_push_below_the_static_limit_does_not_move_the_chassis_at_all():
     for _ in range(500):
         m.advance(1e-3)
         assert m.q[Q.STUCK] == 1.0
-    assert m.q[Q.X] == x0 and m.q[Q.VX] == 0.0          # exactly: no creep
+    assert m.q[Q.X] == x0 and m.q[Q.VX] == 0.0  # exactly: no creep
     # the floor holds the push (friction opposite to it)
     assert m.q[Q.FRICTION] == pytest.approx(-f, rel=0.02)
 
@@ -110,7 +111,7 @@ def test_a_sliding_chassis_decelerates_at_the_kinetic_friction():
     m.q[Q.VX] = v0
     m.q[Q.STUCK] = 0.0
     s = m.s
-    s[12] = v0                                  # the active rides along
+    s[12] = v0  # the active rides along
     # the mount follows the active (no spring force)
     x0 = m.q[Q.X]
     for _ in range(2000):
@@ -120,7 +121,7 @@ def test_a_sliding_chassis_decelerates_at_the_kinetic_friction():
         if m.q[Q.STUCK] == 1.0:
             break
     dist = m.q[Q.X] - x0
-    expected = v0 ** 2 * (ch.mass + 1.0) / (2.0 * ch.mu_k * ch.mass * ch.g)
+    expected = v0**2 * (ch.mass + 1.0) / (2.0 * ch.mu_k * ch.mass * ch.g)
     assert dist == pytest.approx(expected, rel=0.05)
 
 
@@ -138,9 +139,17 @@ def test_a_torque_about_the_axis_turns_it_against_the_torsional_friction():
     assert abs(m.q[Q.PSI]) > 1e-3
 
 
-@pytest.mark.parametrize("field,value,msg", [
-    ("mass", 0.0, "positive"), ("mass", -2.0, "positive"), ("mu_k", -0.1, ">= 0"),
-    ("mu_s", 0.01, "kinetic"), ("size", 0.0, "positive"), ("inertia", -1.0, "positive")])
+@pytest.mark.parametrize(
+    "field,value,msg",
+    [
+        ("mass", 0.0, "positive"),
+        ("mass", -2.0, "positive"),
+        ("mu_k", -0.1, ">= 0"),
+        ("mu_s", 0.01, "kinetic"),
+        ("size", 0.0, "positive"),
+        ("inertia", -1.0, "positive"),
+    ],
+)
 def test_non_physical_chassis_parameters_are_errors_naming_them(field, value, msg):
     kw = {"mu_s": 0.03, "mu_k": 0.02, field: value}
     with pytest.raises(ConfigError, match=msg) as e:
@@ -150,7 +159,18 @@ def test_non_physical_chassis_parameters_are_errors_naming_them(field, value, ms
 
 def test_a_bad_chassis_parameter_in_a_scenario_is_a_one_line_cli_error(capsys):
     from oisi_verif.cli import main
-    code = main(["simulate", "scenarios/rig_docking_trial.yml", "--stop-time", "0.01",
-                 "--set", "contact.chassis.mu_s=0.01", "--set", "contact.chassis.mu_k=0.02"])
+
+    code = main(
+        [
+            "simulate",
+            "scenarios/rig_docking_trial.yml",
+            "--stop-time",
+            "0.01",
+            "--set",
+            "contact.chassis.mu_s=0.01",
+            "--set",
+            "contact.chassis.mu_k=0.02",
+        ]
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "chassis.mu_s" in err[0]

@@ -31,7 +31,7 @@ def test_unit_is_registered_under_its_type_name():
 def test_point_below_the_radial_guide_surface_gets_its_cone_normal_and_depth():
     m = ContactModel()
     d = TABLE_III
-    r, z_gap = 0.045, 0.01e-3                      # on a lobe axis, 10 um below the cone
+    r, z_gap = 0.045, 0.01e-3  # on a lobe axis, 10 um below the cone
     z = d.H - math.tan(d.beta) * (d.R_o - r) - z_gap
     dep, nrm = _query(m, (r, 0.0, z))
     assert len(dep) == 1
@@ -47,8 +47,8 @@ def test_point_in_a_groove_valley_is_pushed_by_both_faces():
     z = math.tan(d.beta) * (d.R_o - r) - 2e-6
     th = math.radians(45.0) - 1e-4
     dep, nrm = _query(m, (r * math.cos(th), r * math.sin(th), z))
-    assert len(dep) == 1            # the floor only: the flanks are lower here
-    th = math.radians(24.0)         # next to the anti-torsional face, below the flank
+    assert len(dep) == 1  # the floor only: the flanks are lower here
+    th = math.radians(24.0)  # next to the anti-torsional face, below the flank
     flank = 0.5 * (d.H - d.h) + math.tan(d.alpha) * r * (math.pi / 8 - th)
     dep, nrm = _query(m, (r * math.cos(th), r * math.sin(th), flank - 2e-6))
     assert len(dep) == 1 and nrm[0][2] > 0.5
@@ -58,7 +58,7 @@ def test_hall_field_on_axis_is_the_dipole_formula():
     m = 0.0877
     d = 0.0138
     b = hall_field(np.array([0, 0, d]), np.array([0, 0, 1.0]), np.zeros(3), np.array([0, 0, m]))
-    assert b == pytest.approx(1e-7 * 2 * m / d ** 3, rel=1e-12)
+    assert b == pytest.approx(1e-7 * 2 * m / d**3, rel=1e-12)
 
 
 def test_mount_without_contact_carries_the_active_rigidly():
@@ -128,14 +128,14 @@ def test_lightweight_plate_centres_along_a_diagonal():
 
 
 def test_lightweight_active_from_zero_offset_seats_and_reports_docked():
-    res = run_trial(TABLE_III, 0.0, 0.0, 0.0, TrialParams(variant="lightweight",
-                                                           model="mount"))
+    res = run_trial(TABLE_III, 0.0, 0.0, 0.0, TrialParams(variant="lightweight", model="mount"))
     assert res.outcome == "success" and res.docked
     assert abs(res.seat_depth) < 0.05e-3 and res.lateral_error < 0.05e-3
 
 
 def _plate_query(model, p):
     from oisi_verif.interface.contact_queries import plate_query
+
     dep = np.zeros(8)
     nrm = np.zeros((8, 3))
     cd = np.zeros(8)
@@ -151,16 +151,16 @@ def test_point_under_the_plate_walls_and_bridges_gets_their_normals():
     # inner wall on a lobe axis, below the relief band
     dep, nrm = _plate_query(m, (0.042, 0.0, -tb * (0.042 - d.R_i) - gap))
     assert dep == pytest.approx([gap * math.cos(b)]) and nrm[0] == pytest.approx(
-        [math.sin(b), 0.0, math.cos(b)])
+        [math.sin(b), 0.0, math.cos(b)]
+    )
     # V bottom: both walls
     dep, nrm = _plate_query(m, (0.0, d.R_o, -tb * (d.R_o - d.R_i) - gap))
-    assert len(dep) == 2 and sorted(n[1] for n in nrm) == pytest.approx(
-        [-math.sin(b), math.sin(b)])
+    assert len(dep) == 2 and sorted(n[1] for n in nrm) == pytest.approx([-math.sin(b), math.sin(b)])
     # bridge top (diagonal) and a bridge end (vertical radial face, normal into the slot)
     dep, nrm = _plate_query(m, (0.03, 0.03, -gap))
     assert dep == pytest.approx([gap]) and nrm[0] == pytest.approx([0.0, 0.0, 1.0])
     ts = m.plate.theta_s
-    r, a = 0.040, ts + 1e-4                       # 4 um inside the end, 3 mm below the top
+    r, a = 0.040, ts + 1e-4  # 4 um inside the end, 3 mm below the top
     dep, nrm = _plate_query(m, (r * math.cos(a), r * math.sin(a), -3e-3))
     assert dep == pytest.approx([r * math.sin(1e-4)], rel=1e-6)
     assert nrm[0] == pytest.approx([math.sin(ts), -math.cos(ts), 0.0], abs=1e-12)
@@ -171,11 +171,16 @@ def test_point_under_the_plate_walls_and_bridges_gets_their_normals():
 
 def test_plate_envelope_never_clears_a_point_the_exact_query_touches():
     from oisi_verif.interface.contact_queries import _clear
+
     m = ContactModel(counterpart="lightweight")
     rng = np.random.default_rng(3)
     # a box around the plate's edges and walls, and points in a shell 1 mm around the top
-    P = np.vstack([rng.uniform([-0.07, -0.07, -0.013], [0.07, 0.07, 0.001], size=(60000, 3)),
-                   rng.uniform([-0.07, -0.07, -0.001], [0.07, 0.07, 0.0005], size=(60000, 3))])
+    P = np.vstack(
+        [
+            rng.uniform([-0.07, -0.07, -0.013], [0.07, 0.07, 0.001], size=(60000, 3)),
+            rng.uniform([-0.07, -0.07, -0.001], [0.07, 0.07, 0.0005], size=(60000, 3)),
+        ]
+    )
     cleared = touching = 0
     for p in P:
         if _clear(m.kind, *p, m.gc):
@@ -190,6 +195,7 @@ def test_the_vectorised_envelope_flags_exactly_the_points_clear_does_not_clear()
     """The broad phase (_envelope, branch-free over all points) and the scalar _clear
     state the same envelope: no point the exact query could find is skipped."""
     from oisi_verif.interface.contact_queries import _clear, _envelope
+
     rng = np.random.default_rng(7)
     for counterpart in ("passive", "lightweight"):
         m = ContactModel(counterpart=counterpart)
@@ -199,13 +205,23 @@ def test_the_vectorised_envelope_flags_exactly_the_points_clear_does_not_clear()
         _envelope(m.kind, P[:, 0].copy(), P[:, 1].copy(), P[:, 2].copy(), g, F, 0.0)
         expect = np.array([not _clear(m.kind, *p, g) for p in P], dtype=float)
         assert np.array_equal(F, expect)
-        assert 0.05 < F.mean() < 0.95            # both outcomes occur
+        assert 0.05 < F.mean() < 0.95  # both outcomes occur
 
 
 def test_the_unit_publishes_its_mount_stiffness_and_damping_in_the_mount_frame():
     u = ContactUnit("c")
-    u.setup({"k_lat": 1.0e4, "k_ax": 2.0e4, "k_tilt": 30.0, "k_yaw": 4.0, "c_lat": 5.0,
-             "c_ax": 6.0, "c_tilt": 0.7, "c_yaw": 0.8})
+    u.setup(
+        {
+            "k_lat": 1.0e4,
+            "k_ax": 2.0e4,
+            "k_tilt": 30.0,
+            "k_yaw": 4.0,
+            "c_lat": 5.0,
+            "c_ax": 6.0,
+            "c_tilt": 0.7,
+            "c_yaw": 0.8,
+        }
+    )
     u.initialize(0.0)
     assert list(u.mount_stiffness) == [1.0e4, 1.0e4, 2.0e4, 30.0, 30.0, 4.0]
     assert list(u.mount_damping) == [5.0, 5.0, 6.0, 0.7, 0.7, 0.8]
@@ -217,10 +233,18 @@ def test_compiled_unit_outputs_equal_the_model_accessors():
     """ContactUnit.do_step is one compiled call; its outputs must be what the model's
     Python accessors say of the same state (world mount frame, turned counterpart)."""
     from oisi_verif.interface.contact import quat_to_rot, rot_to_quat
+
     u = ContactUnit("c")
-    u.setup({"mount_frame": "world", "counterpart.pos.x": 0.2, "counterpart.pos.z": 0.1,
-             "counterpart.quat.w": math.cos(0.15), "counterpart.quat.z": math.sin(0.15),
-             "gravity.z": -9.81})
+    u.setup(
+        {
+            "mount_frame": "world",
+            "counterpart.pos.x": 0.2,
+            "counterpart.pos.z": 0.1,
+            "counterpart.quat.w": math.cos(0.15),
+            "counterpart.quat.z": math.sin(0.15),
+            "gravity.z": -9.81,
+        }
+    )
     m = u.model
     R_seat, x_seat = m.sensor_pose_of(*m.seated_pose(0.004, -0.002, 0.012, 0.05))
     Rw, pw = quat_to_rot(*u.counterpart_quat), np.array(u.counterpart_pos)
@@ -239,8 +263,7 @@ def test_compiled_unit_outputs_equal_the_model_accessors():
     np.testing.assert_allclose(u.rel_pos, dp, atol=1e-15)
     yaw, tilt = m.relative_yaw_tilt()
     assert u.rel_tilt == pytest.approx(tilt, abs=1e-15)
-    assert u.rel_yaw == pytest.approx((yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4,
-                                      abs=1e-15)
+    assert u.rel_yaw == pytest.approx((yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4, abs=1e-15)
     np.testing.assert_allclose(u.active_pos, Rw @ m.x_A + pw, atol=1e-15)
     np.testing.assert_allclose(quat_to_rot(*u.active_quat), Rw @ m.R, atol=1e-12)
     assert u.penetration == m.max_depth
@@ -249,6 +272,7 @@ def test_compiled_unit_outputs_equal_the_model_accessors():
 def _rounded_depth(faces, rho):
     """_bb_contact on faces given as (depth, normal) pairs."""
     from oisi_verif.interface.contact_queries import BB_SIZE, _bb_add, _bb_contact, _bb_reset
+
     bb = np.zeros(BB_SIZE)
     cd = np.zeros(8)
     cn = np.zeros((8, 3))

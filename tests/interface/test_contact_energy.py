@@ -1,7 +1,6 @@
 """The contact model's energy: the Hunt-Crossley law, not the integrator, sets what an
 impact and a slide lose."""
 
-
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -15,6 +14,7 @@ FREE = MountParams(0, 0, 0, 0, 0, 0, 0, 0)
 def hunt_crossley_restitution(v0, K, n, c, m, contacts):
     """Restitution of ``contacts`` equal Hunt-Crossley points carrying a mass m in pure
     translation (the reference, integrated to 1e-11)."""
+
     def f(t, y):
         d, dd = y
         F = contacts * K * max(d, 0.0) ** n * (1.0 + c * dd) if d > 0 else 0.0
@@ -22,9 +22,9 @@ def hunt_crossley_restitution(v0, K, n, c, m, contacts):
 
     def out(t, y):
         return y[0] + 1e-12 if t > 1e-6 else 1.0
+
     out.terminal, out.direction = True, -1
-    sol = solve_ivp(f, [0.0, 0.01], [0.0, v0], rtol=1e-11, atol=1e-15, events=out,
-                    max_step=1e-6)
+    sol = solve_ivp(f, [0.0, 0.01], [0.0, v0], rtol=1e-11, atol=1e-15, events=out, max_step=1e-6)
     return -sol.y[1, -1] / v0
 
 
@@ -50,8 +50,7 @@ def test_hunt_crossley_reference_restitution_is_what_the_law_gives():
     # c_hc = 1.5 (1 - e) / v is the small-dissipation approximation: e ~ 0.8 at 30 mm/s
     e = hunt_crossley_restitution(0.03, 2.3e9, 1.5, 10.0, 1.0, 4)
     assert 0.8 < e < 0.86
-    assert hunt_crossley_restitution(0.03, 2.3e9, 1.5, 0.0, 1.0, 4) == pytest.approx(1.0,
-                                                                                   abs=1e-6)
+    assert hunt_crossley_restitution(0.03, 2.3e9, 1.5, 0.0, 1.0, 4) == pytest.approx(1.0, abs=1e-6)
 
 
 @pytest.mark.parametrize("step", [1e-3, 1e-2])
@@ -63,7 +62,7 @@ def test_a_four_vertex_drop_rebounds_as_hunt_crossley_says_at_the_production_ste
     e_ref = hunt_crossley_restitution(0.03, cp.K, cp.n, cp.c_hc, 1.0, 4)
     e, _ = drop(step=step)
     assert abs(e - e_ref) < 0.05
-    assert e < e_ref                       # the integrator may only take energy away
+    assert e < e_ref  # the integrator may only take energy away
 
 
 def test_without_resolving_the_impact_the_integrator_sets_the_restitution():
@@ -71,8 +70,8 @@ def test_without_resolving_the_impact_the_integrator_sets_the_restitution():
     e_ref = hunt_crossley_restitution(0.03, cp.K, cp.n, cp.c_hc, 1.0, 4)
     e_off, n_off = drop(resolve=0.0)
     e_on, n_on = drop()
-    assert e_off < e_ref - 0.2             # what the fixed 0.5 ms substep did
-    assert n_on < n_off + 400              # resolving costs a few hundred substeps
+    assert e_off < e_ref - 0.2  # what the fixed 0.5 ms substep did
+    assert n_on < n_off + 400  # resolving costs a few hundred substeps
 
 
 def test_restitution_converges_to_the_law_as_the_substep_shrinks():
@@ -105,7 +104,7 @@ def test_a_frictionless_slide_loses_only_what_the_contacts_dissipate():
     inertia = m.body.inertia
 
     def energy():
-        v, w, Rm = m.s[S.V:S.V + 3], m.s[S.W:S.W + 3], m.R
+        v, w, Rm = m.s[S.V : S.V + 3], m.s[S.W : S.W + 3], m.R
         kin = 0.5 * m.body.mass * v @ v + 0.5 * w @ (Rm @ np.diag(inertia) @ Rm.T) @ w
         return kin + m.body.mass * g * m.s[S.COM + 2] + m.out[O.ELASTIC]
 
@@ -115,7 +114,7 @@ def test_a_frictionless_slide_loses_only_what_the_contacts_dissipate():
         m.advance(1e-3)
         balance.append(energy() + m.q[Q.DISSIPATED] - e0)
     released = m.body.mass * g * dz
-    assert m.relative_pose()[0] == pytest.approx(np.zeros(3), abs=1e-5)     # it seated
-    assert max(balance) < 1e-3 * released                    # no energy from nowhere
-    assert -min(balance) < 0.05 * released                   # integrator loss
-    assert m.q[Q.DISSIPATED] > 0.5 * released                # the impacts dissipated it
+    assert m.relative_pose()[0] == pytest.approx(np.zeros(3), abs=1e-5)  # it seated
+    assert max(balance) < 1e-3 * released  # no energy from nowhere
+    assert -min(balance) < 0.05 * released  # integrator loss
+    assert m.q[Q.DISSIPATED] > 0.5 * released  # the impacts dissipated it

@@ -42,17 +42,20 @@ def test_phi_r_of_table_iii_is_0_508_rad():
     assert TABLE_III.phi_r == pytest.approx(0.5083, abs=2e-4)
 
 
-@pytest.mark.parametrize("name,value,field", [
-    ("R_i_mm", 47.5, "R_i_mm"),          # R_i >= R_o
-    ("R_i_mm", 60.0, "R_i_mm"),
-    ("h_mm", 30.0, "h_mm"),              # h >= H
-    ("h_mm", -1.0, "h_mm"),
-    ("beta_deg", 0.0, "beta_deg"),       # beta outside (0, 90)
-    ("beta_deg", 90.0, "beta_deg"),
-    ("beta_deg", 10.0, "phi_r"),         # phi_r <= 0: tan(beta) <= (H - h)/(2 R_o)
-    ("beta_deg", 40.0, "phi_r"),         # phi_r >= 45 deg: radial surface covers the lobe
-    ("R_o_mm", -3.0, "R_o_mm"),
-])
+@pytest.mark.parametrize(
+    "name,value,field",
+    [
+        ("R_i_mm", 47.5, "R_i_mm"),  # R_i >= R_o
+        ("R_i_mm", 60.0, "R_i_mm"),
+        ("h_mm", 30.0, "h_mm"),  # h >= H
+        ("h_mm", -1.0, "h_mm"),
+        ("beta_deg", 0.0, "beta_deg"),  # beta outside (0, 90)
+        ("beta_deg", 90.0, "beta_deg"),
+        ("beta_deg", 10.0, "phi_r"),  # phi_r <= 0: tan(beta) <= (H - h)/(2 R_o)
+        ("beta_deg", 40.0, "phi_r"),  # phi_r >= 45 deg: radial surface covers the lobe
+        ("R_o_mm", -3.0, "R_o_mm"),
+    ],
+)
 def test_non_physical_designs_raise_naming_the_parameter(name, value, field):
     with pytest.raises(ConfigError) as exc:
         TABLE_III.with_overrides_mm({name: value})
@@ -71,9 +74,10 @@ def test_phi_r_vanishes_exactly_at_the_closed_form_beta_limit():
     assert closed_form(d.R_o, d.R_i, d.H, d.h, beta0)["phi_r"] == pytest.approx(0.0, abs=1e-12)
 
 
-@pytest.mark.parametrize("design", [TABLE_III,
-                                    GuideRingDesign(R_o=0.05, R_i=0.028, H=0.032, h=0.005,
-                                                    beta=math.radians(27.0))])
+@pytest.mark.parametrize(
+    "design",
+    [TABLE_III, GuideRingDesign(R_o=0.05, R_i=0.028, H=0.032, h=0.005, beta=math.radians(27.0))],
+)
 def test_ad_sensitivities_equal_central_finite_differences(design):
     sens = sensitivities(design)
     for pname in PARAMS:

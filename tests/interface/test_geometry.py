@@ -38,7 +38,7 @@ def test_eq_1_circumferential_slope_from_the_vertex_to_the_anti_torsional_face(d
     r = design.R_o
     a = math.pi / 8 - 1e-9
     drop = ring.height(r, 0.0) - ring.height(r, a)
-    assert ring.height(r, 0.0) == pytest.approx(design.H, abs=1e-12)   # the vertex
+    assert ring.height(r, 0.0) == pytest.approx(design.H, abs=1e-12)  # the vertex
     assert math.atan(drop / (r * a)) == pytest.approx(design.alpha, abs=1e-7)
 
 
@@ -189,9 +189,9 @@ def test_relief_clears_the_lobes_interference_at_the_island_rim():
     0.180 mm is a regression pin of lobe_interference, whose value docs/interface-geometry.md
     quotes; the property is that the relief exceeds it.)"""
     from oisi_verif.interface.geometry import lobe_interference
+
     plate = LightweightPlate()
-    reach = lobe_interference(TABLE_III, np.array([TABLE_III.R_i]),
-                              angles=np.radians([45.0]))[0]
+    reach = lobe_interference(TABLE_III, np.array([TABLE_III.R_i]), angles=np.radians([45.0]))[0]
     assert reach * 1e3 == pytest.approx(0.180, abs=0.005)
     assert plate.island_relief > reach
 
@@ -206,27 +206,27 @@ def test_mass_is_the_sheet_area_times_thickness_and_density():
     R_, T_ = np.meshgrid(r, th, indexing="ij")
     z = plate.height(R_, T_)
     dz_dr = np.gradient(z, r, axis=0)
-    top = 4.0 * np.trapezoid(np.trapezoid(np.sqrt(1.0 + dz_dr ** 2) * R_, th, axis=1), r)
+    top = 4.0 * np.trapezoid(np.trapezoid(np.sqrt(1.0 + dz_dr**2) * R_, th, axis=1), r)
     end = 8.0 * np.trapezoid(-plate.profile(r[r > d.R_i]), r[r > d.R_i])
     assert plate.surface_area() == pytest.approx(top + end, rel=2e-3)
     assert plate.mass() == pytest.approx(2700.0 * 2.0e-3 * (top + end), rel=2e-3)
-    assert plate.mass() == pytest.approx(0.0903, abs=0.0005)       # Table II: 0.08 kg
+    assert plate.mass() == pytest.approx(0.0903, abs=0.0005)  # Table II: 0.08 kg
 
 
 def test_hub_deflection_closed_form_equals_the_integrated_guided_beam():
     plate = LightweightPlate()
     Ri, R2 = TABLE_III.R_i, plate.slot_outer_radius
     r = np.linspace(Ri, R2, 20001)
-    EI = 70e9 * 2 * r * math.sin(plate.bridge_half_width) * plate.thickness ** 3 / 12
+    EI = 70e9 * 2 * r * math.sin(plate.bridge_half_width) * plate.thickness**3 / 12
     x0 = np.trapezoid(r / EI, r) / np.trapezoid(1 / EI, r)
     delta = 72.0 / 4 * np.trapezoid((r - x0) ** 2 / EI, r)
     assert plate.hub_deflection(72.0) == pytest.approx(delta, rel=1e-6)
-    assert plate.hub_deflection(72.0) < 0.05e-3      # 10 % of the 0.5 mm seat tolerance
+    assert plate.hub_deflection(72.0) < 0.05e-3  # 10 % of the 0.5 mm seat tolerance
 
 
 def test_plate_magnet_gives_the_seated_hall_sensor_the_passive_gap():
     ring, plate = GuideRing(), LightweightPlate()
-    z_sensor = ring.z_centre - 1.0e-3                         # active ring frame
+    z_sensor = ring.z_centre - 1.0e-3  # active ring frame
     gap_passive = TABLE_III.H - 2 * z_sensor
     gap_plate = (plate.seated_transform()[1][2] - z_sensor) - plate.magnet_z
     assert gap_plate == pytest.approx(gap_passive, abs=1e-12)

@@ -9,9 +9,11 @@ from oisi_verif.interface.design import TABLE_III, GuideRingDesign
 from oisi_verif.interface.geometry import Face, GuideRing, LightweightPlate
 from oisi_verif.interface.landing_map import Outcome, inscribed_radius, predict, predict_lightweight
 
-DESIGNS = [TABLE_III,
-           GuideRingDesign(R_o=0.052, R_i=0.031, H=0.034, h=0.005, beta=math.radians(28.0)),
-           GuideRingDesign(R_o=0.045, R_i=0.027, H=0.026, h=0.004, beta=math.radians(26.0))]
+DESIGNS = [
+    TABLE_III,
+    GuideRingDesign(R_o=0.052, R_i=0.031, H=0.034, h=0.005, beta=math.radians(28.0)),
+    GuideRingDesign(R_o=0.045, R_i=0.027, H=0.026, h=0.004, beta=math.radians(26.0)),
+]
 
 
 @pytest.mark.parametrize("design", DESIGNS)
@@ -61,16 +63,16 @@ def test_zero_offset_with_any_yaw_below_45_deg_is_predicted_to_succeed():
 
 def test_seated_vertices_first_touch_in_the_grooves():
     p = predict(GuideRing(), 0.0, 0.0)
-    assert all(v.face == Face.GROOVE_CIRCUMFERENTIAL or v.face == Face.GROOVE_RADIAL
-               for v in p.landings)
+    assert all(
+        v.face == Face.GROOVE_CIRCUMFERENTIAL or v.face == Face.GROOVE_RADIAL for v in p.landings
+    )
     assert p.first.touch_height == pytest.approx(0.0, abs=1e-9)
 
 
 @pytest.mark.parametrize("design", DESIGNS)
 def test_lightweight_rule_inscribed_radius_is_eq_4(design):
     ring = GuideRing(design)
-    res = inscribed_radius(ring, variant="lightweight", rays=360,
-                           plate=LightweightPlate(design))
+    res = inscribed_radius(ring, variant="lightweight", rays=360, plate=LightweightPlate(design))
     assert res.radius == pytest.approx(design.r_b, abs=2e-6)
     # eq 4 binds on the lobe axes (island, land); the diagonals leave more room
     assert math.degrees(res.angle_of_min) % 90.0 == pytest.approx(0.0, abs=0.01)

@@ -29,8 +29,9 @@ def _literals(node: ast.AST) -> list[int]:
     if isinstance(node, ast.Tuple):
         return [x for e in node.elts for x in _literals(e)]
     if isinstance(node, ast.Slice):
-        return [x for e in (node.lower, node.upper, node.step) if e is not None
-                for x in _literals(e)]
+        return [
+            x for e in (node.lower, node.upper, node.step) if e is not None for x in _literals(e)
+        ]
     if isinstance(node, ast.BinOp):
         return _literals(node.left) + _literals(node.right)
     if isinstance(node, ast.UnaryOp):
@@ -50,11 +51,12 @@ def literal_indices(source: str, name: str = "<string>") -> list[str]:
 
 
 def test_the_checker_catches_literal_positions():
-    bad = literal_indices("a[4]\na[S.R + 9]\na[0, 6]\na[S.R:S.R + 9]\na[-5]\n"
-                          "a[i, 2 * 4 + j]\n")
+    bad = literal_indices("a[4]\na[S.R + 9]\na[0, 6]\na[S.R:S.R + 9]\na[-5]\na[i, 2 * 4 + j]\n")
     assert [b.split(":")[1] for b in bad] == ["1", "2", "3", "4", "5", "6"], bad
-    ok = literal_indices("a[2]\na[S.R:S.R_END]\na[S.R:S.R + MAT3]\na[3 * i + j]\n"
-                         "a[0, G.CX]\na[:3]\nb[c[1]]\nx = 9\nf(9)\n")
+    ok = literal_indices(
+        "a[2]\na[S.R:S.R_END]\na[S.R:S.R + MAT3]\na[3 * i + j]\n"
+        "a[0, G.CX]\na[:3]\nb[c[1]]\nx = 9\nf(9)\n"
+    )
     assert ok == [], ok
 
 

@@ -26,7 +26,7 @@ def lock_run():
 
 def test_lock_runs_through_extraction_maintenance_contraction_in_a_scenario(lock_run):
     seq = phase_sequence(lock_run.signals["lock.phase"])
-    assert seq[:5] == [0, 1, 2, 3, 4]        # retracted, extraction, maintenance, contraction, dwell
+    assert seq[:5] == [0, 1, 2, 3, 4]  # retracted, extraction, maintenance, contraction, dwell
     t = lock_run.time
     locked = lock_run.signals["lock.locked"].astype(bool)
     t_lock = t[np.argmax(locked)]
@@ -40,7 +40,7 @@ def test_hooks_clear_the_outer_hooks_while_they_turn_over_them():
     for phi in np.linspace(0, p.phi_end, 2001):
         z, _ = cam_lift(phi, p)
         if overlap(phi, p) > 0 and phi < p.phi_m:
-            assert z > p.z_top          # above the outer hooks during maintenance
+            assert z > p.z_top  # above the outer hooks during maintenance
         if phi < p.phi_e:
             assert overlap(phi, p) == 0.0  # still in the gaps during extraction
 
@@ -58,8 +58,9 @@ def test_passive_side_reverse_rotation_unlocks_with_the_active_motor_failed(lock
     assert not f["lock.locked"] and f["lock.preload"] == 0.0 and f["lock.overlap"] == 0.0
     assert f["lock.passive.angle"] < -40 * D
     # the active cam has not moved: the self-locking gear held it against the hook friction
-    assert f["lock.cam.angle"] == pytest.approx(lock_run.signals["lock.cam.angle"][
-        np.searchsorted(lock_run.time, 1.5)], abs=1e-9)
+    assert f["lock.cam.angle"] == pytest.approx(
+        lock_run.signals["lock.cam.angle"][np.searchsorted(lock_run.time, 1.5)], abs=1e-9
+    )
 
 
 def test_no_lock_unless_docked():

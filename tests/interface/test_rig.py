@@ -14,8 +14,10 @@ from oisi_verif.interface.design import TABLE_III, GuideRingDesign
 from oisi_verif.interface.tolerance import TrialParams, rig_overrides, run_trial, success_boundary
 
 RIG = "scenarios/rig_docking_trial.yml"
-OTHER_DESIGNS = [GuideRingDesign(R_o=52e-3, R_i=31e-3, H=34e-3, h=5e-3, beta=math.radians(28)),
-                 GuideRingDesign(R_o=42e-3, R_i=26e-3, H=26e-3, h=4e-3, beta=math.radians(27))]
+OTHER_DESIGNS = [
+    GuideRingDesign(R_o=52e-3, R_i=31e-3, H=34e-3, h=5e-3, beta=math.radians(28)),
+    GuideRingDesign(R_o=42e-3, R_i=26e-3, H=26e-3, h=4e-3, beta=math.radians(27)),
+]
 
 
 def test_the_rig_starts_at_the_stand_off_pose_its_plan_starts_from():
@@ -37,8 +39,7 @@ def test_the_rig_docks_the_tool_frame_where_the_seated_actives_lobe_tips_are(var
     in the V bottom at (R_o, -D), D = tan(beta) (R_o - R_i) below the plate top (z = 0).
     The stand-off is the top plus the 2 mm clearance above the docked pose."""
     d = TABLE_III
-    z_dock, top = ((0.0, d.H) if variant == "passive"
-                   else (-math.tan(d.beta) * (d.R_o - d.R_i), 0.0))
+    z_dock, top = (0.0, d.H) if variant == "passive" else (-math.tan(d.beta) * (d.R_o - d.R_i), 0.0)
     cz = load_scenario(RIG).raw["system"]["units"]["contact"]["parameters"]["counterpart.pos.z"]
     ov = rig_overrides(d, 0.0, 0.0, 0.0, TrialParams(variant=variant))
     assert ov["ctrl.target.pos.z"] == pytest.approx(cz + z_dock, abs=1e-12)
@@ -58,8 +59,12 @@ def test_a_rig_trial_moves_the_chassis_and_seats_the_interface():
 def test_the_rig_runs_the_same_in_both_executions():
     ov = rig_overrides(TABLE_III, 0.012, 0.004, 0.0, TrialParams())
     _, master, _ = prepare(RIG, overrides=ov, stop_time=0.01)
-    names = [f"{n}.{v.name}" for n, e in master.system.entries.items()
-             for v in e.unit.variables if v.causality is Causality.OUTPUT]
+    names = [
+        f"{n}.{v.name}"
+        for n, e in master.system.entries.items()
+        for v in e.unit.variables
+        if v.causality is Causality.OUTPUT
+    ]
     py = simulate(RIG, overrides=ov, record=names, execution="python")
     co = simulate(RIG, overrides=ov, record=names, execution="compiled")
     assert co.info.execution == "compiled"
@@ -71,8 +76,9 @@ def _boundary(design, variant, angles_deg, tol=0.5e-3, **contact):
     rays = 16
     idx = [round(a / (360.0 / rays)) for a in angles_deg]
     p = TrialParams(variant=variant, contact=contact)
-    return success_boundary(design, p, rays=rays, only=idx, tol=tol, scan_step=1.5e-3,
-                            start_fraction=0.85)
+    return success_boundary(
+        design, p, rays=rays, only=idx, tol=tol, scan_step=1.5e-3, start_fraction=0.85
+    )
 
 
 @pytest.mark.parametrize("design", [TABLE_III] + OTHER_DESIGNS)
@@ -91,17 +97,27 @@ def test_the_lightweight_tolerance_of_the_rig_follows_eq_4(design):
 
 
 @pytest.mark.parametrize("variant", ["passive", "lightweight"])
-def test_halving_every_crest_sample_spacing_moves_the_boundary_by_less_than_half_a_mm(
-        variant):
+def test_halving_every_crest_sample_spacing_moves_the_boundary_by_less_than_half_a_mm(variant):
     base = _boundary(TABLE_III, variant, (0.0,), tol=0.1e-3)
-    half = _boundary(TABLE_III, variant, (0.0,), tol=0.1e-3, edge_spacing=1.5e-3,
-                     rim_spacing=3e-3, bridge_spacing=0.5e-3)
+    half = _boundary(
+        TABLE_III,
+        variant,
+        (0.0,),
+        tol=0.1e-3,
+        edge_spacing=1.5e-3,
+        rim_spacing=3e-3,
+        bridge_spacing=0.5e-3,
+    )
     assert abs(half.inscribed_radius - base.inscribed_radius) < 0.5e-3
 
 
-@pytest.mark.parametrize("variant,path", [("passive", "scenarios/interface_tolerance_passive.yml"),
-                                          ("lightweight",
-                                           "scenarios/interface_tolerance_lightweight.yml")])
+@pytest.mark.parametrize(
+    "variant,path",
+    [
+        ("passive", "scenarios/interface_tolerance_passive.yml"),
+        ("lightweight", "scenarios/interface_tolerance_lightweight.yml"),
+    ],
+)
 def test_the_requirement_scenarios_start_the_rig_where_the_tolerance_command_does(variant, path):
     """The requirement scenarios extend the rig; their start pose, target and stand-off are
     what rig_overrides computes for the counterpart (written into the files)."""
@@ -116,6 +132,7 @@ def test_the_requirement_scenarios_start_the_rig_where_the_tolerance_command_doe
 
 def test_a_rig_whose_arm_does_not_start_at_the_plans_stand_off_is_a_file_error(capsys):
     from oisi_verif.cli import main
+
     code = main(["simulate", RIG, "--stop-time", "0.01", "--set", "ctrl.d_standoff=0.05"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1

@@ -13,11 +13,14 @@ TRIAL = Path(__file__).resolve().parents[2] / "scenarios" / "interface_docking_t
 
 
 @pytest.mark.parametrize("counterpart", ["passive", "lightweight"])
-def test_scene_has_the_counterpart_and_the_active_ring_each_in_its_frame(tmp_path,
-                                                                         counterpart):
+def test_scene_has_the_counterpart_and_the_active_ring_each_in_its_frame(tmp_path, counterpart):
     path = tmp_path / "trial.mcap"
-    simulate(str(TRIAL), overrides={"contact.counterpart": counterpart},
-             observers=[McapObserver(path)], stop_time=0.2)
+    simulate(
+        str(TRIAL),
+        overrides={"contact.counterpart": counterpart},
+        observers=[McapObserver(path)],
+        stop_time=0.2,
+    )
     frames, entities = set(), {}
     with open(path, "rb") as f:
         for _schema, channel, message in make_reader(f, validate_crcs=True).iter_messages():

@@ -27,7 +27,7 @@ MOUNT = TrialParams(model="mount")
 
 def _critical(design, p=MOUNT):
     """Simulated boundary on the two rays where it is smallest (lobe axis, groove axis)."""
-    b = success_boundary(design, p, rays=8)   # 0, 45, ... deg: by symmetry two distinct rays
+    b = success_boundary(design, p, rays=8)  # 0, 45, ... deg: by symmetry two distinct rays
     return b.inscribed_radius
 
 
@@ -41,8 +41,9 @@ def test_classification_names_the_failure_modes():
 
 
 def test_simulated_tolerance_moves_with_the_closed_form_on_two_other_designs():
-    sims = {name: _critical(d) for name, d in (("narrow", NARROW), ("table", TABLE_III),
-                                               ("wide", WIDE))}
+    sims = {
+        name: _critical(d) for name, d in (("narrow", NARROW), ("table", TABLE_III), ("wide", WIDE))
+    }
     closed = {"narrow": NARROW.r_a, "table": TABLE_III.r_a, "wide": WIDE.r_a}
     assert closed["narrow"] < closed["table"] < closed["wide"]
     assert sims["narrow"] < sims["table"] < sims["wide"]
@@ -73,25 +74,35 @@ def test_rotational_tolerance_at_zero_offset_is_limited_and_shrinks_with_a_stiff
 
 def test_a_stiff_lateral_mount_jams_where_the_default_one_docks():
     ok = run_trial(TABLE_III, 0.015, 0.0, 0.0, MOUNT)
-    stiff = run_trial(TABLE_III, 0.015, 0.0, 0.0,
-                      TrialParams(model="mount", contact={"k_lat": 20000.0}))
+    stiff = run_trial(
+        TABLE_III, 0.015, 0.0, 0.0, TrialParams(model="mount", contact={"k_lat": 20000.0})
+    )
     assert ok.success and not stiff.success
 
 
 def test_tolerance_command_prints_the_documented_json(capsys):
     from oisi_verif.cli import main
 
-    rc = main(["tolerance", "--variant", "passive", "--rays", "4", "--json",
-               "--set", "R_o_mm=47.5"])
+    rc = main(
+        ["tolerance", "--variant", "passive", "--rays", "4", "--json", "--set", "R_o_mm=47.5"]
+    )
     assert rc == 0
     doc = json.loads(capsys.readouterr().out)
     assert set(doc) == {"variant", "design", "analytic", "landing_map", "simulated", "rig"}
     assert set(doc["analytic"]) == {"alpha_deg", "phi_r_deg", "r_a_mm", "r_b_mm"}
     assert set(doc["landing_map"]) == {"inscribed_radius_mm"}
     sim = doc["simulated"]
-    assert set(sim) == {"model", "inscribed_radius_mm", "rotation_tolerance_deg",
-                        "yaw_capture_deg", "rays", "trials", "boundary_mm",
-                        "geometric_convergence_mm", "geometric_convergence_rays_deg"}
+    assert set(sim) == {
+        "model",
+        "inscribed_radius_mm",
+        "rotation_tolerance_deg",
+        "yaw_capture_deg",
+        "rays",
+        "trials",
+        "boundary_mm",
+        "geometric_convergence_mm",
+        "geometric_convergence_rays_deg",
+    }
     assert sim["model"] == "rig" and len(sim["boundary_mm"]) == 4
     assert [o for o, _ in sim["yaw_capture_deg"]] == [0.0, 10.0, 20.0]
     assert sim["rotation_tolerance_deg"] == sim["yaw_capture_deg"][0][1]

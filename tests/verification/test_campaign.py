@@ -19,8 +19,21 @@ FIX = Path(__file__).parent / "fixtures"
 
 def verify(tmp_path, *extra, name="out", req=FIX / "requirements", scn=FIX / "scenarios"):
     out = tmp_path / name
-    code = main(["verify", "--requirements", str(req), "--scenarios", str(scn), "--out",
-                 str(out), "--profile", "ci", "--no-report", *map(str, extra)])
+    code = main(
+        [
+            "verify",
+            "--requirements",
+            str(req),
+            "--scenarios",
+            str(scn),
+            "--out",
+            str(out),
+            "--profile",
+            "ci",
+            "--no-report",
+            *map(str, extra),
+        ]
+    )
     return code, out
 
 
@@ -37,14 +50,28 @@ def test_results_json_has_the_documented_shape(campaign):
     assert code == 1  # FIX-003 fails on purpose
     assert {"profile", "seed", "started", "wall_time_s", "version"} <= set(data["campaign"])
     for r in data["requirements"]:
-        assert {"uid", "title", "method", "verdict", "margin", "unit", "threshold", "runs",
-                "worst_case", "counterexample"} <= set(r)
+        assert {
+            "uid",
+            "title",
+            "method",
+            "verdict",
+            "margin",
+            "unit",
+            "threshold",
+            "runs",
+            "worst_case",
+            "counterexample",
+        } <= set(r)
         assert r["verdict"] in ("PASS", "FAIL", "ERROR", "INCONCLUSIVE")
 
 
 def test_value_margin_is_threshold_minus_value(campaign):
     r = campaign[3]["FIX-001"]
-    assert r["verdict"] == "PASS" and r["value"] == pytest.approx(10.0) and r["margin"] == pytest.approx(1.0)
+    assert (
+        r["verdict"] == "PASS"
+        and r["value"] == pytest.approx(10.0)
+        and r["margin"] == pytest.approx(1.0)
+    )
 
 
 def test_forall_finds_the_worst_corner(campaign):
@@ -105,8 +132,9 @@ def test_another_seed_explores_other_points(campaign, tmp_path):
 def test_same_results_on_a_dask_cluster(campaign, tmp_path):
     distributed = pytest.importorskip("distributed")
     ref, _ = _requirements_only(campaign[1])
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         _, out = verify(tmp_path, "--scheduler", cluster.scheduler_address)
     text, camp = _requirements_only(out)
     assert camp["executor"] == "dask"
@@ -137,8 +165,15 @@ def test_broken_design_override_flips_the_verdict_and_fails_the_gate(campaign, t
     assert ce is not None and "--set limit_mm=20" in ce["replay"]
     assert 20.0 < abs(ce["parameters"]["r0_mm"]) <= 25.0 + 1e-9
     capsys.readouterr()
-    code = main(["gate", "--baseline", str(campaign[1] / "results.json"), "--current",
-                 str(out / "results.json")])
+    code = main(
+        [
+            "gate",
+            "--baseline",
+            str(campaign[1] / "results.json"),
+            "--current",
+            str(out / "results.json"),
+        ]
+    )
     text = capsys.readouterr().out
     assert code == 1 and "REGRESSION" in text and "FIX-004" in text
 
@@ -165,12 +200,15 @@ def test_gate_fails_on_a_shrunk_margin_beyond_tolerance(campaign, tmp_path):
     cur = tmp_path / "cur.json"
     cur.write_text(json.dumps(data))
     assert main(["gate", "--baseline", str(base), "--current", str(cur)]) == 1
-    assert main(["gate", "--baseline", str(base), "--current", str(cur),
-                 "--margin-tolerance", "0.2"]) == 0
+    assert (
+        main(["gate", "--baseline", str(base), "--current", str(cur), "--margin-tolerance", "0.2"])
+        == 0
+    )
 
 
 def test_the_document_loads_with_doorstop_itself():
     from doorstop.core.document import Document
+
     doc = Document(str(FIX / "requirements"))
     assert doc.prefix == "FIX"
     items = {str(i.uid): i for i in doc.items}

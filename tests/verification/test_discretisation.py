@@ -43,19 +43,22 @@ def test_a_parameter_left_at_its_default_is_taken_from_the_unit_type(tmp_path):
     # osc2d binds c_x (0 N s/m) to x.c through the parameters section: an override
     assert refined_values(scn, "damped", {"x.c": 0.5}) == {"x.c": 1.0}
     from oisi_verif.cosim.registry import get_unit_class
+
     c0 = next(v for v in get_unit_class("oisi.lib.oscillator").variables if v.name == "c").start
     assert refined_values(scn, "damped", {}) == {"x.c": 2.0 * float(c0)}
 
 
-@pytest.mark.parametrize("section,field,msg", [
-    ({"g": {"x.k": -1.0}}, "discretisation.g.x.k", "positive factor"),
-    ({"g": {"k": 2.0}}, "discretisation.g", "unit.param"),
-    ({"g": {"z.k": 2.0}}, "discretisation.g.z.k", "not a unit"),
-    ({"g": {"x.nope": 2.0}}, "discretisation.g.x.nope", "no parameter"),
-    ({"other": {"x.k": 2.0}}, "discretisation.g", "no discretisation 'g'"),
-])
-def test_a_malformed_or_missing_section_is_a_file_error_naming_it(tmp_path, section, field,
-                                                                   msg):
+@pytest.mark.parametrize(
+    "section,field,msg",
+    [
+        ({"g": {"x.k": -1.0}}, "discretisation.g.x.k", "positive factor"),
+        ({"g": {"k": 2.0}}, "discretisation.g", "unit.param"),
+        ({"g": {"z.k": 2.0}}, "discretisation.g.z.k", "not a unit"),
+        ({"g": {"x.nope": 2.0}}, "discretisation.g.x.nope", "no parameter"),
+        ({"other": {"x.k": 2.0}}, "discretisation.g", "no discretisation 'g'"),
+    ],
+)
+def test_a_malformed_or_missing_section_is_a_file_error_naming_it(tmp_path, section, field, msg):
     scn = load_scenario(_with_section(tmp_path, section))
     with pytest.raises(ConfigError, match=msg) as e:
         refined_values(scn, "g", {})

@@ -23,16 +23,18 @@ class _Campaign:
         return (scale, refine)
 
     def evaluate(self, req, tasks):
-        return [{"status": "ok", "metrics": {"docked": 1.0 if self.docks[t] else 0.0}}
-                for t in tasks]
+        return [
+            {"status": "ok", "metrics": {"docked": 1.0 if self.docks[t] else 0.0}} for t in tasks
+        ]
 
 
 def _island(docks):
     cp = _Campaign(docks)
     ext = {"success": "docked", "radius": "yaw_deg"}
     other = SimpleNamespace(uid="REQ-1")
-    out = Convergence()._island_convergence(cp, other, "s.yml", ext, {"yaw_deg": 5.0},
-                                            1.0, "geometry", "geometry")
+    out = Convergence()._island_convergence(
+        cp, other, "s.yml", ext, {"yaw_deg": 5.0}, 1.0, "geometry", "geometry"
+    )
     return out, cp.tasks
 
 
@@ -41,8 +43,10 @@ def test_a_failure_that_persists_refined_is_converged():
     assert change == 0.0 and n == 2
     assert "fails refined too" in diag[0] and "yaw_deg=5" in diag[0]
     # the counterexample's own point and seed, at both discretisations
-    assert [t[1:] for t in tasks] == [({"yaw_deg": 5.0}, 7, 1.0, ""),
-                                      ({"yaw_deg": 5.0}, 7, 1.0, "geometry")]
+    assert [t[1:] for t in tasks] == [
+        ({"yaw_deg": 5.0}, 7, 1.0, ""),
+        ({"yaw_deg": 5.0}, 7, 1.0, "geometry"),
+    ]
 
 
 def test_a_failure_the_refined_model_docks_is_not_converged():

@@ -19,9 +19,23 @@ FIX = Path(__file__).parent / "fixtures"
 
 def verify(tmp_path, *extra, name="out"):
     out = tmp_path / name
-    code = main(["verify", "--requirements", str(FIX / "paired_requirements"), "--scenarios",
-                 str(FIX / "scenarios"), "--out", str(out), "--profile", "ci", "--no-report",
-                 "--jobs", "1", *map(str, extra)])
+    code = main(
+        [
+            "verify",
+            "--requirements",
+            str(FIX / "paired_requirements"),
+            "--scenarios",
+            str(FIX / "scenarios"),
+            "--out",
+            str(out),
+            "--profile",
+            "ci",
+            "--no-report",
+            "--jobs",
+            "1",
+            *map(str, extra),
+        ]
+    )
     data = json.loads((out / "results.json").read_text())
     return code, {r["uid"]: r for r in data["requirements"]}
 
@@ -44,7 +58,7 @@ def test_a_failed_pair_fails_the_requirement_with_a_replayable_counterexample(re
     assert ce["parameters"]["r0_mm"] > 30.0
     assert "osc2d_damped.yml" in ce["replay"] and ce["run"] == fp["run"]
     listed = [json.dumps(p["point"], sort_keys=True) for p in r["details"]["failed_pairs"]]
-    assert len(listed) == len(set(listed)) >= 2                 # each failed point once
+    assert len(listed) == len(set(listed)) >= 2  # each failed point once
     assert all(p["point"]["r0_mm"] > 30.0 for p in r["details"]["failed_pairs"])
     assert any("failed pair" in d for d in r["diagnostics"])
     # the pairs where both runs succeeded are still reported: worst case and its ratio

@@ -39,18 +39,32 @@ def test_the_baseline_results_json_round_trips_byte_for_byte():
     assert CampaignResult.from_dict(result.to_dict()).dumps() == text
     r = result.by_uid()["OISI-002"]
     assert isinstance(r, RequirementVerdict) and isinstance(r.worst_case, Case)
-    assert r.quantifier == "extent" and r.margin == pytest.approx(json.loads(text)[
-        "requirements"][1]["margin"])
+    assert r.quantifier == "extent" and r.margin == pytest.approx(
+        json.loads(text)["requirements"][1]["margin"]
+    )
 
 
 def test_absent_and_unknown_keys_and_non_finite_numbers_are_kept():
-    doc = {"requirements": [
-        {"uid": "A-1", "verdict": "PASS", "margin": "inf", "value": "nan",
-         "threshold": 3, "future_key": {"x": 1},
-         "worst_case": {"parameters": {"r": 1.0}, "value": 2.0, "margin": "-inf",
-                        "replay": "oisi-verif verify --req A-1"}},
-        {"uid": "A-2", "verdict": "FAIL", "worst_case": None}],
-        "format": 2}
+    doc = {
+        "requirements": [
+            {
+                "uid": "A-1",
+                "verdict": "PASS",
+                "margin": "inf",
+                "value": "nan",
+                "threshold": 3,
+                "future_key": {"x": 1},
+                "worst_case": {
+                    "parameters": {"r": 1.0},
+                    "value": 2.0,
+                    "margin": "-inf",
+                    "replay": "oisi-verif verify --req A-1",
+                },
+            },
+            {"uid": "A-2", "verdict": "FAIL", "worst_case": None},
+        ],
+        "format": 2,
+    }
     result = CampaignResult.from_dict(doc)
     a1, a2 = result.requirements
     assert a1.margin == float("inf") and a1.threshold == 3 and isinstance(a1.threshold, int)
@@ -95,13 +109,35 @@ def both(tmp_path_factory):
     """The fixture campaign once through the CLI, once through ``oisi_verif.verify``."""
     tmp = tmp_path_factory.mktemp("api")
     cli_out, lib_out = tmp / "cli", tmp / "lib"
-    code = main(["verify", "--requirements", str(FIX / "requirements"), "--scenarios",
-                 str(FIX / "scenarios"), "--out", str(cli_out), "--profile", "ci",
-                 "--no-report", "--mcap", "none", "--jobs", "1"])
+    code = main(
+        [
+            "verify",
+            "--requirements",
+            str(FIX / "requirements"),
+            "--scenarios",
+            str(FIX / "scenarios"),
+            "--out",
+            str(cli_out),
+            "--profile",
+            "ci",
+            "--no-report",
+            "--mcap",
+            "none",
+            "--jobs",
+            "1",
+        ]
+    )
     seen = []
-    result = oisi_verif.verify(FIX / "requirements", FIX / "scenarios", out=lib_out,
-                               profile="ci", jobs=1, mcap="none", report=False,
-                               progress=lambda what, n: seen.append(what))
+    result = oisi_verif.verify(
+        FIX / "requirements",
+        FIX / "scenarios",
+        out=lib_out,
+        profile="ci",
+        jobs=1,
+        mcap="none",
+        report=False,
+        progress=lambda what, n: seen.append(what),
+    )
     return code, cli_out, lib_out, result, seen
 
 
@@ -111,8 +147,7 @@ def test_the_library_verify_writes_what_the_cli_writes(both):
     cli = json.loads((cli_out / "results.json").read_text())
     lib = json.loads((lib_out / "results.json").read_text())
     assert _without_wall_clock(cli) == _without_wall_clock(lib)
-    assert _without_wall_clock(result.to_dict()) == _without_wall_clock(
-        json.loads(result.dumps()))
+    assert _without_wall_clock(result.to_dict()) == _without_wall_clock(json.loads(result.dumps()))
     assert seen[0] == "total" and "requirement" in seen and "run" in seen
     # the evidence plug-in ran (mcap none): every requirement has its (empty) list
     assert all(r.evidence == [] and "evidence" not in r.absent for r in result.requirements)
@@ -128,17 +163,20 @@ def test_runs_jsonl_reads_as_run_results(both):
 
 def test_the_library_verify_checks_its_input_before_writing(tmp_path):
     with pytest.raises(ConfigError, match="unknown requirement"):
-        oisi_verif.verify(FIX / "requirements", FIX / "scenarios", out=tmp_path / "x",
-                          req=["NOPE-1"])
+        oisi_verif.verify(
+            FIX / "requirements", FIX / "scenarios", out=tmp_path / "x", req=["NOPE-1"]
+        )
     with pytest.raises(ConfigError, match="profile"):
-        oisi_verif.verify(FIX / "requirements", FIX / "scenarios", out=tmp_path / "x",
-                          profile="huge")
+        oisi_verif.verify(
+            FIX / "requirements", FIX / "scenarios", out=tmp_path / "x", profile="huge"
+        )
     assert not (tmp_path / "x").exists()
 
 
 def test_the_evidence_writer_is_a_plug_in(monkeypatch):
     from oisi_verif.evidence.writer import write_evidence
     from oisi_verif.verification import api
+
     monkeypatch.setattr(api, "entry_points", lambda group: [])
     assert api.evidence_writer() is write_evidence  # the built-in one, by name
 

@@ -32,12 +32,13 @@ def test_rendered_edge_sits_on_the_projected_edge_to_a_few_hundredths_of_a_pixel
     convention would show as 0.5 px)."""
     cam = Camera("C", d405_intrinsics(), np.eye(4))
     scene = Scene((Module("m", _facing(0.2)),), Lighting(led_on=False, ambient_lux=300.0))
-    img = Renderer(SensorParams(noise=False, blur=False, auto_exposure=False,
-                                exposure_s=0.02)).render(cam, np.eye(4), scene, None)
+    img = Renderer(
+        SensorParams(noise=False, blur=False, auto_exposure=False, exposure_s=0.02)
+    ).render(cam, np.eye(4), scene, None)
     mk = MarkerSpec()
     T_M_C = _facing(0.2)
     corners = cam.intrinsics.project(mk.object_corners() @ T_M_C[:3, :3].T + T_M_C[:3, 3])
-    x_edge = corners[0, 0]                       # left edge of the black square
+    x_edge = corners[0, 0]  # left edge of the black square
     row = int(round((corners[0, 1] + corners[3, 1]) / 2))
     prof = img.image[row].astype(float)
     x0 = int(np.floor(x_edge))
@@ -87,12 +88,10 @@ def test_detected_corners_have_no_common_shift(d):
     shifts the corners by up to ~0.1 px; that is the detector, not the renderer.)"""
     cam = Camera("C", d405_intrinsics(), np.eye(4))
     T_G_W = make_T(rot_x(np.pi), [0.013, -0.007, d])
-    img = Renderer(CLEAN).render(cam, np.eye(4), Scene((Module("m", T_G_W),), Lighting()),
-                                 None)
+    img = Renderer(CLEAN).render(cam, np.eye(4), Scene((Module("m", T_G_W),), Lighting()), None)
     det = MarkerDetector().detect(img.image)
     assert [x.marker_id for x in det] == [0]
-    truth = cam.intrinsics.project(
-        MarkerSpec().object_corners() @ T_G_W[:3, :3].T + T_G_W[:3, 3])
+    truth = cam.intrinsics.project(MarkerSpec().object_corners() @ T_G_W[:3, :3].T + T_G_W[:3, 3])
     shift = np.mean(det[0].corners - truth, axis=0)
     assert np.all(np.abs(shift) < 0.1), shift
     assert np.max(np.linalg.norm(det[0].corners - truth, axis=1)) < 0.3
@@ -106,23 +105,30 @@ def test_render_matches_a_brute_force_supersampled_render():
     import cv2
 
     from oisi_verif.vision.camera import Intrinsics
+
     S = 4
     i = d405_intrinsics()
-    fine = Intrinsics(i.width * S, i.height * S, i.fx * S, i.fy * S, (i.cx + 0.5) * S - 0.5,
-                      (i.cy + 0.5) * S - 0.5)
+    fine = Intrinsics(
+        i.width * S,
+        i.height * S,
+        i.fx * S,
+        i.fy * S,
+        (i.cx + 0.5) * S - 0.5,
+        (i.cy + 0.5) * S - 0.5,
+    )
     T_C_E = d405_rig().cameras[0].T_C_E
     scene = Scene((Module("m", _facing(0.3, dx=0.02, tilt_deg=20.0)),), Lighting())
     r = Renderer(SensorParams(noise=False, blur=False, auto_exposure=False, exposure_s=0.01))
     a = r.render(Camera("C", i, T_C_E), np.eye(4), scene, None).image
     b = r.render(Camera("F", fine, T_C_E), np.eye(4), scene, None).image
     b = cv2.resize(b, (i.width, i.height), interpolation=cv2.INTER_AREA)
-    assert a.max() > 100 and a.max() < 255                 # lit, not saturated
+    assert a.max() > 100 and a.max() < 255  # lit, not saturated
     diff = np.abs(a.astype(int) - b)
     # bilinear ramps are one texture pixel wide, not exactly one image pixel under a
     # 20 deg tilt: edge pixels differ by a few percent of the contrast, symmetrically
     assert diff.max() <= 10 and diff.mean() < 0.05
     # the intensity centroid (where a half-pixel error would show as 0.5 px) agrees
-    ys, xs = np.mgrid[0:i.height, 0:i.width]
+    ys, xs = np.mgrid[0 : i.height, 0 : i.width]
     ca = np.array([(xs * a).sum(), (ys * a).sum()]) / a.sum()
     cb = np.array([(xs * b).sum(), (ys * b).sum()]) / b.sum()
     assert np.all(np.abs(ca - cb) < 0.05), (ca, cb)
@@ -131,7 +137,7 @@ def test_render_matches_a_brute_force_supersampled_render():
 
 def test_eq5_chain_recovers_the_module_pose_from_exact_corners_with_an_offset_marker():
     rig = d405_rig()
-    T_M_G = make_T(rot_z(0.3), [0.06, -0.02, 0.0])        # marker beside the interface
+    T_M_G = make_T(rot_z(0.3), [0.06, -0.02, 0.0])  # marker beside the interface
     mk = MarkerSpec(marker_id=3, size=0.03, T_M_G=T_M_G)
     T_E_W = _arm_pose(5)
     T_G_W = T_E_W @ _facing(0.2, dx=-0.05, tilt_deg=10.0)
@@ -181,9 +187,13 @@ def test_distorted_camera_renders_and_estimates_consistently():
 def test_dark_scene_with_led_off_fails_gracefully():
     vs = VisionSystem()
     T_G_W = _facing(0.2)
-    fr = vs.observe(np.eye(4), Scene((Module("m", T_G_W),), Lighting(led_on=False,
-                                                                     ambient_lux=0.0)),
-                    "m", np.random.default_rng(0), keep_images=True)
+    fr = vs.observe(
+        np.eye(4),
+        Scene((Module("m", T_G_W),), Lighting(led_on=False, ambient_lux=0.0)),
+        "m",
+        np.random.default_rng(0),
+        keep_images=True,
+    )
     assert fr.valid is False and fr.fused is None and fr.detected == (False, False)
     # the camera ran to its longest exposure and highest gain and saw only noise
     assert fr.images[0].exposure.gain == SensorParams().gain_max
@@ -193,22 +203,31 @@ def test_dark_scene_with_led_off_fails_gracefully():
 def test_led_on_in_the_dark_and_ambient_light_without_led_both_work():
     vs = VisionSystem()
     T_G_W = _facing(0.3)
-    for light in (Lighting(led_on=True, ambient_lux=0.0), Lighting(led_on=False, ambient_lux=200.0)):
-        fr = vs.observe(np.eye(4), Scene((Module("m", T_G_W),), light), "m",
-                        np.random.default_rng(1))
+    for light in (
+        Lighting(led_on=True, ambient_lux=0.0),
+        Lighting(led_on=False, ambient_lux=200.0),
+    ):
+        fr = vs.observe(
+            np.eye(4), Scene((Module("m", T_G_W),), light), "m", np.random.default_rng(1)
+        )
         assert fr.valid
         assert np.linalg.norm(fr.fused.T_G_W[:3, 3] - T_G_W[:3, 3]) < 1e-3
 
 
 def test_marker_outside_both_fields_of_view_is_not_valid():
     vs = VisionSystem()
-    fr = vs.observe(np.eye(4), Scene((Module("m", _facing(0.1, dy=0.12)),), Lighting()), "m",
-                    np.random.default_rng(0))
+    fr = vs.observe(
+        np.eye(4),
+        Scene((Module("m", _facing(0.1, dy=0.12)),), Lighting()),
+        "m",
+        np.random.default_rng(0),
+    )
     assert not fr.valid and fr.fused is None
 
 
 def test_unknown_dictionary_is_a_config_error():
     from oisi_verif.errors import ConfigError
+
     with pytest.raises(ConfigError, match="DICT_9X9"):
         MarkerSpec(dictionary="DICT_9X9_1")
 
@@ -216,11 +235,14 @@ def test_unknown_dictionary_is_a_config_error():
 @pytest.mark.parametrize("dist", [(0.0,) * 5, (-0.06, 0.03, 0.0005, -0.0003, 0.001)])
 def test_refinement_jacobian_matches_finite_differences(dist):
     from oisi_verif.vision import fusion as F
+
     rig = d405_rig(intrinsics=d405_intrinsics(dist=dist))
     T_G_W = make_T(rot_x(np.pi) @ rot_y(0.3), [0.02, 0.01, 0.3])
     rng = np.random.default_rng(1)
-    views = [CameraView(c, c.T_C_W(np.eye(4)), (Detection(0, rng.uniform(300, 700, (4, 2))),))
-             for c in rig]
+    views = [
+        CameraView(c, c.T_C_W(np.eye(4)), (Detection(0, rng.uniform(300, 700, (4, 2))),))
+        for c in rig
+    ]
     data = F._points(views, {0: MarkerSpec()})
     r, J = F._residuals_jacobian(T_G_W, data, 0.99, with_scale=True)
     eps = 1e-7

@@ -9,9 +9,14 @@ from oisi_verif.errors import ConfigError
 from oisi_verif.vision import study
 from oisi_verif.vision.commands import cmd_vision_study
 
-SMALL = study.StudyConfig(distances=(0.15, 0.3, 0.45), laterals=((0.0, 0.0), (0.03, 0.0)),
-                          tilts=((0.0, "x"), (25.0, "y")), led=(True, False), repeats=1,
-                          seed=4)
+SMALL = study.StudyConfig(
+    distances=(0.15, 0.3, 0.45),
+    laterals=((0.0, 0.0), (0.03, 0.0)),
+    tilts=((0.0, "x"), (25.0, "y")),
+    led=(True, False),
+    repeats=1,
+    seed=4,
+)
 
 
 @pytest.fixture(scope="module")
@@ -55,8 +60,9 @@ def test_default_study_fusion_not_worse_than_single_camera():
 
 
 def test_cli_writes_json_and_plot(monkeypatch, tmp_path, capsys):
-    tiny = study.StudyConfig(distances=(0.2, 0.4), laterals=((0.0, 0.0),),
-                             tilts=((0.0, "x"),), led=(True,), repeats=1)
+    tiny = study.StudyConfig(
+        distances=(0.2, 0.4), laterals=((0.0, 0.0),), tilts=((0.0, "x"),), led=(True,), repeats=1
+    )
     monkeypatch.setattr(study, "default_config", lambda seed=0: tiny)
     png = tmp_path / "err.png"
     rc = cmd_vision_study(argparse.Namespace(json=True, plot=str(png), seed=2, full=False))

@@ -8,7 +8,7 @@ from oisi_verif.errors import ConfigError
 from oisi_verif.vision.pbvs import pbvs_twist, predocking_pose
 from oisi_verif.vision.transforms import R_to_quat, make_T, pose_to_T, rot_x, rot_y, rotation_angle
 
-H = 0.033   # frame period of the 30 Hz unit (step_multiple 33 on a 1 ms base step)
+H = 0.033  # frame period of the 30 Hz unit (step_multiple 33 on a 1 ms base step)
 
 
 def _camera(**params):
@@ -26,8 +26,18 @@ def _set_module(u, T_G_W):
 def test_camera_pair_declares_dotted_pose_variables():
     cls = get_unit_class("oisi.vision.camera_pair")
     names = {v.name for v in cls.variables}
-    for n in ("ee.pos.x", "ee.quat.w", "module.pos.z", "module.quat.z", "est.pos.x",
-              "est.quat.w", "valid", "latency", "seed", "err.pos"):
+    for n in (
+        "ee.pos.x",
+        "ee.quat.w",
+        "module.pos.z",
+        "module.quat.z",
+        "est.pos.x",
+        "est.quat.w",
+        "valid",
+        "latency",
+        "seed",
+        "err.pos",
+    ):
         assert n in names
     assert cls.feedthrough == {}
 
@@ -72,8 +82,8 @@ def test_led_off_in_the_dark_gives_invalid_and_an_ageing_estimate():
     u.do_step(H, H)
     u.do_step(2 * H, H)
     assert u.valid is False and u.n_cameras == 0
-    assert u.est_pos.tolist() == held                      # last estimate held
-    assert u.latency == pytest.approx(3 * H)               # captured at t = 0
+    assert u.est_pos.tolist() == held  # last estimate held
+    assert u.latency == pytest.approx(3 * H)  # captured at t = 0
 
 
 def test_bad_dictionary_is_a_config_error_naming_the_parameter():
@@ -84,7 +94,7 @@ def test_bad_dictionary_is_a_config_error_naming_the_parameter():
 def test_predocking_pose_faces_the_module_at_the_standoff():
     T_G_W = make_T(rot_y(0.4), [0.1, 0.2, 0.3])
     T = predocking_pose(T_G_W, 0.15)
-    assert np.allclose(T[:3, 2], -T_G_W[:3, 2])            # z_E* = -z_G
+    assert np.allclose(T[:3, 2], -T_G_W[:3, 2])  # z_E* = -z_G
     assert np.allclose(T[:3, 3], T_G_W[:3, 3] + 0.15 * T_G_W[:3, 2])
 
 
@@ -95,7 +105,7 @@ def test_pbvs_saturates_by_scaling_and_keeps_the_direction():
     assert np.allclose(v / np.linalg.norm(v), e_t / np.linalg.norm(e_t))
     assert np.linalg.norm(w) == pytest.approx(0.2) and np.allclose(th, [0.5, 0, 0])
     v, w, _, _ = pbvs_twist(np.eye(4), make_T(np.eye(3), [0.01, 0, 0]), 2.0, 2.0, 0.1, 0.2)
-    assert np.allclose(v, [0.02, 0, 0])                    # unsaturated: K_p e_t
+    assert np.allclose(v, [0.02, 0, 0])  # unsaturated: K_p e_t
 
 
 def test_pbvs_commands_zero_without_a_valid_estimate():
@@ -132,6 +142,7 @@ def test_pbvs_scenario_reaches_the_predocking_pose_through_the_vision_loop():
     from pathlib import Path
 
     from oisi_verif.cosim.simulate import simulate
+
     scn = Path(__file__).resolve().parents[2] / "scenarios" / "vision_pbvs.yml"
     r = simulate(str(scn))
     s = r.signals
@@ -145,13 +156,14 @@ def test_led_outage_scenario_turns_invalid_without_error_and_recovers():
     from pathlib import Path
 
     from oisi_verif.cosim.simulate import simulate
+
     scn = Path(__file__).resolve().parents[2] / "scenarios" / "vision_led_outage.yml"
     r = simulate(str(scn))
     t, s = r.time, r.signals
     dark = (t > 0.55) & (t < 0.99)
     lit = ((t > 0.05) & (t < 0.49)) | (t > 1.05)
     assert np.all(s["cam.valid"][dark] == 0.0) and np.all(s["cam.valid"][lit] == 1.0)
-    assert s["cam.latency"][dark].max() > 0.45            # age of the held estimate
+    assert s["cam.latency"][dark].max() > 0.45  # age of the held estimate
     assert np.max(s["cam.err.pos"][lit]) < 0.5e-3
 
 
