@@ -22,12 +22,7 @@ APP_MODULES = {"oisi_verif", "oisi_verif.cli"}
 #: Package edges known to close a cycle, each with the importing file(s) and why it is
 #: still here. Edges listed here are left out of the graph; the test below fails
 #: when one of them is gone (then delete it from this list).
-KNOWN_CYCLE_EDGES: dict[tuple[str, str], str] = {
-    ("cosim", "fmus"): "oisi_verif/cosim/scenario.py imports oisi_verif.fmus.backend for "
-    "backend='fmu' while fmus builds on cosim (fmu, unit, registry); "
-    "the fix, a backend found by name or entry point, belongs to the "
-    "owner of cosim/scenario.py",
-}
+KNOWN_CYCLE_EDGES: dict[tuple[str, str], str] = {}
 
 
 def _modules() -> dict[str, tuple[Path, bool]]:
@@ -139,13 +134,9 @@ def test_no_cycle_between_packages():
     )
 
 
-#: Imports of the app layer from below it (each closes a cycle as soon as the app imports
-#: that package): the helpers of the commands are in ``cosim/commands.py``
-#: (``parse_sets``, ``print_json``; ``cli`` re-exports them for these two files).
-KNOWN_APP_IMPORTS = {
-    "oisi_verif.interface.commands -> oisi_verif.cli",
-    "oisi_verif.arm.commands -> oisi_verif.cli",
-}
+#: Imports of the app layer from below it (each would close a cycle as soon as the app
+#: imports that package): none; the commands' helpers are in ``cosim/commands.py``.
+KNOWN_APP_IMPORTS: set[str] = set()
 
 
 def test_nothing_below_the_app_imports_it():

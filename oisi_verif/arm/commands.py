@@ -135,7 +135,7 @@ def _text(rep: dict[str, Any]) -> str:
 
 
 def cmd_arm_stiffness(args) -> int:
-    from ..cli import print_json
+    from ..cosim.commands import print_json
 
     rep = stiffness_report(args.q, args.joint_model)
     if args.json:

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import ConfigError, SimulationError
+from .backends import backend_names
 
 if TYPE_CHECKING:  # pragma: no cover
     from .unit import Unit
@@ -203,7 +204,7 @@ def add_commands(sub) -> None:
     s.add_argument("--algorithm", choices=["jacobi", "gauss-seidel"])
     s.add_argument(
         "--backend",
-        choices=["native", "fmu"],
+        choices=backend_names(),
         default="native",
         help="run the native units, or each as its FMU",
     )

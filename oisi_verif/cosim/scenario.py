@@ -48,6 +48,7 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from ..errors import ConfigError
+from .backends import unit_factory
 from .events import Event, StopCondition, time_to_tick
 from .master import ALGORITHMS, Master
 from .observers import Observer, Recorder
@@ -357,6 +358,10 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
     src = scn.source
     sysm = scn.system_spec
     system = System(source=src)
+    try:
+        make_unit = unit_factory(backend)
+    except ConfigError as exc:
+        raise ConfigError(exc.detail, source=src, field=exc.field) from None
     for uname, spec in sysm["units"].items():
         fld = f"system.units.{uname}"
         unit: Unit
@@ -378,12 +383,7 @@ def build_system(scn: Scenario, *, backend: str = "native") -> System:
                     "expected a registered unit name", source=src, field=f"{fld}.type"
                 )
             cls = get_unit_class(tname, source=src, field=f"{fld}.type")
-            if backend == "fmu":
-                from ..fmus.backend import fmu_unit_for  # noqa: WPS433 (optional layer)
-
-                unit = fmu_unit_for(cls, uname)
-            else:
-                unit = cls(uname)
+            unit = make_unit(cls, uname)
         k = unit_step_multiple(spec, float(sysm["step"]), src, fld)
         system.add_unit(unit, step_multiple=k, parameters=spec.get("parameters") or {}, field=fld)
     conns = sysm.get("connections") or []

@@ -78,7 +78,7 @@ def _split_sets(
     items, rig_units: set[str] | None = None
 ) -> tuple[dict[str, float], dict[str, Any], dict[str, Any]]:
     """--set items -> (design mm overrides, contact-unit parameters, rig ``unit.param``)."""
-    from ..cli import parse_sets
+    from ..cosim.commands import parse_sets
     from .units import ContactUnit
 
     sets = parse_sets(items)
@@ -368,7 +368,7 @@ def plot_boundary(rep: dict[str, Any], path: str) -> None:
 
 
 def cmd_tolerance(args) -> int:
-    from ..cli import print_json
+    from ..cosim.commands import print_json
 
     rig_units = None
     if args.model == "rig":

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..cosim.backends import backend_names
 from ..errors import ConfigError
 from ..paths import PROJECT_ROOT, default_dir  # noqa: F401  (re-exported)
 from .results import sanitize  # noqa: F401  (re-exported)
@@ -51,7 +52,7 @@ def add_commands(sub) -> None:
     )
     p.add_argument(
         "--backend",
-        choices=["native", "fmu"],
+        choices=backend_names(),
         default="native",
         help="run the units natively or each as its FMU (oisi_verif.fmus)",
     )
