@@ -1,9 +1,15 @@
 """Unit registry: registered names -> unit classes.
 
-The project's own units register by import (``@register_unit``) from the modules
-in ``BUILTIN_MODULES``; third-party packages declare an entry point in the group
-``oisi_verif.units`` whose object is a ``Unit`` subclass (or a module that
-registers units when imported).
+Units register by import (``@register_unit``). Which modules to import comes from two
+entry-point groups, so that the engine holds no list of the models built on it:
+
+- ``oisi_verif.unit_modules``: entries named ``<type-name prefix>:<label>`` whose value
+  is a module that registers units when imported; the modules of a prefix are imported
+  when a unit type of that prefix is asked for (a two-mass test needs no OpenCV). The
+  project's own models are declared so in pyproject.toml (``oisi.interface:contact =
+  oisi_verif.interface.units``, ...); a package of the user's may add its own.
+- ``oisi_verif.units``: entries whose object is a ``Unit`` subclass (or a module that
+  registers units), loaded when a name is not found among the prefixes.
 """
 
 from __future__ import annotations
@@ -18,17 +24,17 @@ from .unit import Unit
 log = logging.getLogger(__name__)
 
 ENTRY_POINT_GROUP = "oisi_verif.units"
+MODULES_GROUP = "oisi_verif.unit_modules"
 
-#: Type-name prefix -> modules whose import registers the project's own units. Only the
-#: modules of the prefix asked for are imported (a two-mass test needs no OpenCV).
-BUILTIN_MODULES: dict[str, tuple[str, ...]] = {
-    "oisi.lib.": ("oisi_verif.library.basic", "oisi_verif.library.bench"),
-    "oisi.interface.": ("oisi_verif.interface.units", "oisi_verif.interface.design_unit"),
-    "oisi.arm.": ("oisi_verif.arm.units",),
-    "oisi.control.": ("oisi_verif.control.units",),
-    "oisi.vision.": ("oisi_verif.vision.unit", "oisi_verif.vision.pbvs"),
-    "oisi.crawling.": ("oisi_verif.crawling.units",),
-}
+
+def unit_modules() -> dict[str, tuple[str, ...]]:
+    """Type-name prefix (with its trailing dot) -> the modules that register its units,
+    from the entry points of ``oisi_verif.unit_modules``, in a fixed (sorted) order."""
+    out: dict[str, list[str]] = {}
+    for ep in sorted(entry_points(group=MODULES_GROUP), key=lambda e: e.name):
+        prefix = ep.name.split(":", 1)[0].rstrip(".") + "."
+        out.setdefault(prefix, []).append(ep.value)
+    return {k: tuple(v) for k, v in out.items()}
 
 
 class _Registry:
@@ -39,6 +45,13 @@ class _Registry:
         self._imported: set[str] = set()
         self._entry_points_loaded = False
         self._loaded = False
+        self._modules: dict[str, tuple[str, ...]] | None = None
+
+    @property
+    def modules(self) -> dict[str, tuple[str, ...]]:
+        if self._modules is None:
+            self._modules = unit_modules()
+        return self._modules
 
     def register(self, cls: type[Unit]) -> type[Unit]:
         name = cls.type_name
@@ -71,7 +84,7 @@ class _Registry:
             log.warning("units of %s unavailable: %s: %s", mod, type(exc).__name__, exc)
 
     def load_prefix(self, name: str) -> None:
-        for prefix, mods in BUILTIN_MODULES.items():
+        for prefix, mods in self.modules.items():
             if name.startswith(prefix):
                 for mod in mods:
                     self._import(mod, strict=True)
@@ -81,7 +94,7 @@ class _Registry:
         if self._loaded:
             return
         self._loaded = True
-        for mods in BUILTIN_MODULES.values():
+        for mods in self.modules.values():
             for mod in mods:
                 self._import(mod, strict=False)
         self.load_entry_points()
@@ -114,8 +127,16 @@ class _Registry:
             return self._classes[name]
         except KeyError:
             known = ", ".join(sorted(self._classes)) or "none"
+            hint = ""
+            if not self.modules:
+                hint = (
+                    f"; no entry points of '{MODULES_GROUP}' are installed (the package's "
+                    "metadata is missing or stale: reinstall it, e.g. pip install -e .)"
+                )
             raise ConfigError(
-                f"unknown unit type '{name}' (registered: {known})", source=source, field=field
+                f"unknown unit type '{name}' (registered: {known}){hint}",
+                source=source,
+                field=field,
             ) from None
 
     def names(self) -> list[str]:
