@@ -8,8 +8,9 @@ One substep of :func:`advance` (W0 = the rig frame, C = the counterpart frame, w
 moves in W0 with the chassis when there is one):
 
 1. **relative pose** of the active ring frame A in C (:func:`_relative`);
-2. **broad phase and detection** (:func:`_detect`) in C: every sample point of one side
-   against the solid of the other; each contact carries its point's contact law;
+2. **broad phase and detection** (:func:`_broad_phase`, :func:`_detect`) in C: a
+   bounding-box bound of the clearance, then every sample point of one side against the
+   solid of the other; each contact carries its point's contact law;
 3. **contact forces and their derivatives** (:func:`_contact_terms`): Hunt-Crossley
    normal force F_n = K d^n (1 + c_hc d'), regularised Coulomb friction, on the relative
    motion of the two bodies; 9 generalised coordinates (the active's twist, the chassis'
@@ -26,7 +27,8 @@ moves in W0 with the chassis when there is one):
    kinetic friction wrench opposing the sliding twist);
 6. **linearly implicit step** (:func:`_implicit_step`): (M - h D - h^2 (theta K + K_m))
    dnu = h (F + h (theta K nu + K_m nu + f_k)) with the mount K_m fully implicit, then
-   x += h nu (exponential map for rotations).
+   x += h nu (:func:`_integrate`; exponential map for rotations); the substep's results
+   (:func:`_substep_results`).
 """
 
 from __future__ import annotations
@@ -809,6 +811,177 @@ def _chassis_substep(
 
 
 @njit(cache=True)
+def _broad_phase(
+    kind,
+    s_q,
+    p,
+    Rrel,
+    xr,
+    vrel,
+    wrel,
+    hc,
+    rest,
+    pts_a,
+    law_a,
+    pts_c,
+    law_c,
+    ga,
+    gc,
+    XA,
+    YA,
+    ZA,
+    FA,
+    XC,
+    YC,
+    ZC,
+    FC,
+    dep,
+    nrm,
+    cpt,
+    cm,
+    claw,
+    cd,
+    cn,
+    bn,
+    clr,
+):
+    """Broad phase and detection of one substep, in C: A's origin ``xr`` [m] and
+    rotation ``Rrel`` (A -> C), the relative twist ``vrel`` [m/s], ``wrel`` [rad/s];
+    ``hc`` [s] the substep the controller may take, ``rest`` [s] the rest of the interval.
+    Far apart: a lower bound of the clearance from the point clouds' bounding boxes
+    (active in A, counterpart in C), by interval arithmetic on the rotation,
+    lb = min(z_A,lo - top_C, z_C,lo - top_A); when it proves free flight for the rest of
+    the interval (lb > 2 v_b rest, rest <= ``FREE_FLIGHT_MAX``), the point loops are
+    skipped. v_b = |v| + r_max |w| + hc (|a| + r_max |alpha|) [m/s] bounds a point's speed
+    over the substep (the last acceleration ``Q.ACC`` too). Otherwise :func:`_detect`
+    (contacts in C into ``dep``, ``cm``, ``cpt``, ``claw``; the clearance into ``clr``),
+    and free flight again when no point is in contact and the clearance exceeds
+    2 v_b rest. Returns (the number of contacts, free flight: take the rest as one step)."""
+    ztop_c, ztop_a = p[P.TOP_C], p[P.TOP_A]
+    rmax = p[P.R_MAX]
+    vb = (
+        math.sqrt(vrel[0] ** 2 + vrel[1] ** 2 + vrel[2] ** 2)
+        + rmax * math.sqrt(wrel[0] ** 2 + wrel[1] ** 2 + wrel[2] ** 2)
+        + hc
+        * (
+            math.sqrt(s_q[Q.ACC + G.LX] ** 2 + s_q[Q.ACC + G.LY] ** 2 + s_q[Q.ACC + G.LZ] ** 2)
+            + rmax
+            * math.sqrt(s_q[Q.ACC + G.AX] ** 2 + s_q[Q.ACC + G.AY] ** 2 + s_q[Q.ACC + G.AZ] ** 2)
+        )
+    )
+    za = xr[2]
+    zc = -(Rrel[0, 2] * xr[0] + Rrel[1, 2] * xr[1] + Rrel[2, 2] * xr[2])
+    for j in range(3):
+        za += min(Rrel[2, j] * p[P.BOX_A_LO + j], Rrel[2, j] * p[P.BOX_A_HI + j])
+        zc += min(Rrel[j, 2] * p[P.BOX_C_LO + j], Rrel[j, 2] * p[P.BOX_C_HI + j])
+    lb = min(za - ztop_c, zc - ztop_a)
+    if lb > 0.0 and 2.0 * vb * rest < lb and rest <= FREE_FLIGHT_MAX:
+        return 0, True
+    k = _detect(
+        kind,
+        Rrel,
+        xr[0],
+        xr[1],
+        xr[2],
+        pts_a,
+        law_a,
+        pts_c,
+        law_c,
+        ga,
+        gc,
+        ztop_c,
+        ztop_a,
+        XA,
+        YA,
+        ZA,
+        FA,
+        XC,
+        YC,
+        ZC,
+        FC,
+        dep,
+        nrm,
+        cpt,
+        cm,
+        claw,
+        cd,
+        cn,
+        bn,
+        clr,
+        hc * vb,
+    )
+    # free flight: every point above the other side's top by more than it can
+    # travel in the rest of the interval: take the rest as one step
+    free = k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= FREE_FLIGHT_MAX
+    return k, free
+
+
+@njit(cache=True)
+def _contacts_to_w0(k, Rc, tc, cpt, cm):
+    """The ``k`` contacts' points ``cpt`` [m] and normals ``cm`` from C to W0, in place:
+    x_W0 = Rc x_C + tc, n_W0 = Rc n_C (``Rc``: C -> W0, ``tc``: C's origin in W0)."""
+    for j in range(k):
+        x0, x1, x2 = cpt[j, 0], cpt[j, 1], cpt[j, 2]
+        n0, n1, n2 = cm[j, 0], cm[j, 1], cm[j, 2]
+        for i in range(3):
+            cpt[j, i] = Rc[i, 0] * x0 + Rc[i, 1] * x1 + Rc[i, 2] * x2 + tc[i]
+            cm[j, i] = Rc[i, 0] * n0 + Rc[i, 1] * n1 + Rc[i, 2] * n2
+
+
+@njit(cache=True)
+def _integrate(s, s_q, h, nd, chassis, c0, c1, c2, dnu, R, Rinc):
+    """Positions with the new velocities over the substep ``h`` [s], W0 frame:
+    v_new = v + dnu, w_new = w + dnu (:class:`G`), c = c0 + h v_new (``c0``, ``c1``,
+    ``c2``: the COM [m] at the substep's start), R_new = exp(h [w_new]) R (``R``: A -> W0
+    at the start, ``Rinc`` 3 x 3 scratch), acceleration ``Q.ACC`` = dnu / h; the chassis
+    (``nd`` = :data:`NDOF`: it moved; otherwise it stays, its twist 0): twist += dnu,
+    pose += h twist."""
+    v0 = s[S.V] + dnu[G.LX]
+    v1 = s[S.V + 1] + dnu[G.LY]
+    v2 = s[S.V + 2] + dnu[G.LZ]
+    w0 = s[S.W] + dnu[G.AX]
+    w1 = s[S.W + 1] + dnu[G.AY]
+    w2 = s[S.W + 2] + dnu[G.AZ]
+    s[S.COM] = c0 + h * v0
+    s[S.COM + 1] = c1 + h * v1
+    s[S.COM + 2] = c2 + h * v2
+    s[S.V], s[S.V + 1], s[S.V + 2] = v0, v1, v2
+    s[S.W], s[S.W + 1], s[S.W + 2] = w0, w1, w2
+    for i in range(N_ACTIVE):
+        s_q[Q.ACC + i] = dnu[i] / h
+    _rodrigues(h * w0, h * w1, h * w2, Rinc)
+    for i in range(3):
+        for j in range(3):
+            s[S.R + 3 * i + j] = Rinc[i, 0] * R[0, j] + Rinc[i, 1] * R[1, j] + Rinc[i, 2] * R[2, j]
+    if chassis:
+        if nd == NDOF:
+            s_q[Q.VX] += dnu[G.CX]
+            s_q[Q.VY] += dnu[G.CY]
+            s_q[Q.WZ] += dnu[G.CZ]
+        else:
+            s_q[Q.VX] = s_q[Q.VY] = s_q[Q.WZ] = 0.0
+        s_q[Q.X] += h * s_q[Q.VX]
+        s_q[Q.Y] += h * s_q[Q.VY]
+        s_q[Q.PSI] += h * s_q[Q.WZ]
+
+
+@njit(cache=True)
+def _substep_results(o, s_q, h, fc, mw, stats):
+    """Results of one substep into ``o`` (:class:`O`): the contact wrench ``fc`` on the
+    active (W0 axes, about A's origin), the wrench of the active on the mount (-``mw``),
+    the contact statistics (:class:`STAT`); the work of the contacts' damping and friction
+    over ``h`` [s], h P [J], added to ``Q.DISSIPATED``."""
+    for i in range(SPATIAL):
+        o[O.WRENCH + i] = fc[i]
+        o[O.MOUNT_WRENCH + i] = -mw[i]
+    o[O.MAX_DEPTH] = stats[STAT.MAX_DEPTH]
+    o[O.COUNT] = stats[STAT.COUNT]
+    o[O.MAX_FN] = stats[STAT.MAX_FN]
+    o[O.ELASTIC] = stats[STAT.ELASTIC]
+    s_q[Q.DISSIPATED] += h * stats[STAT.POWER]
+
+
+@njit(cache=True)
 def advance(
     s, s_q, m, p, ga, kind, gc, pts_a, law_a, pts_c, law_c, n_sub, h, o, dep, nrm, cpt, cm, claw
 ):
@@ -899,8 +1072,6 @@ def advance(
         mw[i] = 0.0
     for i in range(STAT.SIZE):
         stats[i] = 0.0
-    ztop_c, ztop_a = p[P.TOP_C], p[P.TOP_A]
-    rmax = p[P.R_MAX]
     t_total = n_sub * h
     t_done = 0.0
     n_done = 0
@@ -928,79 +1099,45 @@ def advance(
             xr[i] = (
                 Rc[0, i] * (xa[0] - tc[0]) + Rc[1, i] * (xa[1] - tc[1]) + Rc[2, i] * (xa[2] - tc[2])
             )
-        # ---- far apart: a lower bound of the clearance from the point clouds' bounding
-        # boxes (active in A, counterpart in C), by interval arithmetic on the rotation;
-        # when it proves free flight for the rest of the interval, the point loops are
-        # skipped. vb bounds a point's speed over the substep (the last acceleration too).
-        vb = (
-            math.sqrt(vrel[0] ** 2 + vrel[1] ** 2 + vrel[2] ** 2)
-            + rmax * math.sqrt(wrel[0] ** 2 + wrel[1] ** 2 + wrel[2] ** 2)
-            + hc
-            * (
-                math.sqrt(s_q[Q.ACC + G.LX] ** 2 + s_q[Q.ACC + G.LY] ** 2 + s_q[Q.ACC + G.LZ] ** 2)
-                + rmax
-                * math.sqrt(
-                    s_q[Q.ACC + G.AX] ** 2 + s_q[Q.ACC + G.AY] ** 2 + s_q[Q.ACC + G.AZ] ** 2
-                )
-            )
+        # ---- broad phase and detection (contacts in C, then in W0 on a chassis)
+        k, free = _broad_phase(
+            kind,
+            s_q,
+            p,
+            Rrel,
+            xr,
+            vrel,
+            wrel,
+            hc,
+            rest,
+            pts_a,
+            law_a,
+            pts_c,
+            law_c,
+            ga,
+            gc,
+            XA,
+            YA,
+            ZA,
+            FA,
+            XC,
+            YC,
+            ZC,
+            FC,
+            dep,
+            nrm,
+            cpt,
+            cm,
+            claw,
+            cd,
+            cn,
+            bn,
+            clr,
         )
-        za = xr[2]
-        zc = -(Rrel[0, 2] * xr[0] + Rrel[1, 2] * xr[1] + Rrel[2, 2] * xr[2])
-        for j in range(3):
-            za += min(Rrel[2, j] * p[P.BOX_A_LO + j], Rrel[2, j] * p[P.BOX_A_HI + j])
-            zc += min(Rrel[j, 2] * p[P.BOX_C_LO + j], Rrel[j, 2] * p[P.BOX_C_HI + j])
-        lb = min(za - ztop_c, zc - ztop_a)
-        free = False
-        if lb > 0.0 and 2.0 * vb * rest < lb and rest <= FREE_FLIGHT_MAX:
-            k = 0
+        if free:
             h = rest
-            free = True
-        else:
-            k = _detect(
-                kind,
-                Rrel,
-                xr[0],
-                xr[1],
-                xr[2],
-                pts_a,
-                law_a,
-                pts_c,
-                law_c,
-                ga,
-                gc,
-                ztop_c,
-                ztop_a,
-                XA,
-                YA,
-                ZA,
-                FA,
-                XC,
-                YC,
-                ZC,
-                FC,
-                dep,
-                nrm,
-                cpt,
-                cm,
-                claw,
-                cd,
-                cn,
-                bn,
-                clr,
-                hc * vb,
-            )
-            # free flight: every point above the other side's top by more than it can
-            # travel in the rest of the interval: take the rest as one step
-            if k == 0 and clr[0] > 0.0 and 2.0 * vb * rest < clr[0] and rest <= FREE_FLIGHT_MAX:
-                h = rest
-                free = True
         if chassis and k > 0:
-            for j in range(k):  # contacts from C to W0
-                x0, x1, x2 = cpt[j, 0], cpt[j, 1], cpt[j, 2]
-                n0, n1, n2 = cm[j, 0], cm[j, 1], cm[j, 2]
-                for i in range(3):
-                    cpt[j, i] = Rc[i, 0] * x0 + Rc[i, 1] * x1 + Rc[i, 2] * x2 + tc[i]
-                    cm[j, i] = Rc[i, 0] * n0 + Rc[i, 1] * n1 + Rc[i, 2] * n2
+            _contacts_to_w0(k, Rc, tc, cpt, cm)
         # ---- forces and their derivatives (they do not depend on the substep)
         nd_all = NDOF if chassis else N_ACTIVE
         for i in range(NDOF):
@@ -1088,45 +1225,9 @@ def advance(
         else:
             _implicit_step(N_ACTIVE, s, s_q, p, Iw, h, F, K, Km, D, fk, A, rhs, dnu, nu)
         # ---- integration (positions with the new velocities)
-        v0 = s[S.V] + dnu[G.LX]
-        v1 = s[S.V + 1] + dnu[G.LY]
-        v2 = s[S.V + 2] + dnu[G.LZ]
-        w0 = s[S.W] + dnu[G.AX]
-        w1 = s[S.W + 1] + dnu[G.AY]
-        w2 = s[S.W + 2] + dnu[G.AZ]
-        s[S.COM] = c0 + h * v0
-        s[S.COM + 1] = c1 + h * v1
-        s[S.COM + 2] = c2_ + h * v2
-        s[S.V], s[S.V + 1], s[S.V + 2] = v0, v1, v2
-        s[S.W], s[S.W + 1], s[S.W + 2] = w0, w1, w2
-        for i in range(N_ACTIVE):
-            s_q[Q.ACC + i] = dnu[i] / h
-        Rinc = W[WB.RINC]
-        _rodrigues(h * w0, h * w1, h * w2, Rinc)
-        for i in range(3):
-            for j in range(3):
-                s[S.R + 3 * i + j] = (
-                    Rinc[i, 0] * R[0, j] + Rinc[i, 1] * R[1, j] + Rinc[i, 2] * R[2, j]
-                )
-        if chassis:
-            if nd == NDOF:
-                s_q[Q.VX] += dnu[G.CX]
-                s_q[Q.VY] += dnu[G.CY]
-                s_q[Q.WZ] += dnu[G.CZ]
-            else:
-                s_q[Q.VX] = s_q[Q.VY] = s_q[Q.WZ] = 0.0
-            s_q[Q.X] += h * s_q[Q.VX]
-            s_q[Q.Y] += h * s_q[Q.VY]
-            s_q[Q.PSI] += h * s_q[Q.WZ]
+        _integrate(s, s_q, h, nd, chassis, c0, c1, c2_, dnu, R, W[WB.RINC])
         # ---- results of this substep (the last one is kept)
-        for i in range(SPATIAL):
-            o[O.WRENCH + i] = fc[i]
-            o[O.MOUNT_WRENCH + i] = -mw[i]
-        o[O.MAX_DEPTH] = stats[STAT.MAX_DEPTH]
-        o[O.COUNT] = stats[STAT.COUNT]
-        o[O.MAX_FN] = stats[STAT.MAX_FN]
-        o[O.ELASTIC] = stats[STAT.ELASTIC]
-        s_q[Q.DISSIPATED] += h * stats[STAT.POWER]
+        _substep_results(o, s_q, h, fc, mw, stats)
         t_done += h
         n_done += 1
     o[O.SUBSTEPS] = n_done
