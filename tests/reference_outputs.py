@@ -37,7 +37,8 @@ DATA = Path(__file__).resolve().parent / "data"
 NOMINAL_FILE = DATA / "reference_outputs.json"
 POINTS_FILE = DATA / "reference_points.json"
 
-#: Every docking and interface scenario (the ones whose units have kernels and run compiled).
+#: Every docking and interface scenario (two of them, a Jacobi system and one with events,
+#: are outside the compiled execution's scope and are checked in Python only).
 SCENARIOS = (
     "dock_compliant",
     "dock_impedance",
@@ -48,16 +49,8 @@ SCENARIOS = (
     "interface_tolerance_lightweight",
     "interface_lock",
 )
-#: The docking scenarios of the 20-point set (those a campaign samples).
-DOCKING = (
-    "dock_compliant",
-    "dock_impedance",
-    "rig_docking_trial",
-    "interface_docking_trial",
-    "interface_rotation_passive",
-    "interface_tolerance_passive",
-    "interface_tolerance_lightweight",
-)
+#: The docking scenarios of the 20-point set (those a campaign samples): all but the lock.
+DOCKING = tuple(n for n in SCENARIOS if n != "interface_lock")
 N_POINTS = 20
 POINT_SEED = 20
 

@@ -372,6 +372,14 @@ class Campaign:
             return INCONCLUSIVE
         return PASS if req.criterion.satisfied(margin) else FAIL
 
+    def search_case(self, req, found: dict) -> dict:
+        """The case of a point the property search returned (``point``, ``value``,
+        ``margin``), on the requirement's scenario with the point's run seed."""
+        pt = found["point"]
+        return self._case(
+            req, req.scenario, pt, self.run_seed(req, pt), found["value"], found["margin"]
+        )
+
     def _case(self, req, scenario, point, seed, value, margin, key=None) -> dict:
         path = Path(scenario)
         if not path.is_absolute():

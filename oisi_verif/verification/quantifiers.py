@@ -198,23 +198,9 @@ class Batch(Quantifier):
             n_runs += extra["evaluations"]
             if extra["worst"] is not None and extra["worst"]["margin"] < margins[k]:
                 wp = extra["worst"]
-                worst = cp._case(
-                    req,
-                    req.scenario,
-                    wp["point"],
-                    cp.run_seed(req, wp["point"]),
-                    wp["value"],
-                    wp["margin"],
-                )
+                worst = cp.search_case(req, wp)
             if found is not None:
-                counter = cp._case(
-                    req,
-                    req.scenario,
-                    found["point"],
-                    cp.run_seed(req, found["point"]),
-                    found["value"],
-                    found["margin"],
-                )
+                counter = cp.search_case(req, found)
             errors += extra["errors"]
         margin = worst["margin"]
         failed = not c.satisfied(margin)
@@ -345,26 +331,12 @@ class PairedRatio(Quantifier):
                 worst is None or extra["worst"]["margin"] < worst["margin"]
             ):
                 wp = extra["worst"]
-                worst = cp._case(
-                    req,
-                    req.scenario,
-                    wp["point"],
-                    cp.run_seed(req, wp["point"]),
-                    wp["value"],
-                    wp["margin"],
-                )
+                worst = cp.search_case(req, wp)
             if found is not None:
                 counter = (
                     failed_case(found["point"], found["failed_pair"])
                     if found.get("failed_pair") is not None
-                    else cp._case(
-                        req,
-                        req.scenario,
-                        found["point"],
-                        cp.run_seed(req, found["point"]),
-                        found["value"],
-                        found["margin"],
-                    )
+                    else cp.search_case(req, found)
                 )
         if worst is None:
             value = margin = None
